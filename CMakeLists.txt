@@ -1,0 +1,51 @@
+cmake_minimum_required(VERSION 3.25)
+project(thicket VERSION 0.1.0 LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE Release)
+endif()
+
+option(THICKET_WERROR "Treat warnings as errors" OFF)
+option(THICKET_BUILD_TESTS "Build the tests" ON)
+option(THICKET_BUILD_BENCH "Build the benchmarks" ON)
+set(THICKET_DATA_DIR "${CMAKE_SOURCE_DIR}/../shared/data" CACHE PATH
+    "Folder of real external test data (../shared/data); tests skip where absent")
+
+find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc imgcodecs)
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(yaml-cpp REQUIRED)
+find_package(CLI11 REQUIRED)
+
+add_library(thicket_warnings INTERFACE)
+target_compile_options(thicket_warnings INTERFACE -Wall -Wextra -Wpedantic
+                       $<$<BOOL:${THICKET_WERROR}>:-Werror>)
+
+# One target per module, linked only along the table of ../shared/DESIGN.md.
+function(thicket_module name)
+  cmake_parse_arguments(M "" "" "DEPS;PRIVATE_DEPS" ${ARGN})
+  file(GLOB srcs CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/src/${name}/*.cc)
+  add_library(thicket_${name} ${srcs})
+  add_library(thicket::${name} ALIAS thicket_${name})
+  target_include_directories(thicket_${name} PUBLIC ${CMAKE_SOURCE_DIR}/include)
+  target_link_libraries(thicket_${name} PUBLIC ${M_DEPS} PRIVATE thicket_warnings ${M_PRIVATE_DEPS})
+endfunction()
+
+thicket_module(core DEPS Eigen3::Eigen opencv_core opencv_imgproc opencv_imgcodecs
+               PRIVATE_DEPS yaml-cpp)
+thicket_module(world DEPS thicket::core PRIVATE_DEPS yaml-cpp)
+thicket_module(render DEPS thicket::core thicket::world)
+thicket_module(sim DEPS thicket::core thicket::world thicket::render)
+
+add_subdirectory(apps)
+
+if(THICKET_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+if(THICKET_BUILD_BENCH)
+  add_subdirectory(bench)
+endif()

@@ -1,0 +1,74 @@
+#include <sstream>
+
+#include "commands.h"
+#include "thicket/core/errors.h"
+#include "thicket/core/image_io.h"
+#include "thicket/core/output.h"
+#include "world_loading.h"
+
+namespace thicket::app {
+namespace fs = std::filesystem;
+
+core::Pose parse_pose(const std::string& text) {
+  std::vector<double> v;
+  bool ok = true;
+  std::stringstream ss(text);
+  for (std::string f; ok && std::getline(ss, f, ',');) {
+    std::size_t used = 0;
+    try {
+      v.push_back(std::stod(f, &used));
+    } catch (const std::exception&) {
+      ok = false;
+    }
+    ok = ok && used == f.size();
+  }
+  if (!ok) v.clear();
+  if (v.size() != 6) {
+    throw core::InputError("--pose " + text + ": expected x,y,z,yaw_deg,pitch_deg,roll_deg (6 numbers)");
+  }
+  return core::pose_from_xyz_ypr({v[0], v[1], v[2]}, core::deg_to_rad(v[3]), core::deg_to_rad(v[4]),
+                                 core::deg_to_rad(v[5]));
+}
+
+namespace {
+
+void stage_frame(core::StagedOutput& out, const render::Frame& f, const std::string& prefix,
+                 double max_depth_m) {
+  core::write_image(out.stage(prefix + "rgb.png").string(), f.bgr);
+  core::write_pfm(out.stage(prefix + "depth.pfm").string(), f.depth_m);
+  core::write_image(out.stage(prefix + "depth.png").string(), core::colorize_depth(f.depth_m, max_depth_m));
+  core::write_image(out.stage(prefix + "classes.png").string(), render::colorize_classes(f.classes));
+}
+
+}  // namespace
+
+void cmd_render(const Settings& s, const Common& c, const WorldArgs& w, const std::string& camera,
+                const std::string& pose, const std::string& illumination, bool stereo) {
+  if (camera != "front" && camera != "down") {
+    throw core::InputError("--camera " + camera + ": expected front or down");
+  }
+  const core::Pose T_world_body = parse_pose(pose);
+  auto ropts = s.render;
+  if (!illumination.empty()) {
+    render::illumination_preset(illumination);  // throws for an unknown name
+    ropts.illumination = illumination;
+  }
+  const auto spec = load_world(w.world_path, w.stem_map_path, s, c.seed);
+  const world::Forest forest = world::build_forest(spec);
+  const core::PinholeCamera cam(camera == "front" ? s.front_camera : s.down_camera);
+  const render::Renderer renderer(ropts);
+  const core::Pose T_world_camera = T_world_body * cam.T_body_camera();
+  core::StagedOutput out(c.out.empty() ? fs::path("render") : fs::path(c.out));
+  if (stereo) {
+    const auto pair = renderer.render_stereo(forest, cam, T_world_camera);
+    stage_frame(out, pair.left, "", ropts.max_range_m);
+    stage_frame(out, pair.right, "right_", ropts.max_range_m);
+  } else {
+    stage_frame(out, renderer.render(forest, cam, T_world_camera), "", ropts.max_range_m);
+  }
+  out.commit();
+  say(c, "wrote " + out.dir().string() + "/{rgb.png,depth.pfm,depth.png,classes.png}" +
+             (stereo ? " and right_*" : ""));
+}
+
+}  // namespace thicket::app

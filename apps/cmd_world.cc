@@ -1,0 +1,83 @@
+#include <iostream>
+#include <sstream>
+
+#include "commands.h"
+#include "thicket/core/errors.h"
+#include "thicket/core/image_io.h"
+#include "thicket/core/output.h"
+#include "thicket/render/overhead.h"
+#include "world_loading.h"
+
+namespace thicket::app {
+namespace fs = std::filesystem;
+
+void say(const Common& c, const std::string& line) {
+  if (!c.quiet) std::cerr << line << "\n";
+}
+
+std::pair<double, double> parse_extent(const std::string& text) {
+  const auto x = text.find('x');
+  try {
+    if (x != std::string::npos) {
+      std::size_t a = 0, b = 0;
+      const double w = std::stod(text.substr(0, x), &a);
+      const double h = std::stod(text.substr(x + 1), &b);
+      if (a == x && b == text.size() - x - 1 && w > 0 && h > 0) return {w, h};
+    }
+  } catch (const std::exception&) {
+  }
+  throw core::InputError("--extent " + text + ": expected WxH in metres, both positive (e.g. 200x100)");
+}
+
+namespace {
+
+void write_world(const Common& c, const world::WorldSpec& spec, const std::string& default_name) {
+  const fs::path out = c.out.empty() ? fs::path(default_name) : fs::path(c.out);
+  core::StagedOutput staged(out.has_parent_path() ? out.parent_path() : fs::path("."));
+  world::write_world_file(staged.stage(out.filename().string()).string(), spec);
+  staged.commit();
+  say(c, "wrote " + out.string() + " (" + std::to_string(spec.stems.size()) + " trees)");
+}
+
+}  // namespace
+
+void cmd_world_generate(const Settings& s, const Common& c, double density,
+                        const std::string& extent) {
+  auto opts = s.generator;
+  if (density > 0) opts.density_per_m2 = density;
+  if (density < 0 || density > 1) throw core::InputError("--density must be in (0, 1] trees per m^2");
+  const auto [w, h] = parse_extent(extent);
+  world::WorldSpec spec;
+  spec.seed = c.seed;
+  std::ostringstream src;
+  src << "generator, density " << opts.density_per_m2 << " per m^2, seed " << c.seed;
+  spec.source = src.str();
+  spec.extent = {0, -0.5 * h, w, 0.5 * h};
+  spec.ground = s.ground;
+  spec.tree_shape = s.tree;
+  spec.stems = world::ForestGenerator(opts, c.seed).stems_in(spec.extent);
+  fill_heights(spec, world::build_forest(spec));
+  write_world(c, spec, "world.yml");
+}
+
+void cmd_world_import(const Settings& s, const Common& c, const std::string& stem_map) {
+  auto spec = load_world("", stem_map, s, c.seed);
+  fill_heights(spec, world::build_forest(spec));
+  write_world(c, spec, "world.yml");
+}
+
+void cmd_world_show(const Settings& s, const Common& c, const WorldArgs& w, double px_per_m) {
+  const auto spec = load_world(w.world_path, w.stem_map_path, s, c.seed);
+  const world::Forest forest = world::build_forest(spec);
+  render::OverheadOptions o;
+  o.px_per_m = px_per_m;
+  render::OverheadMap map(forest, spec.extent, o);
+  const fs::path out = c.out.empty() ? fs::path("overhead.png") : fs::path(c.out);
+  core::StagedOutput staged(out.has_parent_path() ? out.parent_path() : fs::path("."));
+  core::write_image(staged.stage(out.filename().string()).string(), map.image(),
+                    out.extension().empty() ? ".png" : out.extension().string());
+  staged.commit();
+  say(c, "wrote " + out.string());
+}
+
+}  // namespace thicket::app

@@ -1,0 +1,95 @@
+// thicket: the command line of the project (README, docs/cli.md).
+#include <CLI/CLI.hpp>
+#include <iostream>
+
+#include "commands.h"
+#include "thicket/core/errors.h"
+
+using namespace thicket;
+
+int main(int argc, char** argv) {
+  CLI::App app{
+      "thicket: deliberative monocular flight through clutter, after Dey, Shankar, Zeng et al.,\n"
+      "\"Vision and Learning for Deliberative Monocular Cluttered Flight\", on a simulated forest."};
+  app.require_subcommand(1);
+  app.fallthrough();
+  app::Common common;
+  app.add_option("--config", common.config_path, "YAML configuration (keys: thicket config dump)")
+      ->check(CLI::ExistingFile);
+  app.add_option("--set", common.sets, "Override one key, e.g. --set render.max_range_m=40 (repeatable)");
+  app.add_option("--seed", common.seed, "Seed of every random draw")->capture_default_str();
+  app.add_option("--out", common.out, "Output file or folder (written atomically)");
+  app.add_flag("--quiet", common.quiet, "Print nothing but errors");
+
+  auto* config = app.add_subcommand("config", "Configuration");
+  config->require_subcommand(1);
+  bool as_yaml = false;
+  auto* dump = config->add_subcommand("dump", "Print every key with its value, unit and description");
+  dump->add_flag("--yaml", as_yaml, "As YAML that --config reads back");
+
+  auto* world_cmd = app.add_subcommand("world", "Forests: generate, import a stem map, show");
+  world_cmd->require_subcommand(1);
+  double density = 0;
+  std::string extent = "100x100", stem_map;
+  auto* generate = world_cmd->add_subcommand("generate", "Generate a forest into a world file");
+  generate->add_option("--density", density, "Trees per m^2 (default world.generator.density_per_m2)");
+  generate->add_option("--extent", extent, "Area WxH in metres, x in [0, W], y in [-H/2, H/2]")
+      ->capture_default_str();
+  auto* import = world_cmd->add_subcommand("import", "Import a stem map (CSV) into a world file");
+  import->add_option("--stem-map", stem_map, "Stem map CSV (x_m,y_m,dbh_m[,height_m])")->required();
+
+  app::WorldArgs wargs;
+  auto add_world_args = [&](CLI::App* cmd) {
+    cmd->add_option("--world", wargs.world_path, "World file (from world generate/import)");
+    cmd->add_option("--stem-map", wargs.stem_map_path, "Stem map CSV, in place of --world");
+  };
+  double px_per_m = 0;
+  auto* show = world_cmd->add_subcommand("show", "Draw a top view of a forest to a PNG");
+  add_world_args(show);
+  show->add_option("--px-per-m", px_per_m, "Scale (0: fit into 1600 px)");
+
+  std::string camera = "front", pose = "0,0,1.5,0,0,0", illumination;
+  bool stereo = false;
+  auto* render_cmd = app.add_subcommand("render", "Render one camera frame: rgb, depth, classes");
+  add_world_args(render_cmd);
+  render_cmd->add_option("--camera", camera, "front or down")->capture_default_str();
+  render_cmd->add_option("--pose", pose, "Body pose x,y,z,yaw_deg,pitch_deg,roll_deg")
+      ->capture_default_str();
+  render_cmd->add_option("--illumination", illumination, "summer, winter, overcast or low-sun");
+  render_cmd->add_flag("--stereo", stereo, "Also the right image of the stereo pair (right_*)");
+
+  auto* demo = app.add_subcommand("demo", "The main job on defaults: a forest, its map, camera views");
+
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    const int code = app.exit(e);
+    return code == 0 ? 0 : 2;
+  }
+  try {
+    app::Settings settings;
+    core::ConfigSchema schema;
+    app::describe(schema, settings);
+    if (!common.config_path.empty()) schema.load_file(common.config_path);
+    for (const auto& s : common.sets) schema.set(s);
+    schema.validate();
+
+    if (dump->parsed()) {
+      std::cout << (as_yaml ? schema.dump_yaml() : schema.dump());
+    } else if (generate->parsed()) {
+      app::cmd_world_generate(settings, common, density, extent);
+    } else if (import->parsed()) {
+      app::cmd_world_import(settings, common, stem_map);
+    } else if (show->parsed()) {
+      app::cmd_world_show(settings, common, wargs, px_per_m);
+    } else if (render_cmd->parsed()) {
+      app::cmd_render(settings, common, wargs, camera, pose, illumination, stereo);
+    } else if (demo->parsed()) {
+      app::cmd_demo(settings, common);
+    }
+  } catch (const core::InputError& e) {
+    std::cerr << "thicket: error: " << e.what() << "\n";
+    return 2;
+  }
+  return 0;
+}

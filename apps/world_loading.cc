@@ -1,0 +1,30 @@
+#include "world_loading.h"
+
+#include "thicket/core/errors.h"
+#include "thicket/world/stem_map.h"
+
+namespace thicket::app {
+
+world::WorldSpec load_world(const std::string& world_path, const std::string& stem_map_path,
+                            const Settings& s, std::uint64_t seed) {
+  if (world_path.empty() == stem_map_path.empty()) {
+    throw core::InputError("give exactly one of --world FILE.yml and --stem-map FILE.csv");
+  }
+  if (!world_path.empty()) return world::read_world_file(world_path);
+  world::WorldSpec spec;
+  spec.seed = seed;
+  spec.source = "stem map " + stem_map_path;
+  spec.ground = s.ground;
+  spec.tree_shape = s.tree;
+  spec.stems = world::read_stem_map(stem_map_path);
+  spec.extent = world::stems_extent(spec.stems);
+  return spec;
+}
+
+void fill_heights(world::WorldSpec& spec, const world::Forest& forest) {
+  for (std::size_t i = 0; i < spec.stems.size(); ++i) {
+    spec.stems[i].height_m = forest.trees()[i].stem.height_m;
+  }
+}
+
+}  // namespace thicket::app

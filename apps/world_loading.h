@@ -1,0 +1,19 @@
+// How commands get their forest: a world file (--world) or a stem map (--stem-map).
+#pragma once
+
+#include <string>
+
+#include "settings.h"
+#include "thicket/world/world_file.h"
+
+namespace thicket::app {
+
+// Exactly one of world_path and stem_map_path must be given; throws core::InputError
+// otherwise or when the file is bad. A stem map takes ground and tree shapes from `s`.
+world::WorldSpec load_world(const std::string& world_path, const std::string& stem_map_path,
+                            const Settings& s, std::uint64_t seed);
+
+// Heights as grown, so that a written world file says how tall each tree is.
+void fill_heights(world::WorldSpec& spec, const world::Forest& forest);
+
+}  // namespace thicket::app

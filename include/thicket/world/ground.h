@@ -1,0 +1,41 @@
+// The ground: a plane, optionally gently undulating (a sum of two sinusoids).
+#pragma once
+
+#include <cstdint>
+#include <optional>
+#include <string>
+
+#include "thicket/world/primitives.h"
+
+namespace thicket::core {
+class ConfigSchema;
+}
+
+namespace thicket::world {
+
+struct GroundOptions {
+  double undulation_m = 0.0;   // amplitude of the undulation; 0 is a flat plane at z = 0
+  double wavelength_m = 30.0;  // wavelength of the undulation
+};
+
+void describe(core::ConfigSchema& schema, const std::string& prefix, GroundOptions& opts);
+
+class Ground {
+ public:
+  explicit Ground(const GroundOptions& opts = {}, std::uint64_t seed = 0);
+
+  double height(double x, double y) const;
+  Vec3 normal(double x, double y) const;
+  // First crossing of the ray down through the ground within (0, t_max).
+  std::optional<SurfaceHit> intersect(const Ray& ray, double t_max) const;
+  bool flat() const { return opts_.undulation_m == 0.0; }
+  const GroundOptions& options() const { return opts_; }
+  std::uint64_t seed() const { return seed_; }
+
+ private:
+  GroundOptions opts_;
+  std::uint64_t seed_;
+  double k_ = 0, phase_x_ = 0, phase_y_ = 0, phase_d_ = 0;
+};
+
+}  // namespace thicket::world

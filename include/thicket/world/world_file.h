@@ -1,0 +1,35 @@
+// World files: a YAML description of one forest (its stems, ground and tree shapes) that
+// `thicket world generate` and `thicket world import` write and every command reads. Branches
+// and foliage are not stored: they grow again from (seed, stem id), identically.
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "thicket/world/forest.h"
+#include "thicket/world/generator.h"
+
+namespace thicket::world {
+
+struct WorldSpec {
+  std::uint64_t seed = 0;       // grows branches and foliage, undulates the ground
+  std::string source;           // where the stems came from, for people
+  Rect extent;                  // area the stems cover
+  GroundOptions ground;
+  TreeShapeOptions tree_shape;
+  std::vector<Stem> stems;
+};
+
+// The forest of a spec: each stem grown into a tree standing on the ground.
+Forest build_forest(const WorldSpec& spec);
+
+// Writes `spec` to `path` (YAML). The caller stages `path` for atomicity.
+void write_world_file(const std::string& path, const WorldSpec& spec);
+// Reads a world file strictly; throws core::InputError naming the file, line and key.
+WorldSpec read_world_file(const std::string& path);
+
+// Extent of a set of stems (their bases), or an empty rectangle.
+Rect stems_extent(const std::vector<Stem>& stems);
+
+}  // namespace thicket::world

@@ -1,0 +1,90 @@
+#include "thicket/core/image_io.h"
+
+#include <cmath>
+#include <cstring>
+#include <fstream>
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+#include <vector>
+
+#include "thicket/core/errors.h"
+
+namespace thicket::core {
+
+void write_pfm(const std::string& path, const cv::Mat& image) {
+  CV_Assert(image.type() == CV_32FC1);
+  std::ofstream out(path, std::ios::binary);
+  if (!out) throw InputError(path + ": cannot write");
+  out << "Pf\n" << image.cols << " " << image.rows << "\n-1\n";
+  for (int r = image.rows - 1; r >= 0; --r) {
+    out.write(reinterpret_cast<const char*>(image.ptr<float>(r)),
+              static_cast<std::streamsize>(image.cols * sizeof(float)));
+  }
+  if (!out) throw InputError(path + ": write failed");
+}
+
+cv::Mat read_pfm(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw InputError(path + ": cannot open");
+  std::string magic;
+  int w = 0, h = 0;
+  double scale = 0;
+  in >> magic >> w >> h >> scale;
+  in.get();  // the single whitespace after the header
+  if (magic != "Pf" || w <= 0 || h <= 0 || scale == 0) {
+    throw InputError(path + ": not a greyscale PFM (header '" + magic + "')");
+  }
+  cv::Mat image(h, w, CV_32FC1);
+  std::vector<char> row(static_cast<std::size_t>(w) * 4);
+  const bool swap = scale > 0;  // positive scale: big-endian
+  for (int r = h - 1; r >= 0; --r) {
+    if (!in.read(row.data(), static_cast<std::streamsize>(row.size()))) {
+      throw InputError(path + ": truncated PFM data");
+    }
+    if (swap) {
+      for (std::size_t i = 0; i < row.size(); i += 4) {
+        std::swap(row[i], row[i + 3]);
+        std::swap(row[i + 1], row[i + 2]);
+      }
+    }
+    std::memcpy(image.ptr<float>(r), row.data(), row.size());
+  }
+  return image;
+}
+
+void write_image(const std::string& path, const cv::Mat& image, const std::string& ext) {
+  std::vector<uchar> bytes;
+  if (!cv::imencode(ext, image, bytes)) throw InputError(path + ": cannot encode image");
+  std::ofstream out(path, std::ios::binary);
+  out.write(reinterpret_cast<const char*>(bytes.data()), static_cast<std::streamsize>(bytes.size()));
+  if (!out) throw InputError(path + ": write failed");
+}
+
+cv::Mat read_color_image(const std::string& path) {
+  cv::Mat image = cv::imread(path, cv::IMREAD_COLOR);
+  if (image.empty()) throw InputError(path + ": cannot read as an image");
+  return image;
+}
+
+cv::Mat colorize_depth(const cv::Mat& depth_m, double max_m) {
+  CV_Assert(depth_m.type() == CV_32FC1);
+  cv::Mat grey(depth_m.size(), CV_8UC1);
+  cv::Mat none(depth_m.size(), CV_8UC1, cv::Scalar(0));
+  for (int r = 0; r < depth_m.rows; ++r) {
+    for (int c = 0; c < depth_m.cols; ++c) {
+      float d = depth_m.at<float>(r, c);
+      if (!std::isfinite(d)) {
+        none.at<uchar>(r, c) = 255;
+        d = static_cast<float>(max_m);
+      }
+      grey.at<uchar>(r, c) =
+          static_cast<uchar>(255.0 * (1.0 - std::min(1.0, std::max(0.0, d / max_m))));
+    }
+  }
+  cv::Mat color;
+  cv::applyColorMap(grey, color, cv::COLORMAP_JET);
+  color.setTo(cv::Scalar(40, 20, 20), none);
+  return color;
+}
+
+}  // namespace thicket::core

@@ -1,0 +1,327 @@
+#include "thicket/render/renderer.h"
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <vector>
+
+#include "thicket/core/config.h"
+#include "thicket/core/errors.h"
+#include "thicket/core/random.h"
+#include "thicket/render/noise.h"
+
+namespace thicket::render {
+
+using core::Mat3;
+using world::Primitive;
+
+void describe(core::ConfigSchema& s, const std::string& p, RenderOptions& o) {
+  s.add(p + ".illumination", &o.illumination, "", "illumination preset")
+      .one_of(illumination_names());
+  s.add(p + ".max_range_m", &o.max_range_m, "m", "farther surfaces render as sky").min(1);
+  s.add(p + ".tile_px", &o.tile_px, "px", "side of the screen tiles used for culling")
+      .min(4)
+      .max(128);
+  s.add(p + ".ground_image", &o.ground_image, "", "external ground texture image (\"\": procedural)");
+  s.add(p + ".ground_image_gsd_m", &o.ground_image_gsd_m, "m/px", "ground sample distance of ground_image")
+      .min(0.001, false);
+  s.add(p + ".stereo_baseline_m", &o.stereo_baseline_m, "m", "baseline of the stereo pair")
+      .min(0.01)
+      .max(2);
+  s.add(p + ".texture_seed", &o.texture_seed, "", "seed of the procedural textures").min(0);
+}
+
+cv::Mat colorize_classes(const cv::Mat& classes) {
+  static const cv::Vec3b palette[] = {{40, 70, 120},  {30, 140, 230}, {40, 170, 40},
+                                      {140, 140, 140}, {235, 200, 130}};
+  cv::Mat out(classes.size(), CV_8UC3);
+  for (int r = 0; r < classes.rows; ++r) {
+    for (int c = 0; c < classes.cols; ++c) {
+      out.at<cv::Vec3b>(r, c) = palette[std::min<int>(classes.at<uchar>(r, c), 4)];
+    }
+  }
+  return out;
+}
+
+namespace {
+
+GroundTexture make_ground(const RenderOptions& o, const Illumination& light) {
+  if (!o.ground_image.empty()) return GroundTexture::from_image(o.ground_image, o.ground_image_gsd_m);
+  return GroundTexture::procedural(light, static_cast<std::uint32_t>(o.texture_seed));
+}
+
+struct Candidate {
+  std::uint32_t prim;
+  float lower_bound_m;  // no point of the primitive is nearer the camera than this
+};
+
+// Pixel interval [lo, hi) covered along one image axis by a sphere in front of the camera.
+void sphere_extent(double a, double z, double r, double f, double c0, double& lo, double& hi) {
+  const double theta = std::atan2(a, z);
+  const double alpha = std::asin(std::min(1.0, r / std::sqrt(a * a + z * z)));
+  lo = f * std::tan(theta - alpha) + c0;
+  hi = f * std::tan(theta + alpha) + c0;
+}
+
+}  // namespace
+
+Renderer::Renderer(const RenderOptions& opts)
+    : opts_(opts),
+      light_(illumination_preset(opts.illumination)),
+      ground_(make_ground(opts, light_)) {}
+
+Vec3 Renderer::sky(const Vec3& d) const {
+  const double e = std::max(0.0, d.z());
+  Vec3 c = light_.sky_horizon_rgb + (light_.sky_zenith_rgb - light_.sky_horizon_rgb) * std::sqrt(e);
+  double g = std::max(0.0, d.dot(light_.sun_dir_world));
+  const double g8 = std::pow(g, 8.0);
+  double g512 = g8;
+  for (int i = 0; i < 6; ++i) g512 *= g512;  // g^512
+  return c + light_.sun_rgb * (0.25 * g8 + 4.0 * g512);
+}
+
+Frame Renderer::render(const world::Forest& forest, const core::PinholeCamera& camera,
+                       const core::Pose& T_world_camera) const {
+  const auto& K = camera.intrinsics();
+  const int W = K.width_px, H = K.height_px, T = opts_.tile_px;
+  const int ntx = (W + T - 1) / T, nty = (H + T - 1) / T;
+  const Mat3 R = T_world_camera.linear();
+  const Mat3 Rt = R.transpose();
+  const Vec3 o = T_world_camera.translation();
+  const double range = opts_.max_range_m;
+  const bool skip_crowns = light_.bare_trees;
+  const auto& prims = forest.primitives();
+  constexpr double kNear = 0.01;
+
+  // Inward normals of the four side planes of the view frustum, camera frame.
+  const Vec3 planes[4] = {Vec3(K.fx_px, 0, K.cx_px).normalized(),
+                          Vec3(-K.fx_px, 0, W - K.cx_px).normalized(),
+                          Vec3(0, K.fy_px, K.cy_px).normalized(),
+                          Vec3(0, -K.fy_px, H - K.cy_px).normalized()};
+  auto outside = [&](const Vec3& a, const Vec3& b, double r) {
+    if (std::max(a.z(), b.z()) < -r) return true;
+    for (const Vec3& n : planes) {
+      if (std::max(n.dot(a), n.dot(b)) < -r) return true;
+    }
+    return false;
+  };
+
+  // Tangent of the widest ray of the image from the optical axis; longest direction (x, y, 1).
+  const double max_dir_tan = std::hypot(std::max(K.cx_px, W - K.cx_px) / K.fx_px,
+                                        std::max(K.cy_px, H - K.cy_px) / K.fy_px);
+  const double max_dir_norm = std::sqrt(1 + max_dir_tan * max_dir_tan);
+
+  std::vector<std::vector<Candidate>> tiles(static_cast<std::size_t>(ntx * nty));
+  auto add_bbox = [&](std::uint32_t idx, float lb, double u0, double u1, double v0, double v1) {
+    if (u1 < 0 || v1 < 0 || u0 >= W || v0 >= H) return;
+    const int tx0 = std::max(0, static_cast<int>(u0) / T), tx1 = std::min(ntx - 1, static_cast<int>(std::min<double>(u1, W - 1)) / T);
+    const int ty0 = std::max(0, static_cast<int>(v0) / T), ty1 = std::min(nty - 1, static_cast<int>(std::min<double>(v1, H - 1)) / T);
+    for (int ty = ty0; ty <= ty1; ++ty)
+      for (int tx = tx0; tx <= tx1; ++tx) tiles[static_cast<std::size_t>(ty * ntx + tx)].push_back({idx, lb});
+  };
+  const double full = 1e9;
+  for (const world::TreeBounds& tb : forest.tree_bounds()) {
+    const double dxy = (tb.center_xy - o.head<2>()).norm() - tb.radius_xy_m;
+    if (dxy > range) continue;
+    const Vec3 a_c = Rt * (Vec3(tb.center_xy.x(), tb.center_xy.y(), tb.z_min_m) - o);
+    const Vec3 b_c = Rt * (Vec3(tb.center_xy.x(), tb.center_xy.y(), tb.z_max_m) - o);
+    if (outside(a_c, b_c, tb.radius_xy_m)) continue;
+    for (std::uint32_t k = tb.first; k < tb.first + tb.count; ++k) {
+      const Primitive& p = prims[k];
+      if (skip_crowns && p.crown) continue;
+      Vec3 a = Vec3::Zero(), b = Vec3::Zero();
+      double r = 0;
+      if (p.shape == Primitive::Shape::kCylinder) {
+        a = Rt * (p.cylinder.a - o), b = Rt * (p.cylinder.b - o), r = p.cylinder.radius_m;
+      } else {
+        a = b = Rt * (p.sphere.center - o), r = p.sphere.radius_m;
+      }
+      if (outside(a, b, r)) continue;
+      // Distance from the camera to the capsule around the primitive.
+      const Vec3 ab = b - a;
+      const double l2 = ab.squaredNorm();
+      const double s = l2 > 0 ? std::clamp(-a.dot(ab) / l2, 0.0, 1.0) : 0.0;
+      const double lb = std::max(0.0, (a + s * ab).norm() - r);
+      if (lb > range) continue;
+      // Clip the axis to z >= near + r. The part cut off lies within z < near + 2r; it is
+      // unseen when even its nearest point to the optical axis projects outside the image.
+      const double zc = kNear + r;
+      if (std::min(a.z(), b.z()) < zc) {
+        const bool a_cut = a.z() < zc;
+        const Vec3 lo_end = a_cut ? a : b, hi_end = a_cut ? b : a;
+        const Vec3 cut = hi_end.z() > zc ? lo_end + (hi_end - lo_end) * ((zc - lo_end.z()) / (hi_end.z() - lo_end.z()))
+                                         : hi_end;
+        const core::Vec2 p0 = lo_end.head<2>(), p1 = cut.head<2>();
+        const double l = (p1 - p0).squaredNorm();
+        const double s2 = l > 0 ? std::clamp(-p0.dot(p1 - p0) / l, 0.0, 1.0) : 0.0;
+        const double lateral = (p0 + s2 * (p1 - p0)).norm() - r;
+        if (hi_end.z() <= zc || !(lateral > 0 && lateral / (kNear + 2 * r) > max_dir_tan)) {
+          add_bbox(k, static_cast<float>(lb), -full, full, -full, full);
+          continue;
+        }
+        (a_cut ? a : b) = cut;
+      }
+      double u0 = full, u1 = -full, v0 = full, v1 = -full;
+      for (const Vec3* e : {&a, &b}) {
+        double lo, hi;
+        sphere_extent(e->x(), e->z(), r, K.fx_px, K.cx_px, lo, hi);
+        u0 = std::min(u0, lo), u1 = std::max(u1, hi);
+        sphere_extent(e->y(), e->z(), r, K.fy_px, K.cy_px, lo, hi);
+        v0 = std::min(v0, lo), v1 = std::max(v1, hi);
+      }
+      add_bbox(k, static_cast<float>(lb), u0, u1, v0, v1);
+    }
+  }
+  for (auto& t : tiles) {
+    std::sort(t.begin(), t.end(),
+              [](const Candidate& x, const Candidate& y) { return x.lower_bound_m < y.lower_bound_m; });
+  }
+
+  Frame frame;
+  frame.bgr.create(H, W, CV_8UC3);
+  frame.depth_m.create(H, W, CV_32FC1);
+  frame.classes.create(H, W, CV_8UC1);
+  const world::Ground& ground = forest.ground();
+  const std::uint32_t seed = static_cast<std::uint32_t>(opts_.texture_seed);
+  const double inv_fx = 1.0 / K.fx_px, inv_fy = 1.0 / K.fy_px;
+  const Vec3 sun = light_.sun_dir_world;
+
+  const Vec3 ground_light = light_.ambient_rgb + light_.sun_rgb * std::max(0.0, sun.z());
+  const Vec3 haze_rgb = light_.sky_horizon_rgb;
+  // Haze, fading fully into the sky at the maximum range.
+  // exp(-t / haze distance) tabulated over [0, range].
+  constexpr int kHazeSteps = 1024;
+  std::array<float, kHazeSteps + 2> keep_table;
+  for (int i = 0; i <= kHazeSteps + 1; ++i) {
+    keep_table[static_cast<std::size_t>(i)] =
+        static_cast<float>(std::exp(-range * i / kHazeSteps / light_.haze_distance_m));
+  }
+  auto haze = [&](const Vec3& rgb, double t, const Vec3& d) -> Vec3 {
+    const double x = std::min(t / range, 1.0) * kHazeSteps;
+    const auto i = static_cast<std::size_t>(x);
+    const double keep = keep_table[i] + (keep_table[i + 1] - keep_table[i]) * (x - static_cast<double>(i));
+    if (t < 0.75 * range) return rgb * keep + haze_rgb * (1 - keep);
+    const double fade = std::clamp((range - t) / (0.25 * range), 0.0, 1.0);
+    const Vec3 far = haze_rgb * (1 - keep) + rgb * keep;
+    return far * fade + sky(d) * (1 - fade);
+  };
+  auto ground_albedo = [&](const Vec3& p, double footprint_m) -> Vec3 {
+    return ground_.albedo(p.x(), p.y(), footprint_m) *
+           (0.8 + 0.4 * value_noise2(static_cast<float>(p.x()) * 0.3f,
+                                     static_cast<float>(p.y()) * 0.3f, seed + 1));
+  };
+  auto put = [](cv::Vec3b& px, const Vec3& rgb) {
+    px = cv::Vec3b(static_cast<uchar>(std::clamp(rgb.z() * 255.0, 0.0, 255.0)),
+                   static_cast<uchar>(std::clamp(rgb.y() * 255.0, 0.0, 255.0)),
+                   static_cast<uchar>(std::clamp(rgb.x() * 255.0, 0.0, 255.0)));
+  };
+
+  // One pixel in general: ground, then the tile's primitives nearest first, then shading.
+  auto trace = [&](int u, int v, const std::vector<Candidate>& list, cv::Vec3b& bgr, float& depth,
+                   uchar& cls) {
+    const Vec3 d_c((u + 0.5 - K.cx_px) * inv_fx, (v + 0.5 - K.cy_px) * inv_fy, 1.0);
+    const double inv_norm = 1.0 / d_c.norm();
+    const Vec3 d = R * (d_c * inv_norm);
+    const core::Ray ray{o, d};
+    double t_best = range;
+    int best = -2;  // -2 sky, -1 ground, else primitive
+    Vec3 normal = Vec3::UnitZ();
+    if (ground.flat()) {
+      if (d.z() < 0 && o.z() > 0) {
+        const double t = -o.z() / d.z();
+        if (t < t_best) t_best = t, best = -1;
+      }
+    } else if (auto g = ground.intersect(ray, t_best)) {
+      t_best = g->t, best = -1, normal = g->normal;
+    }
+    for (const Candidate& c : list) {
+      if (c.lower_bound_m >= t_best) break;
+      if (auto hit = world::intersect(ray, prims[c.prim], 0.0, t_best)) {
+        t_best = hit->t, best = static_cast<int>(c.prim), normal = hit->normal;
+      }
+    }
+    if (best == -2) {
+      put(bgr, sky(d));
+      depth = std::numeric_limits<float>::infinity();
+      cls = static_cast<uchar>(PixelClass::kSky);
+      return;
+    }
+    const Vec3 p = o + t_best * d;
+    const float px = static_cast<float>(p.x()), py = static_cast<float>(p.y()),
+                pz = static_cast<float>(p.z());
+    Vec3 albedo = Vec3::Zero();
+    if (best == -1) {
+      albedo = ground_albedo(p, t_best * inv_fx / std::max(0.1, std::abs(d.dot(normal))));
+      cls = static_cast<uchar>(PixelClass::kGround);
+    } else {
+      const Primitive& prim = prims[static_cast<std::size_t>(best)];
+      const std::uint64_t id = forest.trees()[prim.tree].stem.id;
+      const double tint = 0.8 + 0.4 * core::hash_to_unit(core::mix64(id));
+      if (prim.kind == world::ObstacleKind::kFoliage) {
+        const float n = value_noise3(px * 6, py * 6, pz * 6, seed + 2);
+        albedo = light_.foliage_rgb * (tint * (0.45 + 1.0 * n));
+        cls = static_cast<uchar>(PixelClass::kFoliage);
+      } else {
+        // Bark: streaks along the trunk, fixed in world coordinates.
+        const float n = 0.65f * value_noise3(px * 14, py * 14, pz * 1.2f, seed + 3) +
+                        0.35f * value_noise3(px * 40, py * 40, pz * 8, seed + 4);
+        albedo = light_.bark_rgb * (tint * (0.55 + 0.9 * n));
+        const bool trunk = prim.kind == world::ObstacleKind::kTrunk;
+        cls = static_cast<uchar>(trunk ? PixelClass::kTrunk : PixelClass::kBranch);
+      }
+    }
+    const double lambert = std::max(0.0, normal.dot(sun));
+    put(bgr, haze(albedo.cwiseProduct(light_.ambient_rgb + light_.sun_rgb * lambert), t_best, d));
+    depth = static_cast<float>(t_best * inv_norm);
+  };
+
+  for (int ty = 0; ty < nty; ++ty) {
+    for (int tx = 0; tx < ntx; ++tx) {
+      const auto& list = tiles[static_cast<std::size_t>(ty * ntx + tx)];
+      const int u0 = tx * T, u1 = std::min(W, (tx + 1) * T);
+      for (int v = ty * T; v < std::min(H, (ty + 1) * T); ++v) {
+        auto* bgr = frame.bgr.ptr<cv::Vec3b>(v);
+        auto* depth = frame.depth_m.ptr<float>(v);
+        auto* cls = frame.classes.ptr<uchar>(v);
+        if (!list.empty() || !ground.flat() || o.z() <= 0) {
+          for (int u = u0; u < u1; ++u) trace(u, v, list, bgr[u], depth[u], cls[u]);
+          continue;
+        }
+        // Nothing but flat ground or sky in this tile: step the ray across the row.
+        const double inv_fx_height = 1.0 / (K.fx_px * o.z());
+        const double yc = (v + 0.5 - K.cy_px) * inv_fy;
+        const Vec3 step = R.col(0) * inv_fx;
+        Vec3 dw = R * Vec3((u0 + 0.5 - K.cx_px) * inv_fx, yc, 1.0);
+        for (int u = u0; u < u1; ++u, dw += step) {
+          const double z_cam = dw.z() < 0 ? -o.z() / dw.z() : INFINITY;  // depth along the axis
+          if (!(z_cam * max_dir_norm < range)) {
+            trace(u, v, list, bgr[u], depth[u], cls[u]);
+            continue;
+          }
+          const double xc = (u + 0.5 - K.cx_px) * inv_fx;
+          const double n2 = 1 + xc * xc + yc * yc;  // |dw|^2
+          const Vec3 p = o + z_cam * dw;
+          const double footprint = z_cam * z_cam * n2 * inv_fx_height;  // = t / (fx cos)
+          const Vec3 rgb = ground_albedo(p, footprint).cwiseProduct(ground_light);
+          put(bgr[u], haze(rgb, z_cam * std::sqrt(n2), dw));
+          depth[u] = static_cast<float>(z_cam);
+          cls[u] = static_cast<uchar>(PixelClass::kGround);
+        }
+      }
+    }
+  }
+  return frame;
+}
+
+StereoFrame Renderer::render_stereo(const world::Forest& forest, const core::PinholeCamera& camera,
+                                    const core::Pose& T_world_left) const {
+  StereoFrame s;
+  s.baseline_m = opts_.stereo_baseline_m;
+  s.left = render(forest, camera, T_world_left);
+  core::Pose T_left_right = core::Pose::Identity();
+  T_left_right.translation() = Vec3(opts_.stereo_baseline_m, 0, 0);
+  s.right = render(forest, camera, T_world_left * T_left_right);
+  return s;
+}
+
+}  // namespace thicket::render

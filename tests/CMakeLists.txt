@@ -1,0 +1,21 @@
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+# One test program per module, from tests/<module>/*_test.cc.
+function(thicket_tests module)
+  file(GLOB srcs CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${module}/*_test.cc)
+  if(NOT srcs)
+    return()
+  endif()
+  add_executable(${module}_tests ${srcs})
+  target_link_libraries(${module}_tests PRIVATE ${ARGN} GTest::gtest_main thicket_warnings)
+  target_compile_definitions(${module}_tests PRIVATE
+    THICKET_DATA_DIR="${THICKET_DATA_DIR}" THICKET_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+  gtest_discover_tests(${module}_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
+endfunction()
+
+thicket_tests(core thicket::core yaml-cpp)
+thicket_tests(world thicket::world)
+thicket_tests(render thicket::render)
+thicket_tests(sim thicket::sim)
+thicket_tests(apps thicket_app)

@@ -1,0 +1,137 @@
+#include "thicket/core/config.h"
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+
+#include "thicket/core/errors.h"
+
+namespace thicket::core {
+namespace {
+
+struct Opts {
+  double radius_m = 1.0;
+  int count = 3;
+  bool enabled = true;
+  std::string mode = "fast";
+  std::vector<double> xyz_m{0, 0, 0};
+  double lo_m = 0, hi_m = 1;
+};
+
+struct Fixture : ::testing::Test {
+  Opts o;
+  ConfigSchema s;
+  std::filesystem::path dir = std::filesystem::temp_directory_path() / "thicket_config_test";
+  void SetUp() override {
+    s.add("a.radius_m", &o.radius_m, "m", "a radius").min(0, true);
+    s.add("a.count", &o.count, "", "a count").min(1).max(10);
+    s.add("a.enabled", &o.enabled, "", "a switch");
+    s.add("b.mode", &o.mode, "", "a mode").one_of({"fast", "slow"});
+    s.add("b.xyz_m", &o.xyz_m, "m", "a point").size(3);
+    s.add("b.lo_m", &o.lo_m, "m", "low end");
+    s.add("b.hi_m", &o.hi_m, "m", "high end");
+    s.check("b.hi_m", "must be >= b.lo_m", [this] { return o.hi_m >= o.lo_m; });
+    std::filesystem::create_directories(dir);
+  }
+  std::string write(const std::string& name, const std::string& text) {
+    auto p = (dir / name).string();
+    std::ofstream(p) << text;
+    return p;
+  }
+  std::string error_of(const std::function<void()>& f) {
+    try {
+      f();
+    } catch (const ConfigError& e) {
+      return e.what();
+    }
+    return "";
+  }
+};
+
+TEST_F(Fixture, LoadsNestedKeysAndRecordsWhere) {
+  auto path = write("ok.yml", "a:\n  radius_m: 2.5\n  count: 4\nb:\n  mode: slow\n  xyz_m: [1, 2, 3]\n");
+  s.load_file(path);
+  s.validate();
+  EXPECT_DOUBLE_EQ(o.radius_m, 2.5);
+  EXPECT_EQ(o.count, 4);
+  EXPECT_EQ(o.mode, "slow");
+  EXPECT_EQ(o.xyz_m, (std::vector<double>{1, 2, 3}));
+  EXPECT_NE(s.dump().find("a.radius_m = 2.5 [m]"), std::string::npos);
+  EXPECT_NE(s.dump().find(path + ":2"), std::string::npos);
+}
+
+TEST_F(Fixture, UnknownKeyNamesKeyFileLineAndSuggests) {
+  auto path = write("unknown.yml", "a:\n  radius_m: 2\n  radious_m: 3\n");
+  const std::string msg = error_of([&] { s.load_file(path); });
+  EXPECT_NE(msg.find("a.radious_m"), std::string::npos) << msg;
+  EXPECT_NE(msg.find(path + ":3"), std::string::npos) << msg;
+  EXPECT_NE(msg.find("unknown key"), std::string::npos) << msg;
+  EXPECT_NE(msg.find("did you mean a.radius_m"), std::string::npos) << msg;
+}
+
+TEST_F(Fixture, WrongTypesAreNamed) {
+  EXPECT_NE(error_of([&] { s.load_file(write("t1.yml", "a:\n  radius_m: wide\n")); })
+                .find("a.radius_m (" + (dir / "t1.yml").string() + ":2): expected a number"),
+            std::string::npos);
+  EXPECT_NE(error_of([&] { s.load_file(write("t2.yml", "a:\n  count: 2.5\n")); }).find("expected an integer"),
+            std::string::npos);
+  EXPECT_NE(error_of([&] { s.load_file(write("t3.yml", "a:\n  enabled: maybe\n")); }).find("true or false"),
+            std::string::npos);
+  EXPECT_NE(error_of([&] { s.load_file(write("t4.yml", "b:\n  xyz_m: 3\n")); }).find("list of numbers"),
+            std::string::npos);
+  EXPECT_NE(error_of([&] { s.load_file(write("t5.yml", "a: 3\n")); }).find("is a section"),
+            std::string::npos);
+  EXPECT_NE(error_of([&] { s.load_file(write("t6.yml", "a: [\n")); }).find("not valid YAML"),
+            std::string::npos);
+  EXPECT_NE(error_of([&] { s.load_file((dir / "absent.yml").string()); }).find("cannot open"),
+            std::string::npos);
+}
+
+TEST_F(Fixture, RulesAreNamed) {
+  EXPECT_NE(error_of([&] { s.set("a.radius_m=0"); }).find("a.radius_m = 0 (--set): must be > 0"),
+            std::string::npos);
+  EXPECT_NE(error_of([&] { s.set("a.count=11"); }).find("must be >= 1, <= 10"), std::string::npos);
+  EXPECT_NE(error_of([&] { s.set("b.mode=medium"); }).find("one of fast|slow"), std::string::npos);
+  EXPECT_NE(error_of([&] { s.set("b.xyz_m=[1, 2]"); }).find("3 values"), std::string::npos);
+  s.set("b.lo_m=5");
+  EXPECT_NE(error_of([&] { s.validate(); }).find("b.hi_m (default): must be >= b.lo_m"),
+            std::string::npos);
+  s.set("b.hi_m=6");
+  EXPECT_NO_THROW(s.validate());
+}
+
+TEST_F(Fixture, SetParsesValuesAndRejectsBadAssignments) {
+  s.set("a.radius_m=0.25");
+  s.set("b.xyz_m=[4, 5, 6]");
+  s.set("a.enabled=false");
+  EXPECT_DOUBLE_EQ(o.radius_m, 0.25);
+  EXPECT_EQ(o.xyz_m[2], 6);
+  EXPECT_FALSE(o.enabled);
+  EXPECT_NE(error_of([&] { s.set("a.radius"); }).find("expected key.path=value"), std::string::npos);
+  EXPECT_NE(error_of([&] { s.set("c.x=1"); }).find("c.x (--set): unknown key"), std::string::npos);
+}
+
+TEST_F(Fixture, DumpYamlReloadsToTheSameValues) {
+  s.set("a.radius_m=0.125");
+  s.set("b.mode=slow");
+  s.set("b.xyz_m=[7, 8, 9]");
+  const std::string yaml = s.dump_yaml();
+  Opts fresh;
+  ConfigSchema t;
+  t.add("a.radius_m", &fresh.radius_m, "m", "");
+  t.add("a.count", &fresh.count, "", "");
+  t.add("a.enabled", &fresh.enabled, "", "");
+  t.add("b.mode", &fresh.mode, "", "");
+  t.add("b.xyz_m", &fresh.xyz_m, "m", "");
+  t.add("b.lo_m", &fresh.lo_m, "m", "");
+  t.add("b.hi_m", &fresh.hi_m, "m", "");
+  t.load_string(yaml, "dump");
+  EXPECT_DOUBLE_EQ(fresh.radius_m, 0.125);
+  EXPECT_EQ(fresh.mode, "slow");
+  EXPECT_EQ(fresh.xyz_m, (std::vector<double>{7, 8, 9}));
+  EXPECT_NE(yaml.find("# a radius [m] (> 0)"), std::string::npos) << yaml;
+}
+
+}  // namespace
+}  // namespace thicket::core
