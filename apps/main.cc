@@ -26,6 +26,8 @@ int main(int argc, char** argv) {
   bool as_yaml = false;
   auto* dump = config->add_subcommand("dump", "Print every key with its value, unit and description");
   dump->add_flag("--yaml", as_yaml, "As YAML that --config reads back");
+  std::string section;
+  dump->add_option("--section", section, "Only keys under this section (world, render, sim)");
 
   auto* world_cmd = app.add_subcommand("world", "Forests: generate, import a stem map, show");
   world_cmd->require_subcommand(1);
@@ -75,7 +77,7 @@ int main(int argc, char** argv) {
     schema.validate();
 
     if (dump->parsed()) {
-      std::cout << (as_yaml ? schema.dump_yaml() : schema.dump());
+      std::cout << app::dump_config(schema, section, as_yaml);
     } else if (generate->parsed()) {
       app::cmd_world_generate(settings, common, density, extent);
     } else if (import->parsed()) {

@@ -1,5 +1,10 @@
 #include "settings.h"
 
+#include <algorithm>
+#include <sstream>
+
+#include "thicket/core/errors.h"
+
 namespace thicket::app {
 
 core::CameraOptions Settings::default_front_camera() {
@@ -23,11 +28,45 @@ void describe(core::ConfigSchema& schema, Settings& s) {
   render::describe(schema, "render", s.render);
   core::describe(schema, "render.front_camera", s.front_camera);
   core::describe(schema, "render.down_camera", s.down_camera);
+  sim::describe(schema, "sim.imu", s.imu);
+  sim::describe(schema, "sim.sonar", s.sonar);
+  sim::describe(schema, "sim.encoders", s.encoders);
+  sim::describe(schema, "sim.quadrotor", s.quadrotor);
+  sim::describe(schema, "sim.rover", s.rover);
 }
 
 const std::vector<std::string>& config_sections() {
-  static const std::vector<std::string> sections{"world", "render"};
+  static const std::vector<std::string> sections{"world", "render", "sim"};
   return sections;
+}
+
+}  // namespace thicket::app
+
+namespace thicket::app {
+
+std::string dump_config(const core::ConfigSchema& schema, const std::string& section, bool as_yaml) {
+  const auto& sections = config_sections();
+  if (!section.empty() && std::find(sections.begin(), sections.end(), section) == sections.end()) {
+    throw core::InputError("--section " + section + ": expected one of world, render, sim");
+  }
+  if (!as_yaml) {
+    std::string all = schema.dump(), out;
+    if (section.empty()) return all;
+    std::size_t start = 0;
+    while (start < all.size()) {
+      const std::size_t end = all.find('\n', start);
+      const std::string line = all.substr(start, end - start + 1);
+      if (line.rfind(section + ".", 0) == 0) out += line;
+      start = end + 1;
+    }
+    return out;
+  }
+  std::ostringstream os;
+  os << "# thicket defaults" << (section.empty() ? "" : " for ") << section
+     << ", written by `thicket config dump --yaml" << (section.empty() ? "" : " --section ")
+     << section << "`.\n# Every key: value  # description [unit] (rule). Pass with --config FILE.yml.\n"
+     << schema.dump_yaml(section);
+  return os.str();
 }
 
 }  // namespace thicket::app

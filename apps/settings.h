@@ -5,6 +5,11 @@
 #include "thicket/core/camera.h"
 #include "thicket/core/config.h"
 #include "thicket/render/renderer.h"
+#include "thicket/sim/encoders.h"
+#include "thicket/sim/imu.h"
+#include "thicket/sim/quadrotor.h"
+#include "thicket/sim/rover.h"
+#include "thicket/sim/sonar.h"
 #include "thicket/world/generator.h"
 #include "thicket/world/ground.h"
 #include "thicket/world/streaming_forest.h"
@@ -20,6 +25,11 @@ struct Settings {
   render::RenderOptions render;
   core::CameraOptions front_camera = default_front_camera();
   core::CameraOptions down_camera = default_down_camera();
+  sim::ImuOptions imu;
+  sim::SonarOptions sonar;
+  sim::EncoderOptions encoders;
+  sim::QuadrotorOptions quadrotor;
+  sim::RoverOptions rover;
 
   static core::CameraOptions default_front_camera();
   static core::CameraOptions default_down_camera();
@@ -27,6 +37,10 @@ struct Settings {
 
 // Binds every field of `s` into `schema` (which must not outlive `s`).
 void describe(core::ConfigSchema& schema, Settings& s);
+
+// The keys under `section` ("" for all) as a table or as YAML with a header comment;
+// throws core::InputError for an unknown section.
+std::string dump_config(const core::ConfigSchema& schema, const std::string& section, bool as_yaml);
 
 // The modules whose keys make one file each in config/.
 const std::vector<std::string>& config_sections();

@@ -19,3 +19,7 @@ thicket_tests(world thicket::world)
 thicket_tests(render thicket::render)
 thicket_tests(sim thicket::sim)
 thicket_tests(apps thicket_app)
+
+# The command-line tests run the real binary.
+add_dependencies(apps_tests thicket)
+target_compile_definitions(apps_tests PRIVATE THICKET_BIN="$<TARGET_FILE:thicket>")

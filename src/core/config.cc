@@ -316,7 +316,8 @@ void ConfigSchema::validate() const {
 std::string ConfigSchema::dump() const {
   std::ostringstream os;
   for (const auto& e : entries_) {
-    os << e.key() << " = " << e.value_string();
+    const char* quote = e.is_string() ? "\"" : "";
+    os << e.key() << " = " << quote << e.value_string() << quote;
     if (!e.unit().empty()) os << " [" << e.unit() << "]";
     os << "  # " << e.description();
     if (!e.rule_string().empty()) os << " (" << e.rule_string() << ")";

@@ -1,0 +1,45 @@
+# thicket defaults for sim, written by `thicket config dump --yaml --section sim`.
+# Every key: value  # description [unit] (rule). Pass with --config FILE.yml.
+sim:
+  imu:
+    rate_hz: 500  # sample rate; sets the per-sample white-noise sigma [Hz] (> 0, <= 1000)
+    gyro_noise_density_rad_s_sqrt_hz: 0.000187  # gyroscope white-noise density [rad/s/sqrt(Hz)] (>= 0)
+    gyro_bias_random_walk_rad_s2_sqrt_hz: 2.66e-05  # gyroscope bias random-walk density [rad/s^2/sqrt(Hz)] (>= 0)
+    accel_noise_density_m_s2_sqrt_hz: 0.00186  # accelerometer white-noise density [m/s^2/sqrt(Hz)] (>= 0)
+    accel_bias_random_walk_m_s3_sqrt_hz: 0.000433  # accelerometer bias random-walk density [m/s^3/sqrt(Hz)] (>= 0)
+    gyro_initial_bias_sigma_rad_s: 0.005  # std dev of each gyroscope bias at start [rad/s] (>= 0)
+    accel_initial_bias_sigma_m_s2: 0.05  # std dev of each accelerometer bias at start [m/s^2] (>= 0)
+    gravity_m_s2: 9.81  # magnitude of gravity along world -z [m/s^2] (> 0, <= 20)
+  sonar:
+    rate_hz: 20  # reading rate [Hz] (> 0, <= 200)
+    max_range_m: 6  # farther ground gives an invalid reading [m] (> 0)
+    min_range_m: 0.15  # dead zone: nearer ground reads this value [m] (>= 0)
+    noise_sigma_m: 0.01  # std dev of the range noise [m] (>= 0)
+  encoders:
+    counts_per_rev: 1633  # counts per wheel revolution [counts] (>= 1)
+    wheel_radius_m: 0.1  # nominal wheel radius used to turn counts into distance [m] (> 0)
+    rate_hz: 50  # reading rate [Hz] (> 0, <= 1000)
+  quadrotor:
+    mass_kg: 1.5  # vehicle mass [kg] (> 0)
+    max_thrust_to_weight: 2  # maximum thrust over m g (> 1, <= 10)
+    max_tilt_deg: 30  # maximum tilt of the thrust axis [deg] (> 0, <= 80)
+    linear_drag_1_s: 0.3  # drag force per kg per m/s of airspeed [1/s] (>= 0)
+    velocity_gain_1_s: 2  # velocity loop gain [1/s] (> 0)
+    attitude_tau_s: 0.1  # time constant of the attitude lag [s] (> 0)
+    max_yaw_rate_rad_s: 1.5  # yaw rate limit [rad/s] (> 0)
+    max_speed_m_s: 5  # velocity set-point norm limit [m/s] (> 0)
+    gust_sigma_m_s: 0  # stationary std dev of each wind velocity component (0: calm) [m/s] (>= 0)
+    gust_correlation_s: 2  # correlation time of the wind [s] (> 0)
+    gravity_m_s2: 9.81  # magnitude of gravity along world -z [m/s^2] (> 0, <= 20)
+    integration_step_s: 0.002  # internal integration step [s] (> 0, <= 0.02)
+  rover:
+    track_width_m: 0.5  # distance between left and right wheels [m] (> 0)
+    wheel_radius_m: 0.1  # wheel radius [m] (> 0)
+    body_height_m: 0.15  # body origin above the ground [m] (>= 0)
+    max_speed_m_s: 1  # forward speed limit [m/s] (> 0)
+    max_yaw_rate_rad_s: 1  # yaw rate limit [rad/s] (> 0)
+    speed_tau_s: 0.2  # time constant of the wheel speeds [s] (>= 0)
+    longitudinal_slip: 0  # fraction of wheel surface speed lost to slip (>= 0, < 1)
+    track_expansion: 1  # ICR expansion factor: effective over real track width (1: no skid) (>= 1, <= 5)
+    lateral_slip_m_per_sqrt_m: 0  # std dev of sideways slip per sqrt of distance travelled [m/sqrt(m)] (>= 0)
+    follow_ground_normal: true  # roll and pitch follow the ground normal (false: stay level)

@@ -1,0 +1,185 @@
+// The thicket command end to end: exit codes, messages, outputs (written whole or not at all).
+#include <gtest/gtest.h>
+
+#include <array>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include "settings.h"
+#include <opencv2/imgcodecs.hpp>
+
+#include "thicket/core/image_io.h"
+#include "thicket/world/world_file.h"
+
+namespace thicket::app {
+namespace {
+
+namespace fs = std::filesystem;
+
+struct Outcome {
+  int code;
+  std::string output;  // stdout and stderr
+};
+
+Outcome run(const std::string& args) {
+  const std::string cmd = std::string(THICKET_BIN) + " " + args + " 2>&1";
+  FILE* pipe = popen(cmd.c_str(), "r");
+  std::string out;
+  std::array<char, 4096> buf{};
+  while (std::size_t n = fread(buf.data(), 1, buf.size(), pipe)) out.append(buf.data(), n);
+  const int status = pclose(pipe);
+  return {WEXITSTATUS(status), out};
+}
+
+fs::path scratch(const std::string& name) {
+  const fs::path p = fs::temp_directory_path() / "thicket_cli_test" / name;
+  fs::remove_all(p);
+  fs::create_directories(p.parent_path());
+  return p;
+}
+
+std::string write(const fs::path& p, const std::string& text) {
+  std::ofstream(p) << text;
+  return p.string();
+}
+
+TEST(Cli, HelpOnEveryCommand) {
+  for (const std::string cmd : {"", "config dump", "world generate", "world import", "world show", "render", "demo"}) {
+    const Outcome r = run(cmd + " --help");
+    EXPECT_EQ(r.code, 0) << cmd;
+    EXPECT_NE(r.output.find("--"), std::string::npos) << cmd;
+  }
+  EXPECT_EQ(run("no-such-command").code, 2);
+}
+
+TEST(Cli, ConfigDumpListsEveryKeyWithUnitAndDescription) {
+  const Outcome r = run("config dump");
+  ASSERT_EQ(r.code, 0);
+  Settings s;
+  core::ConfigSchema schema;
+  describe(schema, s);
+  for (const auto& e : schema.entries()) {
+    EXPECT_NE(r.output.find(e.key() + " = "), std::string::npos) << e.key();
+    EXPECT_FALSE(e.description().empty()) << e.key();
+  }
+  EXPECT_NE(r.output.find("render.max_range_m = 60 [m]  # farther surfaces render as sky"), std::string::npos);
+}
+
+TEST(Cli, ConfigFilesHoldTheDefaultsOfTheirSection) {
+  Settings s;
+  core::ConfigSchema schema;
+  describe(schema, s);
+  for (const auto& section : config_sections()) {
+    const fs::path p = fs::path(THICKET_SOURCE_DIR) / "config" / (section + ".yml");
+    std::ifstream in(p);
+    ASSERT_TRUE(in) << p;
+    std::stringstream text;
+    text << in.rdbuf();
+    EXPECT_EQ(text.str(), dump_config(schema, section, true))
+        << p << " is stale: regenerate with thicket config dump --yaml --section " << section;
+    EXPECT_EQ(run("--config " + p.string() + " config dump").code, 0);
+  }
+}
+
+TEST(Cli, ConfigErrorsExitTwoNamingKeyFileLineAndRule) {
+  const fs::path dir = scratch("config");
+  fs::create_directories(dir);
+  const std::string bad = write(dir / "bad.yml", "render:\n  max_range_m: 40\n  max_rnage_m: 50\n");
+  Outcome r = run("--config " + bad + " config dump");
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.output.find("render.max_rnage_m (" + bad + ":3): unknown key (did you mean render.max_range_m?)"),
+            std::string::npos)
+      << r.output;
+  r = run("--set render.max_range_m=0.5 config dump");
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.output.find("render.max_range_m = 0.5 (--set): must be >= 1"), std::string::npos) << r.output;
+  r = run("--set world.generator.density_per_m2=dense config dump");
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.output.find("expected a number, got 'dense'"), std::string::npos) << r.output;
+  const std::string typed = write(dir / "typed.yml", "world:\n  tree:\n    crown_spheres: 2.5\n");
+  r = run("--config " + typed + " config dump");
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.output.find("world.tree.crown_spheres (" + typed + ":3): expected an integer"), std::string::npos);
+  const std::string rule = write(dir / "rule.yml", "world:\n  generator:\n    thin_dbh_min_m: 0.3\n");
+  r = run("--config " + rule + " config dump");
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.output.find("world.generator.thin_dbh_max_m (default): must be >= thin_dbh_min_m"),
+            std::string::npos)
+      << r.output;
+}
+
+TEST(Cli, GenerateShowRenderWriteTheirOutputs) {
+  const fs::path dir = scratch("outputs");
+  fs::create_directories(dir);
+  const std::string world = (dir / "w.yml").string();
+  Outcome r = run("world generate --density 0.02 --extent 60x40 --seed 3 --quiet --out " + world);
+  ASSERT_EQ(r.code, 0) << r.output;
+  const auto spec = world::read_world_file(world);
+  EXPECT_NEAR(spec.stems.size() / (60.0 * 40.0), 0.02, 0.006);
+  for (const auto& s : spec.stems) EXPECT_GT(s.height_m, 0);
+
+  r = run("world show --world " + world + " --out " + (dir / "map.png").string());
+  ASSERT_EQ(r.code, 0) << r.output;
+  EXPECT_FALSE(cv::imread((dir / "map.png").string()).empty());
+
+  const fs::path out = dir / "front";
+  r = run("render --world " + world + " --camera front --pose 0,0,1.5,0,0,0 --illumination low-sun --stereo --out " +
+          out.string());
+  ASSERT_EQ(r.code, 0) << r.output;
+  for (const char* f : {"rgb.png", "depth.pfm", "depth.png", "classes.png", "right_rgb.png", "right_depth.pfm"}) {
+    EXPECT_TRUE(fs::exists(out / f)) << f;
+  }
+  const cv::Mat depth = core::read_pfm((out / "depth.pfm").string());
+  EXPECT_EQ(depth.cols, 320);
+  EXPECT_EQ(depth.rows, 240);
+  // Same seed, same world, same image.
+  const fs::path again = dir / "again";
+  ASSERT_EQ(run("world generate --density 0.02 --extent 60x40 --seed 3 --quiet --out " + (dir / "w2.yml").string()).code, 0);
+  ASSERT_EQ(run("render --world " + (dir / "w2.yml").string() + " --illumination low-sun --quiet --out " + again.string()).code, 0);
+  EXPECT_EQ(cv::norm(cv::imread((out / "rgb.png").string()), cv::imread((again / "rgb.png").string()), cv::NORM_L1), 0);
+}
+
+TEST(Cli, BadInputExitsTwoAndWritesNothing) {
+  const fs::path dir = scratch("bad");
+  fs::create_directories(dir);
+  const std::string csv = write(dir / "plot.csv", "x_m,y_m,dbh_m\n1,2,0.3\n5,6,-1\n");
+  Outcome r = run("world import --stem-map " + csv + " --out " + (dir / "w.yml").string());
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.output.find(csv + ":3: dbh_m must be positive"), std::string::npos) << r.output;
+  EXPECT_FALSE(fs::exists(dir / "w.yml"));
+
+  const std::string good = write(dir / "good.csv", "x_m,y_m,dbh_m\n5,0,0.3\n8,2,0.4\n");
+  const fs::path out = dir / "render";
+  r = run("render --stem-map " + good + " --pose 0,0,1.5,0,0 --out " + out.string());
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.output.find("--pose 0,0,1.5,0,0: expected x,y,z,yaw_deg,pitch_deg,roll_deg"), std::string::npos);
+  r = run("render --stem-map " + good + " --illumination autumn --out " + out.string());
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.output.find("unknown illumination 'autumn'"), std::string::npos);
+  r = run("render --stem-map " + good + " --set render.ground_image=/nonexistent.png --out " + out.string());
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.output.find("/nonexistent.png: cannot read"), std::string::npos) << r.output;
+  EXPECT_TRUE(!fs::exists(out) || fs::is_empty(out));
+  r = run("world show --out " + (dir / "x.png").string());
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.output.find("exactly one of --world"), std::string::npos);
+  r = run("world generate --extent 10by10 --out " + (dir / "g.yml").string());
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.output.find("expected WxH"), std::string::npos);
+  EXPECT_EQ(run("render --stem-map " + good + " --camera side").code, 2);
+}
+
+TEST(Cli, ImportsTheLongleafPlot) {
+  const fs::path csv = fs::path(THICKET_DATA_DIR) / "stem-maps/longleaf.csv";
+  if (!fs::exists(csv)) GTEST_SKIP() << "no external data at " << csv;
+  const fs::path dir = scratch("longleaf");
+  fs::create_directories(dir);
+  const Outcome r = run("world import --stem-map " + csv.string() + " --out " + (dir / "longleaf.yml").string());
+  ASSERT_EQ(r.code, 0) << r.output;
+  EXPECT_EQ(world::read_world_file((dir / "longleaf.yml").string()).stems.size(), 584u);
+}
+
+}  // namespace
+}  // namespace thicket::app
