@@ -62,3 +62,20 @@ void BM_RayCastHorizontal(benchmark::State& state) {
 BENCHMARK(BM_RenderFront)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_RenderDown)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_RayCastHorizontal)->Unit(benchmark::kMicrosecond);
+
+namespace {
+// The downward camera over bare ground: the floor of the per-pixel cost.
+void BM_RenderDownBareGround(benchmark::State& state) {
+  const world::Forest empty({}, world::Ground{});
+  const render::Renderer renderer{render::RenderOptions{}};
+  core::CameraOptions down;
+  down.mount_pitch_deg = 90;
+  const core::PinholeCamera cam(down);
+  int i = 0;
+  for (auto _ : state) {
+    auto frame = renderer.render(empty, cam, pose_at(i++) * cam.T_body_camera());
+    benchmark::DoNotOptimize(frame.bgr.data);
+  }
+}
+}  // namespace
+BENCHMARK(BM_RenderDownBareGround)->Unit(benchmark::kMillisecond);

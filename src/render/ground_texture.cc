@@ -1,80 +1,145 @@
 #include "thicket/render/ground_texture.h"
 
+#include <algorithm>
 #include <cmath>
+#include <opencv2/core.hpp>
 #include <opencv2/imgproc.hpp>
 
 #include "thicket/core/image_io.h"
+#include "thicket/core/random.h"
 #include "thicket/render/noise.h"
 
 namespace thicket::render {
+namespace {
 
-GroundTexture::GroundTexture(cv::Mat level0, double gsd_m) : gsd_m_(gsd_m) {
-  levels_.push_back(level0);
-  while (levels_.back().cols > 4 && levels_.back().rows > 4) {
-    cv::Mat down;
-    cv::resize(levels_.back(), down, cv::Size(levels_.back().cols / 2, levels_.back().rows / 2), 0,
-               0, cv::INTER_AREA);
-    levels_.push_back(down);
-  }
+int next_pow2(int n) {
+  int p = 1;
+  while (p < n) p <<= 1;
+  return p;
 }
+
+// Period of the modulation in metres: not a simple multiple of the texture's period.
+constexpr double kModulationGsdM = 0.2913;
+constexpr int kModulationSide = 256;
+
+cv::Mat modulation_image(std::uint32_t seed) {
+  cv::Mat img(kModulationSide, kModulationSide, CV_8UC3);
+  for (int r = 0; r < kModulationSide; ++r) {
+    for (int c = 0; c < kModulationSide; ++c) {
+      const float n = 0.6f * value_noise2(c / 16.0f, r / 16.0f, seed + 21, kModulationSide / 16) +
+                      0.4f * value_noise2(c / 4.0f, r / 4.0f, seed + 22, kModulationSide / 4);
+      const auto v = static_cast<uchar>(std::clamp(255.0f * (0.55f + 0.45f * n) - 0.5f, 0.0f, 255.0f));
+      img.at<cv::Vec3b>(r, c) = cv::Vec3b(v, v, v);
+    }
+  }
+  return img;
+}
+
+}  // namespace
+
+std::vector<GroundTexture::Level> GroundTexture::pyramid(cv::Mat bgr, double gsd_x, double gsd_y) {
+  std::vector<Level> levels;
+  for (;;) {
+    levels.push_back({bgr, static_cast<float>(1.0 / gsd_x), static_cast<float>(1.0 / gsd_y),
+                      bgr.cols - 1, bgr.rows - 1});
+    if (bgr.cols <= 4 || bgr.rows <= 4) break;
+    cv::Mat down;
+    cv::resize(bgr, down, cv::Size(bgr.cols / 2, bgr.rows / 2), 0, 0, cv::INTER_AREA);
+    bgr = down;
+    gsd_x *= 2, gsd_y *= 2;
+  }
+  return levels;
+}
+
+GroundTexture::GroundTexture(const cv::Mat& bgr, double gsd_x_m, double gsd_y_m, std::uint32_t seed)
+    : levels_(pyramid(bgr, gsd_x_m, gsd_y_m)),
+      modulation_(pyramid(modulation_image(seed), kModulationGsdM, kModulationGsdM)),
+      base_gsd_m_(static_cast<float>(std::min(gsd_x_m, gsd_y_m))) {}
 
 GroundTexture GroundTexture::procedural(const Illumination& light, std::uint32_t seed, int side,
                                         double gsd_m) {
+  side = next_pow2(side);
   cv::Mat img(side, side, CV_8UC3);
-  // Octaves of tileable value noise: large patches of litter and soil, then leaves and twigs.
+  // Octaves of tileable value noise: patches of litter and soil.
   const int periods[] = {4, 16, 64, 256};
   const float weights[] = {0.45f, 0.25f, 0.18f, 0.12f};
   for (int r = 0; r < side; ++r) {
     for (int c = 0; c < side; ++c) {
-      float n = 0, leaf = 0;
+      float n = 0;
       for (int o = 0; o < 4; ++o) {
         const float s = static_cast<float>(periods[o]) / static_cast<float>(side);
         n += weights[o] * value_noise2(static_cast<float>(c) * s, static_cast<float>(r) * s,
                                        seed + static_cast<std::uint32_t>(o), periods[o]);
       }
-      leaf = value_noise2(static_cast<float>(c) * 0.25f, static_cast<float>(r) * 0.25f, seed + 9,
-                          side / 4);
       const float mix = std::clamp((n - 0.35f) * 2.5f, 0.0f, 1.0f);
-      Vec3 rgb = light.ground_a_rgb * mix + light.ground_b_rgb * (1 - mix);
-      rgb *= 0.75 + 0.5 * leaf;
-      auto& px = img.at<cv::Vec3b>(r, c);
-      for (int k = 0; k < 3; ++k) {
-        px[2 - k] = static_cast<uchar>(std::clamp(rgb[k] * 255.0, 0.0, 255.0));
+      const Vec3 rgb = (light.ground_a_rgb * mix + light.ground_b_rgb * (1 - mix)) * 0.9;
+      img.at<cv::Vec3b>(r, c) = cv::Vec3b(static_cast<uchar>(std::clamp(rgb[2] * 255.0, 0.0, 255.0)),
+                                          static_cast<uchar>(std::clamp(rgb[1] * 255.0, 0.0, 255.0)),
+                                          static_cast<uchar>(std::clamp(rgb[0] * 255.0, 0.0, 255.0)));
+    }
+  }
+  // Fallen leaves and twigs: small randomly oriented ellipses and lines, wrapped at the edges.
+  core::Rng rng(seed);
+  std::uniform_real_distribution<double> u01(0, 1);
+  const double px_per_m = 1.0 / gsd_m;
+  const int leaves = static_cast<int>(side * side / (px_per_m * px_per_m) * 120);  // per m^2
+  for (int i = 0; i < leaves; ++i) {
+    const cv::Point2d c(u01(rng) * side, u01(rng) * side);
+    const double len = (0.015 + 0.035 * u01(rng)) * px_per_m;
+    const double angle = 180 * u01(rng);
+    const double shade = 0.55 + 0.7 * u01(rng);
+    const Vec3 base = u01(rng) < 0.7 ? light.ground_a_rgb : light.ground_b_rgb;
+    const cv::Scalar color(std::min(255.0, base[2] * shade * 255), std::min(255.0, base[1] * shade * 255),
+                           std::min(255.0, base[0] * shade * 255));
+    const bool twig = u01(rng) < 0.08;
+    for (int dx : {-side, 0, side}) {
+      for (int dy : {-side, 0, side}) {
+        const cv::Point2d p = c + cv::Point2d(dx, dy);
+        if (p.x < -2 * len || p.y < -2 * len || p.x > side + 2 * len || p.y > side + 2 * len) continue;
+        const int shift = 4;  // sub-pixel precision
+        const cv::Point pc(static_cast<int>(p.x * 16), static_cast<int>(p.y * 16));
+        if (twig) {
+          const double a = angle * core::kPi / 180;
+          const cv::Point d(static_cast<int>(std::cos(a) * 2 * len * 16), static_cast<int>(std::sin(a) * 2 * len * 16));
+          cv::line(img, pc - d, pc + d, color * 0.6, 1, cv::LINE_AA, shift);
+        } else {
+          cv::ellipse(img, pc, cv::Size(static_cast<int>(len * 16), static_cast<int>(len * 0.45 * 16)), angle,
+                      0, 360, color, cv::FILLED, cv::LINE_AA, shift);
+        }
       }
     }
   }
-  return GroundTexture(img, gsd_m);
+  return GroundTexture(img, gsd_m, gsd_m, seed);
 }
 
-GroundTexture GroundTexture::from_image(const std::string& path, double gsd_m) {
-  return GroundTexture(core::read_color_image(path), gsd_m);
+GroundTexture GroundTexture::from_image(const std::string& path, double gsd_m, std::uint32_t seed) {
+  const cv::Mat img = core::read_color_image(path);
+  const int w = next_pow2(img.cols), h = next_pow2(img.rows);
+  cv::Mat resized;
+  cv::resize(img, resized, cv::Size(w, h), 0, 0, cv::INTER_CUBIC);
+  return GroundTexture(resized, gsd_m * img.cols / w, gsd_m * img.rows / h, seed);
+}
+
+namespace {
+
+std::size_t level_for(double footprint_m, double gsd_m, std::size_t count) {
+  double ratio = footprint_m / gsd_m;
+  std::size_t level = 0;
+  while (ratio >= 2 && level + 1 < count) ratio *= 0.5, ++level;
+  return level;
+}
+
+}  // namespace
+
+GroundTexture::Sampler GroundTexture::sampler(double footprint_m) const {
+  return {&levels_[level_for(footprint_m, base_gsd_m_, levels_.size())],
+          &modulation_[level_for(footprint_m, kModulationGsdM, modulation_.size())]};
 }
 
 Vec3 GroundTexture::albedo(double x_m, double y_m, double footprint_m) const {
-  // Level whose texel matches the footprint.
-  double ratio = footprint_m / gsd_m_;
-  std::size_t level = 0;
-  while (ratio >= 2 && level + 1 < levels_.size()) ratio *= 0.5, ++level;
-  const cv::Mat& img = levels_[level];
-  const double scale = 1.0 / (gsd_m_ * static_cast<double>(1u << level));
-  // Texture u along world x, v along world -y (an image seen from above, north up).
-  const double u = x_m * scale - 0.5, v = -y_m * scale - 0.5;
-  // Wrap into [0, size) without integer division.
-  const double uw = u - img.cols * std::floor(u / img.cols), vw = v - img.rows * std::floor(v / img.rows);
-  const double fu = std::floor(uw), fv = std::floor(vw);
-  const float tu = static_cast<float>(uw - fu), tv = static_cast<float>(vw - fv);
-  const int c0 = std::min(static_cast<int>(fu), img.cols - 1), c1 = c0 + 1 == img.cols ? 0 : c0 + 1;
-  const int r0 = std::min(static_cast<int>(fv), img.rows - 1), r1 = r0 + 1 == img.rows ? 0 : r0 + 1;
-  const cv::Vec3b& a = img.at<cv::Vec3b>(r0, c0);
-  const cv::Vec3b& b = img.at<cv::Vec3b>(r0, c1);
-  const cv::Vec3b& c = img.at<cv::Vec3b>(r1, c0);
-  const cv::Vec3b& d = img.at<cv::Vec3b>(r1, c1);
-  Vec3 out;
-  for (int k = 0; k < 3; ++k) {
-    const float top = a[k] + (b[k] - a[k]) * tu, bottom = c[k] + (d[k] - c[k]) * tu;
-    out[2 - k] = (top + (bottom - top) * tv) * (1.0 / 255.0);
-  }
-  return out;
+  float bgr[3];
+  albedo_bgr(sampler(footprint_m), static_cast<float>(x_m), static_cast<float>(y_m), bgr);
+  return Vec3(bgr[2], bgr[1], bgr[0]);
 }
 
 }  // namespace thicket::render

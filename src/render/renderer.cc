@@ -46,8 +46,9 @@ cv::Mat colorize_classes(const cv::Mat& classes) {
 namespace {
 
 GroundTexture make_ground(const RenderOptions& o, const Illumination& light) {
-  if (!o.ground_image.empty()) return GroundTexture::from_image(o.ground_image, o.ground_image_gsd_m);
-  return GroundTexture::procedural(light, static_cast<std::uint32_t>(o.texture_seed));
+  const auto seed = static_cast<std::uint32_t>(o.texture_seed);
+  if (!o.ground_image.empty()) return GroundTexture::from_image(o.ground_image, o.ground_image_gsd_m, seed);
+  return GroundTexture::procedural(light, seed);
 }
 
 struct Candidate {
@@ -206,9 +207,7 @@ Frame Renderer::render(const world::Forest& forest, const core::PinholeCamera& c
     return far * fade + sky(d) * (1 - fade);
   };
   auto ground_albedo = [&](const Vec3& p, double footprint_m) -> Vec3 {
-    return ground_.albedo(p.x(), p.y(), footprint_m) *
-           (0.8 + 0.4 * value_noise2(static_cast<float>(p.x()) * 0.3f,
-                                     static_cast<float>(p.y()) * 0.3f, seed + 1));
+    return ground_.albedo(p.x(), p.y(), footprint_m);
   };
   auto put = [](cv::Vec3b& px, const Vec3& rgb) {
     px = cv::Vec3b(static_cast<uchar>(std::clamp(rgb.z() * 255.0, 0.0, 255.0)),
@@ -275,10 +274,78 @@ Frame Renderer::render(const world::Forest& forest, const core::PinholeCamera& c
     depth = static_cast<float>(t_best * inv_norm);
   };
 
+  // Flat ground filling the whole view at one texture level (a downward camera): a run of
+  // pixels steps along the ground with one division each.
+  bool planar = false;
+  GroundTexture::Sampler planar_sampler{};
+  if (ground.flat() && o.z() > 0) {
+    double z_max = 0, foot_min = INFINITY, foot_max = 0;
+    bool all_ground = true;
+    for (const auto& [cu, cv_] : {std::pair{0, 0}, {W, 0}, {0, H}, {W, H}}) {
+      const Vec3 dw = R * Vec3((cu - K.cx_px) * inv_fx, (cv_ - K.cy_px) * inv_fy, 1.0);
+      if (dw.z() >= 0) {
+        all_ground = false;
+        break;
+      }
+      const double z = -o.z() / dw.z();
+      const double foot = z * z * dw.squaredNorm() / (K.fx_px * o.z());
+      z_max = std::max(z_max, z);
+      foot_min = std::min(foot_min, foot);
+      foot_max = std::max(foot_max, foot);
+    }
+    planar = all_ground && z_max * max_dir_norm < range && foot_max < 2 * foot_min;
+    if (planar) planar_sampler = ground_.sampler(foot_min);
+  }
+
   for (int ty = 0; ty < nty; ++ty) {
     for (int tx = 0; tx < ntx; ++tx) {
       const auto& list = tiles[static_cast<std::size_t>(ty * ntx + tx)];
       const int u0 = tx * T, u1 = std::min(W, (tx + 1) * T);
+      if (planar && list.empty()) {
+        const float lr = static_cast<float>(ground_light.x()), lg = static_cast<float>(ground_light.y()),
+                    lb = static_cast<float>(ground_light.z());
+        const float hr = static_cast<float>(haze_rgb.x()), hg = static_cast<float>(haze_rgb.y()),
+                    hb = static_cast<float>(haze_rgb.z());
+        const float table_scale = static_cast<float>(kHazeSteps / range);
+        const float near_limit = static_cast<float>(0.75 * range);
+        const auto ox = static_cast<float>(o.x()), oy = static_cast<float>(o.y());
+        for (int v = ty * T; v < std::min(H, (ty + 1) * T); ++v) {
+          const double yc = (v + 0.5 - K.cy_px) * inv_fy;
+          // Direction (unnormalised, camera z = 1) at pixel u is row + u * step.
+          const Vec3 row = R * Vec3((0.5 - K.cx_px) * inv_fx, yc, 1.0);
+          const Vec3 step = R.col(0) * inv_fx;
+          const auto rz = static_cast<float>(row.z()), sz = static_cast<float>(step.z());
+          const auto rx = static_cast<float>(row.x()), sx = static_cast<float>(step.x());
+          const auto ry = static_cast<float>(row.y()), sy = static_cast<float>(step.y());
+          const auto oz = static_cast<float>(o.z());
+          auto* bgr = frame.bgr.ptr<cv::Vec3b>(v);
+          auto* depth = frame.depth_m.ptr<float>(v);
+          auto* cls = frame.classes.ptr<uchar>(v);
+          for (int u = u0; u < u1; ++u) {
+            const auto fu = static_cast<float>(u);
+            const float z = -oz / (rz + sz * fu);  // depth along the optical axis
+            const float xc = static_cast<float>((u + 0.5 - K.cx_px) * inv_fx);
+            const float t = z * std::sqrt(1.0f + xc * xc + static_cast<float>(yc * yc));
+            float a[3];
+            GroundTexture::albedo_bgr(planar_sampler, ox + z * (rx + sx * fu), oy + z * (ry + sy * fu), a);
+            if (t < near_limit) {
+              const float x = t * table_scale;
+              const auto i = static_cast<std::size_t>(x);
+              const float keep = keep_table[i] + (keep_table[i + 1] - keep_table[i]) * (x - static_cast<float>(i));
+              const float away = 1.0f - keep;
+              bgr[u] = cv::Vec3b(static_cast<uchar>(std::min(255.0f, 255.0f * (a[0] * lb * keep + hb * away))),
+                                 static_cast<uchar>(std::min(255.0f, 255.0f * (a[1] * lg * keep + hg * away))),
+                                 static_cast<uchar>(std::min(255.0f, 255.0f * (a[2] * lr * keep + hr * away))));
+            } else {
+              const Vec3 dw = (row + static_cast<double>(u) * step).normalized();
+              put(bgr[u], haze(Vec3(a[2], a[1], a[0]).cwiseProduct(ground_light), t, dw));
+            }
+            depth[u] = z;
+            cls[u] = static_cast<uchar>(PixelClass::kGround);
+          }
+        }
+        continue;
+      }
       for (int v = ty * T; v < std::min(H, (ty + 1) * T); ++v) {
         auto* bgr = frame.bgr.ptr<cv::Vec3b>(v);
         auto* depth = frame.depth_m.ptr<float>(v);

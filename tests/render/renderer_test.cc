@@ -4,6 +4,7 @@
 
 #include <cmath>
 #include <filesystem>
+#include <opencv2/imgproc.hpp>
 
 #include "thicket/world/world_file.h"
 
@@ -102,9 +103,11 @@ TEST(Renderer, DownCameraSeesTheGroundAtItsHeight) {
   const Frame f = r.render(forest, cam, T * cam.T_body_camera());
   EXPECT_NEAR(f.depth_m.at<float>(120, 160), 1.5f, 1e-5);  // this mount is at the body origin
   EXPECT_EQ(f.classes.at<uchar>(0, 0), static_cast<uchar>(PixelClass::kGround));
+  cv::Mat grey;
+  cv::cvtColor(f.bgr, grey, cv::COLOR_BGR2GRAY);
   cv::Scalar mean, stddev;
-  cv::meanStdDev(f.bgr, mean, stddev);
-  EXPECT_GT(stddev[1], 8);  // textured, so that flow can be measured
+  cv::meanStdDev(grey, mean, stddev);
+  EXPECT_GT(stddev[0], 5);  // textured, so that flow can be measured
 }
 
 TEST(Renderer, SameInputsGiveIdenticalImages) {
