@@ -37,23 +37,41 @@ cv::Mat modulation_image(std::uint32_t seed) {
 
 }  // namespace
 
-std::vector<GroundTexture::Level> GroundTexture::pyramid(cv::Mat bgr, double gsd_x, double gsd_y) {
+std::vector<GroundTexture::Level> GroundTexture::pyramid(cv::Mat image, double gsd_x, double gsd_y) {
   std::vector<Level> levels;
   for (;;) {
-    levels.push_back({bgr, static_cast<float>(1.0 / gsd_x), static_cast<float>(1.0 / gsd_y),
-                      bgr.cols - 1, bgr.rows - 1});
-    if (bgr.cols <= 4 || bgr.rows <= 4) break;
+    levels.push_back({image, static_cast<float>(1.0 / gsd_x), static_cast<float>(1.0 / gsd_y),
+                      image.cols - 1, image.rows - 1});
+    if (image.cols <= 4 || image.rows <= 4) break;
     cv::Mat down;
-    cv::resize(bgr, down, cv::Size(bgr.cols / 2, bgr.rows / 2), 0, 0, cv::INTER_AREA);
-    bgr = down;
+    cv::resize(image, down, cv::Size(image.cols / 2, image.rows / 2), 0, 0, cv::INTER_AREA);
+    image = down;
     gsd_x *= 2, gsd_y *= 2;
   }
   return levels;
 }
 
+namespace {
+
+cv::Mat to_bgra(const cv::Mat& bgr) {
+  cv::Mat bgra;
+  cv::cvtColor(bgr, bgra, cv::COLOR_BGR2BGRA);
+  return bgra;
+}
+
+// Grey modulation as float, scaled so that albedo = texel * modulation.
+cv::Mat to_scaled_grey(const cv::Mat& bgr) {
+  cv::Mat grey, scaled;
+  cv::cvtColor(bgr, grey, cv::COLOR_BGR2GRAY);
+  grey.convertTo(scaled, CV_32F, 1.25 / (255.0 * 255.0));
+  return scaled;
+}
+
+}  // namespace
+
 GroundTexture::GroundTexture(const cv::Mat& bgr, double gsd_x_m, double gsd_y_m, std::uint32_t seed)
-    : levels_(pyramid(bgr, gsd_x_m, gsd_y_m)),
-      modulation_(pyramid(modulation_image(seed), kModulationGsdM, kModulationGsdM)),
+    : levels_(pyramid(to_bgra(bgr), gsd_x_m, gsd_y_m)),
+      modulation_(pyramid(to_scaled_grey(modulation_image(seed)), kModulationGsdM, kModulationGsdM)),
       base_gsd_m_(static_cast<float>(std::min(gsd_x_m, gsd_y_m))) {}
 
 GroundTexture GroundTexture::procedural(const Illumination& light, std::uint32_t seed, int side,
@@ -122,18 +140,23 @@ GroundTexture GroundTexture::from_image(const std::string& path, double gsd_m, s
 
 namespace {
 
-std::size_t level_for(double footprint_m, double gsd_m, std::size_t count) {
+// Level for a footprint, and the footprints [lo, hi) that choose it.
+std::size_t level_for(double footprint_m, double gsd_m, std::size_t count, double& lo, double& hi) {
   double ratio = footprint_m / gsd_m;
   std::size_t level = 0;
   while (ratio >= 2 && level + 1 < count) ratio *= 0.5, ++level;
+  lo = level == 0 ? 0.0 : gsd_m * static_cast<double>(1u << level);
+  hi = level + 1 == count ? INFINITY : gsd_m * static_cast<double>(2u << level);
   return level;
 }
 
 }  // namespace
 
 GroundTexture::Sampler GroundTexture::sampler(double footprint_m) const {
-  return {&levels_[level_for(footprint_m, base_gsd_m_, levels_.size())],
-          &modulation_[level_for(footprint_m, kModulationGsdM, modulation_.size())]};
+  double lo_t, hi_t, lo_m, hi_m;
+  const std::size_t t = level_for(footprint_m, base_gsd_m_, levels_.size(), lo_t, hi_t);
+  const std::size_t m = level_for(footprint_m, kModulationGsdM, modulation_.size(), lo_m, hi_m);
+  return {&levels_[t], &modulation_[m], std::max(lo_t, lo_m), std::min(hi_t, hi_m)};
 }
 
 Vec3 GroundTexture::albedo(double x_m, double y_m, double footprint_m) const {

@@ -10,6 +10,8 @@
 #include "thicket/core/random.h"
 #include "thicket/render/noise.h"
 
+#include <opencv2/core/hal/intrin.hpp>
+
 namespace thicket::render {
 
 using core::Mat3;
@@ -53,7 +55,9 @@ GroundTexture make_ground(const RenderOptions& o, const Illumination& light) {
 
 struct Candidate {
   std::uint32_t prim;
-  float lower_bound_m;  // no point of the primitive is nearer the camera than this
+  float lower_bound_m;                // no point of the primitive is nearer the camera than this
+  std::int16_t u_lo, u_hi, v_lo, v_hi;  // pixels whose centre may see it (inclusive)
+  bool covers(int u, int v) const { return u >= u_lo && u <= u_hi && v >= v_lo && v <= v_hi; }
 };
 
 // Pixel interval [lo, hi) covered along one image axis by a sphere in front of the camera.
@@ -75,7 +79,7 @@ Vec3 Renderer::sky(const Vec3& d) const {
   const double e = std::max(0.0, d.z());
   Vec3 c = light_.sky_horizon_rgb + (light_.sky_zenith_rgb - light_.sky_horizon_rgb) * std::sqrt(e);
   double g = std::max(0.0, d.dot(light_.sun_dir_world));
-  const double g8 = std::pow(g, 8.0);
+  const double g2 = g * g, g4 = g2 * g2, g8 = g4 * g4;
   double g512 = g8;
   for (int i = 0; i < 6; ++i) g512 *= g512;  // g^512
   return c + light_.sun_rgb * (0.25 * g8 + 4.0 * g512);
@@ -113,12 +117,19 @@ Frame Renderer::render(const world::Forest& forest, const core::PinholeCamera& c
   const double max_dir_norm = std::sqrt(1 + max_dir_tan * max_dir_tan);
 
   std::vector<std::vector<Candidate>> tiles(static_cast<std::size_t>(ntx * nty));
+  // Pixel (u, v) sees [u0, u1] x [v0, v1] only if its centre lies inside, so u in
+  // [floor(u0), floor(u1)].
   auto add_bbox = [&](std::uint32_t idx, float lb, double u0, double u1, double v0, double v1) {
-    if (u1 < 0 || v1 < 0 || u0 >= W || v0 >= H) return;
-    const int tx0 = std::max(0, static_cast<int>(u0) / T), tx1 = std::min(ntx - 1, static_cast<int>(std::min<double>(u1, W - 1)) / T);
-    const int ty0 = std::max(0, static_cast<int>(v0) / T), ty1 = std::min(nty - 1, static_cast<int>(std::min<double>(v1, H - 1)) / T);
-    for (int ty = ty0; ty <= ty1; ++ty)
-      for (int tx = tx0; tx <= tx1; ++tx) tiles[static_cast<std::size_t>(ty * ntx + tx)].push_back({idx, lb});
+    if (!(u1 >= 0 && v1 >= 0 && u0 < W && v0 < H)) return;
+    const auto lo_u = static_cast<std::int16_t>(std::floor(std::max(u0, 0.0)));
+    const auto hi_u = static_cast<std::int16_t>(std::floor(std::min(u1, W - 0.5)));
+    const auto lo_v = static_cast<std::int16_t>(std::floor(std::max(v0, 0.0)));
+    const auto hi_v = static_cast<std::int16_t>(std::floor(std::min(v1, H - 0.5)));
+    for (int ty = lo_v / T; ty <= hi_v / T; ++ty) {
+      for (int tx = lo_u / T; tx <= hi_u / T; ++tx) {
+        tiles[static_cast<std::size_t>(ty * ntx + tx)].push_back({idx, lb, lo_u, hi_u, lo_v, hi_v});
+      }
+    }
   };
   const double full = 1e9;
   for (const world::TreeBounds& tb : forest.tree_bounds()) {
@@ -144,8 +155,9 @@ Frame Renderer::render(const world::Forest& forest, const core::PinholeCamera& c
       const double s = l2 > 0 ? std::clamp(-a.dot(ab) / l2, 0.0, 1.0) : 0.0;
       const double lb = std::max(0.0, (a + s * ab).norm() - r);
       if (lb > range) continue;
-      // Clip the axis to z >= near + r. The part cut off lies within z < near + 2r; it is
-      // unseen when even its nearest point to the optical axis projects outside the image.
+      // Clip the axis to z >= near + r. The part cut off has surface points only up to
+      // z_cut = (its highest axis z) + r; it is unseen when z_cut <= near or when even its
+      // nearest point to the optical axis projects outside the image from there.
       const double zc = kNear + r;
       if (std::min(a.z(), b.z()) < zc) {
         const bool a_cut = a.z() < zc;
@@ -156,10 +168,13 @@ Frame Renderer::render(const world::Forest& forest, const core::PinholeCamera& c
         const double l = (p1 - p0).squaredNorm();
         const double s2 = l > 0 ? std::clamp(-p0.dot(p1 - p0) / l, 0.0, 1.0) : 0.0;
         const double lateral = (p0 + s2 * (p1 - p0)).norm() - r;
-        if (hi_end.z() <= zc || !(lateral > 0 && lateral / (kNear + 2 * r) > max_dir_tan)) {
+        const double z_cut = cut.z() + r;
+        const bool cut_unseen = z_cut <= kNear || (lateral > 0 && lateral > max_dir_tan * z_cut);
+        if (!cut_unseen) {
           add_bbox(k, static_cast<float>(lb), -full, full, -full, full);
           continue;
         }
+        if (hi_end.z() <= zc) continue;  // nothing of it in view
         (a_cut ? a : b) = cut;
       }
       double u0 = full, u1 = -full, v0 = full, v1 = -full;
@@ -235,6 +250,7 @@ Frame Renderer::render(const world::Forest& forest, const core::PinholeCamera& c
     }
     for (const Candidate& c : list) {
       if (c.lower_bound_m >= t_best) break;
+      if (!c.covers(u, v)) continue;
       if (auto hit = world::intersect(ray, prims[c.prim], 0.0, t_best)) {
         t_best = hit->t, best = static_cast<int>(c.prim), normal = hit->normal;
       }
@@ -262,8 +278,9 @@ Frame Renderer::render(const world::Forest& forest, const core::PinholeCamera& c
         cls = static_cast<uchar>(PixelClass::kFoliage);
       } else {
         // Bark: streaks along the trunk, fixed in world coordinates.
-        const float n = 0.65f * value_noise3(px * 14, py * 14, pz * 1.2f, seed + 3) +
-                        0.35f * value_noise3(px * 40, py * 40, pz * 8, seed + 4);
+        // Around a trunk, x and y vary together: two skew mixes of them give streaks.
+        const float n = 0.65f * value_noise2(14 * (0.8f * px + 0.6f * py), 1.2f * pz, seed + 3) +
+                        0.35f * value_noise2(40 * (0.6f * px - 0.8f * py), 8 * pz, seed + 4);
         albedo = light_.bark_rgb * (tint * (0.55 + 0.9 * n));
         const bool trunk = prim.kind == world::ObstacleKind::kTrunk;
         cls = static_cast<uchar>(trunk ? PixelClass::kTrunk : PixelClass::kBranch);
@@ -274,106 +291,200 @@ Frame Renderer::render(const world::Forest& forest, const core::PinholeCamera& c
     depth = static_cast<float>(t_best * inv_norm);
   };
 
-  // Flat ground filling the whole view at one texture level (a downward camera): a run of
-  // pixels steps along the ground with one division each.
-  bool planar = false;
-  GroundTexture::Sampler planar_sampler{};
-  if (ground.flat() && o.z() > 0) {
-    double z_max = 0, foot_min = INFINITY, foot_max = 0;
-    bool all_ground = true;
-    for (const auto& [cu, cv_] : {std::pair{0, 0}, {W, 0}, {0, H}, {W, H}}) {
-      const Vec3 dw = R * Vec3((cu - K.cx_px) * inv_fx, (cv_ - K.cy_px) * inv_fy, 1.0);
-      if (dw.z() >= 0) {
-        all_ground = false;
-        break;
+  // Flat ground: a run of pixels steps along the ground with one division each, shaded in
+  // float with the haze table; rays that miss the ground within range are traced.
+  const float lr = static_cast<float>(ground_light.x()), lg = static_cast<float>(ground_light.y()),
+              lb = static_cast<float>(ground_light.z());
+  const float hr = static_cast<float>(haze_rgb.x()), hg = static_cast<float>(haze_rgb.y()),
+              hb = static_cast<float>(haze_rgb.z());
+  const float table_scale = static_cast<float>(kHazeSteps / range);
+  const float near_limit = static_cast<float>(0.75 * range);
+  const auto ox = static_cast<float>(o.x()), oy = static_cast<float>(o.y()), oz = static_cast<float>(o.z());
+  const Vec3 step = R.col(0) * inv_fx;  // direction change per pixel along a row
+  const auto sx = static_cast<float>(step.x()), sy = static_cast<float>(step.y()),
+             sz = static_cast<float>(step.z());
+  const auto inv_fx_oz = static_cast<float>(1.0 / (K.fx_px * o.z()));
+  const auto range_f = static_cast<float>(range);
+  GroundTexture::Sampler sampler;
+  auto ground_run = [&](int v, int u0, int u1, const std::vector<Candidate>& list) {
+    const double yc = (v + 0.5 - K.cy_px) * inv_fy;
+    // Direction (unnormalised, camera z = 1) at pixel u is row + u * step.
+    const Vec3 row = R * Vec3((0.5 - K.cx_px) * inv_fx, yc, 1.0);
+    const auto rx = static_cast<float>(row.x()), ry = static_cast<float>(row.y()),
+               rz = static_cast<float>(row.z());
+    const auto yc2 = static_cast<float>(yc * yc);
+    auto* bgr = frame.bgr.ptr<cv::Vec3b>(v);
+    auto* depth = frame.depth_m.ptr<float>(v);
+    auto* cls = frame.classes.ptr<uchar>(v);
+    const auto xc0 = static_cast<float>((0.5 - K.cx_px) * inv_fx);
+    const auto inv_fx_f = static_cast<float>(inv_fx);
+    auto shade = [&](int u, float t, float z, const float a[3]) {
+      if (t < near_limit) {
+        const float x = t * table_scale;
+        const auto i = static_cast<std::size_t>(x);
+        const float keep = keep_table[i] + (keep_table[i + 1] - keep_table[i]) * (x - static_cast<float>(i));
+        const float away = 1.0f - keep;
+        bgr[u] = cv::Vec3b(static_cast<uchar>(std::min(255.0f, 255.0f * (a[0] * lb * keep + hb * away))),
+                           static_cast<uchar>(std::min(255.0f, 255.0f * (a[1] * lg * keep + hg * away))),
+                           static_cast<uchar>(std::min(255.0f, 255.0f * (a[2] * lr * keep + hr * away))));
+      } else {
+        const Vec3 dw = (row + static_cast<double>(u) * step).normalized();
+        put(bgr[u], haze(Vec3(a[2], a[1], a[0]).cwiseProduct(ground_light), t, dw));
       }
-      const double z = -o.z() / dw.z();
-      const double foot = z * z * dw.squaredNorm() / (K.fx_px * o.z());
-      z_max = std::max(z_max, z);
-      foot_min = std::min(foot_min, foot);
-      foot_max = std::max(foot_max, foot);
+      depth[u] = z;
+      cls[u] = static_cast<uchar>(PixelClass::kGround);
+    };
+    auto pixel = [&](int u) {
+      const auto fu = static_cast<float>(u);
+      const float dz = rz + sz * fu;
+      const float z = -oz / dz;  // depth along the optical axis
+      const float xc = xc0 + inv_fx_f * fu;
+      const float n2 = 1.0f + xc * xc + yc2;
+      const float t = z * std::sqrt(n2);
+      if (!(dz < 0 && t < range_f)) {
+        trace(u, v, list, bgr[u], depth[u], cls[u]);
+        return;
+      }
+      const float foot = z * z * n2 * inv_fx_oz;  // t / (fx cos(incidence))
+      if (!sampler.fits(foot)) sampler = ground_.sampler(foot);
+      float a[3];
+      GroundTexture::albedo_bgr(sampler, ox + z * (rx + sx * fu), oy + z * (ry + sy * fu), a);
+      shade(u, t, z, a);
+    };
+    int u = u0;
+#if CV_SIMD128
+    // Four pixels at a time while they share the texture levels (the same arithmetic as
+    // pixel(), so both give the same image).
+    using cv::v_float32x4;
+    const v_float32x4 v_rz = cv::v_setall_f32(rz), v_sz = cv::v_setall_f32(sz), v_oz = cv::v_setall_f32(-oz);
+    const v_float32x4 v_xc0 = cv::v_setall_f32(xc0), v_ifx = cv::v_setall_f32(inv_fx_f);
+    const v_float32x4 v_one = cv::v_setall_f32(1.0f), v_yc2 = cv::v_setall_f32(yc2);
+    const v_float32x4 v_zero = cv::v_setzero_f32(), v_range = cv::v_setall_f32(range_f);
+    const v_float32x4 v_k = cv::v_setall_f32(inv_fx_oz);
+    const v_float32x4 v_rx = cv::v_setall_f32(rx), v_sx = cv::v_setall_f32(sx), v_ox = cv::v_setall_f32(ox);
+    const v_float32x4 v_ry = cv::v_setall_f32(ry), v_sy = cv::v_setall_f32(sy), v_oy = cv::v_setall_f32(oy);
+    for (; u + 4 <= u1; u += 4) {
+      const v_float32x4 fu(static_cast<float>(u), static_cast<float>(u + 1), static_cast<float>(u + 2),
+                           static_cast<float>(u + 3));
+      const v_float32x4 dz = v_rz + v_sz * fu;
+      const v_float32x4 z = v_oz / dz;
+      const v_float32x4 xc = v_xc0 + v_ifx * fu;
+      const v_float32x4 n2 = v_one + xc * xc + v_yc2;
+      const v_float32x4 t = z * cv::v_sqrt(n2);
+      const v_float32x4 foot = z * z * n2 * v_k;
+      float foot_s[4];
+      cv::v_store(foot_s, foot);
+      if (!sampler.fits(foot_s[0])) sampler = ground_.sampler(foot_s[0]);
+      const v_float32x4 ok = (dz < v_zero) & (t < v_range) &
+                             (foot >= cv::v_setall_f32(static_cast<float>(sampler.foot_lo_m))) &
+                             (foot < cv::v_setall_f32(static_cast<float>(std::min<double>(sampler.foot_hi_m, 1e30))));
+      if (!cv::v_check_all(ok)) {
+        for (int k = 0; k < 4; ++k) pixel(u + k);
+        continue;
+      }
+      if (!cv::v_check_all(t < cv::v_setall_f32(near_limit))) {
+        float xs[4], ys[4], zs[4], ts[4];
+        cv::v_store(xs, v_ox + z * (v_rx + v_sx * fu));
+        cv::v_store(ys, v_oy + z * (v_ry + v_sy * fu));
+        cv::v_store(zs, z);
+        cv::v_store(ts, t);
+        for (int k = 0; k < 4; ++k) {
+          float a[3];
+          GroundTexture::albedo_bgr(sampler, xs[k], ys[k], a);
+          shade(u + k, ts[k], zs[k], a);
+        }
+        continue;
+      }
+      const v_float32x4 wx = v_ox + z * (v_rx + v_sx * fu), wy = v_oy + z * (v_ry + v_sy * fu);
+      // Texel corners and weights, as detail::bilinear() does.
+      auto corners = [&](const GroundTexture::Level& l, int c0[4], int c1[4], int r0[4], int r1[4],
+                         v_float32x4& wu, v_float32x4& wv) {
+        const v_float32x4 half = cv::v_setall_f32(0.5f);
+        const v_float32x4 tu = wx * cv::v_setall_f32(l.texels_per_m_x) - half;
+        const v_float32x4 tv = (v_zero - wy) * cv::v_setall_f32(l.texels_per_m_y) - half;
+        const cv::v_int32x4 iu = cv::v_floor(tu), iv = cv::v_floor(tv);
+        wu = tu - cv::v_cvt_f32(iu), wv = tv - cv::v_cvt_f32(iv);
+        const cv::v_int32x4 mx = cv::v_setall_s32(l.mask_x), my = cv::v_setall_s32(l.mask_y);
+        const cv::v_int32x4 one = cv::v_setall_s32(1);
+        cv::v_store(c0, iu & mx), cv::v_store(c1, (iu + one) & mx);
+        cv::v_store(r0, iv & my), cv::v_store(r1, (iv + one) & my);
+      };
+      int c0[4], c1[4], r0[4], r1[4], m_c0[4], m_c1[4], m_r0[4], m_r1[4];
+      v_float32x4 wu, wv, m_wu, m_wv;
+      corners(*sampler.tex, c0, c1, r0, r1, wu, wv);
+      corners(*sampler.mod, m_c0, m_c1, m_r0, m_r1, m_wu, m_wv);
+      // Modulation for the four pixels, bilinear across pixels.
+      const cv::Mat& mod = sampler.mod->image;
+      auto grey = [&](const int* r, const int* c) {
+        return v_float32x4(mod.ptr<float>(r[0])[c[0]], mod.ptr<float>(r[1])[c[1]],
+                           mod.ptr<float>(r[2])[c[2]], mod.ptr<float>(r[3])[c[3]]);
+      };
+      const v_float32x4 g00 = grey(m_r0, m_c0), g01 = grey(m_r0, m_c1), g10 = grey(m_r1, m_c0),
+                        g11 = grey(m_r1, m_c1);
+      const v_float32x4 g_top = g00 + (g01 - g00) * m_wu, g_bottom = g10 + (g11 - g10) * m_wu;
+      float m[4], wus[4], wvs[4], zs[4], keep[4];
+      cv::v_store(m, g_top + (g_bottom - g_top) * m_wv);
+      cv::v_store(wus, wu), cv::v_store(wvs, wv), cv::v_store(zs, z);
+      float xs[4];
+      cv::v_store(xs, t * cv::v_setall_f32(table_scale));
+      for (int k = 0; k < 4; ++k) {
+        const auto i = static_cast<std::size_t>(xs[k]);
+        keep[k] = keep_table[i] + (keep_table[i + 1] - keep_table[i]) * (xs[k] - static_cast<float>(i));
+      }
+      // Texels: one pixel a vector of B, G, R, A.
+      const cv::Mat& tex = sampler.tex->image;
+      const v_float32x4 light4(lb, lg, lr, 0.0f), haze4(hb, hg, hr, 0.0f);
+      const v_float32x4 v255 = cv::v_setall_f32(255.0f);
+      for (int k = 0; k < 4; ++k) {
+        auto texel = [&](int r, int c) {
+          return cv::v_cvt_f32(cv::v_reinterpret_as_s32(cv::v_load_expand_q(tex.ptr<uchar>(r) + 4 * c)));
+        };
+        const v_float32x4 p00 = texel(r0[k], c0[k]), p01 = texel(r0[k], c1[k]);
+        const v_float32x4 p10 = texel(r1[k], c0[k]), p11 = texel(r1[k], c1[k]);
+        const v_float32x4 fu_k = cv::v_setall_f32(wus[k]), fv_k = cv::v_setall_f32(wvs[k]);
+        const v_float32x4 top = p00 + (p01 - p00) * fu_k, bottom = p10 + (p11 - p10) * fu_k;
+        const v_float32x4 albedo = (top + (bottom - top) * fv_k) * cv::v_setall_f32(m[k]);
+        const v_float32x4 keep_k = cv::v_setall_f32(keep[k]);
+        const v_float32x4 rgb = cv::v_min(v255, v255 * (albedo * light4 * keep_k + haze4 * (cv::v_setall_f32(1.0f) - keep_k)));
+        float out[4];
+        cv::v_store(out, rgb);
+        bgr[u + k] = cv::Vec3b(static_cast<uchar>(out[0]), static_cast<uchar>(out[1]), static_cast<uchar>(out[2]));
+        depth[u + k] = zs[k];
+        cls[u + k] = static_cast<uchar>(PixelClass::kGround);
+      }
     }
-    planar = all_ground && z_max * max_dir_norm < range && foot_max < 2 * foot_min;
-    if (planar) planar_sampler = ground_.sampler(foot_min);
-  }
+#endif
+    for (; u < u1; ++u) pixel(u);
+  };
 
+  const bool flat_ground_below = ground.flat() && o.z() > 0;
+  const std::vector<Candidate> kNoCandidates;
   for (int ty = 0; ty < nty; ++ty) {
     for (int tx = 0; tx < ntx; ++tx) {
       const auto& list = tiles[static_cast<std::size_t>(ty * ntx + tx)];
       const int u0 = tx * T, u1 = std::min(W, (tx + 1) * T);
-      if (planar && list.empty()) {
-        const float lr = static_cast<float>(ground_light.x()), lg = static_cast<float>(ground_light.y()),
-                    lb = static_cast<float>(ground_light.z());
-        const float hr = static_cast<float>(haze_rgb.x()), hg = static_cast<float>(haze_rgb.y()),
-                    hb = static_cast<float>(haze_rgb.z());
-        const float table_scale = static_cast<float>(kHazeSteps / range);
-        const float near_limit = static_cast<float>(0.75 * range);
-        const auto ox = static_cast<float>(o.x()), oy = static_cast<float>(o.y());
-        for (int v = ty * T; v < std::min(H, (ty + 1) * T); ++v) {
-          const double yc = (v + 0.5 - K.cy_px) * inv_fy;
-          // Direction (unnormalised, camera z = 1) at pixel u is row + u * step.
-          const Vec3 row = R * Vec3((0.5 - K.cx_px) * inv_fx, yc, 1.0);
-          const Vec3 step = R.col(0) * inv_fx;
-          const auto rz = static_cast<float>(row.z()), sz = static_cast<float>(step.z());
-          const auto rx = static_cast<float>(row.x()), sx = static_cast<float>(step.x());
-          const auto ry = static_cast<float>(row.y()), sy = static_cast<float>(step.y());
-          const auto oz = static_cast<float>(o.z());
-          auto* bgr = frame.bgr.ptr<cv::Vec3b>(v);
-          auto* depth = frame.depth_m.ptr<float>(v);
-          auto* cls = frame.classes.ptr<uchar>(v);
-          for (int u = u0; u < u1; ++u) {
-            const auto fu = static_cast<float>(u);
-            const float z = -oz / (rz + sz * fu);  // depth along the optical axis
-            const float xc = static_cast<float>((u + 0.5 - K.cx_px) * inv_fx);
-            const float t = z * std::sqrt(1.0f + xc * xc + static_cast<float>(yc * yc));
-            float a[3];
-            GroundTexture::albedo_bgr(planar_sampler, ox + z * (rx + sx * fu), oy + z * (ry + sy * fu), a);
-            if (t < near_limit) {
-              const float x = t * table_scale;
-              const auto i = static_cast<std::size_t>(x);
-              const float keep = keep_table[i] + (keep_table[i + 1] - keep_table[i]) * (x - static_cast<float>(i));
-              const float away = 1.0f - keep;
-              bgr[u] = cv::Vec3b(static_cast<uchar>(std::min(255.0f, 255.0f * (a[0] * lb * keep + hb * away))),
-                                 static_cast<uchar>(std::min(255.0f, 255.0f * (a[1] * lg * keep + hg * away))),
-                                 static_cast<uchar>(std::min(255.0f, 255.0f * (a[2] * lr * keep + hr * away))));
-            } else {
-              const Vec3 dw = (row + static_cast<double>(u) * step).normalized();
-              put(bgr[u], haze(Vec3(a[2], a[1], a[0]).cwiseProduct(ground_light), t, dw));
-            }
-            depth[u] = z;
-            cls[u] = static_cast<uchar>(PixelClass::kGround);
-          }
-        }
-        continue;
-      }
       for (int v = ty * T; v < std::min(H, (ty + 1) * T); ++v) {
+        if (list.empty() && flat_ground_below) {
+          ground_run(v, u0, u1, list);
+          continue;
+        }
         auto* bgr = frame.bgr.ptr<cv::Vec3b>(v);
         auto* depth = frame.depth_m.ptr<float>(v);
         auto* cls = frame.classes.ptr<uchar>(v);
-        if (!list.empty() || !ground.flat() || o.z() <= 0) {
+        if (!flat_ground_below) {
           for (int u = u0; u < u1; ++u) trace(u, v, list, bgr[u], depth[u], cls[u]);
           continue;
         }
-        // Nothing but flat ground or sky in this tile: step the ray across the row.
-        const double inv_fx_height = 1.0 / (K.fx_px * o.z());
-        const double yc = (v + 0.5 - K.cy_px) * inv_fy;
-        const Vec3 step = R.col(0) * inv_fx;
-        Vec3 dw = R * Vec3((u0 + 0.5 - K.cx_px) * inv_fx, yc, 1.0);
-        for (int u = u0; u < u1; ++u, dw += step) {
-          const double z_cam = dw.z() < 0 ? -o.z() / dw.z() : INFINITY;  // depth along the axis
-          if (!(z_cam * max_dir_norm < range)) {
-            trace(u, v, list, bgr[u], depth[u], cls[u]);
-            continue;
-          }
-          const double xc = (u + 0.5 - K.cx_px) * inv_fx;
-          const double n2 = 1 + xc * xc + yc * yc;  // |dw|^2
-          const Vec3 p = o + z_cam * dw;
-          const double footprint = z_cam * z_cam * n2 * inv_fx_height;  // = t / (fx cos)
-          const Vec3 rgb = ground_albedo(p, footprint).cwiseProduct(ground_light);
-          put(bgr[u], haze(rgb, z_cam * std::sqrt(n2), dw));
-          depth[u] = static_cast<float>(z_cam);
-          cls[u] = static_cast<uchar>(PixelClass::kGround);
+        // Pixels no candidate can cover take the ground run; the others are traced.
+        int run = u0;
+        for (int u = u0; u < u1; ++u) {
+          const bool covered = std::any_of(list.begin(), list.end(), [&](const Candidate& c) { return c.covers(u, v); });
+          if (!covered) continue;
+          if (run < u) ground_run(v, run, u, kNoCandidates);
+          trace(u, v, list, bgr[u], depth[u], cls[u]);
+          run = u + 1;
         }
+        if (run < u1) ground_run(v, run, u1, kNoCandidates);
       }
     }
   }

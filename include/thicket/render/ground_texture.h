@@ -26,16 +26,19 @@ class GroundTexture {
   // file when it cannot be read.
   static GroundTexture from_image(const std::string& path, double gsd_m, std::uint32_t seed);
 
+  // One mip level: BGRA texels (CV_8UC4) or, for the modulation, scaled grey (CV_32FC1).
   struct Level {
-    cv::Mat bgr;           // CV_8UC3, power-of-two sides
+    cv::Mat image;         // power-of-two sides
     float texels_per_m_x;  // along world x (image columns)
     float texels_per_m_y;  // along world -y (image rows)
     int mask_x, mask_y;
   };
   // The texture and modulation levels for one pixel footprint.
   struct Sampler {
-    const Level* tex;
-    const Level* mod;
+    const Level* tex = nullptr;
+    const Level* mod = nullptr;
+    double foot_lo_m = 0, foot_hi_m = -1;  // footprints for which these are the levels
+    bool fits(double footprint_m) const { return footprint_m >= foot_lo_m && footprint_m < foot_hi_m; }
   };
   Sampler sampler(double footprint_m) const;
 
@@ -46,10 +49,10 @@ class GroundTexture {
 
  private:
   GroundTexture(const cv::Mat& bgr, double gsd_x_m, double gsd_y_m, std::uint32_t seed);
-  static std::vector<Level> pyramid(cv::Mat bgr, double gsd_x_m, double gsd_y_m);
+  static std::vector<Level> pyramid(cv::Mat image, double gsd_x_m, double gsd_y_m);
 
   std::vector<Level> levels_;
-  std::vector<Level> modulation_;  // slow brightness variation (grey in all channels)
+  std::vector<Level> modulation_;  // slow brightness variation, already times 1 / 255
   float base_gsd_m_;
 };
 
@@ -60,29 +63,42 @@ inline int fast_floor(float x) {
   return i - (x < static_cast<float>(i));
 }
 
-// Bilinear sample of a wrapped power-of-two level (texel centres at integer + 0.5).
-inline void sample_level(const GroundTexture::Level& l, float x_m, float y_m, float out[3]) {
+// Texel corners and weights of a bilinear sample of a wrapped power-of-two level (texel
+// centres at integer + 0.5).
+struct Bilinear {
+  int c0, c1, r0, r1;
+  float fu, fv;
+};
+inline Bilinear bilinear(const GroundTexture::Level& l, float x_m, float y_m) {
   const float u = x_m * l.texels_per_m_x - 0.5f, v = -y_m * l.texels_per_m_y - 0.5f;
   const int iu = fast_floor(u), iv = fast_floor(v);
-  const float fu = u - static_cast<float>(iu), fv = v - static_cast<float>(iv);
-  const int c0 = iu & l.mask_x, c1 = (iu + 1) & l.mask_x, r0 = iv & l.mask_y, r1 = (iv + 1) & l.mask_y;
-  const uchar* row0 = l.bgr.ptr<uchar>(r0);
-  const uchar* row1 = l.bgr.ptr<uchar>(r1);
-  const uchar *a = row0 + 3 * c0, *b = row0 + 3 * c1, *c = row1 + 3 * c0, *d = row1 + 3 * c1;
-  for (int k = 0; k < 3; ++k) {
-    const float top = a[k] + (b[k] - a[k]) * fu, bottom = c[k] + (d[k] - c[k]) * fu;
-    out[k] = top + (bottom - top) * fv;
-  }
+  return {iu & l.mask_x, (iu + 1) & l.mask_x, iv & l.mask_y, (iv + 1) & l.mask_y,
+          u - static_cast<float>(iu), v - static_cast<float>(iv)};
+}
+
+inline float sample_grey(const GroundTexture::Level& l, float x_m, float y_m) {
+  const Bilinear b = bilinear(l, x_m, y_m);
+  const float* row0 = l.image.ptr<float>(b.r0);
+  const float* row1 = l.image.ptr<float>(b.r1);
+  const float top = row0[b.c0] + (row0[b.c1] - row0[b.c0]) * b.fu;
+  const float bottom = row1[b.c0] + (row1[b.c1] - row1[b.c0]) * b.fu;
+  return top + (bottom - top) * b.fv;
 }
 
 }  // namespace detail
 
 inline void GroundTexture::albedo_bgr(const Sampler& s, float x_m, float y_m, float bgr[3]) {
-  float m[3];
-  detail::sample_level(*s.tex, x_m, y_m, bgr);
-  detail::sample_level(*s.mod, x_m, y_m, m);
-  const float k = m[0] * (1.25f / (255.0f * 255.0f));
-  bgr[0] *= k, bgr[1] *= k, bgr[2] *= k;
+  const detail::Bilinear b = detail::bilinear(*s.tex, x_m, y_m);
+  const uchar* row0 = s.tex->image.ptr<uchar>(b.r0);
+  const uchar* row1 = s.tex->image.ptr<uchar>(b.r1);
+  const uchar *p00 = row0 + 4 * b.c0, *p01 = row0 + 4 * b.c1, *p10 = row1 + 4 * b.c0,
+              *p11 = row1 + 4 * b.c1;
+  const float m = detail::sample_grey(*s.mod, x_m, y_m);
+  for (int k = 0; k < 3; ++k) {
+    const float top = static_cast<float>(p00[k]) + static_cast<float>(p01[k] - p00[k]) * b.fu;
+    const float bottom = static_cast<float>(p10[k]) + static_cast<float>(p11[k] - p10[k]) * b.fu;
+    bgr[k] = (top + (bottom - top) * b.fv) * m;
+  }
 }
 
 }  // namespace thicket::render
