@@ -111,10 +111,9 @@ Frame Renderer::render(const world::Forest& forest, const core::PinholeCamera& c
     return false;
   };
 
-  // Tangent of the widest ray of the image from the optical axis; longest direction (x, y, 1).
+  // Tangent of the widest ray of the image from the optical axis.
   const double max_dir_tan = std::hypot(std::max(K.cx_px, W - K.cx_px) / K.fx_px,
                                         std::max(K.cy_px, H - K.cy_px) / K.fy_px);
-  const double max_dir_norm = std::sqrt(1 + max_dir_tan * max_dir_tan);
 
   std::vector<std::vector<Candidate>> tiles(static_cast<std::size_t>(ntx * nty));
   // Pixel (u, v) sees [u0, u1] x [v0, v1] only if its centre lies inside, so u in
