@@ -16,10 +16,12 @@ OverheadMap::OverheadMap(const world::Forest& forest, const world::Rect& area,
                    static_cast<int>(w * px_per_m_) + 2 * margin, CV_8UC3, cv::Scalar(222, 232, 228));
   area_ = {area.min_x - margin / px_per_m_, area.min_y - margin / px_per_m_,
            area.max_x + margin / px_per_m_, area.max_y + margin / px_per_m_};
-  if (px_per_m_ >= 8) {  // 1 m grid
-    for (double x = std::ceil(area_.min_x); x <= area_.max_x; x += 1)
+  // Grid: 1 m where that is legible, else 10 m.
+  const double grid_m = px_per_m_ >= 20 ? 1.0 : 10.0;
+  if (grid_m * px_per_m_ >= 8) {
+    for (double x = std::ceil(area_.min_x / grid_m) * grid_m; x <= area_.max_x; x += grid_m)
       cv::line(image_, to_px({x, area_.min_y}), to_px({x, area_.max_y}), cv::Scalar(210, 220, 215), 1);
-    for (double y = std::ceil(area_.min_y); y <= area_.max_y; y += 1)
+    for (double y = std::ceil(area_.min_y / grid_m) * grid_m; y <= area_.max_y; y += grid_m)
       cv::line(image_, to_px({area_.min_x, y}), to_px({area_.max_x, y}), cv::Scalar(210, 220, 215), 1);
   }
   cv::Mat layer = image_.clone();

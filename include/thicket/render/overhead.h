@@ -1,5 +1,5 @@
 // Top view of a forest for people: trees to scale (trunks at their diameter, crowns and
-// bushes as translucent discs), a 1 m grid where it is legible, a scale bar and the axes.
+// bushes as translucent discs), a 1 m (or 10 m) grid, a scale bar and the axes.
 #pragma once
 
 #include <opencv2/core.hpp>
