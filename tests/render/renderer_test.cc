@@ -110,6 +110,27 @@ TEST(Renderer, DownCameraSeesTheGroundAtItsHeight) {
   EXPECT_GT(stddev[0], 5);  // textured, so that flow can be measured
 }
 
+TEST(Renderer, TracedAndSteppedGroundPixelsAgree) {
+  // A bush around the camera is never seen (rays start inside it) but covers every tile,
+  // so every pixel takes the traced path; without it the stepped (SIMD) path shades them.
+  const core::PinholeCamera cam{core::CameraOptions{}};
+  const Pose T = core::pose_from_xyz_ypr({0, 0, 1.5}, 0.3, core::deg_to_rad(30), 0.1) * cam.T_body_camera();
+  world::Tree bush;
+  bush.stem.id = 1;
+  bush.trunk = world::Cylinder{core::Vec3(50, 50, 0), core::Vec3(50, 50, 1), 0.1};
+  bush.foliage.push_back({world::Sphere{T.translation() + core::Vec3(0.05, 0, 0), 0.3}, false});
+  const world::Forest with_bush({bush}, world::Ground{}), bare({}, world::Ground{});
+  const Renderer r{RenderOptions{}};
+  const Frame a = r.render(with_bush, cam, T), b = r.render(bare, cam, T);
+  EXPECT_EQ(cv::countNonZero(a.classes != b.classes), 0);
+  cv::Mat diff;
+  cv::absdiff(a.bgr, b.bgr, diff);
+  double max_diff = 0;
+  cv::minMaxLoc(diff.reshape(1), nullptr, &max_diff);
+  EXPECT_LE(max_diff, 1);
+  EXPECT_LE(cv::norm(a.depth_m, b.depth_m, cv::NORM_INF), 1e-4);
+}
+
 TEST(Renderer, SameInputsGiveIdenticalImages) {
   const auto a = test_forest(8), b = test_forest(8);
   const core::PinholeCamera cam{core::CameraOptions{}};

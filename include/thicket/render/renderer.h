@@ -63,8 +63,6 @@ class Renderer {
   const RenderOptions& options() const { return opts_; }
 
  private:
-  Vec3 sky(const Vec3& d_world) const;
-
   const RenderOptions opts_;
   const Illumination light_;
   const GroundTexture ground_;

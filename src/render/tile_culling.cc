@@ -1,0 +1,141 @@
+#include "tile_culling.h"
+
+#include <cmath>
+
+namespace thicket::render::detail {
+namespace {
+
+using core::Mat3;
+using core::Vec3;
+using world::Primitive;
+
+// Pixel interval [lo, hi) covered along one image axis by a sphere in front of the camera.
+void sphere_extent(double a, double z, double r, double f, double c0, double& lo, double& hi) {
+  const double theta = std::atan2(a, z);
+  const double alpha = std::asin(std::min(1.0, r / std::sqrt(a * a + z * z)));
+  lo = f * std::tan(theta - alpha) + c0;
+  hi = f * std::tan(theta + alpha) + c0;
+}
+
+}  // namespace
+
+TileGrid cull_into_tiles(const world::Forest& forest, const core::PinholeIntrinsics& K,
+                         const core::Pose& T_world_camera, double range, bool skip_crowns, int T) {
+  const int W = K.width_px, H = K.height_px;
+  const int ntx = (W + T - 1) / T, nty = (H + T - 1) / T;
+  const Mat3 Rt = T_world_camera.linear().transpose();
+  const Vec3 o = T_world_camera.translation();
+  const auto& prims = forest.primitives();
+  constexpr double kNear = 0.01;
+
+  // Inward normals of the four side planes of the view frustum, camera frame.
+  const Vec3 planes[4] = {Vec3(K.fx_px, 0, K.cx_px).normalized(),
+                          Vec3(-K.fx_px, 0, W - K.cx_px).normalized(),
+                          Vec3(0, K.fy_px, K.cy_px).normalized(),
+                          Vec3(0, -K.fy_px, H - K.cy_px).normalized()};
+  auto outside = [&](const Vec3& a, const Vec3& b, double r) {
+    if (std::max(a.z(), b.z()) < -r) return true;
+    for (const Vec3& n : planes) {
+      if (std::max(n.dot(a), n.dot(b)) < -r) return true;
+    }
+    return false;
+  };
+
+  // Tangent of the widest ray of the image from the optical axis.
+  const double max_dir_tan = std::hypot(std::max(K.cx_px, W - K.cx_px) / K.fx_px,
+                                        std::max(K.cy_px, H - K.cy_px) / K.fy_px);
+
+  TileGrid grid;
+  grid.tile_px = T, grid.nx = ntx, grid.ny = nty;
+  auto& tiles = grid.tiles;
+  tiles.resize(static_cast<std::size_t>(ntx * nty));
+  // Pixel (u, v) sees [u0, u1] x [v0, v1] only if its centre lies inside, so u in
+  // [floor(u0), floor(u1)].
+  struct Hull {
+    double au = 0, av = 0, bu = 0, bv = 0, width = 1e9;
+  };
+  auto add_bbox = [&](std::uint32_t idx, float lb, double u0, double u1, double v0, double v1,
+                      const Hull& hull) {
+    if (!(u1 >= 0 && v1 >= 0 && u0 < W && v0 < H)) return;
+    const auto lo_u = static_cast<std::int16_t>(std::floor(std::max(u0, 0.0)));
+    const auto hi_u = static_cast<std::int16_t>(std::floor(std::min(u1, W - 0.5)));
+    const auto lo_v = static_cast<std::int16_t>(std::floor(std::max(v0, 0.0)));
+    const auto hi_v = static_cast<std::int16_t>(std::floor(std::min(v1, H - 0.5)));
+    for (int ty = lo_v / T; ty <= hi_v / T; ++ty) {
+      for (int tx = lo_u / T; tx <= hi_u / T; ++tx) {
+        tiles[static_cast<std::size_t>(ty * ntx + tx)].push_back(
+            {idx, lb, lo_u, hi_u, lo_v, hi_v, static_cast<float>(hull.au), static_cast<float>(hull.av),
+             static_cast<float>(hull.bu), static_cast<float>(hull.bv), static_cast<float>(hull.width)});
+      }
+    }
+  };
+  const double full = 1e9;
+  for (const world::TreeBounds& tb : forest.tree_bounds()) {
+    const double dxy = (tb.center_xy - o.head<2>()).norm() - tb.radius_xy_m;
+    if (dxy > range) continue;
+    const Vec3 a_c = Rt * (Vec3(tb.center_xy.x(), tb.center_xy.y(), tb.z_min_m) - o);
+    const Vec3 b_c = Rt * (Vec3(tb.center_xy.x(), tb.center_xy.y(), tb.z_max_m) - o);
+    if (outside(a_c, b_c, tb.radius_xy_m)) continue;
+    for (std::uint32_t k = tb.first; k < tb.first + tb.count; ++k) {
+      const Primitive& p = prims[k];
+      if (skip_crowns && p.crown) continue;
+      Vec3 a = Vec3::Zero(), b = Vec3::Zero();
+      double r = 0;
+      if (p.shape == Primitive::Shape::kCylinder) {
+        a = Rt * (p.cylinder.a - o), b = Rt * (p.cylinder.b - o), r = p.cylinder.radius_m;
+      } else {
+        a = b = Rt * (p.sphere.center - o), r = p.sphere.radius_m;
+      }
+      if (outside(a, b, r)) continue;
+      // Distance from the camera to the capsule around the primitive.
+      const Vec3 ab = b - a;
+      const double l2 = ab.squaredNorm();
+      const double s = l2 > 0 ? std::clamp(-a.dot(ab) / l2, 0.0, 1.0) : 0.0;
+      const double lb = std::max(0.0, (a + s * ab).norm() - r);
+      if (lb > range) continue;
+      // Clip the axis to z >= near + r. The part cut off has surface points only up to
+      // z_cut = (its highest axis z) + r; it is unseen when z_cut <= near or when even its
+      // nearest point to the optical axis projects outside the image from there.
+      const double zc = kNear + r;
+      if (std::min(a.z(), b.z()) < zc) {
+        const bool a_cut = a.z() < zc;
+        const Vec3 lo_end = a_cut ? a : b, hi_end = a_cut ? b : a;
+        const Vec3 cut = hi_end.z() > zc ? lo_end + (hi_end - lo_end) * ((zc - lo_end.z()) / (hi_end.z() - lo_end.z()))
+                                         : hi_end;
+        const core::Vec2 p0 = lo_end.head<2>(), p1 = cut.head<2>();
+        const double l = (p1 - p0).squaredNorm();
+        const double s2 = l > 0 ? std::clamp(-p0.dot(p1 - p0) / l, 0.0, 1.0) : 0.0;
+        const double lateral = (p0 + s2 * (p1 - p0)).norm() - r;
+        const double z_cut = cut.z() + r;
+        const bool cut_unseen = z_cut <= kNear || (lateral > 0 && lateral > max_dir_tan * z_cut);
+        if (!cut_unseen) {
+          add_bbox(k, static_cast<float>(lb), -full, full, -full, full, Hull{});
+          continue;
+        }
+        if (hi_end.z() <= zc) continue;  // nothing of it in view
+        (a_cut ? a : b) = cut;
+      }
+      double u0 = full, u1 = -full, v0 = full, v1 = -full;
+      double cu[2], cv_[2], half[2];
+      int end = 0;
+      for (const Vec3* e : {&a, &b}) {
+        double lu, hu, lv, hv;
+        sphere_extent(e->x(), e->z(), r, K.fx_px, K.cx_px, lu, hu);
+        sphere_extent(e->y(), e->z(), r, K.fy_px, K.cy_px, lv, hv);
+        u0 = std::min(u0, lu), u1 = std::max(u1, hu), v0 = std::min(v0, lv), v1 = std::max(v1, hv);
+        cu[end] = 0.5 * (lu + hu), cv_[end] = 0.5 * (lv + hv), half[end] = 0.5 * std::hypot(hu - lu, hv - lv);
+        ++end;
+      }
+      add_bbox(k, static_cast<float>(lb), u0, u1, v0, v1,
+               Hull{cu[0], cv_[0], cu[1], cv_[1], std::max(half[0], half[1]) + 0.5});
+    }
+  }
+  for (auto& t : tiles) {
+    std::sort(t.begin(), t.end(),
+              [](const Candidate& x, const Candidate& y) { return x.lower_bound_m < y.lower_bound_m; });
+  }
+
+  return grid;
+}
+
+}  // namespace thicket::render::detail

@@ -1,0 +1,47 @@
+// Culling of the forest's primitives into screen tiles by their exact projected bounds
+// (a tiled form of the bounding-volume culling of Rubin and Whitted, SIGGRAPH 1980), so
+// that a pixel tests only the few primitives that can cover it, nearest first.
+#pragma once
+
+#include <algorithm>
+#include <cstdint>
+#include <vector>
+
+#include "thicket/core/camera.h"
+#include "thicket/world/forest.h"
+
+namespace thicket::render::detail {
+
+// A primitive as one screen tile sees it. Its image lies inside the bounding box and within
+// `width_px` of the segment a-b (the hull of the discs around its end spheres' images).
+struct Candidate {
+  std::uint32_t prim;
+  float lower_bound_m;                  // no point of the primitive is nearer the camera
+  std::int16_t u_lo, u_hi, v_lo, v_hi;  // pixels whose centre may see it (inclusive)
+  float au, av, bu, bv, width_px;
+  bool covers(int u, int v) const {
+    if (u < u_lo || u > u_hi || v < v_lo || v > v_hi) return false;
+    const float pu = static_cast<float>(u) + 0.5f - au, pv = static_cast<float>(v) + 0.5f - av;
+    const float du = bu - au, dv = bv - av;
+    const float len2 = du * du + dv * dv;
+    const float s = len2 > 0 ? std::clamp((pu * du + pv * dv) / len2, 0.0f, 1.0f) : 0.0f;
+    const float eu = pu - s * du, ev = pv - s * dv;
+    return eu * eu + ev * ev <= width_px * width_px;
+  }
+};
+
+struct TileGrid {
+  int tile_px = 16, nx = 0, ny = 0;
+  std::vector<std::vector<Candidate>> tiles;  // row-major, each sorted by lower_bound_m
+  const std::vector<Candidate>& at(int tx, int ty) const {
+    return tiles[static_cast<std::size_t>(ty * nx + tx)];
+  }
+};
+
+// The primitives (crowns too unless skip_crowns) within range_m that a pinhole camera at
+// T_world_camera may see, in the tiles their image may cover.
+TileGrid cull_into_tiles(const world::Forest& forest, const core::PinholeIntrinsics& K,
+                         const core::Pose& T_world_camera, double range_m, bool skip_crowns,
+                         int tile_px);
+
+}  // namespace thicket::render::detail
