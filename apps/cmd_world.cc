@@ -15,6 +15,8 @@ void say(const Common& c, const std::string& line) {
   if (!c.quiet) std::cerr << line << "\n";
 }
 
+constexpr double kMaxAreaM2 = 4e7;
+
 std::pair<double, double> parse_extent(const std::string& text) {
   const auto x = text.find('x');
   try {
@@ -22,9 +24,15 @@ std::pair<double, double> parse_extent(const std::string& text) {
       std::size_t a = 0, b = 0;
       const double w = std::stod(text.substr(0, x), &a);
       const double h = std::stod(text.substr(x + 1), &b);
-      if (a == x && b == text.size() - x - 1 && w > 0 && h > 0) return {w, h};
+      if (a == x && b == text.size() - x - 1 && w > 0 && h > 0) {
+        if (w * h > kMaxAreaM2) {
+          throw core::InputError("--extent " + text + ": at most 40 km^2 (" + std::to_string(kMaxAreaM2) + " m^2)");
+        }
+        return {w, h};
+      }
     }
-  } catch (const std::exception&) {
+  } catch (const std::invalid_argument&) {
+  } catch (const std::out_of_range&) {
   }
   throw core::InputError("--extent " + text + ": expected WxH in metres, both positive (e.g. 200x100)");
 }
@@ -41,11 +49,8 @@ void write_world(const Common& c, const world::WorldSpec& spec, const std::strin
 
 }  // namespace
 
-void cmd_world_generate(const Settings& s, const Common& c, double density,
-                        const std::string& extent) {
-  auto opts = s.generator;
-  if (density > 0) opts.density_per_m2 = density;
-  if (density < 0 || density > 1) throw core::InputError("--density must be in (0, 1] trees per m^2");
+void cmd_world_generate(const Settings& s, const Common& c, const std::string& extent) {
+  const auto& opts = s.generator;
   const auto [w, h] = parse_extent(extent);
   world::WorldSpec spec;
   spec.seed = c.seed;

@@ -24,7 +24,7 @@ struct WorldArgs {
 
 void say(const Common& c, const std::string& line);
 
-void cmd_world_generate(const Settings& s, const Common& c, double density, const std::string& extent);
+void cmd_world_generate(const Settings& s, const Common& c, const std::string& extent);
 void cmd_world_import(const Settings& s, const Common& c, const std::string& stem_map);
 void cmd_world_show(const Settings& s, const Common& c, const WorldArgs& w, double px_per_m);
 void cmd_render(const Settings& s, const Common& c, const WorldArgs& w, const std::string& camera,

@@ -31,8 +31,7 @@ int main(int argc, char** argv) {
 
   auto* world_cmd = app.add_subcommand("world", "Forests: generate, import a stem map, show");
   world_cmd->require_subcommand(1);
-  double density = 0;
-  std::string extent = "100x100", stem_map;
+  std::string density, extent = "100x100", stem_map;
   auto* generate = world_cmd->add_subcommand("generate", "Generate a forest into a world file");
   generate->add_option("--density", density, "Trees per m^2 (default world.generator.density_per_m2)");
   generate->add_option("--extent", extent, "Area WxH in metres, x in [0, W], y in [-H/2, H/2]")
@@ -74,12 +73,13 @@ int main(int argc, char** argv) {
     app::describe(schema, settings);
     if (!common.config_path.empty()) schema.load_file(common.config_path);
     for (const auto& s : common.sets) schema.set(s);
+    if (!density.empty()) schema.set("world.generator.density_per_m2=" + density, "--density");
     schema.validate();
 
     if (dump->parsed()) {
       std::cout << app::dump_config(schema, section, as_yaml);
     } else if (generate->parsed()) {
-      app::cmd_world_generate(settings, common, density, extent);
+      app::cmd_world_generate(settings, common, extent);
     } else if (import->parsed()) {
       app::cmd_world_import(settings, common, stem_map);
     } else if (show->parsed()) {
@@ -92,6 +92,9 @@ int main(int argc, char** argv) {
   } catch (const core::InputError& e) {
     std::cerr << "thicket: error: " << e.what() << "\n";
     return 2;
+  } catch (const std::exception& e) {
+    std::cerr << "thicket: internal error (please report): " << e.what() << "\n";
+    return 1;
   }
   return 0;
 }

@@ -2,7 +2,7 @@
 # Every key: value  # description [unit] (rule). Pass with --config FILE.yml.
 world:
   generator:
-    density_per_m2: 0.02777777778  # trees per square metre (1/36 high clutter, 1/144 low) [1/m^2] (> 0, <= 1)
+    density_per_m2: 0.027777777777777776  # trees per square metre (1/36 high clutter, 1/144 low) [1/m^2] (> 0, <= 1)
     min_gap_m: 0.4  # free space kept between two trunks [m] (>= 0)
     thin_share: 0.35  # share of thin trees (>= 0, <= 1)
     thin_dbh_min_m: 0.06  # smallest diameter of a thin tree [m] (>= 0.01)

@@ -7,8 +7,8 @@
 namespace thicket::core {
 
 void describe(ConfigSchema& s, const std::string& p, CameraOptions& o) {
-  s.add(p + ".width_px", &o.width_px, "px", "image width").min(8);
-  s.add(p + ".height_px", &o.height_px, "px", "image height").min(8);
+  s.add(p + ".width_px", &o.width_px, "px", "image width").min(8).max(8192);
+  s.add(p + ".height_px", &o.height_px, "px", "image height").min(8).max(8192);
   s.add(p + ".hfov_deg", &o.hfov_deg, "deg", "horizontal field of view").min(1).max(170);
   s.add(p + ".mount_xyz_m", &o.mount_xyz_m, "m", "camera centre in the body frame (x, y, z)")
       .size(3);

@@ -11,12 +11,20 @@
 namespace thicket::core {
 namespace {
 
+// Shortest decimal that reads back to the same double.
 std::string format_number(double v) {
+  for (int precision = 6; precision < 17; ++precision) {
+    std::ostringstream os;
+    os.precision(precision);
+    os << v;
+    if (std::stod(os.str()) == v) return os.str();
+  }
   std::ostringstream os;
-  os.precision(10);
+  os.precision(17);
   os << v;
   return os.str();
 }
+
 
 std::string where_of(const std::string& source, const YAML::Mark& mark) {
   if (mark.line < 0) return source;
@@ -53,6 +61,12 @@ std::size_t edit_distance(const std::string& a, const std::string& b) {
 }
 
 }  // namespace
+
+std::string yaml_quoted(const std::string& s) {
+  YAML::Emitter e;
+  e << YAML::DoubleQuoted << s;
+  return e.c_str();
+}
 
 ConfigSchema::Entry::Entry(std::string key, Target target, std::string unit,
                            std::string description)
@@ -271,27 +285,32 @@ void ConfigSchema::load_string(const std::string& yaml, const std::string& sourc
   load_node(root, source);
 }
 
-void ConfigSchema::set(const std::string& assignment) {
+void ConfigSchema::set(const std::string& assignment, const std::string& source) {
   auto eq = assignment.find('=');
   if (eq == std::string::npos || eq == 0) {
-    throw ConfigError("--set " + assignment + ": expected key.path=value");
+    throw ConfigError(source + " " + assignment + ": expected key.path=value");
   }
   std::string key = assignment.substr(0, eq);
   std::string text = assignment.substr(eq + 1);
   Entry* e = find(key);
-  if (!e) throw ConfigError(key + " (--set): unknown key" + suggest(key));
+  if (!e) throw ConfigError(key + " (" + source + "): unknown key" + suggest(key));
   YAML::Node node;
   try {
     node = YAML::Load(text);
   } catch (const YAML::Exception& ex) {
-    throw ConfigError(key + " (--set): cannot read value '" + text + "': " + ex.msg);
+    throw ConfigError(key + " (" + source + "): cannot read value '" + text + "': " + ex.msg);
   }
   if (node.IsSequence()) {
     std::vector<std::string> items;
-    for (const auto& item : node) items.push_back(item.as<std::string>());
-    e->assign(text, true, items, "--set");
+    for (const auto& item : node) {
+      if (!item.IsScalar()) throw ConfigError(key + " (" + source + "): nested lists");
+      items.push_back(item.as<std::string>());
+    }
+    e->assign(text, true, items, source);
+  } else if (node.IsMap()) {
+    throw ConfigError(key + " (" + source + "): expected a value, got a mapping");
   } else {
-    e->assign(text, false, {}, "--set");
+    e->assign(text, false, {}, source);
   }
 }
 
@@ -344,9 +363,8 @@ std::string ConfigSchema::dump_yaml(const std::string& prefix) const {
       os << std::string(2 * i, ' ') << parts[i] << ":\n";
       open.push_back(parts[i]);
     }
-    const char* quote = e.is_string() ? "\"" : "";
-    os << std::string(2 * (parts.size() - 1), ' ') << parts.back() << ": " << quote
-       << e.value_string() << quote << "  # "
+    os << std::string(2 * (parts.size() - 1), ' ') << parts.back() << ": "
+       << (e.is_string() ? yaml_quoted(e.value_string()) : e.value_string()) << "  # "
        << e.description();
     if (!e.unit().empty()) os << " [" << e.unit() << "]";
     if (!e.rule_string().empty()) os << " (" << e.rule_string() << ")";

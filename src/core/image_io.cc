@@ -54,7 +54,13 @@ cv::Mat read_pfm(const std::string& path) {
 
 void write_image(const std::string& path, const cv::Mat& image, const std::string& ext) {
   std::vector<uchar> bytes;
-  if (!cv::imencode(ext, image, bytes)) throw InputError(path + ": cannot encode image");
+  bool encoded = false;
+  try {
+    encoded = cv::imencode(ext, image, bytes);
+  } catch (const cv::Exception&) {
+    encoded = false;
+  }
+  if (!encoded) throw InputError(path + ": cannot encode an image as '" + ext + "' (use .png)");
   std::ofstream out(path, std::ios::binary);
   out.write(reinterpret_cast<const char*>(bytes.data()), static_cast<std::streamsize>(bytes.size()));
   if (!out) throw InputError(path + ": write failed");

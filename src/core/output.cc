@@ -30,12 +30,20 @@ std::filesystem::path StagedOutput::stage(const std::string& name) {
 }
 
 void StagedOutput::commit() {
+  // Check every target first, so that a bad one leaves all of them untouched.
   for (const auto& [tmp, final_path] : staged_) {
     if (!std::filesystem::exists(tmp)) {
       throw InputError(final_path.string() + ": was staged but never written");
     }
+    if (std::filesystem::is_directory(final_path)) {
+      throw InputError(final_path.string() + ": is a folder; cannot write a file there");
+    }
   }
-  for (const auto& [tmp, final_path] : staged_) std::filesystem::rename(tmp, final_path);
+  for (const auto& [tmp, final_path] : staged_) {
+    std::error_code ec;
+    std::filesystem::rename(tmp, final_path, ec);
+    if (ec) throw InputError(final_path.string() + ": cannot write (" + ec.message() + ")");
+  }
   staged_.clear();
 }
 

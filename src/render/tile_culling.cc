@@ -94,12 +94,12 @@ TileGrid cull_into_tiles(const world::Forest& forest, const core::PinholeIntrins
       const double lb = std::max(0.0, (a + s * ab).norm() - r);
       if (lb > range) continue;
       // Clip the axis to z >= near + r. The part cut off has surface points only up to
-      // z_cut = (its highest axis z) + r; it is unseen when z_cut <= near or when even its
+      // z_cut = (its highest axis z) + r; it is unseen when z_cut <= 0 or when even its
       // nearest point to the optical axis projects outside the image from there.
       const double zc = kNear + r;
       if (std::min(a.z(), b.z()) < zc) {
-        const bool a_cut = a.z() < zc;
-        const Vec3 lo_end = a_cut ? a : b, hi_end = a_cut ? b : a;
+        const bool a_low = a.z() <= b.z();
+        const Vec3 lo_end = a_low ? a : b, hi_end = a_low ? b : a;
         const Vec3 cut = hi_end.z() > zc ? lo_end + (hi_end - lo_end) * ((zc - lo_end.z()) / (hi_end.z() - lo_end.z()))
                                          : hi_end;
         const core::Vec2 p0 = lo_end.head<2>(), p1 = cut.head<2>();
@@ -107,13 +107,13 @@ TileGrid cull_into_tiles(const world::Forest& forest, const core::PinholeIntrins
         const double s2 = l > 0 ? std::clamp(-p0.dot(p1 - p0) / l, 0.0, 1.0) : 0.0;
         const double lateral = (p0 + s2 * (p1 - p0)).norm() - r;
         const double z_cut = cut.z() + r;
-        const bool cut_unseen = z_cut <= kNear || (lateral > 0 && lateral > max_dir_tan * z_cut);
+        const bool cut_unseen = z_cut <= 0 || (lateral > 0 && lateral > max_dir_tan * z_cut);
         if (!cut_unseen) {
           add_bbox(k, static_cast<float>(lb), -full, full, -full, full, Hull{});
           continue;
         }
         if (hi_end.z() <= zc) continue;  // nothing of it in view
-        (a_cut ? a : b) = cut;
+        (a_low ? a : b) = cut;
       }
       double u0 = full, u1 = -full, v0 = full, v1 = -full;
       double cu[2], cv_[2], half[2];

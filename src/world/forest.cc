@@ -102,7 +102,7 @@ Forest::Forest(std::vector<Tree> trees, Ground ground, double cell_m)
   for (std::uint32_t i = 0; i < primitives_.size(); ++i) {
     for_cells(bb[i], [&](std::size_t c) {
       cell_items_[cells_[c].end++] = i;
-      cells_[c].z_max = std::max(cells_[c].z_max, static_cast<float>(primitives_[i].z_max_m));
+      cells_[c].z_max = std::max(cells_[c].z_max, primitives_[i].z_max_m);
     });
   }
 }

@@ -21,6 +21,8 @@ Ground::Ground(const GroundOptions& opts, std::uint64_t seed) : opts_(opts), see
   phase_x_ = 2 * core::kPi * core::hash_to_unit(core::hash_cell(seed, 1, 0));
   phase_y_ = 2 * core::kPi * core::hash_to_unit(core::hash_cell(seed, 2, 0));
   phase_d_ = 2 * core::kPi * core::hash_to_unit(core::hash_cell(seed, 3, 0));
+  // |grad h| <= A k |(2/3 + 0.2, 0.8 * 2/3 + 0.2)| from the derivatives in normal().
+  max_slope_ = opts_.undulation_m * k_ * std::hypot(2.0 / 3.0 + 0.2, 0.8 * 2.0 / 3.0 + 0.2);
 }
 
 // h = A * (2/3 sin(kx + a) cos(0.8 ky + b) + 1/3 sin(0.6 k (x + y) + c)), |h| <= A.
@@ -50,7 +52,9 @@ std::optional<SurfaceHit> Ground::intersect(const Ray& ray, double t_max) const 
     if (t >= t_max) return std::nullopt;
     return SurfaceHit{t, Vec3::UnitZ()};
   }
-  // March through the band |z| <= A where the surface can be, then refine by bisection.
+  // March through the band |z| <= A where the surface can be. f(t) = height above the
+  // surface changes at most L per metre along the ray, so a step of f / L cannot cross it
+  // (Hart, "Sphere tracing", The Visual Computer 1996); the crossing is then bisected.
   const double a = opts_.undulation_m;
   auto f = [&](double t) {
     const Vec3 p = o + t * d;
@@ -65,24 +69,24 @@ std::optional<SurfaceHit> Ground::intersect(const Ray& ray, double t_max) const 
   } else if (std::abs(o.z()) > a) {
     return std::nullopt;
   }
+  t1 = std::min(t1, kMaxMarchM);
   if (t0 >= t1) return std::nullopt;
-  const double step = opts_.wavelength_m / 40;
-  double prev_t = t0;
-  for (double t = t0 + step;; t += step) {
-    t = std::min(t, t1);
-    const double ft = f(t);
-    if (ft <= 0) {
-      double lo = prev_t, hi = t;
-      for (int i = 0; i < 40; ++i) {
-        const double mid = 0.5 * (lo + hi);
-        (f(mid) > 0 ? lo : hi) = mid;
-      }
-      const Vec3 p = o + hi * d;
-      return SurfaceHit{hi, normal(p.x(), p.y())};
-    }
-    prev_t = t;
+  const double lipschitz = std::abs(d.z()) + max_slope_ * std::hypot(d.x(), d.y());
+  double prev = t0, t = t0, ft = f(t0);
+  for (int i = 0; i < kMaxSteps && ft > 0; ++i) {
     if (t >= t1) return std::nullopt;
+    prev = t;
+    t = std::min(t1, t + std::max(ft / lipschitz, kMinStepM));
+    ft = f(t);
   }
+  if (ft > 0) return std::nullopt;  // gave up: a ray skimming the surface for kilometres
+  double lo = prev, hi = t;
+  for (int i = 0; i < 50; ++i) {
+    const double mid = 0.5 * (lo + hi);
+    (f(mid) > 0 ? lo : hi) = mid;
+  }
+  const Vec3 p = o + hi * d;
+  return SurfaceHit{hi, normal(p.x(), p.y())};
 }
 
 }  // namespace thicket::world

@@ -41,6 +41,7 @@ std::vector<Stem> parse_stem_map(const std::string& text, const std::string& sou
   };
   while (std::getline(in, line)) {
     ++line_no;
+    if (line_no == 1 && line.rfind("\xEF\xBB\xBF", 0) == 0) line.erase(0, 3);  // UTF-8 BOM
     const std::string t = trim(line);
     if (t.empty() || t[0] == '#') continue;
     auto fields = split(t);
@@ -74,6 +75,7 @@ std::vector<Stem> parse_stem_map(const std::string& text, const std::string& sou
       if (used != f.size() || used == 0 || !std::isfinite(v)) {
         fail(std::string("column '") + name + "' is not a number: '" + f + "'");
       }
+      if (std::abs(v) > 1e7) fail(std::string("column '") + name + "' is out of range: " + f);
       return v;
     };
     Stem s;

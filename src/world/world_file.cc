@@ -3,6 +3,7 @@
 #include <yaml-cpp/yaml.h>
 
 #include <algorithm>
+#include <cmath>
 #include <fstream>
 #include <iomanip>
 #include <set>
@@ -14,6 +15,7 @@ namespace thicket::world {
 namespace {
 
 constexpr int kFormatVersion = 1;
+constexpr double kMaxCoordinateM = 1e7, kMaxDbhM = 10, kMaxHeightM = 200;
 
 std::string at(const std::string& path, const YAML::Node& n) {
   return path + ":" + std::to_string(n.Mark().line + 1);
@@ -52,7 +54,7 @@ void write_world_file(const std::string& path, const WorldSpec& spec) {
          "# (seed, id). Stems are [id, x_m, y_m, dbh_m, height_m].\n";
   out << "format: " << kFormatVersion << "\n";
   out << "seed: " << spec.seed << "\n";
-  out << "source: \"" << spec.source << "\"\n";
+  out << "source: " << core::yaml_quoted(spec.source) << "\n";
   out << std::setprecision(10);
   out << "extent_m: [" << spec.extent.min_x << ", " << spec.extent.min_y << ", "
       << spec.extent.max_x << ", " << spec.extent.max_y << "]\n";
@@ -109,8 +111,15 @@ WorldSpec read_world_file(const std::string& path) {
       stem.xy_m = Vec2(s[1].as<double>(), s[2].as<double>());
       stem.dbh_m = s[3].as<double>();
       stem.height_m = s[4].as<double>();
-      if (stem.dbh_m <= 0) throw core::InputError(at(path, s) + ": dbh_m must be positive");
-      if (stem.height_m < 0) throw core::InputError(at(path, s) + ": height_m must be >= 0");
+      if (!(std::abs(stem.xy_m.x()) <= kMaxCoordinateM && std::abs(stem.xy_m.y()) <= kMaxCoordinateM)) {
+        throw core::InputError(at(path, s) + ": x_m and y_m must be finite and within 1e7 m");
+      }
+      if (!(stem.dbh_m > 0 && stem.dbh_m <= kMaxDbhM)) {
+        throw core::InputError(at(path, s) + ": dbh_m must be positive and at most 10 m");
+      }
+      if (!(stem.height_m >= 0 && stem.height_m <= kMaxHeightM)) {
+        throw core::InputError(at(path, s) + ": height_m must be in [0, 200] m");
+      }
       if (!ids.insert(stem.id).second) {
         throw core::InputError(at(path, s) + ": stem id " + std::to_string(stem.id) + " repeats");
       }

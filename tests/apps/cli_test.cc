@@ -169,6 +169,30 @@ TEST(Cli, BadInputExitsTwoAndWritesNothing) {
   EXPECT_EQ(r.code, 2);
   EXPECT_NE(r.output.find("expected WxH"), std::string::npos);
   EXPECT_EQ(run("render --stem-map " + good + " --camera side").code, 2);
+
+  // Review cases: each is bad input, exit 2 with a message, never an abort.
+  r = run("--set 'render.front_camera.mount_xyz_m=[[1],2,3]' config dump");
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.output.find("nested lists"), std::string::npos) << r.output;
+  r = run("world generate --density 1 --extent 10x10 --out " + (dir / "dense.yml").string());
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.output.find("world.generator.density_per_m2 (--density): is too high"), std::string::npos) << r.output;
+  r = run("world generate --extent 100000x100000 --out " + (dir / "huge.yml").string());
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.output.find("at most 40 km^2"), std::string::npos) << r.output;
+  r = run("world show --stem-map " + good + " --out " + (dir / "o.xyz").string());
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.output.find("cannot encode an image as '.xyz'"), std::string::npos) << r.output;
+  // A folder where a file should go: nothing is renamed into place, nothing is left over.
+  const fs::path blocked = dir / "blocked";
+  fs::create_directories(blocked / "depth.png");
+  r = run("render --stem-map " + good + " --out " + blocked.string());
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.output.find("is a folder"), std::string::npos) << r.output;
+  EXPECT_FALSE(fs::exists(blocked / "rgb.png"));
+  int leftovers = 0;
+  for (const auto& e : fs::directory_iterator(blocked)) leftovers += e.path().filename() != "depth.png";
+  EXPECT_EQ(leftovers, 0);
 }
 
 TEST(Cli, ImportsTheLongleafPlot) {

@@ -112,23 +112,33 @@ TEST_F(Fixture, SetParsesValuesAndRejectsBadAssignments) {
   EXPECT_NE(error_of([&] { s.set("c.x=1"); }).find("c.x (--set): unknown key"), std::string::npos);
 }
 
+TEST_F(Fixture, NestedListsAndMappingsAreConfigErrors) {
+  EXPECT_NE(error_of([&] { s.set("b.xyz_m=[[1], 2, 3]"); }).find("nested lists"), std::string::npos);
+  EXPECT_NE(error_of([&] { s.set("a.radius_m={x: 1}"); }).find("got a mapping"), std::string::npos);
+  EXPECT_NE(error_of([&] { s.set("a.radius_m=-2", "--radius"); }).find("a.radius_m = -2 (--radius)"),
+            std::string::npos);
+}
+
 TEST_F(Fixture, DumpYamlReloadsToTheSameValues) {
   s.set("a.radius_m=0.125");
   s.set("b.mode=slow");
   s.set("b.xyz_m=[7, 8, 9]");
+  o.lo_m = 1.0 / 36;  // not a short decimal
+  o.mode = "fast";
   const std::string yaml = s.dump_yaml();
   Opts fresh;
   ConfigSchema t;
   t.add("a.radius_m", &fresh.radius_m, "m", "");
   t.add("a.count", &fresh.count, "", "");
   t.add("a.enabled", &fresh.enabled, "", "");
-  t.add("b.mode", &fresh.mode, "", "");
+  t.add("b.mode", &fresh.mode, "", "");  // written quoted
   t.add("b.xyz_m", &fresh.xyz_m, "m", "");
   t.add("b.lo_m", &fresh.lo_m, "m", "");
   t.add("b.hi_m", &fresh.hi_m, "m", "");
   t.load_string(yaml, "dump");
   EXPECT_DOUBLE_EQ(fresh.radius_m, 0.125);
-  EXPECT_EQ(fresh.mode, "slow");
+  EXPECT_EQ(fresh.lo_m, 1.0 / 36);  // exactly
+  EXPECT_EQ(fresh.mode, "fast");
   EXPECT_EQ(fresh.xyz_m, (std::vector<double>{7, 8, 9}));
   EXPECT_NE(yaml.find("# a radius [m] (> 0)"), std::string::npos) << yaml;
 }

@@ -80,6 +80,27 @@ TEST(Renderer, FrontDepthAndClassesEqualTheRayCast) {
   }
 }
 
+world::Forest one_branch(const core::Vec3& a, const core::Vec3& b, double r) {
+  world::Tree t;
+  t.stem.id = 5;
+  t.stem.xy_m = Vec2(30, 30);
+  t.trunk = world::Cylinder{core::Vec3(30, 30, -0.3), core::Vec3(30, 30, 10), 0.2};
+  t.branches.push_back(world::Cylinder{a, b, r});
+  return world::Forest({t}, world::Ground{});
+}
+
+TEST(Renderer, BranchesAtTheLensAreNotCulled) {
+  const core::PinholeCamera cam{core::CameraOptions{}};
+  const Renderer r{RenderOptions{}};
+  const Pose T = core::pose_from_xyz_ypr({0, 0, 1.5}, 0, 0, 0) * cam.T_body_camera();
+  const core::Vec3 c = T.translation();
+  // Both ends below the near plane, the first end the higher one (review case).
+  expect_matches_ray_cast(one_branch(c + core::Vec3(0.039, 0, -0.045), c + core::Vec3(-0.3, 0, -0.045), 0.03), r,
+                          cam, T);
+  // A 3 mm branch across the view whose surface is 3 mm ahead of the lens.
+  expect_matches_ray_cast(one_branch(c + core::Vec3(0.006, -1, 0), c + core::Vec3(0.006, 1, 0), 0.003), r, cam, T);
+}
+
 TEST(Renderer, UndulatingGroundAndSteepPitchEqualTheRayCast) {
   const auto forest = test_forest(3, 0.4);
   const core::PinholeCamera cam{core::CameraOptions{}};

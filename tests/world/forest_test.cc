@@ -72,6 +72,21 @@ TEST(Forest, NearestAndSphereCollisionEqualBruteForce) {
   EXPECT_GT(collisions, 20);
 }
 
+TEST(Forest, CellHeightsDoNotRoundBelowThePrimitive) {
+  // A sphere whose top is not a float: the cell must not be skipped (review case).
+  Tree t;
+  t.stem.id = 1;
+  t.trunk = Cylinder{Vec3(40, 40, -0.3), Vec3(40, 40, 5), 0.2};
+  t.foliage.push_back({Sphere{Vec3(3, 0, 18.652704568782354), 1.1291469400563585}, true});
+  const Forest f({t}, Ground{});
+  const core::Ray ray{Vec3(-10, 0, 19.781851308838714), Vec3(1, 0, 0)};
+  const auto brute = f.ray_cast_brute(ray, 60);
+  ASSERT_TRUE(brute);
+  const auto indexed = f.ray_cast(ray, 60);
+  ASSERT_TRUE(indexed);
+  EXPECT_DOUBLE_EQ(indexed->distance_m, brute->distance_m);
+}
+
 TEST(Forest, KnownTrunkAnswersAnalytically) {
   Tree t;
   t.stem.id = 42;

@@ -104,5 +104,49 @@ TEST(Ground, UndulatingHitsLieOnTheSurface) {
   EXPECT_GT(hits, 150);
 }
 
+TEST(Ground, GrazingRaysFindTheFirstCrossing) {
+  GroundOptions o;
+  o.undulation_m = 1.5;
+  o.wavelength_m = 30;
+  const Ground g(o, 0);
+  core::Rng rng(3);
+  std::uniform_real_distribution<double> pos(-100, 100), az(-3.14, 3.14), el(-0.03, 0.0);
+  int hits = 0;
+  for (int i = 0; i < 300; ++i) {
+    const Vec3 origin(pos(rng), pos(rng), 1.8);
+    if (origin.z() <= g.height(origin.x(), origin.y())) continue;
+    const double a = az(rng), e = el(rng);
+    const Vec3 d(std::cos(a) * std::cos(e), std::sin(a) * std::cos(e), std::sin(e));
+    // Reference: a 1 cm march.
+    double reference = -1;
+    for (double t = 0; t < 150; t += 0.01) {
+      const Vec3 p = origin + t * d;
+      if (p.z() <= g.height(p.x(), p.y())) {
+        reference = t;
+        break;
+      }
+    }
+    const auto hit = g.intersect(core::Ray{origin, d}, 150);
+    ASSERT_EQ(hit.has_value(), reference >= 0) << i;
+    if (hit) {
+      ++hits;
+      EXPECT_NEAR(hit->t, reference, 0.011) << i;
+    }
+  }
+  EXPECT_GT(hits, 50);
+}
+
+TEST(Ground, LevelRayWithoutLimitTerminates) {
+  // Review case: a level ray just under the band's top, with t_max = inf, that never meets
+  // the surface used to march for ever; now the march ends (the test would time out).
+  GroundOptions o;
+  o.undulation_m = 0.5;
+  const Ground g(o, 0);
+  double highest = -1;  // along this line, over the first 2 km
+  for (double x = 0; x < 2000; x += 0.05) highest = std::max(highest, g.height(x, 0));
+  ASSERT_LT(highest, 0.499);
+  EXPECT_FALSE(g.intersect(core::Ray{Vec3(0, 0, 0.499), Vec3(1, 0, 0)}, INFINITY).has_value());
+}
+
 }  // namespace
 }  // namespace thicket::world

@@ -53,6 +53,8 @@ TEST(StemMap, EachErrorNamesTheLineAndWhat) {
   EXPECT_EQ(error_of("x_m,y_m,dbh_m\n1,2,0.3\n# x\n1.000,2.00,0.4\n"),
             "plot.csv:4: two trees at one position (1.000, 2.00): also on line 2");
   EXPECT_NE(error_of("# only a comment\n").find("no header"), std::string::npos);
+  EXPECT_EQ(error_of("x_m,y_m,dbh_m\n1e300,2,0.3\n"), "plot.csv:2: column 'x_m' is out of range: 1e300");
+  EXPECT_EQ(parse_stem_map("\xEF\xBB\xBFx_m,y_m,dbh_m\n1,2,0.3\n", "bom.csv").size(), 1u);
   EXPECT_THROW(read_stem_map("/nonexistent/plot.csv"), core::InputError);
 }
 

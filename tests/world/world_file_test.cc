@@ -48,6 +48,14 @@ TEST(WorldFile, RoundTripRegrowsTheSameForest) {
   expect_same_forest(build_forest(spec), build_forest(back));
 }
 
+TEST(WorldFile, QuotesAndBackslashesInTheSourceSurvive) {
+  WorldSpec spec = sample_spec();
+  spec.source = "stem map C:\\plots\\\"north\".csv";
+  const auto path = (fs::temp_directory_path() / "thicket_world_quote.yml").string();
+  write_world_file(path, spec);
+  EXPECT_EQ(read_world_file(path).source, spec.source);
+}
+
 TEST(WorldFile, GivenHeightsGrowTheSameTrees) {
   WorldSpec spec = sample_spec();
   const Forest grown = build_forest(spec);
@@ -74,6 +82,12 @@ TEST(WorldFile, BadFilesNameTheLine) {
   EXPECT_NE(error_of("format: 1\nground:\n  wobble_m: 1\nstems: []\n").find("ground.wobble_m"),
             std::string::npos);
   EXPECT_NE(error_of("format: 2\nstems: []\n").find("format must be 1"), std::string::npos);
+  EXPECT_NE(error_of("format: 1\nstems:\n  - [1, 1e300, 0, 0.3, 0]\n").find(":3: x_m and y_m must be finite"),
+            std::string::npos);
+  EXPECT_NE(error_of("format: 1\nstems:\n  - [1, 0, 0, .nan, 0]\n").find("dbh_m must be positive"),
+            std::string::npos);
+  EXPECT_NE(error_of("format: 1\nstems:\n  - [1, 0, 0, 0.3, .inf]\n").find("height_m must be in"),
+            std::string::npos);
   EXPECT_NE(error_of("format: 1\nstems:\n  - [1, 0, 0, 0.3, 0]\n  - [1, 5, 0, 0.3, 0]\n").find("repeats"),
             std::string::npos);
 }

@@ -17,6 +17,9 @@ class Node;
 
 namespace thicket::core {
 
+// A string as a double-quoted YAML scalar (quotes and backslashes escaped).
+std::string yaml_quoted(const std::string& s);
+
 class ConfigSchema {
  public:
   using Target = std::variant<double*, int*, bool*, std::string*, std::vector<double>*>;
@@ -67,7 +70,8 @@ class ConfigSchema {
   // As load_file, from a parsed (sub)tree whose leaves are keys relative to the schema.
   void load_node(const YAML::Node& root, const std::string& source);
   // "a.b.c=value": value is read as a YAML scalar or flow sequence ("[1, 2]").
-  void set(const std::string& assignment);
+  // `source` names where it came from in messages.
+  void set(const std::string& assignment, const std::string& source = "--set");
   // Every rule; throws ConfigError for the first that is broken.
   void validate() const;
 

@@ -95,7 +95,7 @@ class Forest {
  private:
   struct Cell {
     std::uint32_t begin = 0, end = 0;  // range in cell_items_
-    float z_max = -1e30f;
+    double z_max = -1e300;
   };
   const Cell* cell(long ix, long iy) const;
   RayHit make_hit(const Ray& ray, double t, const Vec3& normal, std::int32_t prim) const;

@@ -26,8 +26,11 @@ class Ground {
 
   double height(double x, double y) const;
   Vec3 normal(double x, double y) const;
-  // First crossing of the ray down through the ground within (0, t_max).
+  // First crossing of the ray down through the ground within (0, t_max). Undulating ground
+  // is marched (no further than kMaxMarchM); a crossing shallower than kMinStepM times the
+  // slope bound may be missed.
   std::optional<SurfaceHit> intersect(const Ray& ray, double t_max) const;
+  static constexpr double kMaxMarchM = 1e5;  // undulating ground is marched no further
   bool flat() const { return opts_.undulation_m == 0.0; }
   const GroundOptions& options() const { return opts_; }
   std::uint64_t seed() const { return seed_; }
@@ -35,7 +38,9 @@ class Ground {
  private:
   GroundOptions opts_;
   std::uint64_t seed_;
-  double k_ = 0, phase_x_ = 0, phase_y_ = 0, phase_d_ = 0;
+  static constexpr double kMinStepM = 1e-3;
+  static constexpr int kMaxSteps = 1000000;
+  double k_ = 0, phase_x_ = 0, phase_y_ = 0, phase_d_ = 0, max_slope_ = 0;
 };
 
 }  // namespace thicket::world
