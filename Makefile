@@ -29,7 +29,7 @@ test: build
 
 bench: build
 	@cmake --build $(BUILD) -j$(JOBS) --target thicket-bench
-	$(BUILD)/bench/thicket-bench --benchmark_out=$(BUILD)/bench/results.json --benchmark_out_format=json
+	$(BUILD)/bench/thicket-bench --benchmark_min_time=2 --benchmark_out=$(BUILD)/bench/results.json --benchmark_out_format=json
 
 clean:
 	rm -rf $(BUILD)

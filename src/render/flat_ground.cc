@@ -73,7 +73,8 @@ bool FlatGround::pixel(const Row& r, int u, cv::Vec3b* bgr, float* depth, uchar*
 }
 
 bool FlatGround::pixel(int u, int v, cv::Vec3b* bgr, float* depth, uchar* cls) {
-  return pixel(row(v), u, bgr - u, depth - u, cls - u);
+  if (v != row_v_) row_ = row(v), row_v_ = v;
+  return pixel(row_, u, bgr - u, depth - u, cls - u);
 }
 
 void FlatGround::run(int v, int u0, int u1, cv::Vec3b* bgr, float* depth, uchar* cls,

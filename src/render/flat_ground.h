@@ -45,6 +45,8 @@ class FlatGround {
   float light_[3], haze_rgb_[3];  // BGR
   Vec3 light_rgb_;
   GroundTexture::Sampler sampler_;  // levels of the last footprint
+  int row_v_ = -1;                  // the row last set up, for single pixels
+  Row row_{};
 };
 
 }  // namespace thicket::render::detail

@@ -106,7 +106,7 @@ Frame Renderer::render(const world::Forest& forest, const core::PinholeCamera& c
     }
     for (const detail::Candidate& c : list) {
       if (c.lower_bound_m >= t_best) break;
-      if (!c.covers(u, v)) continue;
+      if (!c.in_box(u, v)) continue;
       if (auto hit = world::intersect(ray, prims[c.prim], 0.0, t_best)) {
         t_best = hit->t, best = static_cast<int>(c.prim), normal = hit->normal;
       }

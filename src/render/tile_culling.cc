@@ -61,11 +61,13 @@ TileGrid cull_into_tiles(const world::Forest& forest, const core::PinholeIntrins
     const auto hi_u = static_cast<std::int16_t>(std::floor(std::min(u1, W - 0.5)));
     const auto lo_v = static_cast<std::int16_t>(std::floor(std::max(v0, 0.0)));
     const auto hi_v = static_cast<std::int16_t>(std::floor(std::min(v1, H - 0.5)));
+    const auto du = static_cast<float>(hull.bu - hull.au), dv = static_cast<float>(hull.bv - hull.av);
+    const float len2 = du * du + dv * dv;
     for (int ty = lo_v / T; ty <= hi_v / T; ++ty) {
       for (int tx = lo_u / T; tx <= hi_u / T; ++tx) {
         tiles[static_cast<std::size_t>(ty * ntx + tx)].push_back(
             {idx, lb, lo_u, hi_u, lo_v, hi_v, static_cast<float>(hull.au), static_cast<float>(hull.av),
-             static_cast<float>(hull.bu), static_cast<float>(hull.bv), static_cast<float>(hull.width)});
+             du, dv, len2 > 0 ? 1.0f / len2 : 0.0f, static_cast<float>(hull.width * hull.width)});
       }
     }
   };

@@ -18,15 +18,15 @@ struct Candidate {
   std::uint32_t prim;
   float lower_bound_m;                  // no point of the primitive is nearer the camera
   std::int16_t u_lo, u_hi, v_lo, v_hi;  // pixels whose centre may see it (inclusive)
-  float au, av, bu, bv, width_px;
+  float au, av, du, dv, inv_len2, width2_px2;  // segment a + s (du, dv), s in [0, 1]; width^2
+  bool in_box(int u, int v) const { return u >= u_lo && u <= u_hi && v >= v_lo && v <= v_hi; }
+  // Tighter than in_box: within the width of the segment.
   bool covers(int u, int v) const {
-    if (u < u_lo || u > u_hi || v < v_lo || v > v_hi) return false;
+    if (!in_box(u, v)) return false;
     const float pu = static_cast<float>(u) + 0.5f - au, pv = static_cast<float>(v) + 0.5f - av;
-    const float du = bu - au, dv = bv - av;
-    const float len2 = du * du + dv * dv;
-    const float s = len2 > 0 ? std::clamp((pu * du + pv * dv) / len2, 0.0f, 1.0f) : 0.0f;
+    const float s = std::clamp((pu * du + pv * dv) * inv_len2, 0.0f, 1.0f);
     const float eu = pu - s * du, ev = pv - s * dv;
-    return eu * eu + ev * ev <= width_px * width_px;
+    return eu * eu + ev * ev <= width2_px2;
   }
 };
 
