@@ -2,6 +2,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
+#include <cstring>
 #include <opencv2/core/hal/intrin.hpp>
 
 #include "thicket/render/renderer.h"
@@ -90,8 +92,6 @@ void FlatGround::run(int v, int u0, int u1, cv::Vec3b* bgr, float* depth, uchar*
   const v_float32x4 v_near = cv::v_setall_f32(haze_.near_limit()), v_k = cv::v_setall_f32(inv_fx_oz_);
   const v_float32x4 v_rx = cv::v_setall_f32(r.rx), v_sx = cv::v_setall_f32(sx_), v_ox = cv::v_setall_f32(ox_);
   const v_float32x4 v_ry = cv::v_setall_f32(r.ry), v_sy = cv::v_setall_f32(sy_), v_oy = cv::v_setall_f32(oy_);
-  const v_float32x4 light4(light_[0], light_[1], light_[2], 0.0f);
-  const v_float32x4 haze4(haze_rgb_[0], haze_rgb_[1], haze_rgb_[2], 0.0f);
   const v_float32x4 v255 = cv::v_setall_f32(255.0f), half = cv::v_setall_f32(0.5f);
   const cv::v_int32x4 one_i = cv::v_setall_s32(1);
   for (; u + 4 <= u1; u += 4) {
@@ -127,32 +127,48 @@ void FlatGround::run(int v, int u0, int u1, cv::Vec3b* bgr, float* depth, uchar*
       cv::v_store(r0, iv & my), cv::v_store(r1, (iv + one_i) & my);
     };
     int c0[4], c1[4], r0[4], r1[4], mc0[4], mc1[4], mr0[4], mr1[4];
-    float wu[4], wv[4], mwu[4], mwv[4], zs[4], ts[4];
+    float wu[4], wv[4], mwu[4], mwv[4], zs[4], ts[4], keep[4];
     corners(*sampler_.tex, c0, c1, r0, r1, wu, wv);
     corners(*sampler_.mod, mc0, mc1, mr0, mr1, mwu, mwv);
     cv::v_store(zs, z), cv::v_store(ts, t);
+    for (int k = 0; k < 4; ++k) keep[k] = haze_.keep(ts[k]);
+    // The four pixels side by side in each vector: gather texels, split channels, lerp.
     const cv::Mat& tex = sampler_.tex->image;
     const cv::Mat& mod = sampler_.mod->image;
+    std::uint32_t q00[4], q01[4], q10[4], q11[4];
+    float g00[4], g01[4], g10[4], g11[4];
     for (int k = 0; k < 4; ++k) {
-      // Modulation, then the texel as a vector of B, G, R, A.
+      const uchar* t0 = tex.ptr<uchar>(r0[k]);
+      const uchar* t1 = tex.ptr<uchar>(r1[k]);
+      std::memcpy(&q00[k], t0 + 4 * c0[k], 4), std::memcpy(&q01[k], t0 + 4 * c1[k], 4);
+      std::memcpy(&q10[k], t1 + 4 * c0[k], 4), std::memcpy(&q11[k], t1 + 4 * c1[k], 4);
       const float* m0 = mod.ptr<float>(mr0[k]);
       const float* m1 = mod.ptr<float>(mr1[k]);
-      const float m_top = m0[mc0[k]] + (m0[mc1[k]] - m0[mc0[k]]) * mwu[k];
-      const float m_bottom = m1[mc0[k]] + (m1[mc1[k]] - m1[mc0[k]]) * mwu[k];
-      const float m = m_top + (m_bottom - m_top) * mwv[k];
-      auto texel = [&](int rr, int cc) {
-        return cv::v_cvt_f32(cv::v_reinterpret_as_s32(cv::v_load_expand_q(tex.ptr<uchar>(rr) + 4 * cc)));
+      g00[k] = m0[mc0[k]], g01[k] = m0[mc1[k]], g10[k] = m1[mc0[k]], g11[k] = m1[mc1[k]];
+    }
+    const v_float32x4 fu4 = cv::v_load(wu), fv4 = cv::v_load(wv);
+    const v_float32x4 mfu4 = cv::v_load(mwu), mfv4 = cv::v_load(mwv);
+    const v_float32x4 m00 = cv::v_load(g00), m01 = cv::v_load(g01), m10 = cv::v_load(g10), m11 = cv::v_load(g11);
+    const v_float32x4 m_top = m00 + (m01 - m00) * mfu4, m_bottom = m10 + (m11 - m10) * mfu4;
+    const v_float32x4 m = m_top + (m_bottom - m_top) * mfv4;
+    const cv::v_uint32x4 w00 = cv::v_load(q00), w01 = cv::v_load(q01), w10 = cv::v_load(q10), w11 = cv::v_load(q11);
+    const cv::v_uint32x4 byte = cv::v_setall_u32(0xFF);
+    const v_float32x4 keep4 = cv::v_load(keep), away4 = v_one - keep4;
+    int out[3][4];
+    for (int ch = 0; ch < 3; ++ch) {
+      auto channel = [&](const cv::v_uint32x4& w) {
+        const cv::v_uint32x4 shifted = ch == 0 ? w : (ch == 1 ? (w >> 8) : (w >> 16));
+        return cv::v_cvt_f32(cv::v_reinterpret_as_s32(shifted & byte));
       };
-      const v_float32x4 p00 = texel(r0[k], c0[k]), p01 = texel(r0[k], c1[k]);
-      const v_float32x4 p10 = texel(r1[k], c0[k]), p11 = texel(r1[k], c1[k]);
-      const v_float32x4 fu_k = cv::v_setall_f32(wu[k]), fv_k = cv::v_setall_f32(wv[k]);
-      const v_float32x4 top = p00 + (p01 - p00) * fu_k, bottom = p10 + (p11 - p10) * fu_k;
-      const v_float32x4 albedo = (top + (bottom - top) * fv_k) * cv::v_setall_f32(m);
-      const float keep = haze_.keep(ts[k]);
-      const v_float32x4 keep4 = cv::v_setall_f32(keep), away4 = cv::v_setall_f32(1.0f - keep);
-      float out[4];
-      cv::v_store(out, cv::v_min(v255, v255 * (albedo * light4 * keep4 + haze4 * away4)));
-      bgr[u + k] = cv::Vec3b(static_cast<uchar>(out[0]), static_cast<uchar>(out[1]), static_cast<uchar>(out[2]));
+      const v_float32x4 p00 = channel(w00), p01 = channel(w01), p10 = channel(w10), p11 = channel(w11);
+      const v_float32x4 top = p00 + (p01 - p00) * fu4, bottom = p10 + (p11 - p10) * fu4;
+      const v_float32x4 albedo = (top + (bottom - top) * fv4) * m;
+      const v_float32x4 value = cv::v_min(
+          v255, v255 * (albedo * cv::v_setall_f32(light_[ch]) * keep4 + cv::v_setall_f32(haze_rgb_[ch]) * away4));
+      cv::v_store(out[ch], cv::v_trunc(value));
+    }
+    for (int k = 0; k < 4; ++k) {
+      bgr[u + k] = cv::Vec3b(static_cast<uchar>(out[0][k]), static_cast<uchar>(out[1][k]), static_cast<uchar>(out[2][k]));
       depth[u + k] = zs[k];
       cls[u + k] = static_cast<uchar>(PixelClass::kGround);
     }
