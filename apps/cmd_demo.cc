@@ -38,8 +38,10 @@ void cmd_demo(const Settings& s, const Common& c) {
     const auto f = renderer.render(forest, front, T_world_body * front.T_body_camera());
     core::write_image(out.stage("front_" + preset + ".png").string(), f.bgr);
     if (preset == "summer") {
-      core::write_image(out.stage("front_depth.png").string(), core::colorize_depth(f.depth_m, ropts.max_range_m));
-      core::write_image(out.stage("front_classes.png").string(), render::colorize_classes(f.classes));
+      core::write_image(out.stage("front_depth.png").string(),
+                        core::colorize_depth(f.depth_m, ropts.max_range_m));
+      core::write_image(out.stage("front_classes.png").string(),
+                        render::colorize_classes(f.classes));
       const auto d = renderer.render(forest, down, T_world_body * down.T_body_camera());
       core::write_image(out.stage("down.png").string(), d.bgr);
     }

@@ -24,7 +24,8 @@ core::Pose parse_pose(const std::string& text) {
   }
   if (!ok) v.clear();
   if (v.size() != 6) {
-    throw core::InputError("--pose " + text + ": expected x,y,z,yaw_deg,pitch_deg,roll_deg (6 numbers)");
+    throw core::InputError("--pose " + text +
+                           ": expected x,y,z,yaw_deg,pitch_deg,roll_deg (6 numbers)");
   }
   return core::pose_from_xyz_ypr({v[0], v[1], v[2]}, core::deg_to_rad(v[3]), core::deg_to_rad(v[4]),
                                  core::deg_to_rad(v[5]));
@@ -36,8 +37,10 @@ void stage_frame(core::StagedOutput& out, const render::Frame& f, const std::str
                  double max_depth_m) {
   core::write_image(out.stage(prefix + "rgb.png").string(), f.bgr);
   core::write_pfm(out.stage(prefix + "depth.pfm").string(), f.depth_m);
-  core::write_image(out.stage(prefix + "depth.png").string(), core::colorize_depth(f.depth_m, max_depth_m));
-  core::write_image(out.stage(prefix + "classes.png").string(), render::colorize_classes(f.classes));
+  core::write_image(out.stage(prefix + "depth.png").string(),
+                    core::colorize_depth(f.depth_m, max_depth_m));
+  core::write_image(out.stage(prefix + "classes.png").string(),
+                    render::colorize_classes(f.classes));
 }
 
 }  // namespace

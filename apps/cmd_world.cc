@@ -26,7 +26,8 @@ std::pair<double, double> parse_extent(const std::string& text) {
       const double h = std::stod(text.substr(x + 1), &b);
       if (a == x && b == text.size() - x - 1 && w > 0 && h > 0) {
         if (w * h > kMaxAreaM2) {
-          throw core::InputError("--extent " + text + ": at most 40 km^2 (" + std::to_string(kMaxAreaM2) + " m^2)");
+          throw core::InputError("--extent " + text + ": at most 40 km^2 (" +
+                                 std::to_string(kMaxAreaM2) + " m^2)");
         }
         return {w, h};
       }
@@ -34,7 +35,8 @@ std::pair<double, double> parse_extent(const std::string& text) {
   } catch (const std::invalid_argument&) {
   } catch (const std::out_of_range&) {
   }
-  throw core::InputError("--extent " + text + ": expected WxH in metres, both positive (e.g. 200x100)");
+  throw core::InputError("--extent " + text +
+                         ": expected WxH in metres, both positive (e.g. 200x100)");
 }
 
 namespace {

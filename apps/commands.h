@@ -10,11 +10,11 @@
 namespace thicket::app {
 
 struct Common {
-  std::string config_path;          // --config FILE.yml
-  std::vector<std::string> sets;    // --set key=value
-  std::uint64_t seed = 1;           // --seed N
-  std::string out;                  // --out PATH
-  bool quiet = false;               // --quiet
+  std::string config_path;        // --config FILE.yml
+  std::vector<std::string> sets;  // --set key=value
+  std::uint64_t seed = 1;         // --seed N
+  std::string out;                // --out PATH
+  bool quiet = false;             // --quiet
 };
 
 struct WorldArgs {

@@ -10,13 +10,15 @@ using namespace thicket;
 int main(int argc, char** argv) {
   CLI::App app{
       "thicket: deliberative monocular flight through clutter, after Dey, Shankar, Zeng et al.,\n"
-      "\"Vision and Learning for Deliberative Monocular Cluttered Flight\", on a simulated forest."};
+      "\"Vision and Learning for Deliberative Monocular Cluttered Flight\", on a simulated "
+      "forest."};
   app.require_subcommand(1);
   app.fallthrough();
   app::Common common;
   app.add_option("--config", common.config_path, "YAML configuration (keys: thicket config dump)")
       ->check(CLI::ExistingFile);
-  app.add_option("--set", common.sets, "Override one key, e.g. --set render.max_range_m=40 (repeatable)");
+  app.add_option("--set", common.sets,
+                 "Override one key, e.g. --set render.max_range_m=40 (repeatable)");
   app.add_option("--seed", common.seed, "Seed of every random draw")->capture_default_str();
   app.add_option("--out", common.out, "Output file or folder (written atomically)");
   app.add_flag("--quiet", common.quiet, "Print nothing but errors");
@@ -24,7 +26,8 @@ int main(int argc, char** argv) {
   auto* config = app.add_subcommand("config", "Configuration");
   config->require_subcommand(1);
   bool as_yaml = false;
-  auto* dump = config->add_subcommand("dump", "Print every key with its value, unit and description");
+  auto* dump =
+      config->add_subcommand("dump", "Print every key with its value, unit and description");
   dump->add_flag("--yaml", as_yaml, "As YAML that --config reads back");
   std::string section;
   dump->add_option("--section", section, "Only keys under this section (world, render, sim)");
@@ -33,7 +36,8 @@ int main(int argc, char** argv) {
   world_cmd->require_subcommand(1);
   std::string density, extent = "100x100", stem_map;
   auto* generate = world_cmd->add_subcommand("generate", "Generate a forest into a world file");
-  generate->add_option("--density", density, "Trees per m^2 (default world.generator.density_per_m2)");
+  generate->add_option("--density", density,
+                       "Trees per m^2 (default world.generator.density_per_m2)");
   generate->add_option("--extent", extent, "Area WxH in metres, x in [0, W], y in [-H/2, H/2]")
       ->capture_default_str();
   auto* import = world_cmd->add_subcommand("import", "Import a stem map (CSV) into a world file");
@@ -59,7 +63,8 @@ int main(int argc, char** argv) {
   render_cmd->add_option("--illumination", illumination, "summer, winter, overcast or low-sun");
   render_cmd->add_flag("--stereo", stereo, "Also the right image of the stereo pair (right_*)");
 
-  auto* demo = app.add_subcommand("demo", "The main job on defaults: a forest, its map, camera views");
+  auto* demo =
+      app.add_subcommand("demo", "The main job on defaults: a forest, its map, camera views");
 
   try {
     app.parse(argc, argv);

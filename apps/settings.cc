@@ -44,7 +44,8 @@ const std::vector<std::string>& config_sections() {
 
 namespace thicket::app {
 
-std::string dump_config(const core::ConfigSchema& schema, const std::string& section, bool as_yaml) {
+std::string dump_config(const core::ConfigSchema& schema, const std::string& section,
+                        bool as_yaml) {
   const auto& sections = config_sections();
   if (!section.empty() && std::find(sections.begin(), sections.end(), section) == sections.end()) {
     throw core::InputError("--section " + section + ": expected one of world, render, sim");
@@ -64,7 +65,8 @@ std::string dump_config(const core::ConfigSchema& schema, const std::string& sec
   std::ostringstream os;
   os << "# thicket defaults" << (section.empty() ? "" : " for ") << section
      << ", written by `thicket config dump --yaml" << (section.empty() ? "" : " --section ")
-     << section << "`.\n# Every key: value  # description [unit] (rule). Pass with --config FILE.yml.\n"
+     << section
+     << "`.\n# Every key: value  # description [unit] (rule). Pass with --config FILE.yml.\n"
      << schema.dump_yaml(section);
   return os.str();
 }

@@ -35,8 +35,8 @@ void run(benchmark::State& state, const core::CameraOptions& cam_opts) {
     auto frame = renderer.render(forest, cam, pose_at(i++) * cam.T_body_camera());
     benchmark::DoNotOptimize(frame.bgr.data);
   }
-  state.counters["fps"] = benchmark::Counter(static_cast<double>(state.iterations()),
-                                             benchmark::Counter::kIsRate);
+  state.counters["fps"] =
+      benchmark::Counter(static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
 }
 
 void BM_RenderFront(benchmark::State& state) { run(state, core::CameraOptions{}); }

@@ -44,11 +44,12 @@ PinholeCamera::PinholeCamera(const PinholeIntrinsics& k, const Pose& T_body_came
 PinholeCamera::PinholeCamera(const CameraOptions& o)
     : k_(intrinsics_from_fov(o.width_px, o.height_px, o.hfov_deg)), T_body_camera_() {
   T_body_camera_.setIdentity();
-  T_body_camera_.linear() = rotation_from_ypr(deg_to_rad(o.mount_yaw_deg),
-                                              deg_to_rad(o.mount_pitch_deg),
-                                              deg_to_rad(o.mount_roll_deg)) *
-                            R_body_camera_forward();
-  T_body_camera_.translation() = Vec3(o.mount_xyz_m.at(0), o.mount_xyz_m.at(1), o.mount_xyz_m.at(2));
+  T_body_camera_.linear() =
+      rotation_from_ypr(deg_to_rad(o.mount_yaw_deg), deg_to_rad(o.mount_pitch_deg),
+                        deg_to_rad(o.mount_roll_deg)) *
+      R_body_camera_forward();
+  T_body_camera_.translation() =
+      Vec3(o.mount_xyz_m.at(0), o.mount_xyz_m.at(1), o.mount_xyz_m.at(2));
 }
 
 std::optional<Vec2> PinholeCamera::project(const Vec3& p) const {

@@ -25,7 +25,6 @@ std::string format_number(double v) {
   return os.str();
 }
 
-
 std::string where_of(const std::string& source, const YAML::Mark& mark) {
   if (mark.line < 0) return source;
   return source + ":" + std::to_string(mark.line + 1);
@@ -279,8 +278,8 @@ void ConfigSchema::load_string(const std::string& yaml, const std::string& sourc
   try {
     root = YAML::Load(yaml);
   } catch (const YAML::Exception& e) {
-    throw ConfigError(source + ":" + std::to_string(e.mark.line + 1) + ": not valid YAML: " +
-                      e.msg);
+    throw ConfigError(source + ":" + std::to_string(e.mark.line + 1) +
+                      ": not valid YAML: " + e.msg);
   }
   load_node(root, source);
 }

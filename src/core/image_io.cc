@@ -62,7 +62,8 @@ void write_image(const std::string& path, const cv::Mat& image, const std::strin
   }
   if (!encoded) throw InputError(path + ": cannot encode an image as '" + ext + "' (use .png)");
   std::ofstream out(path, std::ios::binary);
-  out.write(reinterpret_cast<const char*>(bytes.data()), static_cast<std::streamsize>(bytes.size()));
+  out.write(reinterpret_cast<const char*>(bytes.data()),
+            static_cast<std::streamsize>(bytes.size()));
   if (!out) throw InputError(path + ": write failed");
 }
 

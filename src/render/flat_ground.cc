@@ -20,7 +20,8 @@ FlatGround::FlatGround(const GroundTexture& texture, const Haze& haze, const Ill
       step_(R_.col(0) / K.fx_px) {
   const core::Vec3 o = T_world_camera.translation();
   ox_ = static_cast<float>(o.x()), oy_ = static_cast<float>(o.y()), oz_ = static_cast<float>(o.z());
-  sx_ = static_cast<float>(step_.x()), sy_ = static_cast<float>(step_.y()), sz_ = static_cast<float>(step_.z());
+  sx_ = static_cast<float>(step_.x()), sy_ = static_cast<float>(step_.y()),
+  sz_ = static_cast<float>(step_.z());
   xc0_ = static_cast<float>((0.5 - K.cx_px) / K.fx_px);
   inv_fx_ = static_cast<float>(1.0 / K.fx_px);
   inv_fx_oz_ = static_cast<float>(1.0 / (K.fx_px * o.z()));
@@ -47,9 +48,12 @@ void FlatGround::shade(const Row& r, int u, float t, float z, const float a[3], 
                        float* depth, uchar* cls) const {
   if (t < haze_.near_limit()) {
     const float keep = haze_.keep(t), away = 1.0f - keep;
-    bgr[u] = cv::Vec3b(static_cast<uchar>(std::min(255.0f, 255.0f * (a[0] * light_[0] * keep + haze_rgb_[0] * away))),
-                       static_cast<uchar>(std::min(255.0f, 255.0f * (a[1] * light_[1] * keep + haze_rgb_[1] * away))),
-                       static_cast<uchar>(std::min(255.0f, 255.0f * (a[2] * light_[2] * keep + haze_rgb_[2] * away))));
+    bgr[u] = cv::Vec3b(static_cast<uchar>(std::min(
+                           255.0f, 255.0f * (a[0] * light_[0] * keep + haze_rgb_[0] * away))),
+                       static_cast<uchar>(std::min(
+                           255.0f, 255.0f * (a[1] * light_[1] * keep + haze_rgb_[1] * away))),
+                       static_cast<uchar>(std::min(
+                           255.0f, 255.0f * (a[2] * light_[2] * keep + haze_rgb_[2] * away))));
   } else {
     const Vec3 d = (r.start + static_cast<double>(u) * step_).normalized();
     bgr[u] = to_bgr8(haze_.apply(Vec3(a[2], a[1], a[0]).cwiseProduct(light_rgb_), t, d));
@@ -85,18 +89,22 @@ void FlatGround::run(int v, int u0, int u1, cv::Vec3b* bgr, float* depth, uchar*
   int u = u0;
 #if CV_SIMD128
   using cv::v_float32x4;
-  const v_float32x4 v_rz = cv::v_setall_f32(r.rz), v_sz = cv::v_setall_f32(sz_), v_oz = cv::v_setall_f32(-oz_);
+  const v_float32x4 v_rz = cv::v_setall_f32(r.rz), v_sz = cv::v_setall_f32(sz_),
+                    v_oz = cv::v_setall_f32(-oz_);
   const v_float32x4 v_xc0 = cv::v_setall_f32(xc0_), v_ifx = cv::v_setall_f32(inv_fx_);
   const v_float32x4 v_one = cv::v_setall_f32(1.0f), v_yc2 = cv::v_setall_f32(r.yc2);
   const v_float32x4 v_zero = cv::v_setzero_f32();
-  const v_float32x4 v_near = cv::v_setall_f32(haze_.near_limit()), v_k = cv::v_setall_f32(inv_fx_oz_);
-  const v_float32x4 v_rx = cv::v_setall_f32(r.rx), v_sx = cv::v_setall_f32(sx_), v_ox = cv::v_setall_f32(ox_);
-  const v_float32x4 v_ry = cv::v_setall_f32(r.ry), v_sy = cv::v_setall_f32(sy_), v_oy = cv::v_setall_f32(oy_);
+  const v_float32x4 v_near = cv::v_setall_f32(haze_.near_limit()),
+                    v_k = cv::v_setall_f32(inv_fx_oz_);
+  const v_float32x4 v_rx = cv::v_setall_f32(r.rx), v_sx = cv::v_setall_f32(sx_),
+                    v_ox = cv::v_setall_f32(ox_);
+  const v_float32x4 v_ry = cv::v_setall_f32(r.ry), v_sy = cv::v_setall_f32(sy_),
+                    v_oy = cv::v_setall_f32(oy_);
   const v_float32x4 v255 = cv::v_setall_f32(255.0f), half = cv::v_setall_f32(0.5f);
   const cv::v_int32x4 one_i = cv::v_setall_s32(1);
   for (; u + 4 <= u1; u += 4) {
-    const v_float32x4 fu(static_cast<float>(u), static_cast<float>(u + 1), static_cast<float>(u + 2),
-                         static_cast<float>(u + 3));
+    const v_float32x4 fu(static_cast<float>(u), static_cast<float>(u + 1),
+                         static_cast<float>(u + 2), static_cast<float>(u + 3));
     const v_float32x4 dz = v_rz + v_sz * fu;
     const v_float32x4 z = v_oz / dz;
     const v_float32x4 xc = v_xc0 + v_ifx * fu;
@@ -148,10 +156,12 @@ void FlatGround::run(int v, int u0, int u1, cv::Vec3b* bgr, float* depth, uchar*
     }
     const v_float32x4 fu4 = cv::v_load(wu), fv4 = cv::v_load(wv);
     const v_float32x4 mfu4 = cv::v_load(mwu), mfv4 = cv::v_load(mwv);
-    const v_float32x4 m00 = cv::v_load(g00), m01 = cv::v_load(g01), m10 = cv::v_load(g10), m11 = cv::v_load(g11);
+    const v_float32x4 m00 = cv::v_load(g00), m01 = cv::v_load(g01), m10 = cv::v_load(g10),
+                      m11 = cv::v_load(g11);
     const v_float32x4 m_top = m00 + (m01 - m00) * mfu4, m_bottom = m10 + (m11 - m10) * mfu4;
     const v_float32x4 m = m_top + (m_bottom - m_top) * mfv4;
-    const cv::v_uint32x4 w00 = cv::v_load(q00), w01 = cv::v_load(q01), w10 = cv::v_load(q10), w11 = cv::v_load(q11);
+    const cv::v_uint32x4 w00 = cv::v_load(q00), w01 = cv::v_load(q01), w10 = cv::v_load(q10),
+                         w11 = cv::v_load(q11);
     const cv::v_uint32x4 byte = cv::v_setall_u32(0xFF);
     const v_float32x4 keep4 = cv::v_load(keep), away4 = v_one - keep4;
     int out[3][4];
@@ -160,15 +170,18 @@ void FlatGround::run(int v, int u0, int u1, cv::Vec3b* bgr, float* depth, uchar*
         const cv::v_uint32x4 shifted = ch == 0 ? w : (ch == 1 ? (w >> 8) : (w >> 16));
         return cv::v_cvt_f32(cv::v_reinterpret_as_s32(shifted & byte));
       };
-      const v_float32x4 p00 = channel(w00), p01 = channel(w01), p10 = channel(w10), p11 = channel(w11);
+      const v_float32x4 p00 = channel(w00), p01 = channel(w01), p10 = channel(w10),
+                        p11 = channel(w11);
       const v_float32x4 top = p00 + (p01 - p00) * fu4, bottom = p10 + (p11 - p10) * fu4;
       const v_float32x4 albedo = (top + (bottom - top) * fv4) * m;
-      const v_float32x4 value = cv::v_min(
-          v255, v255 * (albedo * cv::v_setall_f32(light_[ch]) * keep4 + cv::v_setall_f32(haze_rgb_[ch]) * away4));
+      const v_float32x4 value =
+          cv::v_min(v255, v255 * (albedo * cv::v_setall_f32(light_[ch]) * keep4 +
+                                  cv::v_setall_f32(haze_rgb_[ch]) * away4));
       cv::v_store(out[ch], cv::v_trunc(value));
     }
     for (int k = 0; k < 4; ++k) {
-      bgr[u + k] = cv::Vec3b(static_cast<uchar>(out[0][k]), static_cast<uchar>(out[1][k]), static_cast<uchar>(out[2][k]));
+      bgr[u + k] = cv::Vec3b(static_cast<uchar>(out[0][k]), static_cast<uchar>(out[1][k]),
+                             static_cast<uchar>(out[2][k]));
       depth[u + k] = zs[k];
       cls[u + k] = static_cast<uchar>(PixelClass::kGround);
     }

@@ -28,7 +28,8 @@ cv::Mat modulation_image(std::uint32_t seed) {
     for (int c = 0; c < kModulationSide; ++c) {
       const float n = 0.6f * value_noise2(c / 16.0f, r / 16.0f, seed + 21, kModulationSide / 16) +
                       0.4f * value_noise2(c / 4.0f, r / 4.0f, seed + 22, kModulationSide / 4);
-      const auto v = static_cast<uchar>(std::clamp(255.0f * (0.55f + 0.45f * n) - 0.5f, 0.0f, 255.0f));
+      const auto v =
+          static_cast<uchar>(std::clamp(255.0f * (0.55f + 0.45f * n) - 0.5f, 0.0f, 255.0f));
       img.at<cv::Vec3b>(r, c) = cv::Vec3b(v, v, v);
     }
   }
@@ -37,7 +38,8 @@ cv::Mat modulation_image(std::uint32_t seed) {
 
 }  // namespace
 
-std::vector<GroundTexture::Level> GroundTexture::pyramid(cv::Mat image, double gsd_x, double gsd_y) {
+std::vector<GroundTexture::Level> GroundTexture::pyramid(cv::Mat image, double gsd_x,
+                                                         double gsd_y) {
   std::vector<Level> levels;
   for (;;) {
     levels.push_back({image, static_cast<float>(1.0 / gsd_x), static_cast<float>(1.0 / gsd_y),
@@ -71,7 +73,8 @@ cv::Mat to_scaled_grey(const cv::Mat& bgr) {
 
 GroundTexture::GroundTexture(const cv::Mat& bgr, double gsd_x_m, double gsd_y_m, std::uint32_t seed)
     : levels_(pyramid(to_bgra(bgr), gsd_x_m, gsd_y_m)),
-      modulation_(pyramid(to_scaled_grey(modulation_image(seed)), kModulationGsdM, kModulationGsdM)),
+      modulation_(
+          pyramid(to_scaled_grey(modulation_image(seed)), kModulationGsdM, kModulationGsdM)),
       base_gsd_m_(static_cast<float>(std::min(gsd_x_m, gsd_y_m))) {}
 
 GroundTexture GroundTexture::procedural(const Illumination& light, std::uint32_t seed, int side,
@@ -91,9 +94,10 @@ GroundTexture GroundTexture::procedural(const Illumination& light, std::uint32_t
       }
       const float mix = std::clamp((n - 0.35f) * 2.5f, 0.0f, 1.0f);
       const Vec3 rgb = (light.ground_a_rgb * mix + light.ground_b_rgb * (1 - mix)) * 0.9;
-      img.at<cv::Vec3b>(r, c) = cv::Vec3b(static_cast<uchar>(std::clamp(rgb[2] * 255.0, 0.0, 255.0)),
-                                          static_cast<uchar>(std::clamp(rgb[1] * 255.0, 0.0, 255.0)),
-                                          static_cast<uchar>(std::clamp(rgb[0] * 255.0, 0.0, 255.0)));
+      img.at<cv::Vec3b>(r, c) =
+          cv::Vec3b(static_cast<uchar>(std::clamp(rgb[2] * 255.0, 0.0, 255.0)),
+                    static_cast<uchar>(std::clamp(rgb[1] * 255.0, 0.0, 255.0)),
+                    static_cast<uchar>(std::clamp(rgb[0] * 255.0, 0.0, 255.0)));
     }
   }
   // Fallen leaves and twigs: small randomly oriented ellipses and lines, wrapped at the edges.
@@ -107,22 +111,26 @@ GroundTexture GroundTexture::procedural(const Illumination& light, std::uint32_t
     const double angle = 180 * u01(rng);
     const double shade = 0.55 + 0.7 * u01(rng);
     const Vec3 base = u01(rng) < 0.7 ? light.ground_a_rgb : light.ground_b_rgb;
-    const cv::Scalar color(std::min(255.0, base[2] * shade * 255), std::min(255.0, base[1] * shade * 255),
+    const cv::Scalar color(std::min(255.0, base[2] * shade * 255),
+                           std::min(255.0, base[1] * shade * 255),
                            std::min(255.0, base[0] * shade * 255));
     const bool twig = u01(rng) < 0.08;
     for (int dx : {-side, 0, side}) {
       for (int dy : {-side, 0, side}) {
         const cv::Point2d p = c + cv::Point2d(dx, dy);
-        if (p.x < -2 * len || p.y < -2 * len || p.x > side + 2 * len || p.y > side + 2 * len) continue;
+        if (p.x < -2 * len || p.y < -2 * len || p.x > side + 2 * len || p.y > side + 2 * len)
+          continue;
         const int shift = 4;  // sub-pixel precision
         const cv::Point pc(static_cast<int>(p.x * 16), static_cast<int>(p.y * 16));
         if (twig) {
           const double a = angle * core::kPi / 180;
-          const cv::Point d(static_cast<int>(std::cos(a) * 2 * len * 16), static_cast<int>(std::sin(a) * 2 * len * 16));
+          const cv::Point d(static_cast<int>(std::cos(a) * 2 * len * 16),
+                            static_cast<int>(std::sin(a) * 2 * len * 16));
           cv::line(img, pc - d, pc + d, color * 0.6, 1, cv::LINE_AA, shift);
         } else {
-          cv::ellipse(img, pc, cv::Size(static_cast<int>(len * 16), static_cast<int>(len * 0.45 * 16)), angle,
-                      0, 360, color, cv::FILLED, cv::LINE_AA, shift);
+          cv::ellipse(img, pc,
+                      cv::Size(static_cast<int>(len * 16), static_cast<int>(len * 0.45 * 16)),
+                      angle, 0, 360, color, cv::FILLED, cv::LINE_AA, shift);
         }
       }
     }

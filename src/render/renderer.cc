@@ -1,16 +1,16 @@
 #include "thicket/render/renderer.h"
 
 #include <algorithm>
-#include <optional>
 #include <cmath>
+#include <optional>
 #include <vector>
 
+#include "flat_ground.h"
+#include "shading.h"
 #include "thicket/core/config.h"
 #include "thicket/core/errors.h"
 #include "thicket/core/random.h"
 #include "thicket/render/noise.h"
-#include "flat_ground.h"
-#include "shading.h"
 #include "tile_culling.h"
 
 namespace thicket::render {
@@ -25,8 +25,10 @@ void describe(core::ConfigSchema& s, const std::string& p, RenderOptions& o) {
   s.add(p + ".tile_px", &o.tile_px, "px", "side of the screen tiles used for culling")
       .min(4)
       .max(128);
-  s.add(p + ".ground_image", &o.ground_image, "", "external ground texture image (\"\": procedural)");
-  s.add(p + ".ground_image_gsd_m", &o.ground_image_gsd_m, "m/px", "ground sample distance of ground_image")
+  s.add(p + ".ground_image", &o.ground_image, "",
+        "external ground texture image (\"\": procedural)");
+  s.add(p + ".ground_image_gsd_m", &o.ground_image_gsd_m, "m/px",
+        "ground sample distance of ground_image")
       .min(0.001, false);
   s.add(p + ".stereo_baseline_m", &o.stereo_baseline_m, "m", "baseline of the stereo pair")
       .min(0.01)
@@ -35,8 +37,8 @@ void describe(core::ConfigSchema& s, const std::string& p, RenderOptions& o) {
 }
 
 cv::Mat colorize_classes(const cv::Mat& classes) {
-  static const cv::Vec3b palette[] = {{40, 70, 120},  {30, 140, 230}, {40, 170, 40},
-                                      {140, 140, 140}, {235, 200, 130}};
+  static const cv::Vec3b palette[] = {
+      {40, 70, 120}, {30, 140, 230}, {40, 170, 40}, {140, 140, 140}, {235, 200, 130}};
   cv::Mat out(classes.size(), CV_8UC3);
   for (int r = 0; r < classes.rows; ++r) {
     for (int c = 0; c < classes.cols; ++c) {
@@ -50,7 +52,8 @@ namespace {
 
 GroundTexture make_ground(const RenderOptions& o, const Illumination& light) {
   const auto seed = static_cast<std::uint32_t>(o.texture_seed);
-  if (!o.ground_image.empty()) return GroundTexture::from_image(o.ground_image, o.ground_image_gsd_m, seed);
+  if (!o.ground_image.empty())
+    return GroundTexture::from_image(o.ground_image, o.ground_image_gsd_m, seed);
   return GroundTexture::procedural(light, seed);
 }
 
@@ -124,7 +127,8 @@ Frame Renderer::render(const world::Forest& forest, const core::PinholeCamera& c
                 pz = static_cast<float>(p.z());
     Vec3 albedo = Vec3::Zero();
     if (best == -1) {
-      albedo = ground_.albedo(p.x(), p.y(), t_best * inv_fx / std::max(0.1, std::abs(d.dot(normal))));
+      albedo =
+          ground_.albedo(p.x(), p.y(), t_best * inv_fx / std::max(0.1, std::abs(d.dot(normal))));
       cls[u] = static_cast<uchar>(PixelClass::kGround);
     } else {
       const Primitive& prim = prims[static_cast<std::size_t>(best)];
@@ -167,8 +171,8 @@ Frame Renderer::render(const world::Forest& forest, const core::PinholeCamera& c
         const auto miss = [&](int u) { trace(u, v, none, bgr, depth, cls); };
         int run = u0;
         for (int u = u0; u < u1 && !list.empty(); ++u) {
-          const bool covered = std::any_of(list.begin(), list.end(),
-                                           [&](const detail::Candidate& c) { return c.covers(u, v); });
+          const bool covered = std::any_of(
+              list.begin(), list.end(), [&](const detail::Candidate& c) { return c.covers(u, v); });
           if (!covered) continue;
           if (run < u) flat->run(v, run, u, bgr, depth, cls, miss);
           trace(u, v, list, bgr, depth, cls);

@@ -14,7 +14,8 @@ namespace thicket::render::detail {
 // Sky colour in direction d: a gradient from the horizon to the zenith, a sun disc and glow.
 inline Vec3 sky_color(const Illumination& light, const Vec3& d) {
   const double e = std::max(0.0, d.z());
-  const Vec3 c = light.sky_horizon_rgb + (light.sky_zenith_rgb - light.sky_horizon_rgb) * std::sqrt(e);
+  const Vec3 c =
+      light.sky_horizon_rgb + (light.sky_zenith_rgb - light.sky_horizon_rgb) * std::sqrt(e);
   const double g = std::max(0.0, d.dot(light.sun_dir_world));
   const double g2 = g * g, g4 = g2 * g2, g8 = g4 * g4;
   double g512 = g8;

@@ -29,10 +29,9 @@ TileGrid cull_into_tiles(const world::Forest& forest, const core::PinholeIntrins
   constexpr double kNear = 0.01;
 
   // Inward normals of the four side planes of the view frustum, camera frame.
-  const Vec3 planes[4] = {Vec3(K.fx_px, 0, K.cx_px).normalized(),
-                          Vec3(-K.fx_px, 0, W - K.cx_px).normalized(),
-                          Vec3(0, K.fy_px, K.cy_px).normalized(),
-                          Vec3(0, -K.fy_px, H - K.cy_px).normalized()};
+  const Vec3 planes[4] = {
+      Vec3(K.fx_px, 0, K.cx_px).normalized(), Vec3(-K.fx_px, 0, W - K.cx_px).normalized(),
+      Vec3(0, K.fy_px, K.cy_px).normalized(), Vec3(0, -K.fy_px, H - K.cy_px).normalized()};
   auto outside = [&](const Vec3& a, const Vec3& b, double r) {
     if (std::max(a.z(), b.z()) < -r) return true;
     for (const Vec3& n : planes) {
@@ -61,13 +60,15 @@ TileGrid cull_into_tiles(const world::Forest& forest, const core::PinholeIntrins
     const auto hi_u = static_cast<std::int16_t>(std::floor(std::min(u1, W - 0.5)));
     const auto lo_v = static_cast<std::int16_t>(std::floor(std::max(v0, 0.0)));
     const auto hi_v = static_cast<std::int16_t>(std::floor(std::min(v1, H - 0.5)));
-    const auto du = static_cast<float>(hull.bu - hull.au), dv = static_cast<float>(hull.bv - hull.av);
+    const auto du = static_cast<float>(hull.bu - hull.au),
+               dv = static_cast<float>(hull.bv - hull.av);
     const float len2 = du * du + dv * dv;
     for (int ty = lo_v / T; ty <= hi_v / T; ++ty) {
       for (int tx = lo_u / T; tx <= hi_u / T; ++tx) {
         tiles[static_cast<std::size_t>(ty * ntx + tx)].push_back(
-            {idx, lb, lo_u, hi_u, lo_v, hi_v, static_cast<float>(hull.au), static_cast<float>(hull.av),
-             du, dv, len2 > 0 ? 1.0f / len2 : 0.0f, static_cast<float>(hull.width * hull.width)});
+            {idx, lb, lo_u, hi_u, lo_v, hi_v, static_cast<float>(hull.au),
+             static_cast<float>(hull.av), du, dv, len2 > 0 ? 1.0f / len2 : 0.0f,
+             static_cast<float>(hull.width * hull.width)});
       }
     }
   };
@@ -102,8 +103,10 @@ TileGrid cull_into_tiles(const world::Forest& forest, const core::PinholeIntrins
       if (std::min(a.z(), b.z()) < zc) {
         const bool a_low = a.z() <= b.z();
         const Vec3 lo_end = a_low ? a : b, hi_end = a_low ? b : a;
-        const Vec3 cut = hi_end.z() > zc ? lo_end + (hi_end - lo_end) * ((zc - lo_end.z()) / (hi_end.z() - lo_end.z()))
-                                         : hi_end;
+        const Vec3 cut =
+            hi_end.z() > zc
+                ? lo_end + (hi_end - lo_end) * ((zc - lo_end.z()) / (hi_end.z() - lo_end.z()))
+                : hi_end;
         const core::Vec2 p0 = lo_end.head<2>(), p1 = cut.head<2>();
         const double l = (p1 - p0).squaredNorm();
         const double s2 = l > 0 ? std::clamp(-p0.dot(p1 - p0) / l, 0.0, 1.0) : 0.0;
@@ -125,7 +128,8 @@ TileGrid cull_into_tiles(const world::Forest& forest, const core::PinholeIntrins
         sphere_extent(e->x(), e->z(), r, K.fx_px, K.cx_px, lu, hu);
         sphere_extent(e->y(), e->z(), r, K.fy_px, K.cy_px, lv, hv);
         u0 = std::min(u0, lu), u1 = std::max(u1, hu), v0 = std::min(v0, lv), v1 = std::max(v1, hv);
-        cu[end] = 0.5 * (lu + hu), cv_[end] = 0.5 * (lv + hv), half[end] = 0.5 * std::hypot(hu - lu, hv - lv);
+        cu[end] = 0.5 * (lu + hu), cv_[end] = 0.5 * (lv + hv),
+        half[end] = 0.5 * std::hypot(hu - lu, hv - lv);
         ++end;
       }
       add_bbox(k, static_cast<float>(lb), u0, u1, v0, v1,
@@ -133,8 +137,9 @@ TileGrid cull_into_tiles(const world::Forest& forest, const core::PinholeIntrins
     }
   }
   for (auto& t : tiles) {
-    std::sort(t.begin(), t.end(),
-              [](const Candidate& x, const Candidate& y) { return x.lower_bound_m < y.lower_bound_m; });
+    std::sort(t.begin(), t.end(), [](const Candidate& x, const Candidate& y) {
+      return x.lower_bound_m < y.lower_bound_m;
+    });
   }
 
   return grid;

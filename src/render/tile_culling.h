@@ -16,8 +16,8 @@ namespace thicket::render::detail {
 // `width_px` of the segment a-b (the hull of the discs around its end spheres' images).
 struct Candidate {
   std::uint32_t prim;
-  float lower_bound_m;                  // no point of the primitive is nearer the camera
-  std::int16_t u_lo, u_hi, v_lo, v_hi;  // pixels whose centre may see it (inclusive)
+  float lower_bound_m;                         // no point of the primitive is nearer the camera
+  std::int16_t u_lo, u_hi, v_lo, v_hi;         // pixels whose centre may see it (inclusive)
   float au, av, du, dv, inv_len2, width2_px2;  // segment a + s (du, dv), s in [0, 1]; width^2
   bool in_box(int u, int v) const { return u >= u_lo && u <= u_hi && v >= v_lo && v <= v_hi; }
   // Tighter than in_box: within the width of the segment.

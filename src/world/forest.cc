@@ -61,8 +61,10 @@ Forest::Forest(std::vector<Tree> trees, Ground ground, double cell_m)
     tb.z_min_m = INFINITY, tb.z_max_m = -INFINITY;
     for (std::uint32_t k = first; k < primitives_.size(); ++k) {
       const Bounds2 b = bounds_of(primitives_[k]);
-      const double dx = std::max(std::abs(b.min_x - tb.center_xy.x()), std::abs(b.max_x - tb.center_xy.x()));
-      const double dy = std::max(std::abs(b.min_y - tb.center_xy.y()), std::abs(b.max_y - tb.center_xy.y()));
+      const double dx =
+          std::max(std::abs(b.min_x - tb.center_xy.x()), std::abs(b.max_x - tb.center_xy.x()));
+      const double dy =
+          std::max(std::abs(b.min_y - tb.center_xy.y()), std::abs(b.max_y - tb.center_xy.y()));
       tb.radius_xy_m = std::max(tb.radius_xy_m, std::hypot(dx, dy));
       tb.z_min_m = std::min(tb.z_min_m, primitives_[k].z_min_m);
       tb.z_max_m = std::max(tb.z_max_m, primitives_[k].z_max_m);
@@ -91,7 +93,8 @@ Forest::Forest(std::vector<Tree> trees, Ground ground, double cell_m)
     for (long y = y0; y <= y1; ++y)
       for (long x = x0; x <= x1; ++x) fn(static_cast<std::size_t>(y * nx_ + x));
   };
-  for (std::size_t i = 0; i < primitives_.size(); ++i) for_cells(bb[i], [&](std::size_t c) { ++count[c]; });
+  for (std::size_t i = 0; i < primitives_.size(); ++i)
+    for_cells(bb[i], [&](std::size_t c) { ++count[c]; });
   cells_.resize(static_cast<std::size_t>(nx_ * ny_));
   std::uint32_t total = 0;
   for (std::size_t c = 0; c < cells_.size(); ++c) {
@@ -161,12 +164,8 @@ std::optional<RayHit> Forest::ray_cast(const Ray& ray, double max_range_m,
   const double inf = INFINITY;
   const double delta_x = std::abs(dx) > 1e-15 ? cell_m_ / std::abs(dx) : inf;
   const double delta_y = std::abs(dy) > 1e-15 ? cell_m_ / std::abs(dy) : inf;
-  double next_x = std::abs(dx) > 1e-15
-                      ? ((ix + (dx > 0 ? 1 : 0)) * cell_m_ - ox) / dx
-                      : inf;
-  double next_y = std::abs(dy) > 1e-15
-                      ? ((iy + (dy > 0 ? 1 : 0)) * cell_m_ - oy) / dy
-                      : inf;
+  double next_x = std::abs(dx) > 1e-15 ? ((ix + (dx > 0 ? 1 : 0)) * cell_m_ - ox) / dx : inf;
+  double next_y = std::abs(dy) > 1e-15 ? ((iy + (dy > 0 ? 1 : 0)) * cell_m_ - oy) / dy : inf;
   double t_cell_in = t_enter;
   std::int32_t best_prim = -1;
   SurfaceHit best_surface;
@@ -222,9 +221,11 @@ std::vector<std::uint32_t> Forest::primitives_near(const Vec2& c, double r) cons
   std::vector<std::uint32_t> out;
   if (cells_.empty()) return out;
   const long x0 = std::max(0L, static_cast<long>(std::floor((c.x() - r - origin_x_) / cell_m_)));
-  const long x1 = std::min(nx_ - 1, static_cast<long>(std::floor((c.x() + r - origin_x_) / cell_m_)));
+  const long x1 =
+      std::min(nx_ - 1, static_cast<long>(std::floor((c.x() + r - origin_x_) / cell_m_)));
   const long y0 = std::max(0L, static_cast<long>(std::floor((c.y() - r - origin_y_) / cell_m_)));
-  const long y1 = std::min(ny_ - 1, static_cast<long>(std::floor((c.y() + r - origin_y_) / cell_m_)));
+  const long y1 =
+      std::min(ny_ - 1, static_cast<long>(std::floor((c.y() + r - origin_y_) / cell_m_)));
   for (long y = y0; y <= y1; ++y) {
     for (long x = x0; x <= x1; ++x) {
       const Cell* cc = cell(x, y);

@@ -24,8 +24,7 @@ void describe(core::ConfigSchema& s, const std::string& p, ForestGeneratorOption
   s.add(p + ".thin_share", &o.thin_share, "", "share of thin trees").min(0).max(1);
   s.add(p + ".thin_dbh_min_m", &o.thin_dbh_min_m, "m", "smallest diameter of a thin tree")
       .min(0.01);
-  s.add(p + ".thin_dbh_max_m", &o.thin_dbh_max_m, "m", "largest diameter of a thin tree")
-      .min(0.01);
+  s.add(p + ".thin_dbh_max_m", &o.thin_dbh_max_m, "m", "largest diameter of a thin tree").min(0.01);
   s.add(p + ".large_dbh_median_m", &o.large_dbh_median_m, "m",
         "median diameter of the other trees (log-normal)")
       .min(0.05);

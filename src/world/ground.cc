@@ -28,8 +28,9 @@ Ground::Ground(const GroundOptions& opts, std::uint64_t seed) : opts_(opts), see
 // h = A * (2/3 sin(kx + a) cos(0.8 ky + b) + 1/3 sin(0.6 k (x + y) + c)), |h| <= A.
 double Ground::height(double x, double y) const {
   if (flat()) return 0.0;
-  return opts_.undulation_m * ((2.0 / 3.0) * std::sin(k_ * x + phase_x_) * std::cos(0.8 * k_ * y + phase_y_) +
-                               (1.0 / 3.0) * std::sin(0.6 * k_ * (x + y) + phase_d_));
+  return opts_.undulation_m *
+         ((2.0 / 3.0) * std::sin(k_ * x + phase_x_) * std::cos(0.8 * k_ * y + phase_y_) +
+          (1.0 / 3.0) * std::sin(0.6 * k_ * (x + y) + phase_d_));
 }
 
 Vec3 Ground::normal(double x, double y) const {

@@ -19,8 +19,7 @@ const char* kind_name(ObstacleKind kind) {
   return "?";
 }
 
-std::optional<SurfaceHit> intersect(const Ray& ray, const Cylinder& c, double t_min,
-                                    double t_max) {
+std::optional<SurfaceHit> intersect(const Ray& ray, const Cylinder& c, double t_min, double t_max) {
   const Vec3 axis = c.b - c.a;
   const double len = axis.norm();
   if (len <= 0) return std::nullopt;
@@ -95,7 +94,9 @@ double signed_distance(const Vec3& p, const Cylinder& c) {
   return std::hypot(std::max(dr, 0.0), std::max(da, 0.0));
 }
 
-double signed_distance(const Vec3& p, const Sphere& s) { return (p - s.center).norm() - s.radius_m; }
+double signed_distance(const Vec3& p, const Sphere& s) {
+  return (p - s.center).norm() - s.radius_m;
+}
 
 Bounds2 bounds(const Cylinder& c) {
   // Exact xy extent of a capped cylinder: the caps are discs of radius r tilted with the axis.

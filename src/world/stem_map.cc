@@ -35,7 +35,8 @@ std::vector<Stem> parse_stem_map(const std::string& text, const std::string& sou
   std::vector<std::string> header;
   int col_x = -1, col_y = -1, col_dbh = -1, col_h = -1;
   std::vector<Stem> stems;
-  std::map<std::pair<long, long>, std::vector<std::pair<std::size_t, int>>> seen;  // cell -> (stem, line)
+  std::map<std::pair<long, long>, std::vector<std::pair<std::size_t, int>>>
+      seen;  // cell -> (stem, line)
   auto fail = [&](const std::string& what) {
     throw core::InputError(source + ":" + std::to_string(line_no) + ": " + what);
   };
@@ -81,7 +82,8 @@ std::vector<Stem> parse_stem_map(const std::string& text, const std::string& sou
     Stem s;
     s.xy_m = Vec2(number(col_x, "x_m"), number(col_y, "y_m"));
     s.dbh_m = number(col_dbh, "dbh_m");
-    if (s.dbh_m <= 0) fail("dbh_m must be positive, got " + fields[static_cast<std::size_t>(col_dbh)]);
+    if (s.dbh_m <= 0)
+      fail("dbh_m must be positive, got " + fields[static_cast<std::size_t>(col_dbh)]);
     if (col_h >= 0 && col_h < static_cast<int>(fields.size()) &&
         !fields[static_cast<std::size_t>(col_h)].empty()) {
       s.height_m = number(col_h, "height_m");

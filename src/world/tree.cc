@@ -45,8 +45,7 @@ void describe(core::ConfigSchema& s, const std::string& p, TreeShapeOptions& o) 
   s.add(p + ".bush_radius_m", &o.bush_radius_m, "m", "mean bush radius").min(0.1).max(3);
 }
 
-Tree grow_tree(const Stem& stem, double ground_z_m, const TreeShapeOptions& o,
-               std::uint64_t seed) {
+Tree grow_tree(const Stem& stem, double ground_z_m, const TreeShapeOptions& o, std::uint64_t seed) {
   core::Rng rng(core::hash_combine(seed, stem.id));
   std::uniform_real_distribution<double> u01(0.0, 1.0);
   auto uniform = [&](double a, double b) { return a + (b - a) * u01(rng); };
@@ -85,10 +84,12 @@ Tree grow_tree(const Stem& stem, double ground_z_m, const TreeShapeOptions& o,
 
   const double crown_r = o.crown_radius_per_m * h;
   for (int i = 0; i < o.crown_spheres && crown_r > 0; ++i) {
-    const double z = ground_z_m + crown_base + crown_r + uniform(0, std::max(0.0, h - crown_base - 2 * crown_r));
+    const double z =
+        ground_z_m + crown_base + crown_r + uniform(0, std::max(0.0, h - crown_base - 2 * crown_r));
     const double az = uniform(0, 2 * core::kPi);
     const double off = uniform(0, 0.5) * crown_r;
-    const Vec3 c = on_trunk(std::min(z, ground_z_m + h)) + Vec3(std::cos(az), std::sin(az), 0) * off;
+    const Vec3 c =
+        on_trunk(std::min(z, ground_z_m + h)) + Vec3(std::cos(az), std::sin(az), 0) * off;
     tree.foliage.push_back({Sphere{c, crown_r * uniform(0.7, 1.1)}, true});
   }
   if (u01(rng) < o.low_leaves_chance) {

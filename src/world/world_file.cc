@@ -28,7 +28,8 @@ Forest build_forest(const WorldSpec& spec) {
   std::vector<Tree> trees;
   trees.reserve(spec.stems.size());
   for (const Stem& s : spec.stems) {
-    trees.push_back(grow_tree(s, ground.height(s.xy_m.x(), s.xy_m.y()), spec.tree_shape, spec.seed));
+    trees.push_back(
+        grow_tree(s, ground.height(s.xy_m.x(), s.xy_m.y()), spec.tree_shape, spec.seed));
   }
   return Forest(std::move(trees), ground);
 }
@@ -74,20 +75,21 @@ WorldSpec read_world_file(const std::string& path) {
   } catch (const YAML::BadFile&) {
     throw core::InputError(path + ": cannot open the world file");
   } catch (const YAML::Exception& e) {
-    throw core::InputError(path + ":" + std::to_string(e.mark.line + 1) + ": not valid YAML: " +
-                           e.msg);
+    throw core::InputError(path + ":" + std::to_string(e.mark.line + 1) +
+                           ": not valid YAML: " + e.msg);
   }
   if (!root.IsMap()) throw core::InputError(path + ": not a world file (expected a mapping)");
   WorldSpec spec;
   core::ConfigSchema schema;
   describe(schema, "ground", spec.ground);
   describe(schema, "tree_shape", spec.tree_shape);
-  const std::set<std::string> known{"format", "seed", "source", "extent_m", "ground",
-                                    "tree_shape", "stems"};
+  const std::set<std::string> known{"format", "seed",       "source", "extent_m",
+                                    "ground", "tree_shape", "stems"};
   try {
     for (auto it = root.begin(); it != root.end(); ++it) {
       const std::string key = it->first.as<std::string>();
-      if (!known.count(key)) throw core::InputError(at(path, it->first) + ": unknown key '" + key + "'");
+      if (!known.count(key))
+        throw core::InputError(at(path, it->first) + ": unknown key '" + key + "'");
     }
     if (!root["format"] || root["format"].as<int>() != kFormatVersion) {
       throw core::InputError(path + ": format must be " + std::to_string(kFormatVersion));
@@ -111,7 +113,8 @@ WorldSpec read_world_file(const std::string& path) {
       stem.xy_m = Vec2(s[1].as<double>(), s[2].as<double>());
       stem.dbh_m = s[3].as<double>();
       stem.height_m = s[4].as<double>();
-      if (!(std::abs(stem.xy_m.x()) <= kMaxCoordinateM && std::abs(stem.xy_m.y()) <= kMaxCoordinateM)) {
+      if (!(std::abs(stem.xy_m.x()) <= kMaxCoordinateM &&
+            std::abs(stem.xy_m.y()) <= kMaxCoordinateM)) {
         throw core::InputError(at(path, s) + ": x_m and y_m must be finite and within 1e7 m");
       }
       if (!(stem.dbh_m > 0 && stem.dbh_m <= kMaxDbhM)) {
@@ -127,7 +130,8 @@ WorldSpec read_world_file(const std::string& path) {
     }
     if (root["extent_m"]) {
       auto e = root["extent_m"].as<std::vector<double>>();
-      if (e.size() != 4) throw core::InputError(at(path, root["extent_m"]) + ": extent_m has 4 values");
+      if (e.size() != 4)
+        throw core::InputError(at(path, root["extent_m"]) + ": extent_m has 4 values");
       spec.extent = {e[0], e[1], e[2], e[3]};
     } else {
       spec.extent = stems_extent(spec.stems);

@@ -5,11 +5,10 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <opencv2/imgcodecs.hpp>
 #include <sstream>
 
 #include "settings.h"
-#include <opencv2/imgcodecs.hpp>
-
 #include "thicket/core/image_io.h"
 #include "thicket/world/world_file.h"
 
@@ -46,7 +45,8 @@ std::string write(const fs::path& p, const std::string& text) {
 }
 
 TEST(Cli, HelpOnEveryCommand) {
-  for (const std::string cmd : {"", "config dump", "world generate", "world import", "world show", "render", "demo"}) {
+  for (const std::string cmd :
+       {"", "config dump", "world generate", "world import", "world show", "render", "demo"}) {
     const Outcome r = run(cmd + " --help");
     EXPECT_EQ(r.code, 0) << cmd;
     EXPECT_NE(r.output.find("--"), std::string::npos) << cmd;
@@ -64,7 +64,8 @@ TEST(Cli, ConfigDumpListsEveryKeyWithUnitAndDescription) {
     EXPECT_NE(r.output.find(e.key() + " = "), std::string::npos) << e.key();
     EXPECT_FALSE(e.description().empty()) << e.key();
   }
-  EXPECT_NE(r.output.find("render.max_range_m = 60 [m]  # farther surfaces render as sky"), std::string::npos);
+  EXPECT_NE(r.output.find("render.max_range_m = 60 [m]  # farther surfaces render as sky"),
+            std::string::npos);
 }
 
 TEST(Cli, ConfigFilesHoldTheDefaultsOfTheirSection) {
@@ -89,20 +90,24 @@ TEST(Cli, ConfigErrorsExitTwoNamingKeyFileLineAndRule) {
   const std::string bad = write(dir / "bad.yml", "render:\n  max_range_m: 40\n  max_rnage_m: 50\n");
   Outcome r = run("--config " + bad + " config dump");
   EXPECT_EQ(r.code, 2);
-  EXPECT_NE(r.output.find("render.max_rnage_m (" + bad + ":3): unknown key (did you mean render.max_range_m?)"),
+  EXPECT_NE(r.output.find("render.max_rnage_m (" + bad +
+                          ":3): unknown key (did you mean render.max_range_m?)"),
             std::string::npos)
       << r.output;
   r = run("--set render.max_range_m=0.5 config dump");
   EXPECT_EQ(r.code, 2);
-  EXPECT_NE(r.output.find("render.max_range_m = 0.5 (--set): must be >= 1"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("render.max_range_m = 0.5 (--set): must be >= 1"), std::string::npos)
+      << r.output;
   r = run("--set world.generator.density_per_m2=dense config dump");
   EXPECT_EQ(r.code, 2);
   EXPECT_NE(r.output.find("expected a number, got 'dense'"), std::string::npos) << r.output;
   const std::string typed = write(dir / "typed.yml", "world:\n  tree:\n    crown_spheres: 2.5\n");
   r = run("--config " + typed + " config dump");
   EXPECT_EQ(r.code, 2);
-  EXPECT_NE(r.output.find("world.tree.crown_spheres (" + typed + ":3): expected an integer"), std::string::npos);
-  const std::string rule = write(dir / "rule.yml", "world:\n  generator:\n    thin_dbh_min_m: 0.3\n");
+  EXPECT_NE(r.output.find("world.tree.crown_spheres (" + typed + ":3): expected an integer"),
+            std::string::npos);
+  const std::string rule =
+      write(dir / "rule.yml", "world:\n  generator:\n    thin_dbh_min_m: 0.3\n");
   r = run("--config " + rule + " config dump");
   EXPECT_EQ(r.code, 2);
   EXPECT_NE(r.output.find("world.generator.thin_dbh_max_m (default): must be >= thin_dbh_min_m"),
@@ -125,10 +130,12 @@ TEST(Cli, GenerateShowRenderWriteTheirOutputs) {
   EXPECT_FALSE(cv::imread((dir / "map.png").string()).empty());
 
   const fs::path out = dir / "front";
-  r = run("render --world " + world + " --camera front --pose 0,0,1.5,0,0,0 --illumination low-sun --stereo --out " +
+  r = run("render --world " + world +
+          " --camera front --pose 0,0,1.5,0,0,0 --illumination low-sun --stereo --out " +
           out.string());
   ASSERT_EQ(r.code, 0) << r.output;
-  for (const char* f : {"rgb.png", "depth.pfm", "depth.png", "classes.png", "right_rgb.png", "right_depth.pfm"}) {
+  for (const char* f :
+       {"rgb.png", "depth.pfm", "depth.png", "classes.png", "right_rgb.png", "right_depth.pfm"}) {
     EXPECT_TRUE(fs::exists(out / f)) << f;
   }
   const cv::Mat depth = core::read_pfm((out / "depth.pfm").string());
@@ -136,9 +143,17 @@ TEST(Cli, GenerateShowRenderWriteTheirOutputs) {
   EXPECT_EQ(depth.rows, 240);
   // Same seed, same world, same image.
   const fs::path again = dir / "again";
-  ASSERT_EQ(run("world generate --density 0.02 --extent 60x40 --seed 3 --quiet --out " + (dir / "w2.yml").string()).code, 0);
-  ASSERT_EQ(run("render --world " + (dir / "w2.yml").string() + " --illumination low-sun --quiet --out " + again.string()).code, 0);
-  EXPECT_EQ(cv::norm(cv::imread((out / "rgb.png").string()), cv::imread((again / "rgb.png").string()), cv::NORM_L1), 0);
+  ASSERT_EQ(run("world generate --density 0.02 --extent 60x40 --seed 3 --quiet --out " +
+                (dir / "w2.yml").string())
+                .code,
+            0);
+  ASSERT_EQ(run("render --world " + (dir / "w2.yml").string() +
+                " --illumination low-sun --quiet --out " + again.string())
+                .code,
+            0);
+  EXPECT_EQ(cv::norm(cv::imread((out / "rgb.png").string()),
+                     cv::imread((again / "rgb.png").string()), cv::NORM_L1),
+            0);
 }
 
 TEST(Cli, BadInputExitsTwoAndWritesNothing) {
@@ -154,11 +169,13 @@ TEST(Cli, BadInputExitsTwoAndWritesNothing) {
   const fs::path out = dir / "render";
   r = run("render --stem-map " + good + " --pose 0,0,1.5,0,0 --out " + out.string());
   EXPECT_EQ(r.code, 2);
-  EXPECT_NE(r.output.find("--pose 0,0,1.5,0,0: expected x,y,z,yaw_deg,pitch_deg,roll_deg"), std::string::npos);
+  EXPECT_NE(r.output.find("--pose 0,0,1.5,0,0: expected x,y,z,yaw_deg,pitch_deg,roll_deg"),
+            std::string::npos);
   r = run("render --stem-map " + good + " --illumination autumn --out " + out.string());
   EXPECT_EQ(r.code, 2);
   EXPECT_NE(r.output.find("unknown illumination 'autumn'"), std::string::npos);
-  r = run("render --stem-map " + good + " --set render.ground_image=/nonexistent.png --out " + out.string());
+  r = run("render --stem-map " + good + " --set render.ground_image=/nonexistent.png --out " +
+          out.string());
   EXPECT_EQ(r.code, 2);
   EXPECT_NE(r.output.find("/nonexistent.png: cannot read"), std::string::npos) << r.output;
   EXPECT_TRUE(!fs::exists(out) || fs::is_empty(out));
@@ -176,7 +193,9 @@ TEST(Cli, BadInputExitsTwoAndWritesNothing) {
   EXPECT_NE(r.output.find("nested lists"), std::string::npos) << r.output;
   r = run("world generate --density 1 --extent 10x10 --out " + (dir / "dense.yml").string());
   EXPECT_EQ(r.code, 2);
-  EXPECT_NE(r.output.find("world.generator.density_per_m2 (--density): is too high"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("world.generator.density_per_m2 (--density): is too high"),
+            std::string::npos)
+      << r.output;
   r = run("world generate --extent 100000x100000 --out " + (dir / "huge.yml").string());
   EXPECT_EQ(r.code, 2);
   EXPECT_NE(r.output.find("at most 40 km^2"), std::string::npos) << r.output;
@@ -191,7 +210,8 @@ TEST(Cli, BadInputExitsTwoAndWritesNothing) {
   EXPECT_NE(r.output.find("is a folder"), std::string::npos) << r.output;
   EXPECT_FALSE(fs::exists(blocked / "rgb.png"));
   int leftovers = 0;
-  for (const auto& e : fs::directory_iterator(blocked)) leftovers += e.path().filename() != "depth.png";
+  for (const auto& e : fs::directory_iterator(blocked))
+    leftovers += e.path().filename() != "depth.png";
   EXPECT_EQ(leftovers, 0);
 }
 
@@ -200,7 +220,8 @@ TEST(Cli, ImportsTheLongleafPlot) {
   if (!fs::exists(csv)) GTEST_SKIP() << "no external data at " << csv;
   const fs::path dir = scratch("longleaf");
   fs::create_directories(dir);
-  const Outcome r = run("world import --stem-map " + csv.string() + " --out " + (dir / "longleaf.yml").string());
+  const Outcome r =
+      run("world import --stem-map " + csv.string() + " --out " + (dir / "longleaf.yml").string());
   ASSERT_EQ(r.code, 0) << r.output;
   EXPECT_EQ(world::read_world_file((dir / "longleaf.yml").string()).stems.size(), 584u);
 }

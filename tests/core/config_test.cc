@@ -50,7 +50,8 @@ struct Fixture : ::testing::Test {
 };
 
 TEST_F(Fixture, LoadsNestedKeysAndRecordsWhere) {
-  auto path = write("ok.yml", "a:\n  radius_m: 2.5\n  count: 4\nb:\n  mode: slow\n  xyz_m: [1, 2, 3]\n");
+  auto path =
+      write("ok.yml", "a:\n  radius_m: 2.5\n  count: 4\nb:\n  mode: slow\n  xyz_m: [1, 2, 3]\n");
   s.load_file(path);
   s.validate();
   EXPECT_DOUBLE_EQ(o.radius_m, 2.5);
@@ -71,15 +72,21 @@ TEST_F(Fixture, UnknownKeyNamesKeyFileLineAndSuggests) {
 }
 
 TEST_F(Fixture, WrongTypesAreNamed) {
-  EXPECT_NE(error_of([&] { s.load_file(write("t1.yml", "a:\n  radius_m: wide\n")); })
-                .find("a.radius_m (" + (dir / "t1.yml").string() + ":2): expected a number"),
+  EXPECT_NE(error_of([&] {
+              s.load_file(write("t1.yml", "a:\n  radius_m: wide\n"));
+            }).find("a.radius_m (" + (dir / "t1.yml").string() + ":2): expected a number"),
             std::string::npos);
-  EXPECT_NE(error_of([&] { s.load_file(write("t2.yml", "a:\n  count: 2.5\n")); }).find("expected an integer"),
+  EXPECT_NE(error_of([&] {
+              s.load_file(write("t2.yml", "a:\n  count: 2.5\n"));
+            }).find("expected an integer"),
             std::string::npos);
-  EXPECT_NE(error_of([&] { s.load_file(write("t3.yml", "a:\n  enabled: maybe\n")); }).find("true or false"),
+  EXPECT_NE(error_of([&] {
+              s.load_file(write("t3.yml", "a:\n  enabled: maybe\n"));
+            }).find("true or false"),
             std::string::npos);
-  EXPECT_NE(error_of([&] { s.load_file(write("t4.yml", "b:\n  xyz_m: 3\n")); }).find("list of numbers"),
-            std::string::npos);
+  EXPECT_NE(
+      error_of([&] { s.load_file(write("t4.yml", "b:\n  xyz_m: 3\n")); }).find("list of numbers"),
+      std::string::npos);
   EXPECT_NE(error_of([&] { s.load_file(write("t5.yml", "a: 3\n")); }).find("is a section"),
             std::string::npos);
   EXPECT_NE(error_of([&] { s.load_file(write("t6.yml", "a: [\n")); }).find("not valid YAML"),
@@ -108,15 +115,18 @@ TEST_F(Fixture, SetParsesValuesAndRejectsBadAssignments) {
   EXPECT_DOUBLE_EQ(o.radius_m, 0.25);
   EXPECT_EQ(o.xyz_m[2], 6);
   EXPECT_FALSE(o.enabled);
-  EXPECT_NE(error_of([&] { s.set("a.radius"); }).find("expected key.path=value"), std::string::npos);
+  EXPECT_NE(error_of([&] { s.set("a.radius"); }).find("expected key.path=value"),
+            std::string::npos);
   EXPECT_NE(error_of([&] { s.set("c.x=1"); }).find("c.x (--set): unknown key"), std::string::npos);
 }
 
 TEST_F(Fixture, NestedListsAndMappingsAreConfigErrors) {
-  EXPECT_NE(error_of([&] { s.set("b.xyz_m=[[1], 2, 3]"); }).find("nested lists"), std::string::npos);
-  EXPECT_NE(error_of([&] { s.set("a.radius_m={x: 1}"); }).find("got a mapping"), std::string::npos);
-  EXPECT_NE(error_of([&] { s.set("a.radius_m=-2", "--radius"); }).find("a.radius_m = -2 (--radius)"),
+  EXPECT_NE(error_of([&] { s.set("b.xyz_m=[[1], 2, 3]"); }).find("nested lists"),
             std::string::npos);
+  EXPECT_NE(error_of([&] { s.set("a.radius_m={x: 1}"); }).find("got a mapping"), std::string::npos);
+  EXPECT_NE(
+      error_of([&] { s.set("a.radius_m=-2", "--radius"); }).find("a.radius_m = -2 (--radius)"),
+      std::string::npos);
 }
 
 TEST_F(Fixture, DumpYamlReloadsToTheSameValues) {

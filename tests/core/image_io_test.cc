@@ -44,8 +44,8 @@ TEST(Pfm, ReadsMiddleburyGroundTruth) {
         hi = std::max(hi, static_cast<double>(d.at<float>(r, c)));
       }
   EXPECT_GT(finite, d.rows * d.cols / 2);
-  EXPECT_GT(lo, 0);     // disparities are positive
-  EXPECT_LT(hi, 300);   // and at most a few hundred pixels at quarter size
+  EXPECT_GT(lo, 0);    // disparities are positive
+  EXPECT_LT(hi, 300);  // and at most a few hundred pixels at quarter size
 }
 
 TEST(Pfm, BadFilesAreInputErrors) {

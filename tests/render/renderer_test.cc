@@ -31,10 +31,14 @@ core::CameraOptions down_options() {
 
 PixelClass class_of(world::ObstacleKind k) {
   switch (k) {
-    case world::ObstacleKind::kTrunk: return PixelClass::kTrunk;
-    case world::ObstacleKind::kBranch: return PixelClass::kBranch;
-    case world::ObstacleKind::kFoliage: return PixelClass::kFoliage;
-    default: return PixelClass::kGround;
+    case world::ObstacleKind::kTrunk:
+      return PixelClass::kTrunk;
+    case world::ObstacleKind::kBranch:
+      return PixelClass::kBranch;
+    case world::ObstacleKind::kFoliage:
+      return PixelClass::kFoliage;
+    default:
+      return PixelClass::kGround;
   }
 }
 
@@ -47,7 +51,8 @@ void expect_matches_ray_cast(const world::Forest& forest, const Renderer& r,
   for (int v = 0; v < cam.height(); ++v) {
     for (int u = 0; u < cam.width(); ++u) {
       const core::Vec3 d_c = cam.direction(Vec2(u + 0.5, v + 0.5));
-      const core::Ray ray{T_world_camera.translation(), (T_world_camera.linear() * d_c).normalized()};
+      const core::Ray ray{T_world_camera.translation(),
+                          (T_world_camera.linear() * d_c).normalized()};
       const auto hit = forest.ray_cast(ray, r.options().max_range_m, filter);
       const float depth = f.depth_m.at<float>(v, u);
       const auto cls = static_cast<PixelClass>(f.classes.at<uchar>(v, u));
@@ -74,7 +79,8 @@ TEST(Renderer, FrontDepthAndClassesEqualTheRayCast) {
     o.illumination = preset;
     const Renderer r(o);
     for (int i = 0; i < 4; ++i) {
-      const Pose T = core::pose_from_xyz_ypr({-5.0 + 3 * i, 0.7 * i, 1.5}, 0.4 * i, 0.08 * (i - 1), 0.05 * i);
+      const Pose T =
+          core::pose_from_xyz_ypr({-5.0 + 3 * i, 0.7 * i, 1.5}, 0.4 * i, 0.08 * (i - 1), 0.05 * i);
       expect_matches_ray_cast(forest, r, cam, T * cam.T_body_camera());
     }
   }
@@ -95,10 +101,12 @@ TEST(Renderer, BranchesAtTheLensAreNotCulled) {
   const Pose T = core::pose_from_xyz_ypr({0, 0, 1.5}, 0, 0, 0) * cam.T_body_camera();
   const core::Vec3 c = T.translation();
   // Both ends below the near plane, the first end the higher one (review case).
-  expect_matches_ray_cast(one_branch(c + core::Vec3(0.039, 0, -0.045), c + core::Vec3(-0.3, 0, -0.045), 0.03), r,
-                          cam, T);
+  expect_matches_ray_cast(
+      one_branch(c + core::Vec3(0.039, 0, -0.045), c + core::Vec3(-0.3, 0, -0.045), 0.03), r, cam,
+      T);
   // A 3 mm branch across the view whose surface is 3 mm ahead of the lens.
-  expect_matches_ray_cast(one_branch(c + core::Vec3(0.006, -1, 0), c + core::Vec3(0.006, 1, 0), 0.003), r, cam, T);
+  expect_matches_ray_cast(
+      one_branch(c + core::Vec3(0.006, -1, 0), c + core::Vec3(0.006, 1, 0), 0.003), r, cam, T);
 }
 
 TEST(Renderer, UndulatingGroundAndSteepPitchEqualTheRayCast) {
@@ -135,7 +143,8 @@ TEST(Renderer, TracedAndSteppedGroundPixelsAgree) {
   // A bush around the camera is never seen (rays start inside it) but covers every tile,
   // so every pixel takes the traced path; without it the stepped (SIMD) path shades them.
   const core::PinholeCamera cam{core::CameraOptions{}};
-  const Pose T = core::pose_from_xyz_ypr({0, 0, 1.5}, 0.3, core::deg_to_rad(30), 0.1) * cam.T_body_camera();
+  const Pose T =
+      core::pose_from_xyz_ypr({0, 0, 1.5}, 0.3, core::deg_to_rad(30), 0.1) * cam.T_body_camera();
   world::Tree bush;
   bush.stem.id = 1;
   bush.trunk = world::Cylinder{core::Vec3(50, 50, 0), core::Vec3(50, 50, 1), 0.1};
@@ -183,8 +192,10 @@ TEST(Renderer, TexturesAreFixedInTheWorld) {
       const int u1 = static_cast<int>(p1->x()), v1 = static_cast<int>(p1->y());
       const float z1 = f1.depth_m.at<float>(v1, u1);
       if (std::abs(z1 - z) > 0.05 * z) continue;  // occluded or at an edge
-      diff += cv::norm(cv::Vec3d(f0.bgr.at<cv::Vec3b>(v, u)) - cv::Vec3d(f1.bgr.at<cv::Vec3b>(v1, u1)));
-      shuffled += cv::norm(cv::Vec3d(f0.bgr.at<cv::Vec3b>(v, u)) - cv::Vec3d(f1.bgr.at<cv::Vec3b>((v1 + 37) % 240, (u1 + 53) % 320)));
+      diff +=
+          cv::norm(cv::Vec3d(f0.bgr.at<cv::Vec3b>(v, u)) - cv::Vec3d(f1.bgr.at<cv::Vec3b>(v1, u1)));
+      shuffled += cv::norm(cv::Vec3d(f0.bgr.at<cv::Vec3b>(v, u)) -
+                           cv::Vec3d(f1.bgr.at<cv::Vec3b>((v1 + 37) % 240, (u1 + 53) % 320)));
       ++n;
     }
   }
@@ -197,8 +208,10 @@ TEST(Renderer, WinterHidesCrownsAndSnowsTheGround) {
   const core::PinholeCamera cam{core::CameraOptions{}};
   RenderOptions summer, winter;
   winter.illumination = "winter";
-  const Pose T = core::pose_from_xyz_ypr({0, 0, 1.5}, 0, core::deg_to_rad(-20), 0) * cam.T_body_camera();
-  const Frame s = Renderer(summer).render(forest, cam, T), w = Renderer(winter).render(forest, cam, T);
+  const Pose T =
+      core::pose_from_xyz_ypr({0, 0, 1.5}, 0, core::deg_to_rad(-20), 0) * cam.T_body_camera();
+  const Frame s = Renderer(summer).render(forest, cam, T),
+              w = Renderer(winter).render(forest, cam, T);
   auto count = [](const Frame& f, PixelClass c) {
     return cv::countNonZero(f.classes == static_cast<uchar>(c));
   };

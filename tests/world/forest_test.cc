@@ -27,7 +27,8 @@ TEST(Forest, IndexedRayCastEqualsBruteForce) {
     std::uniform_real_distribution<double> pos(-35, 35), z(0.3, 12), dir(-1, 1);
     int obstacle_hits = 0;
     for (int i = 0; i < 3000; ++i) {
-      core::Ray ray{Vec3(pos(rng), pos(rng), z(rng)), Vec3(dir(rng), dir(rng), 0.4 * dir(rng)).normalized()};
+      core::Ray ray{Vec3(pos(rng), pos(rng), z(rng)),
+                    Vec3(dir(rng), dir(rng), 0.4 * dir(rng)).normalized()};
       for (const RayFilter filter : {RayFilter{}, RayFilter{true, false}, RayFilter{false, true}}) {
         const auto a = f.ray_cast(ray, 60, filter);
         const auto b = f.ray_cast_brute(ray, 60, filter);

@@ -34,7 +34,8 @@ TEST(StemMap, ReadsTheLongleafPlot) {
 }
 
 TEST(StemMap, OptionalColumnsAndComments) {
-  const auto stems = parse_stem_map("# c\nspecies,x_m,y_m,dbh_m,height_m\npine,1,2,0.3,18\noak,4,5,0.2,\n", "p");
+  const auto stems =
+      parse_stem_map("# c\nspecies,x_m,y_m,dbh_m,height_m\npine,1,2,0.3,18\noak,4,5,0.2,\n", "p");
   ASSERT_EQ(stems.size(), 2u);
   EXPECT_EQ(stems[0].xy_m, Vec2(1, 2));
   EXPECT_DOUBLE_EQ(stems[0].height_m, 18);
@@ -53,7 +54,8 @@ TEST(StemMap, EachErrorNamesTheLineAndWhat) {
   EXPECT_EQ(error_of("x_m,y_m,dbh_m\n1,2,0.3\n# x\n1.000,2.00,0.4\n"),
             "plot.csv:4: two trees at one position (1.000, 2.00): also on line 2");
   EXPECT_NE(error_of("# only a comment\n").find("no header"), std::string::npos);
-  EXPECT_EQ(error_of("x_m,y_m,dbh_m\n1e300,2,0.3\n"), "plot.csv:2: column 'x_m' is out of range: 1e300");
+  EXPECT_EQ(error_of("x_m,y_m,dbh_m\n1e300,2,0.3\n"),
+            "plot.csv:2: column 'x_m' is out of range: 1e300");
   EXPECT_EQ(parse_stem_map("\xEF\xBB\xBFx_m,y_m,dbh_m\n1,2,0.3\n", "bom.csv").size(), 1u);
   EXPECT_THROW(read_stem_map("/nonexistent/plot.csv"), core::InputError);
 }

@@ -59,7 +59,8 @@ TEST(WorldFile, QuotesAndBackslashesInTheSourceSurvive) {
 TEST(WorldFile, GivenHeightsGrowTheSameTrees) {
   WorldSpec spec = sample_spec();
   const Forest grown = build_forest(spec);
-  for (std::size_t i = 0; i < spec.stems.size(); ++i) spec.stems[i].height_m = grown.trees()[i].stem.height_m;
+  for (std::size_t i = 0; i < spec.stems.size(); ++i)
+    spec.stems[i].height_m = grown.trees()[i].stem.height_m;
   expect_same_forest(grown, build_forest(spec));
 }
 
@@ -75,21 +76,25 @@ TEST(WorldFile, BadFilesNameTheLine) {
     }
     return std::string();
   };
-  EXPECT_NE(error_of("format: 1\nseed: 1\nstemz: []\n").find(":3: unknown key 'stemz'"), std::string::npos);
-  EXPECT_NE(error_of("format: 1\nstems:\n  - [1, 0, 0, 0.3]\n").find(":3: a stem is"), std::string::npos);
+  EXPECT_NE(error_of("format: 1\nseed: 1\nstemz: []\n").find(":3: unknown key 'stemz'"),
+            std::string::npos);
+  EXPECT_NE(error_of("format: 1\nstems:\n  - [1, 0, 0, 0.3]\n").find(":3: a stem is"),
+            std::string::npos);
   EXPECT_NE(error_of("format: 1\nstems:\n  - [1, 0, 0, -0.3, 0]\n").find("dbh_m must be positive"),
             std::string::npos);
   EXPECT_NE(error_of("format: 1\nground:\n  wobble_m: 1\nstems: []\n").find("ground.wobble_m"),
             std::string::npos);
   EXPECT_NE(error_of("format: 2\nstems: []\n").find("format must be 1"), std::string::npos);
-  EXPECT_NE(error_of("format: 1\nstems:\n  - [1, 1e300, 0, 0.3, 0]\n").find(":3: x_m and y_m must be finite"),
+  EXPECT_NE(error_of("format: 1\nstems:\n  - [1, 1e300, 0, 0.3, 0]\n")
+                .find(":3: x_m and y_m must be finite"),
             std::string::npos);
   EXPECT_NE(error_of("format: 1\nstems:\n  - [1, 0, 0, .nan, 0]\n").find("dbh_m must be positive"),
             std::string::npos);
   EXPECT_NE(error_of("format: 1\nstems:\n  - [1, 0, 0, 0.3, .inf]\n").find("height_m must be in"),
             std::string::npos);
-  EXPECT_NE(error_of("format: 1\nstems:\n  - [1, 0, 0, 0.3, 0]\n  - [1, 5, 0, 0.3, 0]\n").find("repeats"),
-            std::string::npos);
+  EXPECT_NE(
+      error_of("format: 1\nstems:\n  - [1, 0, 0, 0.3, 0]\n  - [1, 5, 0, 0.3, 0]\n").find("repeats"),
+      std::string::npos);
 }
 
 TEST(StreamingForest, ATreeIsTheSameInEveryWindow) {

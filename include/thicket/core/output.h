@@ -29,5 +29,4 @@ class StagedOutput {
   std::vector<std::pair<std::filesystem::path, std::filesystem::path>> staged_;
 };
 
-
 }  // namespace thicket::core

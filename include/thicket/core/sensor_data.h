@@ -13,8 +13,8 @@ using Seconds = double;
 
 struct ImuSample {
   Seconds t_s = 0;
-  Vec3 gyro_rad_s = Vec3::Zero();    // angular rate in the body frame
-  Vec3 accel_m_s2 = Vec3::Zero();    // specific force in the body frame (gravity included)
+  Vec3 gyro_rad_s = Vec3::Zero();  // angular rate in the body frame
+  Vec3 accel_m_s2 = Vec3::Zero();  // specific force in the body frame (gravity included)
 };
 
 struct SonarReading {

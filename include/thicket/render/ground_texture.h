@@ -19,8 +19,8 @@ class GroundTexture {
  public:
   // A baked procedural texture in the palette of `light`, `side_px` (a power of two) square
   // at `gsd_m` metres per texel.
-  static GroundTexture procedural(const Illumination& light, std::uint32_t seed,
-                                  int side_px = 1024, double gsd_m = 0.01);
+  static GroundTexture procedural(const Illumination& light, std::uint32_t seed, int side_px = 1024,
+                                  double gsd_m = 0.01);
   // An external colour image, tiled without end, at `gsd_m` metres per pixel (resampled to
   // power-of-two sides, keeping its size on the ground); throws core::InputError naming the
   // file when it cannot be read.
@@ -38,7 +38,9 @@ class GroundTexture {
     const Level* tex = nullptr;
     const Level* mod = nullptr;
     double foot_lo_m = 0, foot_hi_m = -1;  // footprints for which these are the levels
-    bool fits(double footprint_m) const { return footprint_m >= foot_lo_m && footprint_m < foot_hi_m; }
+    bool fits(double footprint_m) const {
+      return footprint_m >= foot_lo_m && footprint_m < foot_hi_m;
+    }
   };
   Sampler sampler(double footprint_m) const;
 
@@ -72,8 +74,8 @@ struct Bilinear {
 inline Bilinear bilinear(const GroundTexture::Level& l, float x_m, float y_m) {
   const float u = x_m * l.texels_per_m_x - 0.5f, v = -y_m * l.texels_per_m_y - 0.5f;
   const int iu = fast_floor(u), iv = fast_floor(v);
-  return {iu & l.mask_x, (iu + 1) & l.mask_x, iv & l.mask_y, (iv + 1) & l.mask_y,
-          u - static_cast<float>(iu), v - static_cast<float>(iv)};
+  return {iu & l.mask_x,       (iu + 1) & l.mask_x,        iv & l.mask_y,
+          (iv + 1) & l.mask_y, u - static_cast<float>(iu), v - static_cast<float>(iv)};
 }
 
 inline float sample_grey(const GroundTexture::Level& l, float x_m, float y_m) {

@@ -10,14 +10,15 @@
 namespace thicket::render {
 
 struct OverheadOptions {
-  double px_per_m = 0;       // 0: fit the longer side into max_side_px
-  int max_side_px = 1600;    // largest image side when fitting
-  bool show_crowns = true;   // draw crown foliage (above flight height)
+  double px_per_m = 0;      // 0: fit the longer side into max_side_px
+  int max_side_px = 1600;   // largest image side when fitting
+  bool show_crowns = true;  // draw crown foliage (above flight height)
 };
 
 class OverheadMap {
  public:
-  OverheadMap(const world::Forest& forest, const world::Rect& area, const OverheadOptions& opts = {});
+  OverheadMap(const world::Forest& forest, const world::Rect& area,
+              const OverheadOptions& opts = {});
   // Pixel of a world point (x forward is right, y left is up).
   cv::Point to_px(const core::Vec2& p_world) const;
   double px_per_m() const { return px_per_m_; }

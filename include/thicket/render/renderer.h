@@ -33,7 +33,13 @@ struct RenderOptions {
 void describe(core::ConfigSchema& schema, const std::string& prefix, RenderOptions& opts);
 
 // Class mask values.
-enum class PixelClass : std::uint8_t { kTrunk = 0, kBranch = 1, kFoliage = 2, kGround = 3, kSky = 4 };
+enum class PixelClass : std::uint8_t {
+  kTrunk = 0,
+  kBranch = 1,
+  kFoliage = 2,
+  kGround = 3,
+  kSky = 4
+};
 
 struct Frame {
   cv::Mat bgr;      // CV_8UC3

@@ -21,10 +21,10 @@ struct Primitive {
   enum class Shape : std::uint8_t { kCylinder, kSphere };
   Shape shape = Shape::kCylinder;
   ObstacleKind kind = ObstacleKind::kTrunk;
-  bool crown = false;          // crown foliage (hidden by RayFilter::skip_crowns)
-  std::uint32_t tree = 0;      // index into trees()
-  Cylinder cylinder;           // when shape == kCylinder
-  Sphere sphere;               // when shape == kSphere
+  bool crown = false;      // crown foliage (hidden by RayFilter::skip_crowns)
+  std::uint32_t tree = 0;  // index into trees()
+  Cylinder cylinder;       // when shape == kCylinder
+  Sphere sphere;           // when shape == kSphere
   double z_min_m = 0, z_max_m = 0;
 };
 

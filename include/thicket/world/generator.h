@@ -19,10 +19,10 @@ struct ForestGeneratorOptions {
   double thin_share = 0.35;            // share of thin trees
   double thin_dbh_min_m = 0.06;        // thin trees: diameter uniform in [min, max]
   double thin_dbh_max_m = 0.18;
-  double large_dbh_median_m = 0.35;    // other trees: log-normal diameter with this median
-  double large_dbh_sigma = 0.35;       // ... and this standard deviation of log(diameter)
-  double dbh_max_m = 1.0;              // no diameter exceeds this
-  double tile_m = 8.0;                 // side of the lazily generated tiles
+  double large_dbh_median_m = 0.35;  // other trees: log-normal diameter with this median
+  double large_dbh_sigma = 0.35;     // ... and this standard deviation of log(diameter)
+  double dbh_max_m = 1.0;            // no diameter exceeds this
+  double tile_m = 8.0;               // side of the lazily generated tiles
 };
 
 void describe(core::ConfigSchema& schema, const std::string& prefix, ForestGeneratorOptions& opts);

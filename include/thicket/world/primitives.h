@@ -31,7 +31,7 @@ struct Sphere {
 };
 
 struct SurfaceHit {
-  double t = 0;  // distance along the unit ray
+  double t = 0;                 // distance along the unit ray
   Vec3 normal = Vec3::UnitZ();  // outward unit normal at the hit
 };
 

@@ -13,9 +13,9 @@
 namespace thicket::world {
 
 struct WorldSpec {
-  std::uint64_t seed = 0;       // grows branches and foliage, undulates the ground
-  std::string source;           // where the stems came from, for people
-  Rect extent;                  // area the stems cover
+  std::uint64_t seed = 0;  // grows branches and foliage, undulates the ground
+  std::string source;      // where the stems came from, for people
+  Rect extent;             // area the stems cover
   GroundOptions ground;
   TreeShapeOptions tree_shape;
   std::vector<Stem> stems;
