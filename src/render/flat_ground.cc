@@ -84,7 +84,7 @@ bool FlatGround::pixel(int u, int v, cv::Vec3b* bgr, float* depth, uchar* cls) {
 }
 
 void FlatGround::run(int v, int u0, int u1, cv::Vec3b* bgr, float* depth, uchar* cls,
-                     const std::function<void(int)>& miss) {
+                     const std::function<void(int, int)>& miss) {
   const Row r = row(v);
   int u = u0;
 #if CV_SIMD128
@@ -118,7 +118,7 @@ void FlatGround::run(int v, int u0, int u1, cv::Vec3b* bgr, float* depth, uchar*
     const v_float32x4 ok = (dz < v_zero) & (t < v_near) & (foot >= lo) & (foot < hi);
     if (!cv::v_check_all(ok)) {  // mixed levels, far haze or a miss: one at a time
       for (int k = 0; k < 4; ++k) {
-        if (!pixel(r, u + k, bgr, depth, cls)) miss(u + k);
+        if (!pixel(r, u + k, bgr, depth, cls)) miss(u + k, v);
       }
       continue;
     }
@@ -188,7 +188,7 @@ void FlatGround::run(int v, int u0, int u1, cv::Vec3b* bgr, float* depth, uchar*
   }
 #endif
   for (; u < u1; ++u) {
-    if (!pixel(r, u, bgr, depth, cls)) miss(u);
+    if (!pixel(r, u, bgr, depth, cls)) miss(u, v);
   }
 }
 

@@ -21,10 +21,10 @@ class FlatGround {
   // Shades pixel (u, v) as ground (colour, depth z, class); false when its ray does not meet
   // the ground nearer than the range, and then writes nothing.
   bool pixel(int u, int v, cv::Vec3b* bgr, float* depth, uchar* cls);
-  // Shades pixels [u0, u1) of row v (row pointers); calls miss(u) for those that do not see
-  // the ground.
+  // Shades pixels [u0, u1) of row v (row pointers); calls miss(u, v) for those that do not
+  // see the ground.
   void run(int v, int u0, int u1, cv::Vec3b* bgr, float* depth, uchar* cls,
-           const std::function<void(int)>& miss);
+           const std::function<void(int, int)>& miss);
 
  private:
   struct Row {

@@ -155,6 +155,11 @@ Frame Renderer::render(const world::Forest& forest, const core::PinholeCamera& c
   };
 
   const std::vector<detail::Candidate> none;
+  // Made once: a std::function per row would allocate on the hot path.
+  const std::function<void(int, int)> miss = [&](int u, int v) {
+    trace(u, v, none, frame.bgr.ptr<cv::Vec3b>(v), frame.depth_m.ptr<float>(v),
+          frame.classes.ptr<uchar>(v));
+  };
   for (int ty = 0; ty < grid.ny; ++ty) {
     for (int tx = 0; tx < grid.nx; ++tx) {
       const auto& list = grid.at(tx, ty);
@@ -168,7 +173,6 @@ Frame Renderer::render(const world::Forest& forest, const core::PinholeCamera& c
           continue;
         }
         // Runs of pixels that no candidate covers are ground or sky; the others are traced.
-        const auto miss = [&](int u) { trace(u, v, none, bgr, depth, cls); };
         int run = u0;
         for (int u = u0; u < u1 && !list.empty(); ++u) {
           const bool covered = std::any_of(

@@ -113,12 +113,36 @@ TileGrid cull_into_tiles(const world::Forest& forest, const core::PinholeIntrins
         const double lateral = (p0 + s2 * (p1 - p0)).norm() - r;
         const double z_cut = cut.z() + r;
         const bool cut_unseen = z_cut <= 0 || (lateral > 0 && lateral > max_dir_tan * z_cut);
+        // Bounds of the cut part's image: its points have z in (0, z_cut], so a side of the
+        // optical axis it keeps to (x >= x_lo > 0, say) bounds u from one side.
+        double cu0 = -full, cu1 = full, cv0 = -full, cv1 = full;
         if (!cut_unseen) {
-          add_bbox(k, static_cast<float>(lb), -full, full, -full, full, Hull{});
+          const double x_lo = std::min(lo_end.x(), cut.x()) - r,
+                       x_hi = std::max(lo_end.x(), cut.x()) + r;
+          const double y_lo = std::min(lo_end.y(), cut.y()) - r,
+                       y_hi = std::max(lo_end.y(), cut.y()) + r;
+          if (x_lo > 0) cu0 = K.cx_px + K.fx_px * x_lo / z_cut;
+          if (x_hi < 0) cu1 = K.cx_px + K.fx_px * x_hi / z_cut;
+          if (y_lo > 0) cv0 = K.cy_px + K.fy_px * y_lo / z_cut;
+          if (y_hi < 0) cv1 = K.cy_px + K.fy_px * y_hi / z_cut;
+        }
+        if (hi_end.z() <= zc) {  // all of it is cut
+          if (!cut_unseen) add_bbox(k, static_cast<float>(lb), cu0, cu1, cv0, cv1, Hull{});
           continue;
         }
-        if (hi_end.z() <= zc) continue;  // nothing of it in view
         (a_low ? a : b) = cut;
+        if (!cut_unseen) {  // the cut part, and the rest below with its own bounds
+          double u0 = cu0, u1 = cu1, v0 = cv0, v1 = cv1;
+          for (const Vec3* e : {&a, &b}) {
+            double lu, hu, lv, hv;
+            sphere_extent(e->x(), e->z(), r, K.fx_px, K.cx_px, lu, hu);
+            sphere_extent(e->y(), e->z(), r, K.fy_px, K.cy_px, lv, hv);
+            u0 = std::min(u0, lu), u1 = std::max(u1, hu), v0 = std::min(v0, lv),
+            v1 = std::max(v1, hv);
+          }
+          add_bbox(k, static_cast<float>(lb), u0, u1, v0, v1, Hull{});
+          continue;
+        }
       }
       double u0 = full, u1 = -full, v0 = full, v1 = -full;
       double cu[2], cv_[2], half[2];

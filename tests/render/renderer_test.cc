@@ -109,6 +109,45 @@ TEST(Renderer, BranchesAtTheLensAreNotCulled) {
       one_branch(c + core::Vec3(0.006, -1, 0), c + core::Vec3(0.006, 1, 0), 0.003), r, cam, T);
 }
 
+TEST(Renderer, CloseUpsEqualTheRayCast) {
+  // Cameras within a metre of random primitives, looking anywhere: the culling near the lens
+  // must not drop what the ray cast hits.
+  const auto forest = test_forest(4);
+  core::CameraOptions small;
+  small.width_px = 80, small.height_px = 60;
+  const core::PinholeCamera cam(small);
+  const Renderer r{RenderOptions{}};
+  core::Rng rng(17);
+  std::uniform_real_distribution<double> off(-1, 1), angle(-3.14, 3.14), pitch(-1.5, 1.5);
+  std::uniform_int_distribution<std::size_t> pick(0, forest.primitives().size() - 1);
+  int mismatches = 0, obstacle_pixels = 0;
+  for (int i = 0; i < 300; ++i) {
+    const auto& p = forest.primitives()[pick(rng)];
+    const core::Vec3 near =
+        p.shape == world::Primitive::Shape::kSphere ? p.sphere.center : p.cylinder.a;
+    core::Vec3 at = near + core::Vec3(off(rng), off(rng), 0.5 * off(rng));
+    at.z() = std::clamp(at.z(), 0.3, 4.0);
+    const Pose T = core::pose_from_xyz_ypr(at, angle(rng), pitch(rng), 0.3 * off(rng));
+    const Frame f = r.render(forest, cam, T);
+    for (int v = 0; v < 60; ++v) {
+      for (int u = 0; u < 80; ++u) {
+        const core::Vec3 d_c = cam.direction(Vec2(u + 0.5, v + 0.5));
+        const auto hit = forest.ray_cast({T.translation(), (T.linear() * d_c).normalized()}, 60);
+        const float depth = f.depth_m.at<float>(v, u);
+        if (!hit) {
+          mismatches += std::isfinite(depth);
+          continue;
+        }
+        obstacle_pixels += hit->kind != world::ObstacleKind::kGround;
+        mismatches += !(std::abs(depth - hit->distance_m / d_c.norm()) <
+                        1e-4 * std::max(1.0, static_cast<double>(depth)));
+      }
+    }
+  }
+  EXPECT_EQ(mismatches, 0);
+  EXPECT_GT(obstacle_pixels, 100000);
+}
+
 TEST(Renderer, UndulatingGroundAndSteepPitchEqualTheRayCast) {
   const auto forest = test_forest(3, 0.4);
   const core::PinholeCamera cam{core::CameraOptions{}};
