@@ -100,6 +100,8 @@ TileGrid cull_into_tiles(const world::Forest& forest, const core::PinholeIntrins
       // z_cut = (its highest axis z) + r; it is unseen when z_cut <= 0 or when even its
       // nearest point to the optical axis projects outside the image from there.
       const double zc = kNear + r;
+      bool loose = false;  // part of it is cut off but may be seen
+      double cu0 = -full, cu1 = full, cv0 = -full, cv1 = full;  // the cut part's image
       if (std::min(a.z(), b.z()) < zc) {
         const bool a_low = a.z() <= b.z();
         const Vec3 lo_end = a_low ? a : b, hi_end = a_low ? b : a;
@@ -115,7 +117,6 @@ TileGrid cull_into_tiles(const world::Forest& forest, const core::PinholeIntrins
         const bool cut_unseen = z_cut <= 0 || (lateral > 0 && lateral > max_dir_tan * z_cut);
         // Bounds of the cut part's image: its points have z in (0, z_cut], so a side of the
         // optical axis it keeps to (x >= x_lo > 0, say) bounds u from one side.
-        double cu0 = -full, cu1 = full, cv0 = -full, cv1 = full;
         if (!cut_unseen) {
           const double x_lo = std::min(lo_end.x(), cut.x()) - r,
                        x_hi = std::max(lo_end.x(), cut.x()) + r;
@@ -131,19 +132,9 @@ TileGrid cull_into_tiles(const world::Forest& forest, const core::PinholeIntrins
           continue;
         }
         (a_low ? a : b) = cut;
-        if (!cut_unseen) {  // the cut part, and the rest below with its own bounds
-          double u0 = cu0, u1 = cu1, v0 = cv0, v1 = cv1;
-          for (const Vec3* e : {&a, &b}) {
-            double lu, hu, lv, hv;
-            sphere_extent(e->x(), e->z(), r, K.fx_px, K.cx_px, lu, hu);
-            sphere_extent(e->y(), e->z(), r, K.fy_px, K.cy_px, lv, hv);
-            u0 = std::min(u0, lu), u1 = std::max(u1, hu), v0 = std::min(v0, lv),
-            v1 = std::max(v1, hv);
-          }
-          add_bbox(k, static_cast<float>(lb), u0, u1, v0, v1, Hull{});
-          continue;
-        }
+        loose = !cut_unseen;
       }
+      // The image of the rest lies in the union of its end spheres' images.
       double u0 = full, u1 = -full, v0 = full, v1 = -full;
       double cu[2], cv_[2], half[2];
       int end = 0;
@@ -156,8 +147,13 @@ TileGrid cull_into_tiles(const world::Forest& forest, const core::PinholeIntrins
         half[end] = 0.5 * std::hypot(hu - lu, hv - lv);
         ++end;
       }
-      add_bbox(k, static_cast<float>(lb), u0, u1, v0, v1,
-               Hull{cu[0], cv_[0], cu[1], cv_[1], std::max(half[0], half[1]) + 0.5});
+      if (loose) {  // with the cut part, whose bounds have no hull
+        add_bbox(k, static_cast<float>(lb), std::min(u0, cu0), std::max(u1, cu1), std::min(v0, cv0),
+                 std::max(v1, cv1), Hull{});
+      } else {
+        add_bbox(k, static_cast<float>(lb), u0, u1, v0, v1,
+                 Hull{cu[0], cv_[0], cu[1], cv_[1], std::max(half[0], half[1]) + 0.5});
+      }
     }
   }
   for (auto& t : tiles) {
