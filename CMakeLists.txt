@@ -15,7 +15,7 @@ option(THICKET_BUILD_BENCH "Build the benchmarks" ON)
 set(THICKET_DATA_DIR "${CMAKE_SOURCE_DIR}/../shared/data" CACHE PATH
     "Folder of real external test data (../shared/data); tests skip where absent")
 
-find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc imgcodecs)
+find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc imgcodecs video calib3d ml)
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(yaml-cpp REQUIRED)
 find_package(CLI11 REQUIRED)
@@ -37,6 +37,7 @@ endfunction()
 thicket_module(core DEPS Eigen3::Eigen opencv_core opencv_imgproc opencv_imgcodecs
                PRIVATE_DEPS yaml-cpp)
 thicket_module(world DEPS thicket::core PRIVATE_DEPS yaml-cpp)
+thicket_module(perception DEPS thicket::core opencv_video opencv_calib3d opencv_ml)
 thicket_module(render DEPS thicket::core thicket::world)
 thicket_module(sim DEPS thicket::core thicket::world thicket::render)
 

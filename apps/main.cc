@@ -30,7 +30,8 @@ int main(int argc, char** argv) {
       config->add_subcommand("dump", "Print every key with its value, unit and description");
   dump->add_flag("--yaml", as_yaml, "As YAML that --config reads back");
   std::string section;
-  dump->add_option("--section", section, "Only keys under this section (world, render, sim)");
+  dump->add_option("--section", section,
+                   "Only keys under this section (world, render, sim, perception)");
 
   auto* world_cmd = app.add_subcommand("world", "Forests: generate, import a stem map, show");
   world_cmd->require_subcommand(1);

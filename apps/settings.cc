@@ -33,10 +33,12 @@ void describe(core::ConfigSchema& schema, Settings& s) {
   sim::describe(schema, "sim.encoders", s.encoders);
   sim::describe(schema, "sim.quadrotor", s.quadrotor);
   sim::describe(schema, "sim.rover", s.rover);
+  perception::describe(schema, "perception.patch_grid", s.patch_grid);
+  perception::describe(schema, "perception.flow", s.flow);
 }
 
 const std::vector<std::string>& config_sections() {
-  static const std::vector<std::string> sections{"world", "render", "sim"};
+  static const std::vector<std::string> sections{"world", "render", "sim", "perception"};
   return sections;
 }
 
@@ -48,7 +50,8 @@ std::string dump_config(const core::ConfigSchema& schema, const std::string& sec
                         bool as_yaml) {
   const auto& sections = config_sections();
   if (!section.empty() && std::find(sections.begin(), sections.end(), section) == sections.end()) {
-    throw core::InputError("--section " + section + ": expected one of world, render, sim");
+    throw core::InputError("--section " + section +
+                           ": expected one of world, render, sim, perception");
   }
   if (!as_yaml) {
     std::string all = schema.dump(), out;

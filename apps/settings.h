@@ -4,6 +4,8 @@
 
 #include "thicket/core/camera.h"
 #include "thicket/core/config.h"
+#include "thicket/perception/optical_flow.h"
+#include "thicket/perception/patch_grid.h"
 #include "thicket/render/renderer.h"
 #include "thicket/sim/encoders.h"
 #include "thicket/sim/imu.h"
@@ -30,6 +32,8 @@ struct Settings {
   sim::EncoderOptions encoders;
   sim::QuadrotorOptions quadrotor;
   sim::RoverOptions rover;
+  perception::PatchGridOptions patch_grid;
+  perception::FlowOptions flow;
 
   static core::CameraOptions default_front_camera();
   static core::CameraOptions default_down_camera();

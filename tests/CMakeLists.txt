@@ -16,6 +16,7 @@ endfunction()
 
 thicket_tests(core thicket::core yaml-cpp)
 thicket_tests(world thicket::world)
+thicket_tests(perception thicket::perception)
 thicket_tests(render thicket::render)
 thicket_tests(sim thicket::sim)
 thicket_tests(apps thicket_app)
