@@ -1,0 +1,46 @@
+#include "thicket/perception/flow_features.h"
+
+#include <algorithm>
+#include <opencv2/imgproc.hpp>
+#include <vector>
+
+namespace thicket::perception {
+
+void FlowFeatures::compute(const FeatureFrame& frame, const PatchGrid& grid, cv::Mat& out) const {
+  const cv::Mat flow = compute_flow(frame.prev_gray, frame.gray, opts_);
+  std::vector<cv::Mat> uv;
+  cv::split(flow, uv);
+  cv::Mat magnitude;
+  cv::magnitude(uv[0], uv[1], magnitude);
+
+  // Median magnitude of the frame from a coarse sample (every 4th pixel each way).
+  std::vector<float> sample;
+  sample.reserve(static_cast<std::size_t>(magnitude.total() / 16 + 1));
+  for (int y = 0; y < magnitude.rows; y += 4) {
+    const float* row = magnitude.ptr<float>(y);
+    for (int x = 0; x < magnitude.cols; x += 4) sample.push_back(row[x]);
+  }
+  std::nth_element(sample.begin(), sample.begin() + sample.size() / 2, sample.end());
+  const float median = sample[sample.size() / 2];
+  const float inv_median = 1.0f / std::max(median, 0.05f);
+
+  cv::Mat per_patch(grid.patch_count(), region_dims(), CV_32F);
+  for (int p = 0; p < grid.patch_count(); ++p) {
+    const cv::Rect r = grid.patch_rect(p);
+    double lo = 0, hi = 0;
+    cv::minMaxLoc(magnitude(r), &lo, &hi);
+    const float mean_mag = static_cast<float>(cv::mean(magnitude(r))[0]);
+    float* f = per_patch.ptr<float>(p);
+    f[0] = mean_mag;
+    f[1] = static_cast<float>(lo);
+    f[2] = static_cast<float>(hi);
+    f[3] = static_cast<float>(cv::mean(uv[0](r))[0]);
+    f[4] = static_cast<float>(cv::mean(uv[1](r))[0]);
+    f[5] = mean_mag * inv_median;
+  }
+  out = pool_over_regions(
+      per_patch, grid,
+      {Pool::kMean, Pool::kMin, Pool::kMax, Pool::kMean, Pool::kMean, Pool::kMean});
+}
+
+}  // namespace thicket::perception
