@@ -47,4 +47,50 @@ void StagedOutput::commit() {
   staged_.clear();
 }
 
+namespace {
+bool replaceable(const std::filesystem::path& dir, const std::string& marker) {
+  if (!std::filesystem::exists(dir)) return true;
+  if (!std::filesystem::is_directory(dir)) return false;
+  return std::filesystem::is_empty(dir) || std::filesystem::exists(dir / marker);
+}
+}  // namespace
+
+StagedFolder::StagedFolder(std::filesystem::path target, std::string marker)
+    : target_(std::move(target)), marker_(std::move(marker)) {
+  if (target_.empty()) throw InputError("output folder: no path given");
+  if (!target_.has_filename()) target_ = target_.parent_path();
+  if (!replaceable(target_, marker_)) {
+    throw InputError(target_.string() + ": exists and is not an earlier output (no " + marker_ +
+                     "); choose another --out");
+  }
+  const auto parent = target_.has_parent_path() ? target_.parent_path() : ".";
+  tmp_ = parent / ("." + target_.filename().string() + ".tmp-" + std::to_string(::getpid()));
+  std::error_code ec;
+  std::filesystem::remove_all(tmp_, ec);
+  std::filesystem::create_directories(tmp_, ec);
+  if (ec) throw InputError(tmp_.string() + ": cannot create (" + ec.message() + ")");
+}
+
+StagedFolder::~StagedFolder() {
+  if (committed_) return;
+  std::error_code ec;
+  std::filesystem::remove_all(tmp_, ec);
+}
+
+void StagedFolder::commit() {
+  if (!replaceable(target_, marker_)) {
+    throw InputError(target_.string() + ": appeared meanwhile and is not an earlier output");
+  }
+  std::error_code ec;
+  const auto old = tmp_.string() + ".old";
+  if (std::filesystem::exists(target_)) {
+    std::filesystem::rename(target_, old, ec);
+    if (ec) throw InputError(target_.string() + ": cannot replace (" + ec.message() + ")");
+  }
+  std::filesystem::rename(tmp_, target_, ec);
+  if (ec) throw InputError(target_.string() + ": cannot write (" + ec.message() + ")");
+  committed_ = true;
+  std::filesystem::remove_all(old, ec);
+}
+
 }  // namespace thicket::core
