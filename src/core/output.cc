@@ -63,8 +63,13 @@ StagedFolder::StagedFolder(std::filesystem::path target, std::string marker)
     throw InputError(target_.string() + ": exists and is not an earlier output (no " + marker_ +
                      "); choose another --out");
   }
-  const auto parent = target_.has_parent_path() ? target_.parent_path() : ".";
-  tmp_ = parent / ("." + target_.filename().string() + ".tmp-" + std::to_string(::getpid()));
+  const std::filesystem::path parent =
+      target_.has_parent_path() ? target_.parent_path() : std::filesystem::path(".");
+  std::string name = ".";  // built by appending: GCC 12 warns falsely on "." + string
+  name += target_.filename().string();
+  name += ".tmp-";
+  name += std::to_string(::getpid());
+  tmp_ = parent / name;
   std::error_code ec;
   std::filesystem::remove_all(tmp_, ec);
   std::filesystem::create_directories(tmp_, ec);
