@@ -34,6 +34,17 @@ cv::Mat read_pfm(const std::string& path) {
   if (magic != "Pf" || w <= 0 || h <= 0 || scale == 0) {
     throw InputError(path + ": not a greyscale PFM (header '" + magic + "')");
   }
+  // Check the size the header claims against the file before allocating it.
+  const std::streamoff data_start = in.tellg();
+  in.seekg(0, std::ios::end);
+  const std::streamoff data_bytes = in.tellg() - data_start;
+  in.seekg(data_start);
+  const unsigned long long need = 4ull * static_cast<unsigned>(w) * static_cast<unsigned>(h);
+  if (data_bytes < 0 || static_cast<unsigned long long>(data_bytes) < need) {
+    throw InputError(path + ": truncated PFM data (" + std::to_string(w) + "x" +
+                     std::to_string(h) + " floats need " + std::to_string(need) +
+                     " bytes, the file has " + std::to_string(data_bytes) + ")");
+  }
   cv::Mat image(h, w, CV_32FC1);
   std::vector<char> row(static_cast<std::size_t>(w) * 4);
   const bool swap = scale > 0;  // positive scale: big-endian
