@@ -1,0 +1,52 @@
+// Per-feature standardisation of the regressors' inputs (Dey, Shankar, Zeng et al., sec.
+// "Monocular Depth Prediction": the features of the patches feed a linear model and calibrated
+// least squares; standardised features keep their normal equations well conditioned and make
+// one ridge penalty mean the same for every feature). Part of every fitted model.
+#pragma once
+
+#include <Eigen/Core>
+#include <opencv2/core.hpp>
+#include <string>
+
+namespace thicket::perception {
+
+// Feature rows as the data set caches them: one sample per row, float, row-major (an
+// Eigen::Map over a CV_32F cv::Mat binds without a copy).
+using RowMatrixXf = Eigen::Matrix<float, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
+using FeatureRows = Eigen::Ref<const RowMatrixXf>;
+using TargetVector = Eigen::Ref<const Eigen::VectorXf>;
+
+class Standardizer {
+ public:
+  Standardizer() = default;
+
+  // Mean and population standard deviation of every column, accumulated in double over two
+  // passes. A column whose deviation is zero or below float resolution of its mean
+  // (std <= 1e-6 |mean|) is constant: its scale is 1, so it standardises to 0.
+  // Throws core::InputError for no rows, no columns or a non-finite value.
+  static Standardizer fit(FeatureRows x);
+
+  bool empty() const { return mean_.size() == 0; }
+  int feature_count() const { return static_cast<int>(mean_.size()); }
+  const Eigen::VectorXd& mean() const { return mean_; }
+  const Eigen::VectorXd& scale() const { return scale_; }  // std, or 1 for constant columns
+
+  // (x - mean) / scale per column, in float. Throws core::InputError when the column count
+  // differs from feature_count() (the message gives both).
+  void transform(FeatureRows x, RowMatrixXf& out) const;
+  RowMatrixXf transform(FeatureRows x) const;
+
+  // A map `name` with keys mean and scale (1 x n double matrices).
+  void write(cv::FileStorage& fs, const std::string& name) const;
+  // Reads what write() wrote; a missing key, a wrong size or a non-positive scale is a
+  // core::InputError naming the key.
+  static Standardizer read(const cv::FileNode& node);
+
+ private:
+  void cache();
+
+  Eigen::VectorXd mean_, scale_;
+  Eigen::RowVectorXf mean_f_, inv_scale_f_;  // float copies for transform
+};
+
+}  // namespace thicket::perception

@@ -1,0 +1,99 @@
+#include "thicket/perception/standardizer.h"
+
+#include <cmath>
+#include <opencv2/core/eigen.hpp>
+
+#include "regression_internal.h"
+#include "thicket/core/errors.h"
+
+namespace thicket::perception {
+
+namespace {
+
+[[noreturn]] void throw_non_finite(FeatureRows x) {
+  for (Eigen::Index r = 0; r < x.rows(); ++r) {
+    for (Eigen::Index c = 0; c < x.cols(); ++c) {
+      if (!std::isfinite(x(r, c))) {
+        throw core::InputError("features: row " + std::to_string(r) + " column " +
+                               std::to_string(c) + " is not finite");
+      }
+    }
+  }
+  throw core::InputError("features: a sum overflowed (values too large)");
+}
+
+}  // namespace
+
+Standardizer Standardizer::fit(FeatureRows x) {
+  if (x.rows() == 0 || x.cols() == 0) {
+    throw core::InputError("features: need at least one row and one column, got " +
+                           std::to_string(x.rows()) + " x " + std::to_string(x.cols()));
+  }
+  const Eigen::Index d = x.cols();
+  Eigen::RowVectorXd sum = Eigen::RowVectorXd::Zero(d);
+  for (Eigen::Index r = 0; r < x.rows(); ++r) sum += x.row(r).cast<double>();
+  if (!sum.allFinite()) throw_non_finite(x);
+  const Eigen::RowVectorXd mean = sum / static_cast<double>(x.rows());
+  Eigen::RowVectorXd sq = Eigen::RowVectorXd::Zero(d);
+  for (Eigen::Index r = 0; r < x.rows(); ++r) {
+    sq += (x.row(r).cast<double>() - mean).array().square().matrix();
+  }
+  if (!sq.allFinite()) throw_non_finite(x);
+  Standardizer s;
+  s.mean_ = mean.transpose();
+  s.scale_.resize(d);
+  for (Eigen::Index c = 0; c < d; ++c) {
+    const double sd = std::sqrt(sq[c] / static_cast<double>(x.rows()));
+    s.scale_[c] = (sd == 0.0 || sd <= 1e-6 * std::abs(mean[c])) ? 1.0 : sd;
+  }
+  s.cache();
+  return s;
+}
+
+void Standardizer::cache() {
+  mean_f_ = mean_.transpose().cast<float>();
+  inv_scale_f_ = scale_.transpose().cwiseInverse().cast<float>();
+}
+
+void Standardizer::transform(FeatureRows x, RowMatrixXf& out) const {
+  if (x.cols() != feature_count()) {
+    throw core::InputError("features: expected " + std::to_string(feature_count()) +
+                           " features per row, got " + std::to_string(x.cols()));
+  }
+  out.resize(x.rows(), x.cols());
+  out.array() = (x.rowwise() - mean_f_).array().rowwise() * inv_scale_f_.array();
+}
+
+RowMatrixXf Standardizer::transform(FeatureRows x) const {
+  RowMatrixXf out;
+  transform(x, out);
+  return out;
+}
+
+void Standardizer::write(cv::FileStorage& fs, const std::string& name) const {
+  fs << name << "{";
+  detail::write_matrix(fs, "mean", mean_.transpose());
+  detail::write_matrix(fs, "scale", scale_.transpose());
+  fs << "}";
+}
+
+Standardizer Standardizer::read(const cv::FileNode& node) {
+  const std::string what = "standardizer";
+  detail::require_map(node, what);
+  Standardizer s;
+  const Eigen::MatrixXd mean = detail::read_matrix(node, "mean", what, 1, -1);
+  const Eigen::MatrixXd scale = detail::read_matrix(node, "scale", what, 1, -1);
+  if (mean.cols() != scale.cols() || mean.cols() == 0) {
+    throw core::InputError("standardizer: mean has " + std::to_string(mean.cols()) +
+                           " columns and scale " + std::to_string(scale.cols()));
+  }
+  if (!mean.allFinite() || !(scale.array() > 0.0).all() || !scale.allFinite()) {
+    throw core::InputError("standardizer: mean must be finite and scale finite and positive");
+  }
+  s.mean_ = mean.row(0).transpose();
+  s.scale_ = scale.row(0).transpose();
+  s.cache();
+  return s;
+}
+
+}  // namespace thicket::perception
