@@ -5,6 +5,7 @@
 #include <opencv2/imgproc.hpp>
 #include <string>
 
+#include "thicket/core/config.h"
 #include "thicket/core/errors.h"
 
 namespace thicket::perception {
@@ -157,6 +158,26 @@ TEST(LawsFeatures, BadOptionsAndFramesAreErrors) {
   EXPECT_THROW(
       laws.compute(frame_of(cv::Mat(64, 64, CV_8UC3, cv::Scalar(0, 0, 0))), PatchGrid(320, 240), f),
       core::InputError);
+}
+
+TEST(LawsFeatures, OptionsLoadFromConfig) {
+  LawsOptions o;
+  core::ConfigSchema schema;
+  describe(schema, "laws", o);
+  schema.load_string("laws:\n  mean_window_px: 9\n  colour: lab\n", "test");
+  schema.validate();
+  EXPECT_EQ(o.mean_window_px, 9);
+  EXPECT_EQ(o.colour, "lab");
+  EXPECT_NO_THROW(LawsFeatures{o});
+  LawsOptions bad;
+  core::ConfigSchema bad_schema;
+  describe(bad_schema, "laws", bad);
+  EXPECT_THROW(
+      {
+        bad_schema.set("laws.mean_window_px=8");
+        bad_schema.validate();
+      },
+      core::ConfigError);
 }
 
 }  // namespace

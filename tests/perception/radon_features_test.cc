@@ -7,6 +7,7 @@
 #include <opencv2/imgproc.hpp>
 #include <vector>
 
+#include "thicket/core/config.h"
 #include "thicket/core/errors.h"
 
 namespace thicket::perception {
@@ -179,6 +180,26 @@ TEST(RadonFeatures, BadOptionsAndFramesAreErrors) {
   EXPECT_THROW(radon.compute(frame_of_gray(cv::Mat(240, 320, CV_8UC1, cv::Scalar(0))),
                              PatchGrid(160, 120), f),
                core::InputError);
+}
+
+TEST(RadonFeatures, OptionsLoadFromConfig) {
+  RadonOptions o;
+  core::ConfigSchema schema;
+  describe(schema, "radon", o);
+  schema.load_string("radon:\n  angles: 12\n  source: intensity\n", "test");
+  schema.validate();
+  EXPECT_EQ(o.angles, 12);
+  EXPECT_EQ(o.source, "intensity");
+  EXPECT_NO_THROW(RadonFeatures{o});
+  RadonOptions bad;
+  core::ConfigSchema bad_schema;
+  describe(bad_schema, "radon", bad);
+  EXPECT_THROW(
+      {
+        bad_schema.set("radon.source=edges");
+        bad_schema.validate();
+      },
+      core::ConfigError);
 }
 
 }  // namespace
