@@ -1,0 +1,94 @@
+#include "thicket/perception/feature_set.h"
+
+#include <algorithm>
+#include <chrono>
+#include <sstream>
+
+#include "thicket/core/errors.h"
+#include "thicket/perception/flow_features.h"
+#include "thicket/perception/tree_features.h"
+
+namespace thicket::perception {
+
+void describe(core::ConfigSchema& s, const std::string& p, FeatureOptions& o) {
+  describe(s, p + ".flow", o.flow);
+  describe(s, p + ".radon", o.radon);
+  describe(s, p + ".structure_tensor", o.structure_tensor);
+  describe(s, p + ".laws", o.laws);
+  describe(s, p + ".hog", o.hog);
+}
+
+const std::vector<std::string>& feature_group_names() {
+  static const std::vector<std::string> names{"flow", "radon", "structure_tensor",
+                                              "laws", "hog",   "tree"};
+  return names;
+}
+
+std::vector<std::string> parse_feature_groups(const std::string& text) {
+  if (text == "all") return feature_group_names();
+  std::vector<std::string> out;
+  std::stringstream ss(text);
+  for (std::string name; std::getline(ss, name, ',');) {
+    const auto& all = feature_group_names();
+    if (std::find(all.begin(), all.end(), name) == all.end()) {
+      throw core::InputError("feature group '" + name +
+                             "': expected all or a comma list of flow, radon, "
+                             "structure_tensor, laws, hog, tree");
+    }
+    if (std::find(out.begin(), out.end(), name) != out.end()) {
+      throw core::InputError("feature group '" + name + "' is listed twice");
+    }
+    out.push_back(name);
+  }
+  if (out.empty()) throw core::InputError("no feature group given");
+  return out;
+}
+
+std::unique_ptr<FeatureGroup> make_feature_group(
+    const std::string& name, const FeatureOptions& o,
+    std::shared_ptr<const TreePixelClassifier> tree_classifier) {
+  if (name == "flow") return std::make_unique<FlowFeatures>(o.flow);
+  if (name == "radon") return std::make_unique<RadonFeatures>(o.radon);
+  if (name == "structure_tensor")
+    return std::make_unique<StructureTensorFeatures>(o.structure_tensor);
+  if (name == "laws") return std::make_unique<LawsFeatures>(o.laws);
+  if (name == "hog") return std::make_unique<HogFeatures>(o.hog);
+  if (name == "tree") {
+    if (!tree_classifier) {
+      throw core::InputError("feature group 'tree' needs a trained tree classifier");
+    }
+    return std::make_unique<TreeFeatures>(std::move(tree_classifier));
+  }
+  throw core::InputError("unknown feature group '" + name + "'");
+}
+
+FeatureExtractor::FeatureExtractor(const std::vector<std::string>& groups,
+                                   const FeatureOptions& opts,
+                                   std::shared_ptr<const TreePixelClassifier> tree_classifier) {
+  if (groups.empty()) throw core::InputError("feature extractor: no feature group");
+  for (const auto& name : groups) {
+    groups_.push_back(make_feature_group(name, opts, tree_classifier));
+    layout_.push_back({name, dims_, groups_.back()->dims()});
+    dims_ += groups_.back()->dims();
+  }
+}
+
+cv::Mat FeatureExtractor::compute(const FeatureFrame& frame, const PatchGrid& grid,
+                                  std::vector<double>* group_ms) const {
+  cv::Mat out(grid.patch_count(), dims_, CV_32F);
+  if (group_ms) group_ms->assign(groups_.size(), 0.0);
+  cv::Mat block;
+  for (std::size_t i = 0; i < groups_.size(); ++i) {
+    const auto t0 = std::chrono::steady_clock::now();
+    groups_[i]->compute(frame, grid, block);
+    if (group_ms) {
+      (*group_ms)[i] =
+          std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+    }
+    CV_Assert(block.rows == grid.patch_count() && block.cols == layout_[i].dims);
+    block.copyTo(out.colRange(layout_[i].offset, layout_[i].offset + layout_[i].dims));
+  }
+  return out;
+}
+
+}  // namespace thicket::perception
