@@ -26,11 +26,17 @@ void TreeFeatures::compute(const FeatureFrame& frame, const PatchGrid& grid, cv:
   std::vector<int> above(grid.patch_count(), 0);
   for (int y = 0; y < p.rows; ++y) {
     const float* row = p.ptr<float>(y);
-    const int first = grid.index(y / side, 0);
-    for (int x = 0; x < p.cols; ++x) {
-      const int k = first + x / side;
-      sum[k] += row[x];
-      above[k] += row[x] > kTreeThreshold ? 1 : 0;
+    for (int c = 0; c < grid.cols(); ++c) {
+      const float* v = row + c * side;
+      float s = 0.0f;
+      int n = 0;
+      for (int x = 0; x < side; ++x) {
+        s += v[x];
+        n += v[x] > kTreeThreshold ? 1 : 0;
+      }
+      const int k = grid.index(y / side, c);
+      sum[k] += s;
+      above[k] += n;
     }
   }
   const double area = static_cast<double>(side) * side;

@@ -80,7 +80,7 @@ class TreePixelClassifier {
 
  private:
   // The forest's trees in one array, for a prediction loop that gives exactly the values of
-  // RTrees::predict (same comparisons, same summation order) several times faster.
+  // RTrees::predict (same comparisons, same summation order) about twice as fast.
   struct FlatNode {
     int feature;      // split feature; -1 at a leaf
     float threshold;  // go left when feature value <= threshold
