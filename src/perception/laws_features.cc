@@ -131,7 +131,8 @@ void LawsFeatures::compute(const FeatureFrame& frame, const PatchGrid& grid, cv:
     const float* s = sums.data() + static_cast<std::size_t>(p) * k;
     for (int j = 0; j < k; ++j) o[j] = s[j] * inv_area;
   }
-  out = pool_over_regions(per_patch, grid, std::vector<Pool>(k, Pool::kMean));
+  // copyTo writes into a caller's block of a wider matrix in place when it has the right size.
+  pool_over_regions(per_patch, grid, std::vector<Pool>(k, Pool::kMean)).copyTo(out);
 }
 
 }  // namespace thicket::perception

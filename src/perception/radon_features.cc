@@ -123,8 +123,8 @@ void RadonFeatures::compute(const FeatureFrame& frame, const PatchGrid& grid, cv
           const float* row = map.ptr<float>(y) + x0;
           const float* bxr = bx.data() + x0;
           const float t = by[y];
-          float* hist = local.data() - b0;
-          for (int x = 0; x < P; ++x) hist[static_cast<int>(bxr[x] + t)] += row[x];
+          float* hist = local.data();
+          for (int x = 0; x < P; ++x) hist[static_cast<int>(bxr[x] + t) - b0] += row[x];
         }
         float a, b;
         top_two(local.data(), nb, a, b);
