@@ -35,7 +35,8 @@ struct NormalEquations {
 NormalEquations build_normal_equations(const Standardizer& s, FeatureRows x,
                                        const Eigen::VectorXd& target, double lambda);
 
-// [z^T r; sum r].
+// [z^T r; sum r]. The product is float within a block of rows (the residual r is what it
+// is, no cancellation follows), summed over blocks in double.
 Eigen::VectorXd normal_rhs(const Standardizer& s, FeatureRows x, const Eigen::VectorXd& r);
 
 // yhat += c + z w.

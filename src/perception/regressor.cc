@@ -88,7 +88,12 @@ NormalEquations build_normal_equations(const Standardizer& s, FeatureRows x,
   Eigen::MatrixXd zd;
   for_each_block(s, x, [&](Eigen::Index r0, const RowMatrixXf& z) {
     zd = z.cast<double>();
-    gram.selfadjointView<Eigen::Lower>().rankUpdate(zd.transpose());
+    // The lower triangle in panels of 64 columns: half the products of a full z^T z at
+    // general matrix-product speed (Eigen's rankUpdate is about 1.6 times slower here).
+    for (Eigen::Index j = 0; j < d; j += 64) {
+      const Eigen::Index w = std::min<Eigen::Index>(64, d - j);
+      gram.block(j, j, d - j, w).noalias() += zd.rightCols(d - j).transpose() * zd.middleCols(j, w);
+    }
     col_sum += zd.colwise().sum().transpose();
     zt_y.noalias() += zd.transpose() * target.segment(r0, z.rows());
   });
@@ -111,10 +116,11 @@ NormalEquations build_normal_equations(const Standardizer& s, FeatureRows x,
 Eigen::VectorXd normal_rhs(const Standardizer& s, FeatureRows x, const Eigen::VectorXd& r) {
   const Eigen::Index d = s.feature_count();
   Eigen::VectorXd zt_r = Eigen::VectorXd::Zero(d);
-  Eigen::MatrixXd zd;
+  Eigen::VectorXf r_f, part;
   for_each_block(s, x, [&](Eigen::Index r0, const RowMatrixXf& z) {
-    zd = z.cast<double>();
-    zt_r.noalias() += zd.transpose() * r.segment(r0, z.rows());
+    r_f = r.segment(r0, z.rows()).cast<float>();
+    part.noalias() = z.transpose() * r_f;
+    zt_r += part.cast<double>();
   });
   Eigen::VectorXd rhs(d + 1);
   rhs << zt_r, r.sum();

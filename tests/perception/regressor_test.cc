@@ -217,6 +217,20 @@ TEST(CalibratedLeastSquares, LinkIsATangentLineOutsideTheTrainingRange) {
   EXPECT_DOUBLE_EQ(CalibratedLeastSquares::apply_link(st, -3.0), -5.5);
 }
 
+TEST(Regressors, ConstantFeaturesPredictTheMean) {
+  RowMatrixXf x = RowMatrixXf::Constant(200, 3, 2.5f);
+  Eigen::VectorXf y(200);
+  for (int i = 0; i < 200; ++i) y[i] = static_cast<float>(i % 10);  // mean 4.5
+  for (const std::string kind : {"linear", "cls"}) {
+    RegressorOptions o;
+    o.kind = kind;
+    auto model = make_regressor(o);
+    model->fit(x, y);
+    const Eigen::VectorXf p = model->predict(RowMatrixXf::Constant(4, 3, 2.5f));
+    for (int i = 0; i < 4; ++i) EXPECT_NEAR(p[i], 4.5, 1e-4) << kind;
+  }
+}
+
 TEST(Regressors, SameDataGiveIdenticalModels) {
   const Problem p = make_problem(4000, 1000, 10, 0.1, 21, [](double s) { return std::exp(s); });
   for (const std::string kind : {"linear", "cls"}) {

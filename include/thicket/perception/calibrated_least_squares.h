@@ -12,9 +12,10 @@
 //
 // Speed: the normal equations of every stage share one Gram matrix z^T z (accumulated in
 // double in blocks of rows, factorised once by LDLT); a stage costs one pass for z^T r and
-// one for the update of yhat. Link: on u = (yhat' - mean) / std of the training predictions
-// (well conditioned), a polynomial of link_degree; outside the range of u seen in training
-// it continues as the tangent line at the end, so that a cubic cannot run away.
+// one for the update of yhat (float products within a block of rows, summed in double). Link: on u
+// = (yhat' - mean) / std of the training predictions (well conditioned), a polynomial of
+// link_degree; outside the range of u seen in training it continues as the tangent line at the end,
+// so that a cubic cannot run away.
 #pragma once
 
 #include <string>
