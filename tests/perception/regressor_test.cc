@@ -1,5 +1,6 @@
 #include <gtest/gtest.h>
 
+#include <Eigen/QR>
 #include <cmath>
 #include <random>
 
@@ -118,6 +119,49 @@ TEST(LinearRegressor, MatchesHandSolvedRidge) {
   RowMatrixXf q2(1, 3);
   q2 << 10, -10, 9;
   EXPECT_NEAR(exact.predict(q2)[0], 55.0, 1e-4);
+}
+
+TEST(LinearRegressor, MatchesABruteForceSolutionOverManyBlocks) {
+  // 5000 rows span three blocks of the Gram accumulation. Reference: Householder QR of the
+  // explicit design [z 1; sqrt(n lambda) I 0] in double.
+  const Problem p = make_problem(5000, 0, 8, 0.5, 13, [](double s) { return 3.0 * s - 1.0; });
+  const double lambda = 0.01;
+  LinearRegressor ridge(RidgeOptions{lambda});
+  ridge.fit(p.x, p.y);
+  const Standardizer& st = ridge.standardizer();
+  const Eigen::MatrixXd z = st.transform(p.x).cast<double>();
+  const Eigen::Index n = z.rows(), d = z.cols();
+  Eigen::MatrixXd a = Eigen::MatrixXd::Zero(n + d, d + 1);
+  a.topLeftCorner(n, d) = z;
+  a.topRightCorner(n, 1).setOnes();
+  a.bottomLeftCorner(d, d).diagonal().setConstant(std::sqrt(n * lambda));
+  Eigen::VectorXd b = Eigen::VectorXd::Zero(n + d);
+  b.head(n) = p.y.cast<double>();
+  const Eigen::VectorXd ref = a.householderQr().solve(b);
+  for (Eigen::Index j = 0; j < d; ++j) EXPECT_NEAR(ridge.weights()[j], ref[j], 1e-6) << j;
+  EXPECT_NEAR(ridge.intercept(), ref[d], 1e-6);
+  // The standardisation itself against direct statistics.
+  for (Eigen::Index j = 0; j < d; ++j) {
+    const Eigen::VectorXd col = p.x.col(j).cast<double>();
+    const double mean = col.mean();
+    EXPECT_NEAR(st.mean()[j], mean, 1e-9);
+    EXPECT_NEAR(st.scale()[j], std::sqrt((col.array() - mean).square().mean()), 1e-9);
+  }
+}
+
+TEST(CalibratedLeastSquares, FirstStageIsTheRidgeFit) {
+  const Problem p = make_problem(3000, 0, 6, 0.1, 17, [](double s) { return std::exp(s); });
+  ClsOptions o;
+  o.validation_fraction = 0.0;
+  o.lambda = 1e-3;
+  CalibratedLeastSquares cls(o);
+  cls.fit(p.x, p.y);
+  LinearRegressor ridge(RidgeOptions{1e-3});
+  ridge.fit(p.x, p.y);
+  ASSERT_FALSE(cls.stages().empty());
+  const auto& first = cls.stages().front();
+  for (int j = 0; j < 6; ++j) EXPECT_NEAR(first.weights[j], ridge.weights()[j], 1e-9);
+  EXPECT_NEAR(first.intercept, ridge.intercept(), 1e-9);
 }
 
 TEST(CalibratedLeastSquares, RecoversANonLinearLinkBetterThanRidge) {
