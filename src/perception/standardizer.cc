@@ -24,6 +24,23 @@ namespace {
 
 }  // namespace
 
+FeatureMap feature_rows(const cv::Mat& m) {
+  if (m.empty()) return {nullptr, 0, 0, Eigen::OuterStride<>(0)};
+  if (m.type() != CV_32FC1 || m.dims != 2) {
+    throw core::InputError("features: expected a one-channel float (CV_32FC1) matrix");
+  }
+  return {m.ptr<float>(), m.rows, m.cols,
+          Eigen::OuterStride<>(static_cast<Eigen::Index>(m.step1()))};
+}
+
+TargetMap target_vector(const cv::Mat& m) {
+  if (m.empty()) return {nullptr, 0};
+  if (m.type() != CV_32FC1 || m.dims != 2 || !m.isContinuous() || (m.rows != 1 && m.cols != 1)) {
+    throw core::InputError("targets: expected a continuous CV_32FC1 matrix of one row or column");
+  }
+  return {m.ptr<float>(), static_cast<Eigen::Index>(m.total())};
+}
+
 Standardizer Standardizer::fit(FeatureRows x) {
   if (x.rows() == 0 || x.cols() == 0) {
     throw core::InputError("features: need at least one row and one column, got " +

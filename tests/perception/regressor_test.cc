@@ -86,6 +86,26 @@ TEST(Standardizer, MeanScaleAndConstantColumns) {
   EXPECT_THROW(Standardizer::fit(bad), core::InputError);
 }
 
+TEST(FeatureRows, ViewsOfOpenCvMatrices) {
+  cv::Mat m(6, 5, CV_32F);
+  for (int r = 0; r < 6; ++r)
+    for (int c = 0; c < 5; ++c) m.at<float>(r, c) = static_cast<float>(10 * r + c);
+  const cv::Mat roi = m(cv::Rect(1, 2, 3, 4));  // not continuous
+  const FeatureMap v = feature_rows(roi);
+  ASSERT_EQ(v.rows(), 4);
+  ASSERT_EQ(v.cols(), 3);
+  EXPECT_EQ(v(0, 0), 21.0f);
+  EXPECT_EQ(v(3, 2), 53.0f);
+  const FeatureRows ref = v;  // binds without a copy
+  EXPECT_EQ(ref.data(), roi.ptr<float>());
+  EXPECT_THROW(feature_rows(cv::Mat(2, 2, CV_64F)), core::InputError);
+  const cv::Mat col = m.col(0).clone();
+  const TargetMap t = target_vector(col);
+  ASSERT_EQ(t.size(), 6);
+  EXPECT_EQ(t[5], 50.0f);
+  EXPECT_THROW(target_vector(m), core::InputError);
+}
+
 TEST(LinearRegressor, MatchesHandSolvedRidge) {
   // One feature x = 0..3, y = 2x + 1. Standardised z = (x - 1.5) / sqrt(1.25); sum z^2 = n,
   // so w = 2 sqrt(1.25) / (1 + lambda) and c = mean y = 4:

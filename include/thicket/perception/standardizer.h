@@ -16,6 +16,15 @@ using RowMatrixXf = Eigen::Matrix<float, Eigen::Dynamic, Eigen::Dynamic, Eigen::
 using FeatureRows = Eigen::Ref<const RowMatrixXf>;
 using TargetVector = Eigen::Ref<const Eigen::VectorXf>;
 
+using FeatureMap = Eigen::Map<const RowMatrixXf, 0, Eigen::OuterStride<>>;
+using TargetMap = Eigen::Map<const Eigen::VectorXf>;
+
+// A view (no copy) of a CV_32FC1 matrix whose rows are samples, ROIs included; the matrix
+// must outlive the view. core::InputError for another type.
+FeatureMap feature_rows(const cv::Mat& m);
+// A view of a continuous CV_32FC1 matrix of one column or one row. core::InputError else.
+TargetMap target_vector(const cv::Mat& m);
+
 class Standardizer {
  public:
   Standardizer() = default;
