@@ -31,6 +31,22 @@ void cmd_render(const Settings& s, const Common& c, const WorldArgs& w, const st
                 const std::string& pose, const std::string& illumination, bool stereo);
 void cmd_demo(const Settings& s, const Common& c);
 
+struct StereoArgs {
+  std::string left, right, calib;  // --left L.png --right R.png --calib calib.txt
+};
+// disparity.pfm, depth.pfm and depth.png of a rectified pair into the folder c.out.
+void cmd_stereo(const Settings& s, const Common& c, const StereoArgs& a);
+// {bad_2_pct, avg_err_px, density} of a disparity against ground truth into the file c.out.
+void cmd_stereo_eval(const Common& c, const std::string& disparity_path,
+                     const std::string& gt_path);
+
+struct FlowEvalArgs {
+  std::string prev, next, gt, invalid;  // --prev --next --gt F.flo [--invalid M.png]
+  std::string method;                   // --method farneback|dis ("": perception.flow.method)
+};
+// {epe_px, time_ms} of the dense flow of a grey pair against .flo ground truth into c.out.
+void cmd_flow_eval(const Settings& s, const Common& c, const FlowEvalArgs& a);
+
 // "WxH" in metres, e.g. "200x100".
 std::pair<double, double> parse_extent(const std::string& text);
 // "x,y,z,yaw_deg,pitch_deg,roll_deg" as a pose.

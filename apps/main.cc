@@ -67,6 +67,44 @@ int main(int argc, char** argv) {
   auto* demo =
       app.add_subcommand("demo", "The main job on defaults: a forest, its map, camera views");
 
+  app::StereoArgs sargs;
+  auto* stereo_cmd = app.add_subcommand(
+      "stereo",
+      "Disparity and depth of a rectified pair by semi-global matching (OpenCV StereoSGBM,\n"
+      "options perception.stereo.*): writes disparity.pfm (px, +inf unknown), depth.pfm (m)\n"
+      "and depth.png into --out DIR. `stereo eval` scores a disparity against ground truth.");
+  stereo_cmd->require_subcommand(0, 1);
+  stereo_cmd->add_option("--left", sargs.left, "Left rectified image (disparity is of this one)");
+  stereo_cmd->add_option("--right", sargs.right, "Right rectified image");
+  stereo_cmd->add_option("--calib", sargs.calib,
+                         "Middlebury calib.txt (cam0, doffs, baseline in mm, width, height, "
+                         "ndisp: the search range unless perception.stereo.num_disparities)");
+  std::string disparity_path, gt_path;
+  auto* stereo_eval = stereo_cmd->add_subcommand(
+      "eval",
+      "Middlebury measures of a disparity against ground truth, over pixels of known truth,\n"
+      "into --out metrics.json: bad_2_pct (% of estimated pixels off by more than 2 px),\n"
+      "avg_err_px (mean absolute error of those) and density (share with an estimate)");
+  stereo_eval->add_option("--disparity", disparity_path, "Estimated disparity PFM (px)")
+      ->required();
+  stereo_eval->add_option("--gt", gt_path, "Ground-truth disparity PFM (px, +inf unknown)")
+      ->required();
+
+  app::FlowEvalArgs fargs;
+  auto* flow_cmd = app.add_subcommand("flow", "Dense optical flow (options perception.flow.*)");
+  flow_cmd->require_subcommand(1);
+  auto* flow_eval = flow_cmd->add_subcommand(
+      "eval",
+      "End-point error and run time of the flow of a grey frame pair against .flo ground\n"
+      "truth, into --out metrics.json: epe_px (over valid pixels), time_ms (flow only)");
+  flow_eval->add_option("--prev", fargs.prev, "First frame")->required();
+  flow_eval->add_option("--next", fargs.next, "Second frame")->required();
+  flow_eval->add_option("--gt", fargs.gt, "Ground-truth forward flow, Middlebury .flo")
+      ->required();
+  flow_eval->add_option("--invalid", fargs.invalid, "Mask PNG: non-zero pixels are left out");
+  flow_eval->add_option("--method", fargs.method,
+                        "farneback or dis (default perception.flow.method)");
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -94,6 +132,12 @@ int main(int argc, char** argv) {
       app::cmd_render(settings, common, wargs, camera, pose, illumination, stereo);
     } else if (demo->parsed()) {
       app::cmd_demo(settings, common);
+    } else if (stereo_eval->parsed()) {
+      app::cmd_stereo_eval(common, disparity_path, gt_path);
+    } else if (stereo_cmd->parsed()) {
+      app::cmd_stereo(settings, common, sargs);
+    } else if (flow_eval->parsed()) {
+      app::cmd_flow_eval(settings, common, fargs);
     }
   } catch (const core::InputError& e) {
     std::cerr << "thicket: error: " << e.what() << "\n";

@@ -35,6 +35,7 @@ void describe(core::ConfigSchema& schema, Settings& s) {
   sim::describe(schema, "sim.rover", s.rover);
   perception::describe(schema, "perception.patch_grid", s.patch_grid);
   perception::describe(schema, "perception.flow", s.flow);
+  perception::describe(schema, "perception.stereo", s.stereo);
 }
 
 const std::vector<std::string>& config_sections() {

@@ -6,6 +6,7 @@
 #include "thicket/core/config.h"
 #include "thicket/perception/optical_flow.h"
 #include "thicket/perception/patch_grid.h"
+#include "thicket/perception/stereo.h"
 #include "thicket/render/renderer.h"
 #include "thicket/sim/encoders.h"
 #include "thicket/sim/imu.h"
@@ -34,6 +35,7 @@ struct Settings {
   sim::RoverOptions rover;
   perception::PatchGridOptions patch_grid;
   perception::FlowOptions flow;
+  perception::StereoOptions stereo;
 
   static core::CameraOptions default_front_camera();
   static core::CameraOptions default_down_camera();
