@@ -34,7 +34,7 @@ std::string size_text(const cv::Mat& m) {
 }  // namespace
 
 void cmd_flow_eval(const Settings& s, const Common& c, const FlowEvalArgs& a) {
-  perception::FlowOptions opts = s.flow;
+  perception::FlowOptions opts = s.features.flow;
   if (!a.method.empty()) {
     if (a.method != "farneback" && a.method != "dis") {
       throw core::InputError("--method " + a.method + ": expected farneback or dis");

@@ -47,6 +47,19 @@ struct FlowEvalArgs {
 // {epe_px, time_ms} of the dense flow of a grey pair against .flo ground truth into c.out.
 void cmd_flow_eval(const Settings& s, const Common& c, const FlowEvalArgs& a);
 
+// Frame pairs, labels and cached features of `frames` training flights into the folder c.out.
+void cmd_dataset_generate(const Settings& s, const Common& c, int frames,
+                          const std::string& labels);
+// A depth model (model.yml) from a data set; regressor "" takes perception.depth.regressor.kind.
+void cmd_depth_train(const Settings& s, const Common& c, const std::string& data,
+                     const std::string& regressor, const std::string& groups);
+// metrics.json of a model on a data set's ground-truth labels.
+void cmd_depth_eval(const Settings& s, const Common& c, const std::string& model,
+                    const std::string& data);
+// The three depth maps and an overlay of one frame pair into the folder c.out.
+void cmd_depth_predict(const Settings& s, const Common& c, const std::string& model,
+                       const std::string& prev, const std::string& image);
+
 // "WxH" in metres, e.g. "200x100".
 std::pair<double, double> parse_extent(const std::string& text);
 // "x,y,z,yaw_deg,pitch_deg,roll_deg" as a pose.

@@ -99,11 +99,57 @@ int main(int argc, char** argv) {
       "truth, into --out metrics.json: epe_px (over valid pixels), time_ms (flow only)");
   flow_eval->add_option("--prev", fargs.prev, "First frame")->required();
   flow_eval->add_option("--next", fargs.next, "Second frame")->required();
-  flow_eval->add_option("--gt", fargs.gt, "Ground-truth forward flow, Middlebury .flo")
-      ->required();
+  flow_eval->add_option("--gt", fargs.gt, "Ground-truth forward flow, Middlebury .flo")->required();
   flow_eval->add_option("--invalid", fargs.invalid, "Mask PNG: non-zero pixels are left out");
   flow_eval->add_option("--method", fargs.method,
                         "farneback or dis (default perception.flow.method)");
+
+  int frames = 100;
+  std::string labels = "groundtruth";
+  auto* dataset_cmd = app.add_subcommand("dataset", "Training data for the depth predictor");
+  dataset_cmd->require_subcommand(1);
+  auto* dataset_generate = dataset_cmd->add_subcommand(
+      "generate",
+      "Render frame pairs along training flights through generated forests (densities and\n"
+      "illuminations cycled, sim.dataset.*), label each patch with its depth and cache the\n"
+      "features of every group into --out DIR (see docs/cli.md for the layout)");
+  dataset_generate->add_option("--frames", frames, "Frame pairs to render")->capture_default_str();
+  dataset_generate
+      ->add_option("--labels", labels,
+                   "groundtruth (simulator depth) or stereo (SGBM on the rendered "
+                   "stereo pair, as the paper's Bumblebee)")
+      ->capture_default_str();
+
+  std::string data, model, regressor, groups = "all", prev_image, image;
+  auto* depth_cmd = app.add_subcommand("depth", "Monocular depth prediction: train, eval, predict");
+  depth_cmd->require_subcommand(1);
+  auto* depth_train = depth_cmd->add_subcommand(
+      "train",
+      "Fit the depth regressor on a data set's cached features (the last tenth of its forests\n"
+      "held out for early stopping and the error look-up table) into --out model.yml");
+  depth_train->add_option("--data", data, "Data set folder (dataset generate)")->required();
+  depth_train->add_option("--regressor", regressor,
+                          "linear (ridge) or cls (calibrated least squares); default "
+                          "perception.depth.regressor.kind");
+  depth_train
+      ->add_option("--groups", groups,
+                   "Feature groups: all, or a comma list of flow, radon, "
+                   "structure_tensor, laws, hog, tree")
+      ->capture_default_str();
+  auto* depth_eval = depth_cmd->add_subcommand(
+      "eval",
+      "Score a model on a data set's ground-truth labels into --out metrics.json: rmse_m,\n"
+      "abs_rel, log10, delta_1_25, per_bin and near_miss_rate for the nominal, near and far\n"
+      "interpretations");
+  depth_eval->add_option("--model", model, "Model file (depth train)")->required();
+  depth_eval->add_option("--data", data, "Data set folder")->required();
+  auto* depth_predict = depth_cmd->add_subcommand(
+      "predict",
+      "Depth maps of one frame pair into --out DIR: nominal, near and far (.pfm metres at\n"
+      "image size, .png colour) and overlay.png");
+  depth_predict->add_option("--model", model, "Model file (depth train)")->required();
+  depth_predict->add_option("--prev", prev_image, "Previous frame (for optical flow)")->required();
+  depth_predict->add_option("--image", image, "Current frame")->required();
 
   try {
     app.parse(argc, argv);
@@ -132,6 +178,14 @@ int main(int argc, char** argv) {
       app::cmd_render(settings, common, wargs, camera, pose, illumination, stereo);
     } else if (demo->parsed()) {
       app::cmd_demo(settings, common);
+    } else if (dataset_generate->parsed()) {
+      app::cmd_dataset_generate(settings, common, frames, labels);
+    } else if (depth_train->parsed()) {
+      app::cmd_depth_train(settings, common, data, regressor, groups);
+    } else if (depth_eval->parsed()) {
+      app::cmd_depth_eval(settings, common, model, data);
+    } else if (depth_predict->parsed()) {
+      app::cmd_depth_predict(settings, common, model, prev_image, image);
     } else if (stereo_eval->parsed()) {
       app::cmd_stereo_eval(common, disparity_path, gt_path);
     } else if (stereo_cmd->parsed()) {

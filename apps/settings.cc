@@ -34,7 +34,12 @@ void describe(core::ConfigSchema& schema, Settings& s) {
   sim::describe(schema, "sim.quadrotor", s.quadrotor);
   sim::describe(schema, "sim.rover", s.rover);
   perception::describe(schema, "perception.patch_grid", s.patch_grid);
-  perception::describe(schema, "perception.flow", s.flow);
+  sim::describe(schema, "sim.training_flight", s.training_flight);
+  describe(schema, "sim.dataset", s.dataset);
+  perception::describe(schema, "perception", s.features);
+  perception::describe(schema, "perception.tree_classifier", s.tree_classifier);
+  perception::describe(schema, "perception.labels", s.labels);
+  perception::describe(schema, "perception.depth", s.depth);
   perception::describe(schema, "perception.stereo", s.stereo);
 }
 

@@ -2,10 +2,13 @@
 // (`thicket config dump` lists them; config/*.yml holds the defaults, one file per module).
 #pragma once
 
+#include "dataset.h"
 #include "thicket/core/camera.h"
 #include "thicket/core/config.h"
-#include "thicket/perception/optical_flow.h"
+#include "thicket/perception/depth_model.h"
+#include "thicket/perception/feature_set.h"
 #include "thicket/perception/patch_grid.h"
+#include "thicket/perception/patch_labels.h"
 #include "thicket/perception/stereo.h"
 #include "thicket/render/renderer.h"
 #include "thicket/sim/encoders.h"
@@ -13,6 +16,7 @@
 #include "thicket/sim/quadrotor.h"
 #include "thicket/sim/rover.h"
 #include "thicket/sim/sonar.h"
+#include "thicket/sim/training_flight.h"
 #include "thicket/world/generator.h"
 #include "thicket/world/ground.h"
 #include "thicket/world/streaming_forest.h"
@@ -34,7 +38,12 @@ struct Settings {
   sim::QuadrotorOptions quadrotor;
   sim::RoverOptions rover;
   perception::PatchGridOptions patch_grid;
-  perception::FlowOptions flow;
+  sim::TrainingFlightOptions training_flight;
+  DatasetOptions dataset;
+  perception::FeatureOptions features;  // perception.flow, .radon, ... (one key set per group)
+  perception::TreeClassifierOptions tree_classifier;
+  perception::PatchLabelOptions labels;
+  perception::DepthModelOptions depth;
   perception::StereoOptions stereo;
 
   static core::CameraOptions default_front_camera();

@@ -43,3 +43,23 @@ sim:
     track_expansion: 1  # ICR expansion factor: effective over real track width (1: no skid) (>= 1, <= 5)
     lateral_slip_m_per_sqrt_m: 0  # std dev of sideways slip per sqrt of distance travelled [m/sqrt(m)] (>= 0)
     follow_ground_normal: true  # roll and pitch follow the ground normal (false: stay level)
+  training_flight:
+    speed_min_mps: 1  # slowest forward speed of a flight [m/s] (> 0)
+    speed_max_mps: 2.5  # fastest forward speed of a flight [m/s] (> 0)
+    height_min_m: 1  # lowest flight height above the ground [m] (>= 0.2)
+    height_max_m: 2  # highest flight height above the ground [m] (>= 0.2)
+    camera_rate_hz: 30  # front camera rate (pair spacing in time) [Hz] (>= 1)
+    frame_spacing_m: 1.5  # distance flown between saved pairs [m] (>= 0.1)
+    clearance_m: 0.6  # no saved pose is nearer to a tree [m] (>= 0)
+    avoid_radius_m: 3  # trees nearer than this push away [m] (>= 0.5)
+    wander_rate_dps: 25  # std dev of the random heading rate [deg/s] (>= 0)
+    max_pitch_deg: 8  # nose-down tilt at the fastest speed [deg] (>= 0, <= 30)
+    max_roll_deg: 5  # roll jitter amplitude [deg] (>= 0, <= 30)
+  dataset:
+    frames_per_world: 40  # frame pairs rendered in one forest (>= 1)
+    world_length_m: 80  # forest extent along x [m] (>= 10)
+    world_width_m: 30  # forest extent along y [m] (>= 10)
+    densities_per_m2: [0.027777777777777776, 0.006944444444444444]  # tree densities cycled over the forests [1/m^2]
+    illuminations: "summer,winter,overcast,low-sun"  # comma list of illumination presets cycled over the forests
+    tree_training_frames: 150  # frames whose class masks train the tree classifier (>= 1)
+    tree_training_seed: 5  # seed of the tree classifier's pixel sampling

@@ -1,0 +1,122 @@
+// Depth prediction speed on 320x240 frame pairs of the simulated forest (one tree per 36 m^2),
+// single-threaded (cv::setNumThreads(1)). Target (issue 3): BM_DepthPredict, every group with
+// Farneback flow, <= 33 ms per frame; BM_Feature/<group> times each group alone.
+#include <benchmark/benchmark.h>
+
+#include <opencv2/core/utility.hpp>
+
+#include "thicket/perception/depth_model.h"
+#include "thicket/perception/patch_labels.h"
+#include "thicket/render/renderer.h"
+#include "thicket/sim/training_flight.h"
+#include "thicket/world/world_file.h"
+
+namespace {
+
+using namespace thicket;
+
+struct Pair {
+  cv::Mat prev, cur, depth_m, classes;
+};
+
+// Frame pairs along a training flight, rendered once.
+const std::vector<Pair>& pairs() {
+  static const std::vector<Pair> data = [] {
+    world::WorldSpec spec;
+    spec.seed = 21;
+    spec.extent = {0, -15, 80, 15};
+    spec.stems = world::ForestGenerator(world::ForestGeneratorOptions{}, 21).stems_in(spec.extent);
+    const world::Forest forest = world::build_forest(spec);
+    const render::Renderer renderer{render::RenderOptions{}};
+    core::CameraOptions co;
+    co.mount_xyz_m = {0.1, 0, 0};
+    const core::PinholeCamera cam(co);
+    core::Rng rng(4);
+    std::vector<Pair> out;
+    for (const auto& p : sim::plan_training_flight(forest, spec.extent, 24, {}, rng)) {
+      const auto prev = renderer.render(forest, cam, p.T_world_body_prev * cam.T_body_camera());
+      const auto cur = renderer.render(forest, cam, p.T_world_body * cam.T_body_camera());
+      out.push_back({prev.bgr, cur.bgr, cur.depth_m, cur.classes});
+    }
+    return out;
+  }();
+  return data;
+}
+
+std::shared_ptr<const perception::TreePixelClassifier> tree_classifier() {
+  static const auto tree = [] {
+    std::vector<cv::Mat> images, masks;
+    for (const auto& p : pairs()) {
+      images.push_back(p.cur);
+      masks.push_back(p.classes <= 1);  // trunk and branch
+    }
+    return std::make_shared<const perception::TreePixelClassifier>(
+        perception::TreePixelClassifier::train(images, masks, {}, 5));
+  }();
+  return tree;
+}
+
+void BM_Feature(benchmark::State& state, const std::string& name) {
+  cv::setNumThreads(1);
+  const auto group = perception::make_feature_group(name, {}, tree_classifier());
+  const perception::PatchGrid grid(320, 240);
+  std::vector<perception::FeatureFrame> frames;
+  for (const auto& p : pairs()) frames.push_back(perception::make_feature_frame(p.prev, p.cur));
+  cv::Mat out;
+  std::size_t i = 0;
+  for (auto _ : state) {
+    group->compute(frames[i++ % frames.size()], grid, out);
+    benchmark::DoNotOptimize(out.data);
+  }
+}
+
+// A CLS model trained on the bench's own frames: its weights do not change the cost, which is
+// features, one dot product per stage and patch, the links and the LUT.
+const perception::DepthPredictor& predictor() {
+  static const perception::DepthPredictor p = [] {
+    const auto& names = perception::feature_group_names();
+    const perception::FeatureExtractor ex(names, {}, tree_classifier());
+    const perception::PatchGrid grid(320, 240);
+    perception::RowMatrixXf x(static_cast<Eigen::Index>(pairs().size()) * grid.patch_count(),
+                              ex.dims());
+    Eigen::VectorXf y(x.rows());
+    Eigen::Index r = 0;
+    for (const auto& pair : pairs()) {
+      const cv::Mat f = ex.compute(perception::make_feature_frame(pair.prev, pair.cur), grid);
+      const auto labels = perception::patch_depth_labels(pair.depth_m, grid);
+      for (int k = 0; k < f.rows; ++k, ++r) {
+        std::copy(f.ptr<float>(k), f.ptr<float>(k) + f.cols, x.row(r).data());
+        y[r] = labels[static_cast<std::size_t>(k)];
+      }
+    }
+    perception::FeatureLayout layout{320, 240, 16, ex.layout()};
+    const Eigen::Index half = x.rows() * 3 / 4;
+    auto model = perception::DepthModel::train(layout, x.topRows(half), y.head(half),
+                                               x.bottomRows(x.rows() - half),
+                                               y.tail(x.rows() - half), {}, tree_classifier());
+    return perception::DepthPredictor(std::move(model), {});
+  }();
+  return p;
+}
+
+void BM_DepthPredict(benchmark::State& state) {
+  cv::setNumThreads(1);
+  const auto& p = predictor();
+  std::size_t i = 0;
+  for (auto _ : state) {
+    const auto& pair = pairs()[i++ % pairs().size()];
+    auto maps = p.predict(pair.prev, pair.cur);
+    benchmark::DoNotOptimize(maps.nominal.data);
+  }
+}
+
+}  // namespace
+
+BENCHMARK_CAPTURE(BM_Feature, flow, std::string("flow"))->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_Feature, radon, std::string("radon"))->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_Feature, structure_tensor, std::string("structure_tensor"))
+    ->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_Feature, laws, std::string("laws"))->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_Feature, hog, std::string("hog"))->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_Feature, tree, std::string("tree"))->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_DepthPredict)->Unit(benchmark::kMillisecond);

@@ -1,0 +1,155 @@
+// thicket dataset generate / depth train / eval / predict end to end on small data sets.
+#include <gtest/gtest.h>
+
+#include <array>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <opencv2/imgcodecs.hpp>
+
+#include "thicket/core/matrix_io.h"
+
+namespace thicket::app {
+namespace {
+
+namespace fs = std::filesystem;
+
+struct Outcome {
+  int code;
+  std::string output;
+};
+
+Outcome run(const std::string& args) {
+  const std::string cmd = std::string(THICKET_BIN) + " " + args + " 2>&1";
+  FILE* pipe = popen(cmd.c_str(), "r");
+  std::string out;
+  std::array<char, 4096> buf{};
+  while (std::size_t n = fread(buf.data(), 1, buf.size(), pipe)) out.append(buf.data(), n);
+  return {WEXITSTATUS(pclose(pipe)), out};
+}
+
+fs::path scratch(const std::string& name) {
+  const fs::path p = fs::temp_directory_path() / "thicket_depth_cli_test" / name;
+  fs::remove_all(p);
+  fs::create_directories(p.parent_path());
+  return p;
+}
+
+bool same_bytes(const fs::path& a, const fs::path& b) {
+  std::ifstream fa(a, std::ios::binary), fb(b, std::ios::binary);
+  const std::string sa((std::istreambuf_iterator<char>(fa)), {});
+  const std::string sb((std::istreambuf_iterator<char>(fb)), {});
+  return !sa.empty() && sa == sb;
+}
+
+const std::string kSmall = "--quiet --set sim.dataset.frames_per_world=6 ";
+
+TEST(DepthCli, GenerateTrainEvalPredict) {
+  const fs::path data = scratch("data"), again = scratch("again");
+  ASSERT_EQ(run(kSmall + "--seed 4 dataset generate --frames 24 --out " + data.string()).code, 0);
+  ASSERT_EQ(run(kSmall + "--seed 4 dataset generate --frames 24 --out " + again.string()).code, 0);
+  for (const std::string f :
+       {"manifest.json", "labels.bin", "labels_groundtruth.bin", "features/flow.bin",
+        "features/hog.bin", "features/tree.bin", "images/000023_prev.png"}) {
+    EXPECT_TRUE(fs::exists(data / f)) << f;
+  }
+  // The same seed gives the same data set.
+  for (const std::string f : {"labels.bin", "features/radon.bin", "features/tree.bin"}) {
+    EXPECT_TRUE(same_bytes(data / f, again / f)) << f;
+  }
+  const cv::Mat labels = core::read_float_matrix((data / "labels.bin").string());
+  EXPECT_EQ(labels.rows, 24);
+  EXPECT_EQ(labels.cols, 300);
+  double lo, hi;
+  cv::minMaxLoc(labels, &lo, &hi);
+  EXPECT_GT(lo, 0.0);
+  EXPECT_LE(hi, 30.0);
+  EXPECT_LT(lo, 10.0);  // something near is seen in a forest
+
+  const fs::path model = scratch("model.yml"), metrics = scratch("metrics.json");
+  const Outcome train = run("depth train --data " + data.string() + " --out " + model.string());
+  ASSERT_EQ(train.code, 0) << train.output;
+  EXPECT_NE(train.output.find("held-out rmse"), std::string::npos) << train.output;
+  const Outcome eval = run("--quiet depth eval --model " + model.string() + " --data " +
+                           data.string() + " --out " + metrics.string());
+  ASSERT_EQ(eval.code, 0) << eval.output;
+  std::ifstream in(metrics);
+  const auto j = nlohmann::json::parse(in);
+  for (const std::string interp : {"nominal", "near", "far"}) {
+    for (const std::string key :
+         {"rmse_m", "abs_rel", "log10", "delta_1_25", "per_bin", "near_miss_rate"}) {
+      EXPECT_TRUE(j.at(interp).contains(key)) << interp << "." << key;
+    }
+  }
+  const double rmse = j["nominal"]["rmse_m"].get<double>();
+  EXPECT_GT(rmse, 0.0);
+  EXPECT_LT(rmse, 8.0);  // fitted to (most of) these frames: far better than guessing
+  // The near interpretation is never farther than the nominal one, so it misses less.
+  EXPECT_LE(j["near"]["near_miss_rate"].get<double>(),
+            j["nominal"]["near_miss_rate"].get<double>());
+
+  const fs::path pred = scratch("pred");
+  const Outcome p = run("--quiet depth predict --model " + model.string() + " --prev " +
+                        (data / "images/000003_prev.png").string() + " --image " +
+                        (data / "images/000003.png").string() + " --out " + pred.string());
+  ASSERT_EQ(p.code, 0) << p.output;
+  for (const std::string f : {"nominal.pfm", "near.pfm", "far.pfm", "nominal.png", "overlay.png"}) {
+    EXPECT_TRUE(fs::exists(pred / f)) << f;
+  }
+  // A model used on an image of another size fails clearly and writes nothing.
+  const fs::path small = scratch("small.png"), bad_out = scratch("bad_pred");
+  cv::imwrite(small.string(), cv::Mat(120, 160, CV_8UC3, cv::Scalar(40, 90, 60)));
+  const Outcome wrong =
+      run("depth predict --model " + model.string() + " --prev " + small.string() + " --image " +
+          small.string() + " --out " + bad_out.string());
+  EXPECT_EQ(wrong.code, 2);
+  EXPECT_NE(wrong.output.find("320x240"), std::string::npos) << wrong.output;
+  EXPECT_FALSE(fs::exists(bad_out / "nominal.pfm"));
+}
+
+TEST(DepthCli, StereoLabelsFollowTheTruthWhereTheyExist) {
+  const fs::path data = scratch("stereo");
+  ASSERT_EQ(
+      run(kSmall + "--seed 6 dataset generate --frames 6 --labels stereo --out " + data.string())
+          .code,
+      0);
+  const cv::Mat stereo = core::read_float_matrix((data / "labels.bin").string());
+  const cv::Mat truth = core::read_float_matrix((data / "labels_groundtruth.bin").string());
+  std::vector<double> rel;
+  int unknown = 0;
+  for (int i = 0; i < static_cast<int>(stereo.total()); ++i) {
+    const float s = stereo.at<float>(i), t = truth.at<float>(i);
+    if (std::isnan(s)) {
+      ++unknown;
+    } else if (t < 15.0f) {
+      rel.push_back(std::abs(s - t) / t);
+    }
+  }
+  EXPECT_LT(unknown, static_cast<int>(stereo.total()) / 2);  // most patches find matches
+  ASSERT_GT(rel.size(), 100u);
+  std::nth_element(rel.begin(), rel.begin() + rel.size() / 2, rel.end());
+  EXPECT_LT(rel[rel.size() / 2], 0.15);  // median relative error of stereo labels
+}
+
+TEST(DepthCli, BadInputExitsTwoAndLeavesOtherFoldersAlone) {
+  EXPECT_EQ(run("dataset generate --frames 0 --out " + scratch("zero").string()).code, 2);
+  const Outcome labels = run("dataset generate --frames 2 --labels lidar");
+  EXPECT_EQ(labels.code, 2);
+  EXPECT_NE(labels.output.find("groundtruth or stereo"), std::string::npos);
+  const fs::path precious = scratch("precious");
+  fs::create_directories(precious);
+  std::ofstream(precious / "thesis.tex") << "years of work";
+  const Outcome refuse = run("dataset generate --frames 2 --out " + precious.string());
+  EXPECT_EQ(refuse.code, 2);
+  EXPECT_TRUE(fs::exists(precious / "thesis.tex"));
+  const Outcome not_data = run("depth train --data " + precious.string());
+  EXPECT_EQ(not_data.code, 2);
+  EXPECT_NE(not_data.output.find("manifest.json"), std::string::npos);
+  EXPECT_EQ(run("depth eval --model /nonexistent.yml --data " + precious.string()).code, 2);
+  EXPECT_EQ(run("depth train --data " + precious.string() + " --groups hog,sonar").code, 2);
+}
+
+}  // namespace
+}  // namespace thicket::app
