@@ -40,6 +40,7 @@ thicket_module(world DEPS thicket::core PRIVATE_DEPS yaml-cpp)
 thicket_module(perception DEPS thicket::core opencv_video opencv_calib3d opencv_ml)
 thicket_module(render DEPS thicket::core thicket::world)
 thicket_module(sim DEPS thicket::core thicket::world thicket::render)
+thicket_module(odometry DEPS thicket::core opencv_video)
 
 add_subdirectory(apps)
 

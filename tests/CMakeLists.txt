@@ -19,6 +19,7 @@ thicket_tests(world thicket::world)
 thicket_tests(perception thicket::perception)
 thicket_tests(render thicket::render)
 thicket_tests(sim thicket::sim)
+thicket_tests(odometry thicket::odometry)
 thicket_tests(apps thicket_app)
 
 # The command-line tests run the real binary.

@@ -1,0 +1,134 @@
+// Relative pose from a downward camera, a gyro and a sonar (Dey, Shankar, Zeng et al.,
+// "Vision and Learning for Deliberative Monocular Cluttered Flight", sec. "Pose Estimation",
+// after Honegger et al., "An open source and open hardware embedded metric optical flow CMOS
+// camera for indoor and outdoor applications", ICRA 2013):
+//   1. pyramidal Lucas-Kanade (OpenCV calcOpticalFlowPyrLK; Bouguet 2000) tracks a fixed grid
+//      of pixels around the image centre from the previous frame into the current one;
+//   2. the rotation the gyro measured between the two frames is taken out of each vector
+//      (de-rotation: the tracked pixel is re-projected through the inverse camera rotation);
+//   3. vectors far from the median (robust sigma from the median absolute deviation) are
+//      outliers; when the standard deviation of the rest exceeds a threshold (or too few
+//      points are left) there is no update and the previous velocity decays by a constant
+//      factor;
+//   4. the scale comes from the sonar: the height above the (locally flat) ground is the
+//      range times the cosine of the tilt (range along the body's down axis); each vector's
+//      ray is intersected with the ground in both frames, which gives the metric camera
+//      displacement (for a level camera this is flow * height / focal length);
+//   5. the displacement is integrated with the attitude into the relative pose, and every
+//      update carries a quality: ok, low texture, high variance or no range.
+// The pose is relative (consistent over a few seconds, as receding horizon needs), in a
+// gravity-aligned odometry frame whose x axis is the body's heading at the first IMU sample.
+#pragma once
+
+#include <opencv2/core.hpp>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "thicket/core/camera.h"
+#include "thicket/core/geometry.h"
+#include "thicket/core/sensor_data.h"
+#include "thicket/odometry/attitude_filter.h"
+
+namespace thicket::core {
+class ConfigSchema;
+}
+
+namespace thicket::odometry {
+
+struct FlowOdometryOptions {
+  int grid_cols = 8;                  // grid points across the image centre
+  int grid_rows = 8;                  // grid points down the image centre
+  int grid_spacing_px = 16;           // distance between neighbouring grid points
+  int window_px = 15;                 // side of the Lucas-Kanade window (odd)
+  int pyramid_levels = 2;             // pyramid levels above the image (0: image only)
+  int search_margin_px = 40;          // pyramids cover the grid, its windows and this margin
+  int max_iterations = 20;            // Lucas-Kanade iterations per level
+  double epsilon_px = 0.01;           // Lucas-Kanade stops when the step is below this
+  double min_eigenvalue = 1e-3;       // OpenCV minEigThreshold: flatter windows are untracked
+  double min_tracked_fraction = 0.5;  // fewer tracked grid points: low texture
+  double outlier_mad_k = 3.0;         // outlier: farther from the median than k robust sigmas
+  double outlier_floor_px = 0.3;      // ... and farther than this (robust sigma can be ~0)
+  double min_inlier_fraction = 0.5;   // fewer inliers among the tracked: high variance
+  double max_flow_std_px = 1.0;       // standard deviation of the inlier flow above: high variance
+  double decay = 0.9;                 // velocity factor per update without a measurement
+  bool derotate = true;               // take the gyro's rotation out of the flow
+  double min_range_m = 0.2;           // sonar readings nearer than this: no range
+  double max_range_m = 5.0;           // sonar readings farther than this: no range
+  double max_sonar_age_s = 0.25;      // last valid reading older than this: no range
+  AttitudeFilterOptions attitude;     // odometry.flow.attitude.*
+};
+
+void describe(core::ConfigSchema& schema, const std::string& prefix, FlowOdometryOptions& opts);
+
+enum class Quality { kOk = 0, kLowTexture = 1, kHighVariance = 2, kNoRange = 3 };
+inline constexpr int kQualityCount = 4;
+// "ok", "low_texture", "high_variance", "no_range".
+const char* to_string(Quality q);
+
+struct FlowUpdate {
+  core::Seconds t_s = 0;
+  double dt_s = 0;  // time since the previous frame
+  Quality quality = Quality::kOk;
+  core::Vec3 v_odom_m_s =
+      core::Vec3::Zero();  // body velocity after the update (measured or decayed)
+  core::Pose T_odom_body = core::Pose::Identity();  // relative pose after the update
+  core::Vec2 flow_px = core::Vec2::Zero();  // mean (de-rotated) inlier flow, current - previous
+  double flow_std_px = 0;                   // standard deviation of the inlier flow
+  int grid_points = 0;                      // points tracked from
+  int tracked = 0;                          // of them, tracked into the current frame
+  int inliers = 0;                          // of those, kept by the outlier test
+  double height_m = 0;                      // camera height above the ground used (0: none)
+};
+
+class FlowOdometry {
+ public:
+  // `camera` is the downward camera (intrinsics and mount on the body). Throws
+  // core::InputError when the grid with its window does not fit into the image.
+  FlowOdometry(const FlowOdometryOptions& opts, const core::PinholeCamera& camera);
+
+  // Sensor samples in time order, each before the frames that follow it.
+  void add_imu(const core::ImuSample& sample);
+  void add_sonar(const core::SonarReading& reading);
+  // A downward frame (8-bit grey or BGR at the camera's size) taken at t_s. The first frame
+  // (and one after reset()) only starts tracking: nullopt. Throws core::InputError for an
+  // image of the wrong size or type, or a time not after the previous frame's.
+  std::optional<FlowUpdate> add_frame(core::Seconds t_s, const cv::Mat& image);
+  // Forgets the previous frame (the next one restarts tracking); keeps pose and velocity.
+  void reset_tracking();
+
+  const core::Pose& T_odom_body() const { return T_odom_body_; }
+  const core::Vec3& v_odom_m_s() const { return v_odom_m_s_; }
+  const FlowOdometryOptions& options() const { return opts_; }
+  // The grid (OpenCV pixel coordinates, pixel centres at integers).
+  const std::vector<cv::Point2f>& grid() const { return grid_; }
+
+ private:
+  std::optional<double> camera_height_m(core::Seconds t_s, const core::Mat3& R_odom_body) const;
+
+  const FlowOdometryOptions opts_;
+  const core::PinholeCamera camera_;
+  AttitudeFilter attitude_;
+  std::vector<cv::Point2f> grid_;
+  cv::Rect roi_;  // the part of the image the pyramids are built on
+  std::vector<cv::Mat> prev_pyramid_;
+  bool has_prev_ = false;
+  core::Seconds prev_t_s_ = 0;
+  core::Mat3 prev_R_gyro_ = core::Mat3::Identity();
+  core::Mat3 prev_R_odom_body_ = core::Mat3::Identity();
+  std::optional<double> prev_height_m_;
+  core::Vec2 prev_flow_px_ = core::Vec2::Zero();  // translational flow guess for the next frame
+  std::optional<core::SonarReading> sonar_;       // last valid reading
+  double sonar_cos_tilt_ = 1;                     // body tilt cosine when it arrived
+  core::Pose T_odom_body_ = core::Pose::Identity();
+  core::Vec3 v_odom_m_s_ = core::Vec3::Zero();
+  bool has_pose_ = false;
+  // Scratch, kept to avoid allocations per frame.
+  cv::Mat grey_;
+  std::vector<cv::Mat> pyramid_;
+  std::vector<cv::Point2f> next_pts_;
+  std::vector<unsigned char> status_;
+  std::vector<float> err_;
+};
+
+}  // namespace thicket::odometry
