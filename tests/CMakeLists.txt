@@ -20,6 +20,8 @@ thicket_tests(perception thicket::perception)
 thicket_tests(render thicket::render)
 thicket_tests(sim thicket::sim)
 thicket_tests(odometry thicket::odometry)
+thicket_tests(planning thicket::planning)
+thicket_tests(control thicket::control)
 thicket_tests(apps thicket_app)
 
 # The command-line tests run the real binary.
