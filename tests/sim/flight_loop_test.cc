@@ -42,7 +42,7 @@ TEST(FlightLoop, KnownObstaclesAreAvoidedAndTheRunIsRepeatable) {
   o.distance_m = 150;
   auto forest_a = dense_plot(5);
   auto forest_b = dense_plot(5);
-  KnownObstacles eyes_a(front_camera(), 10.0, 8), eyes_b(front_camera(), 10.0, 8);
+  KnownObstacles eyes_a(front_camera(), {}), eyes_b(front_camera(), {});
   const auto a = fly(forest_a, eyes_a, library(), o, {}, 3);
   const auto b = fly(forest_b, eyes_b, library(), o, {}, 3);
   EXPECT_FALSE(a.timed_out);

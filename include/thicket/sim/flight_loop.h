@@ -90,9 +90,16 @@ class Perception {
 // The points of real obstacles within the front camera's field of view and range, as a
 // perfect depth sensor would return them: rays through a grid of pixels, ground excluded
 // (the paper's motion-capture validation with known obstacles).
+struct KnownObstaclesOptions {
+  double max_range_m = 10.0;  // obstacles farther than this are not seen
+  int stride_px = 8;          // one ray every stride_px pixels in u and v
+};
+
+void describe(core::ConfigSchema& schema, const std::string& prefix, KnownObstaclesOptions& opts);
+
 class KnownObstacles : public Perception {
  public:
-  KnownObstacles(const core::PinholeCamera& camera, double max_range_m, int stride_px);
+  KnownObstacles(const core::PinholeCamera& camera, const KnownObstaclesOptions& opts);
   std::string name() const override { return "known-obstacles"; }
   int interpretations() const override { return 1; }
   std::vector<std::vector<core::Vec3>> perceive(const world::Forest& forest,
