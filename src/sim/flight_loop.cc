@@ -46,8 +46,16 @@ double FlightResult::replan_ms_quantile(double q) const {
   return ms[k];
 }
 
-KnownObstacles::KnownObstacles(const core::PinholeCamera& camera, double max_range_m, int stride_px)
-    : camera_(camera), max_range_m_(max_range_m), stride_px_(std::max(1, stride_px)) {}
+void describe(core::ConfigSchema& s, const std::string& p, KnownObstaclesOptions& o) {
+  s.add(p + ".max_range_m", &o.max_range_m, "m", "obstacles farther than this are not seen")
+      .min(0.5);
+  s.add(p + ".stride_px", &o.stride_px, "px", "one ray every stride_px pixels in u and v")
+      .min(1)
+      .max(64);
+}
+
+KnownObstacles::KnownObstacles(const core::PinholeCamera& camera, const KnownObstaclesOptions& o)
+    : camera_(camera), max_range_m_(o.max_range_m), stride_px_(std::max(1, o.stride_px)) {}
 
 std::vector<std::vector<core::Vec3>> KnownObstacles::perceive(const world::Forest& forest,
                                                               const core::Pose& T_world_body,
