@@ -34,9 +34,12 @@ void TreeEncounters::observe(const world::Forest& forest, const core::Vec3& p_wo
   }
 }
 
-void TreeEncounters::hit(const world::Forest& forest, std::uint32_t tree_index) {
-  const auto& stem = forest.trees().at(tree_index).stem;
-  trees_[stem.id] = Record{stem.dbh_m, true};
+void TreeEncounters::hit(const world::Forest& forest, std::uint64_t stem_id) {
+  double dbh_m = 0;
+  for (const auto& t : forest.trees()) {
+    if (t.stem.id == stem_id) dbh_m = t.stem.dbh_m;
+  }
+  trees_[stem_id] = Record{dbh_m, true};
 }
 
 bool TreeEncounters::was_hit(std::uint64_t stem_id) const {

@@ -38,9 +38,7 @@ TEST(TreeEncounters, PassingNearEncountersAndAvoids) {
 TEST(TreeEncounters, AHitIsEncounteredAndNotAvoidedOnce) {
   const world::Forest f = two_trees();
   TreeEncounters e;
-  const auto& trees = f.trees();
-  const std::uint32_t thin = trees[0].stem.id == 2 ? 0 : 1;
-  e.hit(f, thin);
+  e.hit(f, 2);                                                        // the thin one
   for (double x = 0; x <= 30; x += 0.1) e.observe(f, {x, 0.5, 1.5});  // passes both again
   const auto c = e.counts();
   EXPECT_EQ(c.encountered, 2);

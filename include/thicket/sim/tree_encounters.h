@@ -45,8 +45,9 @@ class TreeEncounters {
   // The vehicle's centre is at p_world in `forest` (trees are keyed by stem id, so a
   // streaming forest's rebuilt windows count a tree once).
   void observe(const world::Forest& forest, const core::Vec3& p_world);
-  // The vehicle hit tree `tree_index` of `forest` (any part of it).
-  void hit(const world::Forest& forest, std::uint32_t tree_index);
+  // The vehicle hit the tree of stem `stem_id` in `forest` (any part of it; a contact's
+  // obstacle_id). An id the forest does not hold is counted with diameter 0 (small).
+  void hit(const world::Forest& forest, std::uint64_t stem_id);
 
   EncounterCounts counts() const;
   bool was_hit(std::uint64_t stem_id) const;
