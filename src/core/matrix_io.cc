@@ -23,6 +23,7 @@ void write_float_matrix(const std::string& path, const cv::Mat& m) {
     out.write(reinterpret_cast<const char*>(m.ptr<float>(r)),
               static_cast<std::streamsize>(m.cols * sizeof(float)));
   }
+  out.close();  // the last buffer is written here: a failure shows only after it
   if (!out) throw InputError(path + ": write failed (disk full?)");
 }
 

@@ -41,5 +41,13 @@ TEST(MatrixIo, RejectsTruncatedAndForeignFiles) {
   EXPECT_THROW(read_float_matrix(path), InputError);
 }
 
+TEST(MatrixIo, AWriteThatFailsOnlyWhenFlushedIsAnError) {
+  // /dev/full accepts the open and fails every write with ENOSPC; a small matrix stays in the
+  // stream's buffer until the file is closed, so only a checked close sees the failure.
+  if (!std::filesystem::exists("/dev/full")) GTEST_SKIP() << "no /dev/full";
+  const cv::Mat m(2, 2, CV_32F, cv::Scalar(1.0f));
+  EXPECT_THROW(write_float_matrix("/dev/full", m), InputError);
+}
+
 }  // namespace
 }  // namespace thicket::core
