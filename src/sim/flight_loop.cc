@@ -58,9 +58,8 @@ KnownObstacles::KnownObstacles(const core::PinholeCamera& camera, const KnownObs
     : camera_(camera), max_range_m_(o.max_range_m), stride_px_(std::max(1, o.stride_px)) {}
 
 std::vector<std::vector<core::Vec3>> KnownObstacles::perceive(const world::Forest& forest,
-                                                              const core::Pose& T_world_body,
-                                                              double) {
-  const core::Pose T_world_camera = T_world_body * camera_.T_body_camera();
+                                                              const VehicleState& state) {
+  const core::Pose T_world_camera = state.T_world_body * camera_.T_body_camera();
   world::RayFilter filter;
   filter.skip_ground = true;
   std::vector<core::Vec3> points;
@@ -146,7 +145,7 @@ FlightResult fly(ForestSource& forest, Perception& perception,
     const core::Vec3 p = T.translation();
     const world::Forest& f = forest.around(p.head<2>());
     if (k % replan_every == 0) {
-      auto points = perception.perceive(f, T, t);
+      auto points = perception.perceive(f, quad->state());
       std::vector<const planning::FadingMemory*> ptrs;
       for (std::size_t i = 0; i < memories.size(); ++i) {
         if (i < points.size()) memories[i].add(points[i], t);

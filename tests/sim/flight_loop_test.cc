@@ -31,8 +31,8 @@ class Blind : public Perception {
  public:
   std::string name() const override { return "blind"; }
   int interpretations() const override { return 1; }
-  std::vector<std::vector<core::Vec3>> perceive(const world::Forest&, const core::Pose&,
-                                                double) override {
+  std::vector<std::vector<core::Vec3>> perceive(const world::Forest&,
+                                                const VehicleState&) override {
     return {{}};
   }
 };

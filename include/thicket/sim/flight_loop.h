@@ -82,9 +82,10 @@ class Perception {
   virtual ~Perception() = default;
   virtual std::string name() const = 0;
   virtual int interpretations() const = 0;
+  // `state` is the vehicle's true state (its pose, and its velocity for a camera that needs
+  // the frame before, e.g. for optical flow).
   virtual std::vector<std::vector<core::Vec3>> perceive(const world::Forest& forest,
-                                                        const core::Pose& T_world_body,
-                                                        double t_s) = 0;
+                                                        const VehicleState& state) = 0;
 };
 
 // The points of real obstacles within the front camera's field of view and range, as a
@@ -103,8 +104,7 @@ class KnownObstacles : public Perception {
   std::string name() const override { return "known-obstacles"; }
   int interpretations() const override { return 1; }
   std::vector<std::vector<core::Vec3>> perceive(const world::Forest& forest,
-                                                const core::Pose& T_world_body,
-                                                double t_s) override;
+                                                const VehicleState& state) override;
 
  private:
   core::PinholeCamera camera_;
