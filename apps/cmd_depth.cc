@@ -21,15 +21,6 @@ namespace fs = std::filesystem;
 using nlohmann::json;
 using perception::RowMatrixXf;
 
-namespace {
-
-// Rows of `x` (and their labels) whose label is finite, split into those of `held_out` frames
-// and the rest.
-struct Split {
-  RowMatrixXf x_train, x_val;
-  Eigen::VectorXf y_train, y_val;
-};
-
 Split split_rows(const cv::Mat& x, const cv::Mat& y, int patches,
                  const std::vector<bool>& held_out_frame) {
   std::vector<int> train, val;
@@ -70,6 +61,21 @@ perception::FeatureLayout layout_of(const DatasetManifest& m,
   }
   return l;
 }
+
+std::vector<bool> held_out_frames(const DatasetManifest& m) {
+  // Held out: the last tenth of the forests (whole forests, so that neighbouring frames of
+  // one flight are not on both sides); a one-forest set holds out its last tenth of frames.
+  std::vector<bool> held_out(static_cast<std::size_t>(m.frames), false);
+  const int val_worlds = std::max(1, m.worlds / 10);
+  for (int f = 0; f < m.frames; ++f) {
+    held_out[static_cast<std::size_t>(f)] = m.worlds >= 2
+                                                ? m.frame_info[f].world >= m.worlds - val_worlds
+                                                : f >= m.frames - std::max(1, m.frames / 10);
+  }
+  return held_out;
+}
+
+namespace {
 
 bool has(const std::vector<std::string>& v, const std::string& x) {
   return std::find(v.begin(), v.end(), x) != v.end();
@@ -116,16 +122,7 @@ void cmd_depth_train(const Settings& s, const Common& c, const std::string& data
   say(c, "loading " + std::to_string(m.frames) + " frames of " + data);
   const cv::Mat x = load_features(data, m, names);
   const cv::Mat y = load_labels(data, m, "labels.bin");
-  // Held out: the last tenth of the forests (whole forests, so that neighbouring frames of
-  // one flight are not on both sides); a one-forest set holds out its last tenth of frames.
-  std::vector<bool> held_out(static_cast<std::size_t>(m.frames), false);
-  const int val_worlds = std::max(1, m.worlds / 10);
-  for (int f = 0; f < m.frames; ++f) {
-    held_out[static_cast<std::size_t>(f)] = m.worlds >= 2
-                                                ? m.frame_info[f].world >= m.worlds - val_worlds
-                                                : f >= m.frames - std::max(1, m.frames / 10);
-  }
-  const Split split = split_rows(x, y, m.patches(), held_out);
+  const Split split = split_rows(x, y, m.patches(), held_out_frames(m));
   if (split.x_train.rows() == 0 || split.x_val.rows() == 0) {
     throw core::InputError(data + ": too few labelled patches to train and hold out");
   }
@@ -230,8 +227,23 @@ void cmd_depth_eval(const Settings& s, const Common& c, const std::string& model
   say(c, "wrote " + out.string());
 }
 
-void cmd_depth_predict(const Settings& s, const Common& c, const std::string& model_path,
-                       const std::string& prev_path, const std::string& image_path_arg) {
+void cmd_depth_predict(const Settings& s, const Common& c, const std::string& model_arg,
+                       const std::string& prev_path, const std::string& image_path_arg,
+                       double budget_ms) {
+  if (budget_ms < 0) budget_ms = s.depth.budget_ms;  // not given: perception.depth.budget_ms
+  std::string model_path = model_arg;
+  if (fs::is_directory(model_arg)) {
+    // A selection folder (features select): the longest prefix within the budget.
+    const PrefixChoice choice = choose_prefix(model_arg, budget_ms);
+    model_path = choice.model_path;
+    say(c, "budget " + (budget_ms > 0 ? fmt(budget_ms, 1) + " ms" : std::string("unlimited")) +
+               ": prefix " + std::to_string(choice.prefix) + " (" + fmt(choice.cumulative_ms, 1) +
+               " ms measured), " + model_path);
+  } else if (budget_ms > 0) {
+    throw core::InputError("a budget of " + fmt(budget_ms, 1) + " ms needs --model to be a " +
+                           "selection folder (thicket features select), not the model file " +
+                           model_arg);
+  }
   const perception::DepthPredictor predictor(perception::DepthModel::load(model_path), s.features);
   const cv::Mat prev = core::read_color_image(prev_path);
   const cv::Mat image = core::read_color_image(image_path_arg);

@@ -57,8 +57,43 @@ void cmd_depth_train(const Settings& s, const Common& c, const std::string& data
 void cmd_depth_eval(const Settings& s, const Common& c, const std::string& model,
                     const std::string& data);
 // The three depth maps and an overlay of one frame pair into the folder c.out.
+// model: a model file, or a selection folder (features select) whose longest prefix within
+// budget_ms is used; budget_ms < 0 takes perception.depth.budget_ms (0: every group).
 void cmd_depth_predict(const Settings& s, const Common& c, const std::string& model,
-                       const std::string& prev, const std::string& image);
+                       const std::string& prev, const std::string& image, double budget_ms = -1);
+
+// Shared by depth train and features select (cmd_depth.cc): rows of `x` (and their labels)
+// whose label is finite and positive, split into those of held-out frames and the rest.
+struct Split {
+  perception::RowMatrixXf x_train, x_val;
+  Eigen::VectorXf y_train, y_val;
+};
+Split split_rows(const cv::Mat& x, const cv::Mat& y, int patches,
+                 const std::vector<bool>& held_out_frame);
+// The layout of `names` (in that order) with the dims of the set's groups.
+perception::FeatureLayout layout_of(const DatasetManifest& m,
+                                    const std::vector<std::string>& names);
+// The frames held out for early stopping, the LUT and held-out errors: the last tenth of the
+// forests (the last tenth of the frames in a one-forest set).
+std::vector<bool> held_out_frames(const DatasetManifest& m);
+
+// Each feature group's median time per frame (one thread, frames x repeats runs over the
+// set's own images) into c.out (default DIR/costs.json), printed as a table.
+void cmd_features_time(const Settings& s, const Common& c, const std::string& data, int frames,
+                       int repeats);
+// The greedy anytime order of the set's groups (method omp or fr), a model per prefix and the
+// comparison with the best subset per budget into the folder c.out; costs "" is DIR/costs.json.
+void cmd_features_select(const Settings& s, const Common& c, const std::string& data,
+                         const std::string& method, const std::string& costs);
+// The prefix of a selection folder that `depth predict --budget-ms` uses: the longest within
+// budget_ms (<= 0: all). core::InputError when the budget is below the first group's cost.
+struct PrefixChoice {
+  std::string model_path;
+  int prefix = 0;
+  double cumulative_ms = 0.0;
+  std::vector<std::string> groups;
+};
+PrefixChoice choose_prefix(const std::string& selection_dir, double budget_ms);
 
 // "WxH" in metres, e.g. "200x100".
 std::pair<double, double> parse_extent(const std::string& text);

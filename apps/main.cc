@@ -147,9 +147,45 @@ int main(int argc, char** argv) {
       "predict",
       "Depth maps of one frame pair into --out DIR: nominal, near and far (.pfm metres at\n"
       "image size, .png colour) and overlay.png");
-  depth_predict->add_option("--model", model, "Model file (depth train)")->required();
+  depth_predict
+      ->add_option("--model", model,
+                   "Model file (depth train), or a selection folder (features select)")
+      ->required();
   depth_predict->add_option("--prev", prev_image, "Previous frame (for optical flow)")->required();
   depth_predict->add_option("--image", image, "Current frame")->required();
+  double budget_ms = -1;
+  depth_predict
+      ->add_option("--budget-ms", budget_ms,
+                   "Feature time per frame: with a selection folder as --model, only the "
+                   "groups of its longest prefix within it (default "
+                   "perception.depth.budget_ms; 0: all groups)")
+      ->check(CLI::NonNegativeNumber);
+
+  std::string method = "omp", costs;
+  int time_frames = 20, repeats = 3;
+  auto* features_cmd = app.add_subcommand(
+      "features", "Feature-group costs and budgeted selection (Hu, Grubb, Bagnell, Hebert 2014)");
+  features_cmd->require_subcommand(1);
+  auto* features_time = features_cmd->add_subcommand(
+      "time",
+      "Time each feature group per frame on this machine (median over --frames of the set's\n"
+      "images x --repeats, one thread, thread CPU time so that other jobs on the cores do not\n"
+      "inflate it; wall time is kept too) into --out (default DIR/costs.json)");
+  features_time->add_option("--data", data, "Data set folder (dataset generate)")->required();
+  features_time->add_option("--frames", time_frames, "Frames timed, spread over the set")
+      ->capture_default_str();
+  features_time->add_option("--repeats", repeats, "Runs of each group per frame")
+      ->capture_default_str();
+  auto* features_select = features_cmd->add_subcommand(
+      "select",
+      "Order the feature groups greedily by explained variance per millisecond (whitened\n"
+      "groups; omp: gradient proxy, fr: refit) and train a depth model per prefix, into --out\n"
+      "DIR: sequence.json, optimality.json (against the best subset per budget), sequence.png,\n"
+      "prefix_K.yml");
+  features_select->add_option("--data", data, "Data set folder (dataset generate)")->required();
+  features_select->add_option("--method", method, "omp or fr")->capture_default_str();
+  features_select->add_option("--costs", costs,
+                              "Cost file (features time; default DIR/costs.json)");
 
   try {
     app.parse(argc, argv);
@@ -185,7 +221,11 @@ int main(int argc, char** argv) {
     } else if (depth_eval->parsed()) {
       app::cmd_depth_eval(settings, common, model, data);
     } else if (depth_predict->parsed()) {
-      app::cmd_depth_predict(settings, common, model, prev_image, image);
+      app::cmd_depth_predict(settings, common, model, prev_image, image, budget_ms);
+    } else if (features_time->parsed()) {
+      app::cmd_features_time(settings, common, data, time_frames, repeats);
+    } else if (features_select->parsed()) {
+      app::cmd_features_select(settings, common, data, method, costs);
     } else if (stereo_eval->parsed()) {
       app::cmd_stereo_eval(common, disparity_path, gt_path);
     } else if (stereo_cmd->parsed()) {

@@ -41,6 +41,7 @@ perception:
     target: "log"  # what the regressor fits (one of log|metres)
     min_depth_m: 0.5  # predictions are clamped to at least this [m] (> 0)
     max_depth_m: 30  # predictions are clamped to at most this [m] (>= 1)
+    budget_ms: 0  # feature time per frame: the longest prefix of a feature selection within it is computed (0: every group) [ms] (>= 0)
     regressor:
       kind: "cls"  # patch-depth regressor: linear (ridge) or cls (calibrated least squares) (one of linear|cls)
       linear:

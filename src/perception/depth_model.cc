@@ -14,6 +14,10 @@ void describe(core::ConfigSchema& s, const std::string& p, DepthModelOptions& o)
       .min(0, true);
   s.add(p + ".max_depth_m", &o.max_depth_m, "m", "predictions are clamped to at most this").min(1);
   s.check(p + ".max_depth_m", "> min_depth_m", [&o] { return o.max_depth_m > o.min_depth_m; });
+  s.add(p + ".budget_ms", &o.budget_ms, "ms",
+        "feature time per frame: the longest prefix of a feature selection within it is "
+        "computed (0: every group)")
+      .min(0);
   describe(s, p + ".regressor", o.regressor);
   describe(s, p + ".lut", o.lut);
 }
