@@ -1,0 +1,68 @@
+#include "thicket/sim/depth_perception.h"
+
+#include <gtest/gtest.h>
+
+#include "thicket/world/world_file.h"
+
+namespace thicket::sim {
+namespace {
+
+core::PinholeCamera front_camera() {
+  core::CameraOptions c;
+  c.mount_xyz_m = {0.1, 0, 0};
+  return core::PinholeCamera(c);
+}
+
+TEST(DepthPerception, GroundTruthPointsLieOnTheTreeAhead) {
+  world::WorldSpec spec;
+  spec.seed = 4;
+  spec.extent = {0, -10, 20, 10};
+  spec.tree_shape.lean_max_deg = 0;
+  spec.stems = {{1, {6.0, 0.0}, 0.5, 14.0}};
+  const world::Forest forest = world::build_forest(spec);
+  RenderedDepth eyes("groundtruth", {}, front_camera(), {}, {}, {}, {});
+  VehicleState s;
+  s.T_world_body = core::pose_from_xyz_ypr({0, 0, 1.5}, 0, 0, 0);
+  const auto points = eyes.perceive(forest, s);
+  ASSERT_EQ(points.size(), 1u);
+  int on_trunk = 0;
+  for (const auto& p : points[0]) {
+    // Every point is either on the ground (z near 0) or on the tree (within its crown).
+    const double to_axis = (p.head<2>() - core::Vec2(6.0, 0.0)).norm();
+    if (p.z() > 0.3 && p.z() < 3.0 && to_axis < 0.6) ++on_trunk;
+    EXPECT_LT(p.x(), 20.0);  // nothing beyond the projection range
+  }
+  EXPECT_GE(on_trunk, 6);  // the trunk covers several patches of the central columns
+  // The patch map has sky patches with no point: fewer points than patches.
+  EXPECT_LT(points[0].size(), 300u);
+}
+
+TEST(DepthPerception, PoseBeforeUndoesTheMotion) {
+  VehicleState s;
+  s.T_world_body = core::pose_from_xyz_ypr({3, 1, 1.5}, 0.3, 0, 0);
+  s.v_world_m_s = {2.0, 0.0, 0.0};
+  s.omega_body_rad_s = {0, 0, 0.6};
+  const core::Pose before = pose_before(s, 0.1);
+  EXPECT_NEAR(before.translation().x(), 2.8, 1e-12);
+  const core::Vec3 x = before.linear().col(0);
+  EXPECT_NEAR(std::atan2(x.y(), x.x()), 0.3 - 0.06, 1e-9);
+}
+
+TEST(DepthPerception, GroundTruthDepthFliesThroughADensePlot) {
+  world::WorldSpec spec;
+  spec.seed = 8;
+  spec.extent = {0, -20, 60, 20};
+  spec.stems = world::ForestGenerator(world::ForestGeneratorOptions{}, 8).stems_in(spec.extent);
+  FixedForestSource forest(world::build_forest(spec), spec.extent);
+  RenderedDepth eyes("groundtruth", {}, front_camera(), {}, {}, {}, {});
+  FlightOptions o;
+  o.distance_m = 80;
+  const auto lib = planning::TrajectoryLibrary::build({});
+  const auto r = fly(forest, eyes, lib, o, {}, 2);
+  EXPECT_GE(r.distance_m, 80.0);
+  EXPECT_GT(r.encounters.encountered, 5);
+  EXPECT_GE(r.encounters.avoided_pct(), 85.0);
+}
+
+}  // namespace
+}  // namespace thicket::sim
