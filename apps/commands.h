@@ -47,6 +47,16 @@ struct FlowEvalArgs {
 // {epe_px, time_ms} of the dense flow of a grey pair against .flo ground truth into c.out.
 void cmd_flow_eval(const Settings& s, const Common& c, const FlowEvalArgs& a);
 
+struct LibraryArgs {
+  std::string candidates, select, length_m;  // --candidates --select --length-m ("": config)
+};
+// Writes the options of `a` into `schema` (before validation); --candidates sets
+// planning.library.turn_rate_values. core::InputError when the count is not a power.
+void apply_library_args(core::ConfigSchema& schema, const Settings& s, const LibraryArgs& a);
+// The trajectory library into the file c.out (default library.yml), with <stem>.png and
+// <stem>_dispersion.csv beside it.
+void cmd_library_build(const Settings& s, const Common& c);
+
 // Frame pairs, labels and cached features of `frames` training flights into the folder c.out.
 void cmd_dataset_generate(const Settings& s, const Common& c, int frames,
                           const std::string& labels);

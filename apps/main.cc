@@ -31,7 +31,8 @@ int main(int argc, char** argv) {
   dump->add_flag("--yaml", as_yaml, "As YAML that --config reads back");
   std::string section;
   dump->add_option("--section", section,
-                   "Only keys under this section (world, render, sim, perception)");
+                   "Only keys under this section (world, render, sim, perception, "
+                   "planning, control)");
 
   auto* world_cmd = app.add_subcommand("world", "Forests: generate, import a stem map, show");
   world_cmd->require_subcommand(1);
@@ -187,6 +188,21 @@ int main(int argc, char** argv) {
   features_select->add_option("--costs", costs,
                               "Cost file (features time; default DIR/costs.json)");
 
+  app::LibraryArgs largs;
+  auto* library_cmd = app.add_subcommand("library", "Receding-horizon trajectory library");
+  library_cmd->require_subcommand(1);
+  auto* library_build = library_cmd->add_subcommand(
+      "build",
+      "Roll out the vehicle model's candidates (planning.library.*) and keep the most dispersed\n"
+      "(Green and Kelly 2006) into --out library.yml, with library.png (overhead fan) and\n"
+      "library_dispersion.csv (the dispersion after each pick, m^2)");
+  library_build->add_option("--candidates", largs.candidates,
+                            "Candidate count turn_rate_values^segments, e.g. 2401 = 7^4");
+  library_build->add_option("--select", largs.select,
+                            "Trajectories kept (default planning.library.select)");
+  library_build->add_option("--length-m", largs.length_m,
+                            "Arc length of each trajectory (default planning.library.length_m)");
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -200,6 +216,7 @@ int main(int argc, char** argv) {
     if (!common.config_path.empty()) schema.load_file(common.config_path);
     for (const auto& s : common.sets) schema.set(s);
     if (!density.empty()) schema.set("world.generator.density_per_m2=" + density, "--density");
+    if (library_build->parsed()) app::apply_library_args(schema, settings, largs);
     schema.validate();
 
     if (dump->parsed()) {
@@ -232,6 +249,8 @@ int main(int argc, char** argv) {
       app::cmd_stereo(settings, common, sargs);
     } else if (flow_eval->parsed()) {
       app::cmd_flow_eval(settings, common, fargs);
+    } else if (library_build->parsed()) {
+      app::cmd_library_build(settings, common);
     }
   } catch (const core::InputError& e) {
     std::cerr << "thicket: error: " << e.what() << "\n";

@@ -41,10 +41,16 @@ void describe(core::ConfigSchema& schema, Settings& s) {
   perception::describe(schema, "perception.labels", s.labels);
   perception::describe(schema, "perception.depth", s.depth);
   perception::describe(schema, "perception.stereo", s.stereo);
+  planning::describe(schema, "planning.library", s.library);
+  planning::describe(schema, "planning.points", s.projection);
+  planning::describe(schema, "planning.memory", s.memory);
+  planning::describe(schema, "planning.planner", s.planner);
+  control::describe(schema, "control.pursuit", s.pursuit);
 }
 
 const std::vector<std::string>& config_sections() {
-  static const std::vector<std::string> sections{"world", "render", "sim", "perception"};
+  static const std::vector<std::string> sections{"world", "render", "sim", "perception", "planning",
+                                                 "control"};
   return sections;
 }
 
@@ -57,7 +63,8 @@ std::string dump_config(const core::ConfigSchema& schema, const std::string& sec
   const auto& sections = config_sections();
   if (!section.empty() && std::find(sections.begin(), sections.end(), section) == sections.end()) {
     throw core::InputError("--section " + section +
-                           ": expected one of world, render, sim, perception");
+                           ": expected one of world, render, sim, perception, "
+                           "planning, control");
   }
   if (!as_yaml) {
     std::string all = schema.dump(), out;

@@ -4,12 +4,17 @@
 
 #include "dataset.h"
 #include "thicket/core/camera.h"
+#include "thicket/control/pure_pursuit.h"
 #include "thicket/core/config.h"
 #include "thicket/perception/depth_model.h"
 #include "thicket/perception/feature_set.h"
 #include "thicket/perception/patch_grid.h"
 #include "thicket/perception/patch_labels.h"
 #include "thicket/perception/stereo.h"
+#include "thicket/planning/fading_memory.h"
+#include "thicket/planning/planner.h"
+#include "thicket/planning/points.h"
+#include "thicket/planning/trajectory_library.h"
 #include "thicket/render/renderer.h"
 #include "thicket/sim/encoders.h"
 #include "thicket/sim/imu.h"
@@ -45,6 +50,12 @@ struct Settings {
   perception::PatchLabelOptions labels;
   perception::DepthModelOptions depth;
   perception::StereoOptions stereo;
+
+  planning::TrajectoryLibraryOptions library;  // planning.library
+  planning::ProjectionOptions projection;      // planning.points
+  planning::FadingMemoryOptions memory;        // planning.memory
+  planning::PlannerOptions planner;            // planning.planner
+  control::PurePursuitOptions pursuit;         // control.pursuit
 
   static core::CameraOptions default_front_camera();
   static core::CameraOptions default_down_camera();
