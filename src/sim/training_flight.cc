@@ -79,7 +79,11 @@ std::vector<FramePairPoses> plan_training_flight(const world::Forest& forest,
   double since_save_m = 0, yaw_rate = 0;
   long steps = 0;
   const long max_steps = 1000L * std::max(count, 1) + 100000;
-  while (static_cast<int>(out.size()) < count && steps++ < max_steps) {
+  // A pass ends at the far edge (tens of pairs) or, rarely, near a trunk; a forest that ends
+  // every pass at once holds no flight and gives up early (each restart costs ~50 queries).
+  long restarts = 0;
+  const long max_restarts = 20L * std::max(count, 1) + 200;
+  while (static_cast<int>(out.size()) < count && steps++ < max_steps && restarts <= max_restarts) {
     const double z = forest.ground().height(f.xy.x(), f.xy.y()) + f.height_m;
     // Steering: wander, return towards +x, keep inside the area, turn away from trunks.
     const double step_s = kStepM / f.speed_mps;
@@ -109,6 +113,7 @@ std::vector<FramePairPoses> plan_training_flight(const world::Forest& forest,
 
     if (f.xy.x() > area.max_x - 1.0 || !area.contains(f.xy) || d < 0.5 * o.clearance_m) {
       f = start();  // the end of the area, or too near a trunk: a new pass
+      ++restarts;
       continue;
     }
     if (since_save_m < o.frame_spacing_m) continue;
@@ -116,8 +121,11 @@ std::vector<FramePairPoses> plan_training_flight(const world::Forest& forest,
     const core::Vec2 xy_prev =
         f.xy - f.speed_mps * dt_s * core::Vec2(std::cos(f.yaw_rad), std::sin(f.yaw_rad));
     const double z_prev = forest.ground().height(xy_prev.x(), xy_prev.y()) + f.height_m;
-    if (clearance(forest, f.xy, z_now, o.avoid_radius_m) < o.clearance_m ||
-        clearance(forest, xy_prev, z_prev, o.avoid_radius_m) < o.clearance_m) {
+    // Searched as far as the clearance itself: beyond the avoid radius "no tree found" is
+    // no proof of clearance.
+    const double reach_m = std::max(o.avoid_radius_m, o.clearance_m);
+    if (clearance(forest, f.xy, z_now, reach_m) < o.clearance_m ||
+        clearance(forest, xy_prev, z_prev, reach_m) < o.clearance_m) {
       continue;
     }
     since_save_m = 0;
@@ -132,6 +140,14 @@ std::vector<FramePairPoses> plan_training_flight(const world::Forest& forest,
     pair.T_world_body_prev = core::pose_from_xyz_ypr(
         {xy_prev.x(), xy_prev.y(), z_prev}, f.yaw_rad - turn_rate * dt_s, pitch, roll_prev);
     out.push_back(pair);
+  }
+  if (static_cast<int>(out.size()) < count) {
+    throw core::InputError("training flight: found only " + std::to_string(out.size()) + " of " +
+                           std::to_string(count) + " poses at least clearance_m " +
+                           std::to_string(o.clearance_m) + " m from every tree in " +
+                           std::to_string(steps) + " steps and " + std::to_string(restarts) +
+                           " restarts; the forest is too dense for that clearance (lower "
+                           "clearance_m or the tree density)");
   }
   return out;
 }

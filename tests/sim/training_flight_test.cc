@@ -2,16 +2,19 @@
 
 #include <gtest/gtest.h>
 
+#include "thicket/core/errors.h"
 #include "thicket/world/world_file.h"
 
 namespace thicket::sim {
 namespace {
 
-world::Forest dense_forest(world::Rect* area) {
+world::Forest dense_forest(world::Rect* area, double density_per_m2 = 1.0 / 36,
+                           const world::Rect& extent = {0, -15, 60, 15}) {
   world::WorldSpec spec;
   spec.seed = 11;
-  spec.extent = {0, -15, 60, 15};
-  world::ForestGeneratorOptions g;  // one tree per 36 m^2
+  spec.extent = extent;
+  world::ForestGeneratorOptions g;  // one tree per 36 m^2 unless told
+  g.density_per_m2 = density_per_m2;
   spec.stems = world::ForestGenerator(g, 11).stems_in(spec.extent);
   *area = spec.extent;
   return world::build_forest(spec);
@@ -56,6 +59,40 @@ TEST(TrainingFlight, SameSeedSamePoses) {
     any_differs = any_differs || !pa[i].T_world_body.isApprox(pc[i].T_world_body, 1e-9);
   }
   EXPECT_TRUE(any_differs);
+}
+
+TEST(TrainingFlight, ClearanceBeyondTheAvoidRadiusIsKept) {
+  // The clearance of a saved pose is measured as far out as clearance_m, not only within the
+  // avoid radius (where "no tree within 2 m" would pass a pose 2.5 m from a trunk).
+  world::Rect area;
+  const world::Forest forest = dense_forest(&area);
+  TrainingFlightOptions o;
+  o.avoid_radius_m = 2.0;
+  o.clearance_m = 3.5;
+  core::Rng rng(4);
+  const auto pairs = plan_training_flight(forest, area, 40, o, rng);
+  ASSERT_EQ(pairs.size(), 40u);
+  for (const auto& p : pairs) {
+    for (const core::Pose* T : {&p.T_world_body, &p.T_world_body_prev}) {
+      EXPECT_GE(forest.nearest(T->translation(), 10.0).distance_m, o.clearance_m - 1e-9);
+    }
+  }
+}
+
+TEST(TrainingFlight, AForestTooDenseForTheClearanceIsAnErrorNotAShortList) {
+  // A tree per 2 m^2 leaves no place 2 m from every trunk: the caller asked for `count` pairs
+  // and must not get fewer silently (it indexes them).
+  world::Rect area;
+  const world::Forest forest = dense_forest(&area, 0.5, {0, -4, 12, 4});
+  TrainingFlightOptions o;
+  o.clearance_m = 2.0;
+  core::Rng rng(5);
+  try {
+    plan_training_flight(forest, area, 5, o, rng);
+    FAIL() << "expected an InputError";
+  } catch (const core::InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("clearance_m"), std::string::npos) << e.what();
+  }
 }
 
 }  // namespace

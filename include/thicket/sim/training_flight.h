@@ -43,7 +43,8 @@ struct FramePairPoses {
 };
 
 // `count` pose pairs inside `area` (flights restart at the low-x edge at a new lateral offset
-// when they reach the far edge). Deterministic in `rng`.
+// when they reach the far edge). Deterministic in `rng`. A forest too dense to hold `count`
+// poses clearance_m from every tree is a core::InputError, never a shorter list.
 std::vector<FramePairPoses> plan_training_flight(const world::Forest& forest,
                                                  const world::Rect& area, int count,
                                                  const TrainingFlightOptions& opts, core::Rng& rng);
