@@ -1,6 +1,7 @@
 // thicket dataset generate: frame pairs along training flights through generated forests,
 // per-patch depth labels and the cached feature groups (apps/dataset.h holds the layout).
 #include <atomic>
+#include <cmath>
 #include <exception>
 #include <mutex>
 #include <opencv2/core/utility.hpp>
@@ -81,6 +82,16 @@ void cmd_dataset_generate(const Settings& s, const Common& c, int frames,
   const auto illuminations = split_list(s.dataset.illuminations);
   if (illuminations.empty()) throw core::InputError("sim.dataset.illuminations: empty list");
   for (const auto& name : illuminations) render::illumination_preset(name);  // throws if unknown
+  // Each density replaces world.generator.density_per_m2, whose own check it bypasses.
+  for (const double density : s.dataset.densities_per_m2) {
+    auto gen = s.generator;
+    gen.density_per_m2 = density;
+    if (!std::isfinite(world::ForestGenerator(gen, 0).candidate_density_per_m2())) {
+      throw core::InputError("sim.dataset.densities_per_m2: " + std::to_string(density) +
+                             " trees per m^2 is too high for the diameters and min_gap_m of "
+                             "world.generator to fit");
+    }
+  }
 
   core::StagedFolder folder(c.out.empty() ? fs::path("dataset") : fs::path(c.out), "manifest.json");
   const fs::path dir = folder.path();

@@ -110,8 +110,8 @@ std::string fmt(double v, int digits = 3) {
 
 void cmd_depth_train(const Settings& s, const Common& c, const std::string& data,
                      const std::string& regressor, const std::string& groups_text) {
+  const auto names = perception::parse_feature_groups(groups_text);  // before any file is read
   const DatasetManifest m = read_manifest(data);
-  const auto names = perception::parse_feature_groups(groups_text);
   auto opts = s.depth;
   if (!regressor.empty()) {
     if (regressor != "linear" && regressor != "cls") {
@@ -222,7 +222,12 @@ void cmd_depth_eval(const Settings& s, const Common& c, const std::string& model
   }
   const fs::path out = c.out.empty() ? fs::path("metrics.json") : fs::path(c.out);
   core::StagedOutput staged(out.has_parent_path() ? out.parent_path() : fs::path("."));
-  std::ofstream(staged.stage(out.filename().string())) << j.dump(2) << "\n";
+  {
+    std::ofstream file(staged.stage(out.filename().string()));
+    file << j.dump(2) << "\n";
+    file.close();
+    if (!file) throw core::InputError(out.string() + ": cannot write");
+  }
   staged.commit();
   say(c, "wrote " + out.string());
 }

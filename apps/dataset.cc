@@ -57,6 +57,7 @@ void write_manifest(const fs::path& path, const DatasetManifest& m) {
   }
   std::ofstream out(path);
   out << j.dump(1) << "\n";
+  out.close();  // a failed write of the last buffer shows only here
   if (!out) throw core::InputError(path.string() + ": cannot write");
 }
 

@@ -138,6 +138,15 @@ TEST(DepthCli, BadInputExitsTwoAndLeavesOtherFoldersAlone) {
   const Outcome labels = run("dataset generate --frames 2 --labels lidar");
   EXPECT_EQ(labels.code, 2);
   EXPECT_NE(labels.output.find("groundtruth or stereo"), std::string::npos);
+  // A density the generator cannot place is named, not an internal error, and writes nothing.
+  const fs::path crowded = scratch("crowded");
+  const Outcome dense =
+      run("--set sim.dataset.densities_per_m2=[0.9] dataset generate --frames 2 "
+          "--out " +
+          crowded.string());
+  EXPECT_EQ(dense.code, 2) << dense.output;
+  EXPECT_NE(dense.output.find("sim.dataset.densities_per_m2"), std::string::npos) << dense.output;
+  EXPECT_FALSE(fs::exists(crowded));
   const fs::path precious = scratch("precious");
   fs::create_directories(precious);
   std::ofstream(precious / "thesis.tex") << "years of work";
@@ -148,7 +157,10 @@ TEST(DepthCli, BadInputExitsTwoAndLeavesOtherFoldersAlone) {
   EXPECT_EQ(not_data.code, 2);
   EXPECT_NE(not_data.output.find("manifest.json"), std::string::npos);
   EXPECT_EQ(run("depth eval --model /nonexistent.yml --data " + precious.string()).code, 2);
-  EXPECT_EQ(run("depth train --data " + precious.string() + " --groups hog,sonar").code, 2);
+  // An unknown group is named (not hidden behind the missing manifest).
+  const Outcome groups = run("depth train --data " + precious.string() + " --groups hog,sonar");
+  EXPECT_EQ(groups.code, 2);
+  EXPECT_NE(groups.output.find("'sonar'"), std::string::npos) << groups.output;
 }
 
 }  // namespace
