@@ -57,6 +57,17 @@ void apply_library_args(core::ConfigSchema& schema, const Settings& s, const Lib
 // <stem>_dispersion.csv beside it.
 void cmd_library_build(const Settings& s, const Common& c);
 
+struct FlyArgs {
+  std::string perception = "known-obstacles";  // --perception
+  WorldArgs world;                             // --world / --stem-map (else generated)
+  double density_per_m2 = 0;                   // --density (0: world.generator's)
+  double speed_m_s = 0;                        // --speed (0: sim.flight.speed_m_s)
+  double distance_m = 0;                       // --distance (0: sim.flight.distance_m)
+};
+// A closed-loop flight into the folder c.out: summary.json, trajectory.csv, events.csv,
+// overhead.png and snapshot.png.
+void cmd_fly(const Settings& s, const Common& c, const FlyArgs& a);
+
 // Frame pairs, labels and cached features of `frames` training flights into the folder c.out.
 void cmd_dataset_generate(const Settings& s, const Common& c, int frames,
                           const std::string& labels);

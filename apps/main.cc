@@ -105,6 +105,22 @@ int main(int argc, char** argv) {
   flow_eval->add_option("--method", fargs.method,
                         "farneback or dis (default perception.flow.method)");
 
+  app::FlyArgs fly_args;
+  auto* fly_cmd = app.add_subcommand(
+      "fly",
+      "Fly the closed loop (receding-horizon planner, pure pursuit, quadrotor) toward +x\n"
+      "through a generated forest, a world file or a stem map (crossing it again and again);\n"
+      "collisions are interventions: recorded, put back, flown on. Writes summary.json,\n"
+      "trajectory.csv, events.csv, overhead.png and snapshot.png into --out DIR");
+  fly_cmd->add_option("--perception", fly_args.perception, "known-obstacles")
+      ->capture_default_str();
+  fly_cmd->add_option("--world", fly_args.world.world_path, "World file (else generated)");
+  fly_cmd->add_option("--stem-map", fly_args.world.stem_map_path, "Stem map CSV (else generated)");
+  fly_cmd->add_option("--density", fly_args.density_per_m2,
+                      "Trees per m^2 of the generated forest (default world.generator)");
+  fly_cmd->add_option("--speed", fly_args.speed_m_s, "Cruise speed m/s (default sim.flight)");
+  fly_cmd->add_option("--distance", fly_args.distance_m, "Distance to fly m (default sim.flight)");
+
   int frames = 100;
   std::string labels = "groundtruth";
   auto* dataset_cmd = app.add_subcommand("dataset", "Training data for the depth predictor");
@@ -249,6 +265,8 @@ int main(int argc, char** argv) {
       app::cmd_stereo(settings, common, sargs);
     } else if (flow_eval->parsed()) {
       app::cmd_flow_eval(settings, common, fargs);
+    } else if (fly_cmd->parsed()) {
+      app::cmd_fly(settings, common, fly_args);
     } else if (library_build->parsed()) {
       app::cmd_library_build(settings, common);
     }

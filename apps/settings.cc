@@ -46,6 +46,9 @@ void describe(core::ConfigSchema& schema, Settings& s) {
   planning::describe(schema, "planning.memory", s.memory);
   planning::describe(schema, "planning.planner", s.planner);
   control::describe(schema, "control.pursuit", s.pursuit);
+  sim::describe(schema, "sim.flight", s.flight);
+  sim::describe(schema, "sim.encounters", s.encounters);
+  sim::describe(schema, "sim.known_obstacles", s.known_obstacles);
 }
 
 const std::vector<std::string>& config_sections() {

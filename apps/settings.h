@@ -17,6 +17,7 @@
 #include "thicket/planning/trajectory_library.h"
 #include "thicket/render/renderer.h"
 #include "thicket/sim/encoders.h"
+#include "thicket/sim/flight_loop.h"
 #include "thicket/sim/imu.h"
 #include "thicket/sim/quadrotor.h"
 #include "thicket/sim/rover.h"
@@ -56,6 +57,9 @@ struct Settings {
   planning::FadingMemoryOptions memory;        // planning.memory
   planning::PlannerOptions planner;            // planning.planner
   control::PurePursuitOptions pursuit;         // control.pursuit
+  sim::FlightOptions flight;                   // sim.flight: the closed loop of thicket fly
+  sim::EncounterOptions encounters;            // sim.encounters: trees encountered / avoided
+  sim::KnownObstaclesOptions known_obstacles;  // sim.known_obstacles: perfect obstacle points
 
   static core::CameraOptions default_front_camera();
   static core::CameraOptions default_down_camera();

@@ -9,5 +9,5 @@ control:
     max_climb_rate_m_s: 1  # bound of the vertical velocity set-point [m/s] (>= 0)
     yaw_kp_1_s: 2  # yaw rate per rad of heading error [1/s] (>= 0)
     max_yaw_rate_rad_s: 1.5  # bound of the yaw rate [rad/s] (>= 0)
-    on_blocked: "hover"  # when every trajectory is in collision: hover (stop) or turn_in_place (one of hover|turn_in_place)
+    on_blocked: "turn_in_place"  # when every trajectory is in collision: hover (stop) or turn_in_place (one of hover|turn_in_place)
     turn_in_place_rate_rad_s: 0.8  # yaw rate of turn_in_place [rad/s] (>= 0)

@@ -63,3 +63,19 @@ sim:
     illuminations: "summer,winter,overcast,low-sun"  # comma list of illumination presets cycled over the forests
     tree_training_frames: 150  # frames whose class masks train the tree classifier (>= 1)
     tree_training_seed: 5  # seed of the tree classifier's pixel sampling
+  flight:
+    speed_m_s: 2  # cruise speed [m/s] (> 0, <= 10)
+    distance_m: 1000  # the flight ends when this far has been flown [m] (> 0)
+    flight_height_m: 1.5  # height above the ground held [m] (>= 0.3)
+    control_rate_hz: 50  # pure pursuit and vehicle step rate [Hz] (>= 5, <= 1000)
+    airframe_radius_m: 0.3  # a sphere this big touching a tree is a collision [m] (>= 0.05)
+    reset_back_m: 3  # after a collision, back along the path this far [m] (>= 0.5)
+    altitude_gain_1_s: 1.5  # climb rate per m of height error [1/s] (>= 0)
+    timeout_factor: 6  # give up after distance / speed times this (>= 1)
+    crossing_margin_m: 3  # bounded forests: crossings start and end this far outside [m] (>= 0)
+  encounters:
+    encounter_distance_m: 2  # passing this near a trunk's surface encounters the tree [m] (> 0)
+    large_dbh_m: 0.25  # trees at least this thick count as large [m] (>= 0)
+  known_obstacles:
+    max_range_m: 10  # obstacles farther than this are not seen [m] (>= 0.5)
+    stride_px: 8  # one ray every stride_px pixels in u and v [px] (>= 1, <= 64)

@@ -107,7 +107,9 @@ TEST(PurePursuit, TracksAnArcWithDefaultsAndLag) {
 }
 
 TEST(PurePursuit, BlockedHoversOrTurnsInPlace) {
-  PurePursuit hover;
+  PurePursuitOptions ho;
+  ho.on_blocked = "hover";
+  PurePursuit hover(ho);
   hover.set_path(straight_path(5));
   hover.set_blocked();
   core::MotionCommand c = hover.command(core::Pose::Identity(), 0.0);

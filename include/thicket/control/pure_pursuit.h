@@ -30,14 +30,15 @@ class ConfigSchema;
 namespace thicket::control {
 
 struct PurePursuitOptions {
-  double lookahead_m = 1.0;               // waypoint distance ahead of the closest point
-  double kp_1_s = 2.5;                    // proportional gain on the waypoint error
-  double kd_s = 0.1;                      // derivative gain on the waypoint error
-  double max_speed_m_s = 2.0;             // bound of the horizontal velocity set-point
-  double max_climb_rate_m_s = 1.0;        // bound of the vertical velocity set-point
-  double yaw_kp_1_s = 2.0;                // yaw rate per rad of heading error
-  double max_yaw_rate_rad_s = 1.5;        // bound of the commanded yaw rate
-  std::string on_blocked = "hover";       // all trajectories in collision: hover or turn_in_place
+  double lookahead_m = 1.0;         // waypoint distance ahead of the closest point
+  double kp_1_s = 2.5;              // proportional gain on the waypoint error
+  double kd_s = 0.1;                // derivative gain on the waypoint error
+  double max_speed_m_s = 2.0;       // bound of the horizontal velocity set-point
+  double max_climb_rate_m_s = 1.0;  // bound of the vertical velocity set-point
+  double yaw_kp_1_s = 2.0;          // yaw rate per rad of heading error
+  double max_yaw_rate_rad_s = 1.5;  // bound of the commanded yaw rate
+  std::string on_blocked =
+      "turn_in_place";                    // all trajectories in collision: hover or turn_in_place
   double turn_in_place_rate_rad_s = 0.8;  // yaw rate of turn_in_place
 };
 

@@ -29,10 +29,12 @@ class ConfigSchema;
 namespace thicket::planning {
 
 struct PlannerOptions {
-  double vehicle_radius_m = 0.5;        // radius of the sphere swept along a trajectory
-  double collision_step_m = 0.25;       // arc-length spacing of the swept-sphere samples
-  double goal_heading_weight = 1.0;     // cost per rad of end heading away from the goal
-  double goal_offset_weight = 0.2;      // cost per m of end point off the goal line
+  double vehicle_radius_m = 0.5;     // radius of the sphere swept along a trajectory
+  double collision_step_m = 0.25;    // arc-length spacing of the swept-sphere samples
+  double goal_heading_weight = 1.0;  // cost per rad of end heading away from the goal
+  // cost per m of end point off the goal line; at 0.2 the planner, replanning every 0.2 s,
+  // kept picking S-curves that head away and turn back only at their end (end heading alone)
+  double goal_offset_weight = 0.5;
   double in_collision_score = 1.0;      // a collision term at least this is "in collision"
   bool only_collision_free = true;      // choose among trajectories out of collision only
   std::string combine = "mean";         // across interpretations: mean (paper) or max
