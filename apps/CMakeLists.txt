@@ -5,5 +5,6 @@ add_library(thicket_app ${app_srcs})
 target_include_directories(thicket_app PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(thicket_app PUBLIC thicket::planning thicket::control thicket::perception thicket::sim thicket::render thicket::world thicket::core
                       CLI11::CLI11 nlohmann_json::nlohmann_json PRIVATE thicket_warnings)
+target_link_libraries(thicket_app PUBLIC thicket::odometry)
 add_executable(thicket main.cc)
 target_link_libraries(thicket PRIVATE thicket_app thicket_warnings)

@@ -47,6 +47,19 @@ struct FlowEvalArgs {
 // {epe_px, time_ms} of the dense flow of a grey pair against .flo ground truth into c.out.
 void cmd_flow_eval(const Settings& s, const Common& c, const FlowEvalArgs& a);
 
+struct OdometryEvalArgs {
+  std::string ground = "procedural";  // --ground procedural|IMAGE
+  double gsd_m = 0.1;                 // --gsd-m: metres per pixel of IMAGE
+  std::string path = "figure8";       // --path figure8|walk|line
+  double speed_m_s = 2.0;             // --speed
+  double seconds = 20.0;              // --seconds
+  double rate_hz = 120.0;             // --rate-hz: downward camera frame rate
+  bool no_derotation = false;         // --no-derotation
+};
+// The flow odometry along a known path over rendered ground, scored against the truth, into
+// the folder c.out: metrics.json, track.csv, tracks.png.
+void cmd_odometry_eval(const Settings& s, const Common& c, const OdometryEvalArgs& a);
+
 struct LibraryArgs {
   std::string candidates, select, length_m;  // --candidates --select --length-m ("": config)
 };

@@ -31,7 +31,7 @@ int main(int argc, char** argv) {
   dump->add_flag("--yaml", as_yaml, "As YAML that --config reads back");
   std::string section;
   dump->add_option("--section", section,
-                   "Only keys under this section (world, render, sim, perception, "
+                   "Only keys under this section (world, render, sim, perception, odometry, "
                    "planning, control)");
 
   auto* world_cmd = app.add_subcommand("world", "Forests: generate, import a stem map, show");
@@ -104,6 +104,33 @@ int main(int argc, char** argv) {
   flow_eval->add_option("--invalid", fargs.invalid, "Mask PNG: non-zero pixels are left out");
   flow_eval->add_option("--method", fargs.method,
                         "farneback or dis (default perception.flow.method)");
+
+  app::OdometryEvalArgs oargs;
+  auto* odometry_cmd =
+      app.add_subcommand("odometry", "Relative pose from the downward camera (odometry.*)");
+  odometry_cmd->require_subcommand(1);
+  auto* odometry_eval = odometry_cmd->add_subcommand(
+      "eval",
+      "Move the downward camera along a known path (flown, or carried by hand: walk) over\n"
+      "rendered ground, run the flow odometry on the frames with the simulated gyro and sonar\n"
+      "and score it into --out DIR: metrics.json (rpe_3s_pct: mean translation error over 3 s\n"
+      "windows in % of the distance travelled; drift_pct: final error over path length;\n"
+      "velocity_rmse_mps, updates_rejected_pct, update_ms_p50), track.csv and tracks.png\n"
+      "(true track red, estimate blue). Path shapes: odometry.eval.*");
+  odometry_eval
+      ->add_option("--ground", oargs.ground,
+                   "procedural, or a ground image (e.g. an aerial forest tile) tiled at --gsd-m")
+      ->capture_default_str();
+  odometry_eval->add_option("--gsd-m", oargs.gsd_m, "Metres per pixel of the ground image")
+      ->capture_default_str();
+  odometry_eval->add_option("--path", oargs.path, "figure8, walk or line")->capture_default_str();
+  odometry_eval->add_option("--speed", oargs.speed_m_s, "Speed along the path (m/s)")
+      ->capture_default_str();
+  odometry_eval->add_option("--seconds", oargs.seconds, "Duration (s)")->capture_default_str();
+  odometry_eval->add_option("--rate-hz", oargs.rate_hz, "Downward camera frame rate (Hz)")
+      ->capture_default_str();
+  odometry_eval->add_flag("--no-derotation", oargs.no_derotation,
+                          "Leave the gyro's rotation in the flow (for comparison)");
 
   app::FlyArgs fly_args;
   auto* fly_cmd = app.add_subcommand(
@@ -265,6 +292,8 @@ int main(int argc, char** argv) {
       app::cmd_stereo(settings, common, sargs);
     } else if (flow_eval->parsed()) {
       app::cmd_flow_eval(settings, common, fargs);
+    } else if (odometry_eval->parsed()) {
+      app::cmd_odometry_eval(settings, common, oargs);
     } else if (fly_cmd->parsed()) {
       app::cmd_fly(settings, common, fly_args);
     } else if (library_build->parsed()) {

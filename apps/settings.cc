@@ -41,6 +41,9 @@ void describe(core::ConfigSchema& schema, Settings& s) {
   perception::describe(schema, "perception.labels", s.labels);
   perception::describe(schema, "perception.depth", s.depth);
   perception::describe(schema, "perception.stereo", s.stereo);
+  odometry::describe(schema, "odometry.flow", s.odometry_flow);
+  odometry::describe(schema, "odometry.wheel", s.odometry_wheel);
+  sim::describe(schema, "odometry.eval", s.odometry_eval);
   planning::describe(schema, "planning.library", s.library);
   planning::describe(schema, "planning.points", s.projection);
   planning::describe(schema, "planning.memory", s.memory);
@@ -52,8 +55,8 @@ void describe(core::ConfigSchema& schema, Settings& s) {
 }
 
 const std::vector<std::string>& config_sections() {
-  static const std::vector<std::string> sections{"world", "render", "sim", "perception", "planning",
-                                                 "control"};
+  static const std::vector<std::string> sections{"world", "render", "sim", "perception",
+                                                   "odometry", "planning", "control"};
   return sections;
 }
 
@@ -66,7 +69,7 @@ std::string dump_config(const core::ConfigSchema& schema, const std::string& sec
   const auto& sections = config_sections();
   if (!section.empty() && std::find(sections.begin(), sections.end(), section) == sections.end()) {
     throw core::InputError("--section " + section +
-                           ": expected one of world, render, sim, perception, "
+                           ": expected one of world, render, sim, perception, odometry, "
                            "planning, control");
   }
   if (!as_yaml) {

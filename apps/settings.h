@@ -6,6 +6,8 @@
 #include "thicket/core/camera.h"
 #include "thicket/control/pure_pursuit.h"
 #include "thicket/core/config.h"
+#include "thicket/odometry/flow_odometry.h"
+#include "thicket/odometry/wheel_odometry.h"
 #include "thicket/perception/depth_model.h"
 #include "thicket/perception/feature_set.h"
 #include "thicket/perception/patch_grid.h"
@@ -17,6 +19,7 @@
 #include "thicket/planning/trajectory_library.h"
 #include "thicket/render/renderer.h"
 #include "thicket/sim/encoders.h"
+#include "thicket/sim/eval_paths.h"
 #include "thicket/sim/flight_loop.h"
 #include "thicket/sim/imu.h"
 #include "thicket/sim/quadrotor.h"
@@ -51,6 +54,9 @@ struct Settings {
   perception::PatchLabelOptions labels;
   perception::DepthModelOptions depth;
   perception::StereoOptions stereo;
+  odometry::FlowOdometryOptions odometry_flow;    // odometry.flow.*
+  odometry::WheelOdometryOptions odometry_wheel;  // odometry.wheel.*
+  sim::EvalPathOptions odometry_eval;             // odometry.eval.*: paths of odometry eval
 
   planning::TrajectoryLibraryOptions library;  // planning.library
   planning::ProjectionOptions projection;      // planning.points

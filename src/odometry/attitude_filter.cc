@@ -41,10 +41,11 @@ AttitudeFilter::AttitudeFilter(const AttitudeFilterOptions& opts) : opts_(opts) 
 
 void AttitudeFilter::add(const core::ImuSample& sample) {
   const Vec3& a = sample.accel_m_s2;
+  const Vec3 gyro = sample.gyro_rad_s - gyro_bias_rad_s_;
   if (!has_sample_) {
     has_sample_ = true;
     t_last_s_ = sample.t_s;
-    gyro_last_ = sample.gyro_rad_s;
+    gyro_last_ = gyro;
     if (a.norm() > 1e-6) {
       // The accelerometer reads +g along the body's up direction when at rest.
       Eigen::Quaterniond q = Eigen::Quaterniond::FromTwoVectors(a.normalized(), Vec3::UnitZ());
@@ -57,7 +58,7 @@ void AttitudeFilter::add(const core::ImuSample& sample) {
   }
   const double dt = sample.t_s - t_last_s_;
   if (dt > 0) {
-    const Vec3 w = 0.5 * (gyro_last_ + sample.gyro_rad_s);
+    const Vec3 w = 0.5 * (gyro_last_ + gyro);
     Vec3 correction = Vec3::Zero();
     const double an = a.norm();
     if (opts_.gravity_gain_1_s > 0 && an > 1e-6 &&
@@ -69,7 +70,7 @@ void AttitudeFilter::add(const core::ImuSample& sample) {
     q_gyro_ = (q_gyro_ * quat_exp(w * dt)).normalized();
     t_last_s_ = sample.t_s;
   }
-  gyro_last_ = sample.gyro_rad_s;
+  gyro_last_ = gyro;
 }
 
 Mat3 AttitudeFilter::R_odom_body(core::Seconds t_s) const {

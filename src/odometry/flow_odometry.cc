@@ -68,6 +68,14 @@ void describe(core::ConfigSchema& s, const std::string& p, FlowOdometryOptions& 
   s.add(p + ".max_sonar_age_s", &o.max_sonar_age_s, "s",
         "last valid sonar reading older than this: no_range")
       .min(0, true);
+  s.add(p + ".height_alpha", &o.height_alpha, "",
+        "alpha-beta filter of the sonar height: position gain (1: raw readings)")
+      .min(0, true)
+      .max(1);
+  s.add(p + ".height_beta", &o.height_beta, "",
+        "alpha-beta filter of the sonar height: rate gain (0: no vertical motion)")
+      .min(0)
+      .max(2);
   describe(s, p + ".attitude", o.attitude);
 }
 
@@ -115,27 +123,51 @@ FlowOdometry::FlowOdometry(const FlowOdometryOptions& opts, const core::PinholeC
   roi_ = cv::Rect(x0, y0, x1 - x0, y1 - y0);
 }
 
+core::Vec3 FlowOdometry::calibrate_gyro(const std::vector<core::ImuSample>& at_rest) {
+  if (at_rest.empty()) throw core::InputError("odometry: gyro calibration needs samples at rest");
+  Vec3 sum = Vec3::Zero();
+  for (const auto& s : at_rest) sum += s.gyro_rad_s;
+  const Vec3 bias = sum / static_cast<double>(at_rest.size());
+  attitude_.set_gyro_bias(bias);
+  return bias;
+}
+
 void FlowOdometry::add_imu(const core::ImuSample& sample) { attitude_.add(sample); }
 
 void FlowOdometry::add_sonar(const core::SonarReading& r) {
   if (!r.valid || !std::isfinite(r.range_m) || r.range_m < opts_.min_range_m ||
       r.range_m > opts_.max_range_m) {
-    sonar_.reset();  // the latest reading governs: out of range means no scale now
+    has_range_ = false;  // the latest reading governs: out of range means no scale now
     return;
   }
-  sonar_ = r;
-  sonar_cos_tilt_ = attitude_.R_odom_body(r.t_s)(2, 2);
+  const double cos_tilt = attitude_.R_odom_body(r.t_s)(2, 2);
+  if (cos_tilt < 0.1) {
+    has_range_ = false;
+    return;
+  }
+  const double h = r.range_m * cos_tilt;  // range along the body's down axis, flat ground
+  const double dt = r.t_s - height_t_s_;
+  if (!has_range_ || !(dt > 0) || dt > opts_.max_sonar_age_s) {
+    height_m_ = h;
+    height_rate_m_s_ = 0;
+  } else {
+    const double predicted = height_m_ + height_rate_m_s_ * dt;
+    const double residual = h - predicted;
+    height_m_ = predicted + opts_.height_alpha * residual;
+    height_rate_m_s_ += opts_.height_beta * residual / dt;
+  }
+  height_t_s_ = r.t_s;
+  has_range_ = true;
 }
 
 void FlowOdometry::reset_tracking() { has_prev_ = false; }
 
 std::optional<double> FlowOdometry::camera_height_m(core::Seconds t_s,
                                                     const Mat3& R_odom_body) const {
-  if (!sonar_ || t_s - sonar_->t_s > opts_.max_sonar_age_s) return std::nullopt;
-  if (sonar_cos_tilt_ < 0.1) return std::nullopt;
-  // Range along the body's down axis over flat ground; the camera sits at its mount.
-  const double h =
-      sonar_->range_m * sonar_cos_tilt_ + (R_odom_body * camera_.T_body_camera().translation()).z();
+  if (!has_range_ || t_s - height_t_s_ > opts_.max_sonar_age_s) return std::nullopt;
+  // The filtered body height, carried to t_s at its rate; the camera sits at its mount.
+  const double h = height_m_ + height_rate_m_s_ * (t_s - height_t_s_) +
+                   (R_odom_body * camera_.T_body_camera().translation()).z();
   if (!(h > 0.01)) return std::nullopt;
   return h;
 }
@@ -308,6 +340,9 @@ std::optional<FlowUpdate> FlowOdometry::add_frame(core::Seconds t_s, const cv::M
     if (n > 0) {
       const Vec3 dc(sum.x() / n, sum.y() / n, *h1 - h0);
       dp = dc - (R_ob1 - prev_R_odom_body_) * t_bc;
+      // Vertically, the filtered rate: a step of the filtered height when a reading arrives
+      // is noise, not motion.
+      dp.z() = height_rate_m_s_ * u.dt_s;
       v_odom_m_s_ = dp / u.dt_s;
       prev_flow_px_ = u.flow_px;
       measured = true;

@@ -62,13 +62,14 @@ TrackMetrics evaluate_track(const std::vector<TrackPoint>& track, double window_
     m.drift_pct =
         100.0 * (est.back() - track.back().T_world_body.translation()).norm() / m.path_length_m;
   }
-  double ss = 0;
-  for (const auto& p : track) {
+  double ss = 0;  // from the second point: the first frame has no estimate yet
+  for (std::size_t i = 1; i < n; ++i) {
+    const TrackPoint& p = track[i];
     const Vec3 v_true = yaw_rotation(-heading_rad(p.T_world_body)) * p.v_world_m_s;
     const Vec3 v_est = yaw_rotation(-heading_rad(p.T_odom_body)) * p.v_odom_m_s;
     ss += (v_est - v_true).squaredNorm();
   }
-  m.velocity_rmse_m_s = std::sqrt(ss / static_cast<double>(n));
+  m.velocity_rmse_m_s = std::sqrt(ss / static_cast<double>(n - 1));
   return m;
 }
 

@@ -36,6 +36,10 @@ class AttitudeFilter {
   // each later one integrates the mean of its rate and the previous one over the gap.
   void add(const core::ImuSample& sample);
 
+  // The gyro bias subtracted from every later sample (e.g. the mean rate at rest).
+  void set_gyro_bias(const core::Vec3& bias_rad_s) { gyro_bias_rad_s_ = bias_rad_s; }
+  const core::Vec3& gyro_bias_rad_s() const { return gyro_bias_rad_s_; }
+
   bool initialised() const { return has_sample_; }
   // Filtered attitude at t_s, extrapolated from the last sample with its rate (identity
   // before any sample).
@@ -48,7 +52,8 @@ class AttitudeFilter {
   const AttitudeFilterOptions opts_;
   bool has_sample_ = false;
   core::Seconds t_last_s_ = 0;
-  core::Vec3 gyro_last_ = core::Vec3::Zero();
+  core::Vec3 gyro_last_ = core::Vec3::Zero();  // bias removed
+  core::Vec3 gyro_bias_rad_s_ = core::Vec3::Zero();
   Eigen::Quaterniond q_odom_body_ = Eigen::Quaterniond::Identity();
   Eigen::Quaterniond q_gyro_ = Eigen::Quaterniond::Identity();
 };

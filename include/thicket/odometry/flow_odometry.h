@@ -11,7 +11,8 @@
 //      points are left) there is no update and the previous velocity decays by a constant
 //      factor;
 //   4. the scale comes from the sonar: the height above the (locally flat) ground is the
-//      range times the cosine of the tilt (range along the body's down axis); each vector's
+//      range times the cosine of the tilt (range along the body's down axis), smoothed with
+//      an alpha-beta filter (Kalata 1984) whose rate gives the vertical motion; each vector's
 //      ray is intersected with the ground in both frames, which gives the metric camera
 //      displacement (for a level camera this is flow * height / focal length);
 //   5. the displacement is integrated with the attitude into the relative pose, and every
@@ -39,13 +40,13 @@ namespace thicket::odometry {
 struct FlowOdometryOptions {
   int grid_cols = 8;                  // grid points across the image centre
   int grid_rows = 8;                  // grid points down the image centre
-  int grid_spacing_px = 16;           // distance between neighbouring grid points
+  int grid_spacing_px = 22;           // distance between neighbouring grid points
   int window_px = 15;                 // side of the Lucas-Kanade window (odd)
   int pyramid_levels = 2;             // pyramid levels above the image (0: image only)
   int search_margin_px = 40;          // pyramids cover the grid, its windows and this margin
   int max_iterations = 20;            // Lucas-Kanade iterations per level
   double epsilon_px = 0.01;           // Lucas-Kanade stops when the step is below this
-  double min_eigenvalue = 1e-3;       // OpenCV minEigThreshold: flatter windows are untracked
+  double min_eigenvalue = 1e-5;       // OpenCV minEigThreshold: flatter windows are untracked
   double min_tracked_fraction = 0.5;  // fewer tracked grid points: low texture
   double outlier_mad_k = 3.0;         // outlier: farther from the median than k robust sigmas
   double outlier_floor_px = 0.3;      // ... and farther than this (robust sigma can be ~0)
@@ -56,6 +57,8 @@ struct FlowOdometryOptions {
   double min_range_m = 0.2;           // sonar readings nearer than this: no range
   double max_range_m = 5.0;           // sonar readings farther than this: no range
   double max_sonar_age_s = 0.25;      // last valid reading older than this: no range
+  double height_alpha = 0.3;          // alpha-beta filter of the sonar height: position gain
+  double height_beta = 0.1;           // ... and rate gain (the rate gives the vertical motion)
   AttitudeFilterOptions attitude;     // odometry.flow.attitude.*
 };
 
@@ -87,6 +90,10 @@ class FlowOdometry {
   // core::InputError when the grid with its window does not fit into the image.
   FlowOdometry(const FlowOdometryOptions& opts, const core::PinholeCamera& camera);
 
+  // Gyro calibration from samples taken while the vehicle stands still (as autopilots do at
+  // boot): their mean rate becomes the bias taken off every later sample; returns it. Throws
+  // core::InputError for no samples.
+  core::Vec3 calibrate_gyro(const std::vector<core::ImuSample>& at_rest);
   // Sensor samples in time order, each before the frames that follow it.
   void add_imu(const core::ImuSample& sample);
   void add_sonar(const core::SonarReading& reading);
@@ -118,8 +125,10 @@ class FlowOdometry {
   core::Mat3 prev_R_odom_body_ = core::Mat3::Identity();
   std::optional<double> prev_height_m_;
   core::Vec2 prev_flow_px_ = core::Vec2::Zero();  // translational flow guess for the next frame
-  std::optional<core::SonarReading> sonar_;       // last valid reading
-  double sonar_cos_tilt_ = 1;                     // body tilt cosine when it arrived
+  bool has_range_ = false;                        // the last sonar reading was valid
+  core::Seconds height_t_s_ = -1e300;             // time of the last valid reading
+  double height_m_ = 0;         // filtered body height above the ground at height_t_s_
+  double height_rate_m_s_ = 0;  // and its rate
   core::Pose T_odom_body_ = core::Pose::Identity();
   core::Vec3 v_odom_m_s_ = core::Vec3::Zero();
   bool has_pose_ = false;

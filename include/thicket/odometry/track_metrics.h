@@ -26,7 +26,7 @@ struct TrackMetrics {
   int rpe_windows = 0;           // windows scored (starting at every point with a full window)
   double drift_pct = 0;          // final position error (start poses aligned) / path length, %
   double path_length_m = 0;      // true path length
-  double velocity_rmse_m_s = 0;  // RMS of the velocity error, each in its heading frame
+  double velocity_rmse_m_s = 0;  // RMS velocity error (heading frames), from the 2nd point
 };
 
 // Yaw of a pose's body x axis projected on the ground plane.
