@@ -45,10 +45,12 @@ json read_json(const fs::path& p) {
   return json::parse(in);
 }
 
-// One tiny data set for every test (two forests of six frames).
+// One tiny data set (two forests of six frames) per test: ctest runs the tests of this file
+// as parallel processes, which must not share (and delete) one folder.
 const fs::path& data_set() {
   static const fs::path data = [] {
-    const fs::path d = scratch("data");
+    const fs::path d = scratch(std::string("data_") +
+                               ::testing::UnitTest::GetInstance()->current_test_info()->name());
     const Outcome g =
         run("--quiet --seed 4 --set sim.dataset.frames_per_world=6 dataset generate "
             "--frames 12 --out " +
