@@ -365,3 +365,24 @@ TEST(AttitudeFilter, GravityPullsADriftingTiltBack) {
 
 }  // namespace
 }  // namespace thicket::odometry
+
+namespace thicket::odometry {
+namespace {
+
+TEST(FlowOdometry, GyroCalibrationAtRestRemovesTheBias) {
+  const core::PinholeCamera cam(down_camera_options());
+  const Vec3 bias(0.02, -0.01, 0.03);
+  FlowOdometry odo({}, cam);
+  std::vector<core::ImuSample> at_rest;
+  for (int i = 0; i < 100; ++i) at_rest.push_back({-0.2 + i / 500.0, bias, Vec3(0, 0, 9.81)});
+  EXPECT_NEAR((odo.calibrate_gyro(at_rest) - bias).norm(), 0, 1e-12);
+  EXPECT_THROW(odo.calibrate_gyro({}), core::InputError);
+  // Level and still afterwards: with the bias taken off, the attitude stays level and heading 0.
+  for (int i = 0; i <= 1000; ++i) odo.add_imu({i / 500.0, bias, Vec3(0, 0, 9.81)});
+  const cv::Mat grey(240, 320, CV_8UC1, cv::Scalar(0));
+  odo.add_frame(2.0, grey);
+  EXPECT_NEAR((odo.T_odom_body().linear() - Mat3::Identity()).norm(), 0, 1e-9);
+}
+
+}  // namespace
+}  // namespace thicket::odometry

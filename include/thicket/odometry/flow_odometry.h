@@ -43,8 +43,8 @@ struct FlowOdometryOptions {
   int grid_spacing_px = 22;           // distance between neighbouring grid points
   int window_px = 15;                 // side of the Lucas-Kanade window (odd)
   int pyramid_levels = 2;             // pyramid levels above the image (0: image only)
-  int search_margin_px = 40;          // pyramids cover the grid, its windows and this margin
-  int max_iterations = 20;            // Lucas-Kanade iterations per level
+  int search_margin_px = 24;          // pyramids cover the grid, its windows and this margin
+  int max_iterations = 10;            // Lucas-Kanade iterations per level
   double epsilon_px = 0.01;           // Lucas-Kanade stops when the step is below this
   double min_eigenvalue = 1e-5;       // OpenCV minEigThreshold: flatter windows are untracked
   double min_tracked_fraction = 0.5;  // fewer tracked grid points: low texture
