@@ -5,6 +5,7 @@
 
 #include <opencv2/core/utility.hpp>
 
+#include "bench_frames.h"
 #include "thicket/perception/depth_model.h"
 #include "thicket/perception/patch_labels.h"
 #include "thicket/render/renderer.h"
@@ -15,45 +16,10 @@ namespace {
 
 using namespace thicket;
 
-struct Pair {
-  cv::Mat prev, cur, depth_m, classes;
-};
-
-// Frame pairs along a training flight, rendered once.
-const std::vector<Pair>& pairs() {
-  static const std::vector<Pair> data = [] {
-    world::WorldSpec spec;
-    spec.seed = 21;
-    spec.extent = {0, -15, 80, 15};
-    spec.stems = world::ForestGenerator(world::ForestGeneratorOptions{}, 21).stems_in(spec.extent);
-    const world::Forest forest = world::build_forest(spec);
-    const render::Renderer renderer{render::RenderOptions{}};
-    core::CameraOptions co;
-    co.mount_xyz_m = {0.1, 0, 0};
-    const core::PinholeCamera cam(co);
-    core::Rng rng(4);
-    std::vector<Pair> out;
-    for (const auto& p : sim::plan_training_flight(forest, spec.extent, 24, {}, rng)) {
-      const auto prev = renderer.render(forest, cam, p.T_world_body_prev * cam.T_body_camera());
-      const auto cur = renderer.render(forest, cam, p.T_world_body * cam.T_body_camera());
-      out.push_back({prev.bgr, cur.bgr, cur.depth_m, cur.classes});
-    }
-    return out;
-  }();
-  return data;
-}
-
+// The shared frames of bench_frames.h (rendered once for the whole program).
+const std::vector<bench::BenchPair>& pairs() { return bench::bench_pairs(); }
 std::shared_ptr<const perception::TreePixelClassifier> tree_classifier() {
-  static const auto tree = [] {
-    std::vector<cv::Mat> images, masks;
-    for (const auto& p : pairs()) {
-      images.push_back(p.cur);
-      masks.push_back(p.classes <= 1);  // trunk and branch
-    }
-    return std::make_shared<const perception::TreePixelClassifier>(
-        perception::TreePixelClassifier::train(images, masks, {}, 5));
-  }();
-  return tree;
+  return bench::bench_tree_classifier();
 }
 
 void BM_Feature(benchmark::State& state, const std::string& name) {
