@@ -8,6 +8,7 @@
 #include <opencv2/imgcodecs.hpp>
 #include <sstream>
 
+#include "cli_run.h"
 #include "settings.h"
 #include "thicket/core/image_io.h"
 #include "thicket/world/world_file.h"
@@ -17,27 +18,10 @@ namespace {
 
 namespace fs = std::filesystem;
 
-struct Outcome {
-  int code;
-  std::string output;  // stdout and stderr
-};
+using cli::Outcome;
+using cli::run;
 
-Outcome run(const std::string& args) {
-  const std::string cmd = std::string(THICKET_BIN) + " " + args + " 2>&1";
-  FILE* pipe = popen(cmd.c_str(), "r");
-  std::string out;
-  std::array<char, 4096> buf{};
-  while (std::size_t n = fread(buf.data(), 1, buf.size(), pipe)) out.append(buf.data(), n);
-  const int status = pclose(pipe);
-  return {WEXITSTATUS(status), out};
-}
-
-fs::path scratch(const std::string& name) {
-  const fs::path p = fs::temp_directory_path() / "thicket_cli_test" / name;
-  fs::remove_all(p);
-  fs::create_directories(p.parent_path());
-  return p;
-}
+fs::path scratch(const std::string& name) { return cli::scratch_in("thicket_cli_test", name); }
 
 std::string write(const fs::path& p, const std::string& text) {
   std::ofstream(p) << text;

@@ -9,6 +9,7 @@
 #include <nlohmann/json.hpp>
 #include <opencv2/imgcodecs.hpp>
 
+#include "cli_run.h"
 #include "thicket/core/matrix_io.h"
 
 namespace thicket::app {
@@ -16,25 +17,11 @@ namespace {
 
 namespace fs = std::filesystem;
 
-struct Outcome {
-  int code;
-  std::string output;
-};
-
-Outcome run(const std::string& args) {
-  const std::string cmd = std::string(THICKET_BIN) + " " + args + " 2>&1";
-  FILE* pipe = popen(cmd.c_str(), "r");
-  std::string out;
-  std::array<char, 4096> buf{};
-  while (std::size_t n = fread(buf.data(), 1, buf.size(), pipe)) out.append(buf.data(), n);
-  return {WEXITSTATUS(pclose(pipe)), out};
-}
+using cli::Outcome;
+using cli::run;
 
 fs::path scratch(const std::string& name) {
-  const fs::path p = fs::temp_directory_path() / "thicket_depth_cli_test" / name;
-  fs::remove_all(p);
-  fs::create_directories(p.parent_path());
-  return p;
+  return cli::scratch_in("thicket_depth_cli_test", name);
 }
 
 bool same_bytes(const fs::path& a, const fs::path& b) {

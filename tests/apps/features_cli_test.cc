@@ -11,6 +11,7 @@
 #include <opencv2/imgcodecs.hpp>
 #include <set>
 
+#include "cli_run.h"
 #include "thicket/perception/depth_model.h"
 
 namespace thicket::app {
@@ -19,25 +20,11 @@ namespace {
 namespace fs = std::filesystem;
 using nlohmann::json;
 
-struct Outcome {
-  int code;
-  std::string output;
-};
-
-Outcome run(const std::string& args) {
-  const std::string cmd = std::string(THICKET_BIN) + " " + args + " 2>&1";
-  FILE* pipe = popen(cmd.c_str(), "r");
-  std::string out;
-  std::array<char, 4096> buf{};
-  while (std::size_t n = fread(buf.data(), 1, buf.size(), pipe)) out.append(buf.data(), n);
-  return {WEXITSTATUS(pclose(pipe)), out};
-}
+using cli::Outcome;
+using cli::run;
 
 fs::path scratch(const std::string& name) {
-  const fs::path p = fs::temp_directory_path() / "thicket_features_cli_test" / name;
-  fs::remove_all(p);
-  fs::create_directories(p.parent_path());
-  return p;
+  return cli::scratch_in("thicket_features_cli_test", name);
 }
 
 json read_json(const fs::path& p) {

@@ -9,6 +9,7 @@
 #include <opencv2/imgcodecs.hpp>
 #include <sstream>
 
+#include "cli_run.h"
 #include "thicket/planning/trajectory_library.h"
 
 namespace thicket::app {
@@ -16,26 +17,11 @@ namespace {
 
 namespace fs = std::filesystem;
 
-struct Outcome {
-  int code;
-  std::string output;  // stdout and stderr
-};
-
-Outcome run(const std::string& args) {
-  const std::string cmd = std::string(THICKET_BIN) + " " + args + " 2>&1";
-  FILE* pipe = popen(cmd.c_str(), "r");
-  std::string out;
-  std::array<char, 4096> buf{};
-  while (std::size_t n = fread(buf.data(), 1, buf.size(), pipe)) out.append(buf.data(), n);
-  const int status = pclose(pipe);
-  return {WEXITSTATUS(status), out};
-}
+using cli::Outcome;
+using cli::run;
 
 fs::path scratch(const std::string& name) {
-  const fs::path p = fs::temp_directory_path() / "thicket_library_cli_test" / name;
-  fs::remove_all(p);
-  fs::create_directories(p);
-  return p;
+  return cli::scratch_dir_in("thicket_library_cli_test", name);
 }
 
 TEST(LibraryCli, BuildWritesLibraryFanAndDispersion) {

@@ -1,0 +1,44 @@
+// Helpers of the command-line tests: run the real `thicket` binary (THICKET_BIN) and make
+// fresh scratch paths.
+#pragma once
+
+#include <sys/wait.h>
+
+#include <array>
+#include <cstdio>
+#include <filesystem>
+#include <string>
+
+namespace thicket::app::cli {
+
+struct Outcome {
+  int code;            // exit status
+  std::string output;  // stdout and stderr
+};
+
+inline Outcome run(const std::string& args) {
+  const std::string cmd = std::string(THICKET_BIN) + " " + args + " 2>&1";
+  FILE* pipe = popen(cmd.c_str(), "r");
+  std::string out;
+  std::array<char, 4096> buf{};
+  while (std::size_t n = fread(buf.data(), 1, buf.size(), pipe)) out.append(buf.data(), n);
+  const int status = pclose(pipe);
+  return {WEXITSTATUS(status), out};
+}
+
+// temp/<suite>/<name>, removed if present, its parent created.
+inline std::filesystem::path scratch_in(const std::string& suite, const std::string& name) {
+  const std::filesystem::path p = std::filesystem::temp_directory_path() / suite / name;
+  std::filesystem::remove_all(p);
+  std::filesystem::create_directories(p.parent_path());
+  return p;
+}
+
+// temp/<suite>/<name> as a fresh, empty folder.
+inline std::filesystem::path scratch_dir_in(const std::string& suite, const std::string& name) {
+  const std::filesystem::path p = scratch_in(suite, name);
+  std::filesystem::create_directories(p);
+  return p;
+}
+
+}  // namespace thicket::app::cli
