@@ -5,6 +5,7 @@
 #include <cstdint>
 #include <string>
 
+#include "episode.h"
 #include "settings.h"
 
 namespace thicket::app {
@@ -70,16 +71,18 @@ void apply_library_args(core::ConfigSchema& schema, const Settings& s, const Lib
 // <stem>_dispersion.csv beside it.
 void cmd_library_build(const Settings& s, const Common& c);
 
-struct FlyArgs {
-  std::string perception = "known-obstacles";  // --perception
-  WorldArgs world;                             // --world / --stem-map (else generated)
-  double density_per_m2 = 0;                   // --density (0: world.generator's)
-  double speed_m_s = 0;                        // --speed (0: sim.flight.speed_m_s)
-  double distance_m = 0;                       // --distance (0: sim.flight.distance_m)
+// A closed-loop episode (apps/episode.h) into the folder c.out, seeded by c.seed, OpenCV
+// single-threaded (the realtime factor is one core's).
+void cmd_fly(const Settings& s, const Common& c, EpisodeSpec spec);
+
+struct ExperimentArgs {
+  std::string plan;       // --plan FILE.yml (config/experiments/)
+  int jobs = 2;           // --jobs N: episodes flown at once, one thread each
+  bool no_plots = false;  // --no-plots
 };
-// A closed-loop flight into the folder c.out: summary.json, trajectory.csv, events.csv,
-// overhead.png and snapshot.png.
-void cmd_fly(const Settings& s, const Common& c, const FlyArgs& a);
+// Every (condition, seed) of a plan into c.out/runs/<condition>/seed-<n>/ (those already there
+// are kept: resumable), then results.csv, results.json, table.md and the plots.
+void cmd_experiment(const Settings& s, const Common& c, const ExperimentArgs& a);
 
 // Frame pairs, labels and cached features of `frames` training flights into the folder c.out.
 void cmd_dataset_generate(const Settings& s, const Common& c, int frames,

@@ -132,17 +132,40 @@ int main(int argc, char** argv) {
   odometry_eval->add_flag("--no-derotation", oargs.no_derotation,
                           "Leave the gyro's rotation in the flow (for comparison)");
 
-  app::FlyArgs fly_args;
+  app::EpisodeSpec fly_args;
+  fly_args.predictions = "";
   auto* fly_cmd = app.add_subcommand(
       "fly",
-      "Fly the closed loop (receding-horizon planner, pure pursuit, quadrotor) toward +x\n"
-      "through a generated forest, a world file or a stem map (crossing it again and again);\n"
-      "collisions are interventions: recorded, put back, flown on. Writes summary.json,\n"
-      "trajectory.csv, events.csv, overhead.png and snapshot.png into --out DIR");
-  fly_cmd->add_option("--perception", fly_args.perception, "known-obstacles")
+      "Fly the closed loop toward +x through a generated forest, a world file or a stem map\n"
+      "(crossing it again and again): perception at sim.flight.perception_rate_hz, the\n"
+      "receding-horizon planner at 1 / planning.planner.replan_period_s, pure pursuit, the\n"
+      "quadrotor or the rover. Collisions are interventions: recorded, classified, put back,\n"
+      "flown on. Writes summary.json, trajectory.csv, events.csv, overhead.png, snapshot.png\n"
+      "and (depth modes) depth_examples.png into --out DIR");
+  fly_cmd->add_option("--scenario", fly_args.scenario,
+                      "A validation scenario of the paper (sets vehicle, perception, pose):\n"
+                      "rover-stereo, rover-monocular, uav-known-obstacles,\n"
+                      "uav-hardware-in-the-loop (needs --virtual-obstacles), whole-system\n"
+                      "(quadrotor, monocular, multiple predictions, flow pose)");
+  fly_cmd->add_option("--perception", fly_args.perception,
+                      "known-obstacles | groundtruth-depth | stereo-depth | monocular")
       ->capture_default_str();
-  fly_cmd->add_option("--world", fly_args.world.world_path, "World file (else generated)");
-  fly_cmd->add_option("--stem-map", fly_args.world.stem_map_path, "Stem map CSV (else generated)");
+  fly_cmd->add_option("--predictions", fly_args.predictions,
+                      "single | multiple (monocular only: nominal, near, far; default multiple)");
+  fly_cmd->add_option("--pose", fly_args.pose, "groundtruth | flow (downward-camera odometry)")
+      ->capture_default_str();
+  fly_cmd->add_option("--vehicle", fly_args.vehicle, "quadrotor | rover")->capture_default_str();
+  fly_cmd->add_option("--model", fly_args.model_path,
+                      std::string("Depth model file or selection folder (default ") +
+                          app::kDefaultModelPath + ", trained by make run)");
+  fly_cmd->add_option("--budget-ms", fly_args.budget_ms,
+                      "Feature budget per frame (needs a selection folder as --model)");
+  fly_cmd->add_option("--illumination", fly_args.illumination,
+                      "summer | winter | overcast | low-sun (default render.illumination)");
+  fly_cmd->add_option("--virtual-obstacles", fly_args.virtual_obstacles_path,
+                      "uav-hardware-in-the-loop: stem map CSV the planner is fed");
+  fly_cmd->add_option("--world", fly_args.world_path, "World file (else generated)");
+  fly_cmd->add_option("--stem-map", fly_args.stem_map_path, "Stem map CSV (else generated)");
   fly_cmd->add_option("--density", fly_args.density_per_m2,
                       "Trees per m^2 of the generated forest (default world.generator)");
   fly_cmd->add_option("--speed", fly_args.speed_m_s, "Cruise speed m/s (default sim.flight)");

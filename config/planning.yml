@@ -17,6 +17,7 @@ planning:
     min_range_m: 0.1  # depths below this are left out [m] (>= 0)
     max_range_m: 20  # depths at or beyond this are left out (saturated: sky or nothing seen) [m] (> 0)
     stride_px: 1  # per-pixel depth maps: every stride-th pixel [px] (>= 1, <= 64)
+    min_height_m: -1e+09  # points lower than this relative to the body origin (local z) are left out [m]
   memory:
     tau_s: 1.5  # time constant of the exponential decay of a point's score [s] (> 0)
     drop_below: 0.1  # points whose score falls below this are deleted (a new point scores 1) (>= 0, <= 1)

@@ -73,6 +73,7 @@ sim:
     altitude_gain_1_s: 1.5  # climb rate per m of height error [1/s] (>= 0)
     timeout_factor: 6  # give up after distance / speed times this (>= 1)
     crossing_margin_m: 3  # bounded forests: crossings start and end this far outside [m] (>= 0)
+    perception_rate_hz: 5  # front camera frames turned into obstacle points per second [Hz] (>= 1, <= 60)
   encounters:
     encounter_distance_m: 2  # passing this near a trunk's surface encounters the tree [m] (> 0)
     large_dbh_m: 0.25  # trees at least this thick count as large [m] (>= 0)

@@ -5,6 +5,7 @@ packages=(
   cmake make g++ pkg-config
   libopencv-dev libeigen3-dev libyaml-cpp-dev libcli11-dev nlohmann-json3-dev
   libgtest-dev libgmock-dev libbenchmark-dev
+  python3 python3-matplotlib
 )
 missing=()
 for p in "${packages[@]}"; do

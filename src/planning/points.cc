@@ -15,6 +15,8 @@ void describe(core::ConfigSchema& s, const std::string& p, ProjectionOptions& o)
   s.add(p + ".stride_px", &o.stride_px, "px", "per-pixel depth maps: every stride-th pixel")
       .min(1)
       .max(64);
+  s.add(p + ".min_height_m", &o.min_height_m, "m",
+        "points lower than this relative to the body origin (local z) are left out");
   s.check(p + ".max_range_m", "must be > min_range_m",
           [&o] { return o.max_range_m > o.min_range_m; });
 }
@@ -48,7 +50,9 @@ std::vector<core::Vec3> project_to_points(const cv::Mat& depth_m, const core::Pi
       const double z = row[c];
       if (!std::isfinite(z) || z <= 0 || z < opts.min_range_m || z >= opts.max_range_m) continue;
       const core::Vec2 uv((c + 0.5) * patch_px, (r + 0.5) * patch_px);
-      out.push_back(T_local_camera * camera.unproject(uv, z));
+      const core::Vec3 q = T_local_camera * camera.unproject(uv, z);
+      if (q.z() - T_local_body.translation().z() < opts.min_height_m) continue;
+      out.push_back(q);
     }
   }
   return out;

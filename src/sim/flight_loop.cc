@@ -31,20 +31,34 @@ void describe(core::ConfigSchema& s, const std::string& p, FlightOptions& o) {
   s.add(p + ".crossing_margin_m", &o.crossing_margin_m, "m",
         "bounded forests: crossings start and end this far outside")
       .min(0);
+  s.add(p + ".perception_rate_hz", &o.perception_rate_hz, "Hz",
+        "front camera frames turned into obstacle points per second")
+      .min(1)
+      .max(60);
 }
 
 double FlightResult::mean_distance_between_interventions_m() const {
   return distance_m / static_cast<double>(interventions.size() + 1);
 }
 
-double FlightResult::replan_ms_quantile(double q) const {
-  if (replans.empty()) return 0.0;
-  std::vector<double> ms;
-  for (const auto& r : replans) ms.push_back(r.ms);
+namespace {
+
+double quantile(std::vector<double> ms, double q) {
+  if (ms.empty()) return 0.0;
   const auto k = static_cast<std::size_t>(std::clamp(q, 0.0, 1.0) * (ms.size() - 1) + 0.5);
   std::nth_element(ms.begin(), ms.begin() + k, ms.end());
   return ms[k];
 }
+
+}  // namespace
+
+double FlightResult::replan_ms_quantile(double q) const {
+  std::vector<double> ms;
+  for (const auto& r : replans) ms.push_back(r.ms);
+  return quantile(std::move(ms), q);
+}
+
+double FlightResult::perception_ms_quantile(double q) const { return quantile(perception_ms, q); }
 
 void describe(core::ConfigSchema& s, const std::string& p, KnownObstaclesOptions& o) {
   s.add(p + ".max_range_m", &o.max_range_m, "m", "obstacles farther than this are not seen")
@@ -84,31 +98,69 @@ core::Pose level_pose(const core::Vec3& p, double yaw_rad) {
   return core::pose_from_xyz_ypr(p, yaw_rad, 0.0, 0.0);
 }
 
+// The quadrotor or the rover, re-made where an intervention puts it back (neither is
+// assignable).
+class Vehicle {
+ public:
+  Vehicle(const FlightStackOptions& stack, const world::Ground& ground)
+      : stack_(stack), ground_(ground) {}
+  void place(const core::Vec3& p, double speed_m_s) {
+    if (stack_.vehicle == VehicleKind::kRover) {
+      rover_.emplace(stack_.rover, ground_, level_pose(p, 0.0));
+    } else {
+      quad_.emplace(stack_.quadrotor, level_pose(p, 0.0), speed_m_s * core::Vec3::UnitX());
+    }
+  }
+  const VehicleState& state() const { return rover_ ? rover_->state() : quad_->state(); }
+  void step(const core::MotionCommand& cmd, double dt, core::Rng& rng) {
+    if (rover_) {
+      rover_->step(cmd, dt, rng);
+    } else {
+      quad_->step(cmd, dt, rng);
+    }
+  }
+  bool flies() const { return !rover_; }
+
+ private:
+  const FlightStackOptions& stack_;
+  const world::Ground& ground_;
+  std::optional<Quadrotor> quad_;
+  std::optional<Rover> rover_;
+};
+
 }  // namespace
 
 FlightResult fly(ForestSource& forest, Perception& perception,
                  const planning::TrajectoryLibrary& library, const FlightOptions& o,
-                 const FlightStackOptions& stack, std::uint64_t seed,
-                 const ReplanCallback& on_replan) {
+                 const FlightStackOptions& stack, std::uint64_t seed, const FlightHooks& hooks) {
   if (library.size() == 0) throw core::InputError("flight: the trajectory library is empty");
   const auto wall0 = std::chrono::steady_clock::now();
   core::Rng rng(seed);
   std::uniform_real_distribution<double> unit(0.0, 1.0);
   const double dt = 1.0 / o.control_rate_hz;
-  const int replan_every =
-      std::max(1, static_cast<int>(std::lround(stack.planner.replan_period_s * o.control_rate_hz)));
+  auto every = [&](double period_s) {
+    return std::max(1L, std::lround(period_s * o.control_rate_hz));
+  };
+  const long replan_every = every(stack.planner.replan_period_s);
+  const long perceive_every = every(1.0 / o.perception_rate_hz);
+  const bool rover = stack.vehicle == VehicleKind::kRover;
+  const double speed_m_s = rover ? std::min(o.speed_m_s, stack.rover.max_speed_m_s) : o.speed_m_s;
   const planning::RecedingHorizonPlanner planner(library, stack.planner);
   auto pursuit_opts = stack.pursuit;
-  pursuit_opts.max_speed_m_s = o.speed_m_s;
+  pursuit_opts.max_speed_m_s = speed_m_s;
   control::PurePursuit pursuit(pursuit_opts);
   std::vector<planning::FadingMemory> memories(
       static_cast<std::size_t>(std::max(1, perception.interpretations())),
       planning::FadingMemory(stack.memory));
   TreeEncounters encounters(stack.encounters);
+  TruePose true_pose;
+  PoseEstimator& pose = hooks.pose ? *hooks.pose : true_pose;
   FlightResult result;
 
+  // One ground for the whole flight (a streaming forest's windows share it).
+  const world::Ground ground = forest.around({0.0, 0.0}).ground();
   auto height_at = [&](const core::Vec2& xy) {
-    return forest.around(xy).ground().height(xy.x(), xy.y()) + o.flight_height_m;
+    return ground.height(xy.x(), xy.y()) + o.flight_height_m;
   };
   // A crossing's start: west of a bounded forest at a random lateral offset, else the origin.
   auto crossing_start = [&]() {
@@ -121,36 +173,53 @@ FlightResult fly(ForestSource& forest, Perception& perception,
     return core::Vec3(xy.x(), xy.y(), height_at(xy));
   };
 
-  core::Vec3 start = crossing_start();
-  planning::Goal goal{start, core::Vec3::UnitX()};
-  std::optional<Quadrotor> vehicle;  // re-made where an intervention puts it back
-  vehicle.emplace(stack.quadrotor, level_pose(start, 0.0), o.speed_m_s * core::Vec3::UnitX());
-  Quadrotor* quad = &*vehicle;
-  std::vector<PathPoint> path{{start, 0.0}};
-  double t = 0;
-  const double t_max = o.timeout_factor * o.distance_m / o.speed_m_s;
+  Vehicle vehicle(stack, ground);
   auto restart_at = [&](const core::Vec3& p, double speed) {
-    vehicle.emplace(stack.quadrotor, level_pose(p, 0.0), speed * core::Vec3::UnitX());
-    quad = &*vehicle;
+    vehicle.place(p, speed);
+    pose.reset(vehicle.state().T_world_body);
     for (auto& m : memories) m.clear();
     pursuit.clear();
   };
+  core::Vec3 start = crossing_start();
+  planning::Goal goal{start, core::Vec3::UnitX()};
+  restart_at(start, speed_m_s);
+  std::vector<PathPoint> path{{start, 0.0}};
+  double t = 0;
+  const double t_max = o.timeout_factor * o.distance_m / speed_m_s;
+  bool perceived = false;
 
   for (long k = 0; result.distance_m < o.distance_m; ++k) {
     if (t > t_max) {
       result.timed_out = true;
       break;
     }
-    const core::Pose T = quad->state().T_world_body;
-    const core::Vec3 p = T.translation();
+    const VehicleState& truth = vehicle.state();
+    const core::Vec3 p = truth.T_world_body.translation();
     const world::Forest& f = forest.around(p.head<2>());
+    pose.step(f, truth, t);
+    const core::Pose T = pose.T_world_body();  // what the flight stack believes
+    if (k % perceive_every == 0) {
+      const auto tic = std::chrono::steady_clock::now();
+      auto points = perception.perceive(f, truth);
+      result.perception_ms.push_back(
+          std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - tic)
+              .count());
+      // Points were seen from the true pose; the stack places them from its estimate.
+      const core::Pose T_estimate_world = T * truth.T_world_body.inverse();
+      for (std::size_t i = 0; i < memories.size() && i < points.size(); ++i) {
+        if (hooks.pose) {
+          for (auto& q : points[i]) q = T_estimate_world * q;
+        }
+        memories[i].add(points[i], t);
+      }
+      if (hooks.on_perceive) hooks.on_perceive(truth, t);
+      perceived = true;
+    }
     if (k % replan_every == 0) {
-      auto points = perception.perceive(f, quad->state());
       std::vector<const planning::FadingMemory*> ptrs;
-      for (std::size_t i = 0; i < memories.size(); ++i) {
-        if (i < points.size()) memories[i].add(points[i], t);
-        memories[i].update(t);
-        ptrs.push_back(&memories[i]);
+      for (auto& m : memories) {
+        m.update(t);
+        ptrs.push_back(&m);
       }
       const auto tic = std::chrono::steady_clock::now();
       const planning::PlanResult plan = planner.plan(ptrs, T, goal);
@@ -160,28 +229,31 @@ FlightResult fly(ForestSource& forest, Perception& perception,
         pursuit.set_path(plan.path_local);
       } else {
         // Blocked: turn toward the goal line's side, so that the turn also heads home.
-        pursuit.set_blocked(p.y() > goal.origin_local.y() ? -1 : 1);
+        pursuit.set_blocked(T.translation().y() > goal.origin_local.y() ? -1 : 1);
       }
       result.replans.push_back({t, plan.status, plan.best, ms, memories[0].size()});
-      if (on_replan) on_replan({t, result.distance_m, T, plan, memories});
+      if (hooks.on_replan) hooks.on_replan({t, result.distance_m, T, plan, memories, perceived});
+      perceived = false;
     }
     core::MotionCommand cmd = pursuit.command(T, t);
+    // Height is held on the true height above the ground (the sonar's job on the vehicle).
     cmd.setpoint.z() =
         std::clamp(o.altitude_gain_1_s * (height_at(p.head<2>()) - p.z()), -1.0, 1.0);
-    quad->step(cmd, dt, rng);
+    vehicle.step(cmd, dt, rng);
     t += dt;
 
-    const core::Vec3 q = quad->state().T_world_body.translation();
+    const core::Vec3 q = vehicle.state().T_world_body.translation();
     result.distance_m += (q - p).head<2>().norm();
     if ((q - path.back().p).head<2>().norm() >= 0.1) path.push_back({q, result.distance_m});
     if (result.trajectory.empty() || t - result.trajectory.back().t_s >= 0.1 - 1e-9) {
-      result.trajectory.push_back({t, quad->state().T_world_body});
+      result.trajectory.push_back({t, vehicle.state().T_world_body, T});
     }
     const world::Forest& fq = forest.around(q.head<2>());
     encounters.observe(fq, q);
     if (const auto contact = fq.sphere_collision(q, o.airframe_radius_m)) {
-      result.interventions.push_back(
-          {t, result.distance_m, q, contact->obstacle_id, contact->kind});
+      Intervention iv{t, result.distance_m, q, contact->obstacle_id, contact->kind, ""};
+      if (hooks.on_intervention) iv.failure = hooks.on_intervention(fq, *contact, q, t);
+      result.interventions.push_back(iv);
       encounters.hit(fq, contact->obstacle_id);
       // Put back on the path, reset_back_m behind, at a point clear of every tree.
       core::Vec3 back = path.front().p;
@@ -200,7 +272,7 @@ FlightResult fly(ForestSource& forest, Perception& perception,
     if (forest.bounded() && q.x() > forest.bounds().max_x + o.crossing_margin_m) {
       start = crossing_start();
       goal.origin_local = start;
-      restart_at(start, o.speed_m_s);
+      restart_at(start, speed_m_s);
       path = {{start, result.distance_m}};
     }
   }

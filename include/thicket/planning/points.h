@@ -27,6 +27,8 @@ struct ProjectionOptions {
   double min_range_m = 0.1;   // depths below this are left out
   double max_range_m = 20.0;  // depths at or beyond this are left out (saturated or sky)
   int stride_px = 1;          // per-pixel maps: use every stride-th pixel in u and v
+  double min_height_m = -1e9;  // points lower than this below the body origin (local z) are
+                               // left out: the ground, for a vehicle that drives on it
 };
 
 void describe(core::ConfigSchema& schema, const std::string& prefix, ProjectionOptions& opts);

@@ -18,6 +18,7 @@
 #include "thicket/planning/fading_memory.h"
 #include "thicket/planning/planner.h"
 #include "thicket/sim/quadrotor.h"
+#include "thicket/sim/rover.h"
 #include "thicket/sim/tree_encounters.h"
 #include "thicket/world/streaming_forest.h"
 
@@ -37,6 +38,7 @@ struct FlightOptions {
   double altitude_gain_1_s = 1.5;  // climb rate per m of height error
   double timeout_factor = 6.0;     // give up after distance / speed times this
   double crossing_margin_m = 3.0;  // bounded forests: start and leave this far outside
+  double perception_rate_hz = 5.0; // front camera frames turned into points per second
 };
 
 void describe(core::ConfigSchema& schema, const std::string& prefix, FlightOptions& opts);
@@ -112,12 +114,46 @@ class KnownObstacles : public Perception {
   int stride_px_;
 };
 
+// Where the flight stack believes the body is: the simulator's pose, or an estimate such as
+// the downward-camera odometry. Its world frame is the estimate's; reset() re-anchors it on the
+// true pose (after an intervention the operator puts the vehicle back and restarts it).
+class PoseEstimator {
+ public:
+  virtual ~PoseEstimator() = default;
+  virtual std::string name() const = 0;
+  // Called every control step with the true state at t_s (increasing).
+  virtual void step(const world::Forest& forest, const VehicleState& truth, double t_s) = 0;
+  virtual core::Pose T_world_body() const = 0;
+  virtual void reset(const core::Pose& T_world_body) = 0;
+};
+
+class TruePose : public PoseEstimator {
+ public:
+  std::string name() const override { return "groundtruth"; }
+  void step(const world::Forest&, const VehicleState& truth, double) override {
+    T_ = truth.T_world_body;
+  }
+  core::Pose T_world_body() const override { return T_; }
+  void reset(const core::Pose& T_world_body) override { T_ = T_world_body; }
+
+ private:
+  core::Pose T_ = core::Pose::Identity();
+};
+
+// Called when an intervention is recorded, before the vehicle is put back: the contact with
+// the forest it happened in and the time (for failure analysis). Its return value is stored
+// with the intervention.
+using InterventionCallback =
+    std::function<std::string(const world::Forest& forest, const world::Contact& contact,
+                              const core::Vec3& p_world, double t_s)>;
+
 struct Intervention {
   double t_s = 0;
   double distance_m = 0;  // flown when it happened
   core::Vec3 p_world = core::Vec3::Zero();
   std::uint64_t stem_id = 0;
   world::ObstacleKind kind = world::ObstacleKind::kTrunk;
+  std::string failure;  // the InterventionCallback's class of it ("" without one)
 };
 
 struct ReplanEvent {
@@ -130,7 +166,8 @@ struct ReplanEvent {
 
 struct PoseSample {
   double t_s = 0;
-  core::Pose T_world_body = core::Pose::Identity();
+  core::Pose T_world_body = core::Pose::Identity();           // true
+  core::Pose T_world_body_estimate = core::Pose::Identity();  // the PoseEstimator's
 };
 
 struct FlightResult {
@@ -143,11 +180,17 @@ struct FlightResult {
   EncounterCounts encounters;
   std::vector<PoseSample> trajectory;  // at 10 Hz
   std::vector<ReplanEvent> replans;
+  std::vector<double> perception_ms;  // wall time of each perception frame
   double mean_distance_between_interventions_m() const;
   double replan_ms_quantile(double q) const;
+  double perception_ms_quantile(double q) const;
 };
 
+enum class VehicleKind { kQuadrotor, kRover };
+
 struct FlightStackOptions {
+  VehicleKind vehicle = VehicleKind::kQuadrotor;
+  RoverOptions rover;
   planning::PlannerOptions planner;
   planning::FadingMemoryOptions memory;
   control::PurePursuitOptions pursuit;
@@ -162,12 +205,23 @@ struct ReplanView {
   const core::Pose& T_world_body;
   const planning::PlanResult& plan;
   const std::vector<planning::FadingMemory>& memories;
+  bool perceived;  // the perception ran just before this replan
 };
 using ReplanCallback = std::function<void(const ReplanView&)>;
 
+struct FlightHooks {
+  PoseEstimator* pose = nullptr;  // nullptr: the true pose
+  ReplanCallback on_replan;
+  InterventionCallback on_intervention;
+  // Called after every perception frame with the true state (e.g. to record the camera's view).
+  std::function<void(const VehicleState& truth, double t_s)> on_perceive;
+};
+
+// The rover ignores flight_height_m (it stays on the ground) and is bounded by its own
+// max_speed_m_s.
 FlightResult fly(ForestSource& forest, Perception& perception,
                  const planning::TrajectoryLibrary& library, const FlightOptions& opts,
                  const FlightStackOptions& stack, std::uint64_t seed,
-                 const ReplanCallback& on_replan = {});
+                 const FlightHooks& hooks = {});
 
 }  // namespace thicket::sim
