@@ -98,6 +98,23 @@ std::string csv_pose(const core::Pose& T) {
   return os.str();
 }
 
+// The downward-camera odometry as the loop's pose.
+class FlowPose : public sim::PoseEstimator {
+ public:
+  explicit FlowPose(std::unique_ptr<sim::FlowPoseEstimator> estimator)
+      : estimator_(std::move(estimator)) {}
+  std::string name() const override { return "flow"; }
+  void step(const world::Forest& forest, const sim::VehicleState& truth, double t_s) override {
+    estimator_->step(forest, truth, t_s);
+  }
+  core::Pose T_world_body() const override { return estimator_->T_world_body(); }
+  void reset(const core::Pose& T_world_body) override { estimator_->reset(T_world_body); }
+  const sim::FlowPoseEstimator& estimator() const { return *estimator_; }
+
+ private:
+  std::unique_ptr<sim::FlowPoseEstimator> estimator_;
+};
+
 void write_events(const fs::path& path, const sim::FlightResult& r) {
   std::ofstream csv(path);
   csv << "t_s,event,detail,x_m,y_m,distance_m\n";
@@ -207,8 +224,12 @@ EpisodeOutcome run_episode(const Settings& s, const EpisodeSpec& spec_in, const 
                                                 render_opts, camera, s.patch_grid, s.labels,
                                                 s.stereo, projection);
   }
+  std::unique_ptr<FlowPose> flow_pose;
   if (e.pose == "flow") {
-    throw core::InputError("--pose flow: not wired into the loop yet");
+    // Anchored where the flight starts; the loop resets it at every (re)start anyway.
+    flow_pose = std::make_unique<FlowPose>(std::make_unique<sim::FlowPoseEstimator>(
+        s.flow_pose, render_opts, core::PinholeCamera(s.down_camera), s.imu, s.sonar,
+        s.odometry_flow, core::Pose::Identity(), e.seed ^ 0x9e3779b97f4a7c15ULL));
   }
   const auto library = planning::TrajectoryLibrary::build(s.library);
   sim::FlightStackOptions stack;
@@ -231,8 +252,22 @@ EpisodeOutcome run_episode(const Settings& s, const EpisodeSpec& spec_in, const 
   Snapshot snap;
   double next_progress_m = 0;
   sim::FlightHooks hooks;
+  if (flow_pose) hooks.pose = flow_pose.get();
   sim::VehicleState last_truth;  // at the last perception frame (on_replan follows it)
-  hooks.on_perceive = [&](const sim::VehicleState& truth, double) { last_truth = truth; };
+  sim::ViewHistory views(s.failures.view_window_s);
+  world::RayFilter occluders;
+  occluders.skip_crowns = render::Renderer(render_opts).illumination().bare_trees;
+  hooks.on_perceive = [&](const sim::VehicleState& truth, double t_s) {
+    last_truth = truth;
+    views.record(t_s, truth.T_world_body * camera.T_body_camera());
+  };
+  hooks.on_intervention = [&](const world::Forest& f, const world::Contact& contact,
+                              const core::Vec3& p_world, double t_s) {
+    const auto kind = sim::classify_failure(f, camera, views, contact, p_world, t_s, s.failures,
+                                            occluders);
+    views.clear();  // the vehicle is put back: what it saw before is no longer in view
+    return std::string(sim::failure_name(kind));
+  };
   hooks.on_replan = [&](const sim::ReplanView& v) {
     if (!snap.taken && v.distance_m >= std::min(50.0, 0.25 * flight.distance_m) &&
         v.plan.best >= 0 && !v.memories[0].empty()) {
@@ -317,6 +352,19 @@ EpisodeOutcome run_episode(const Settings& s, const EpisodeSpec& spec_in, const 
   j["perception_rate_hz"] = flight.perception_rate_hz;
   j["replan_rate_hz"] = 1.0 / s.planner.replan_period_s;
   j["realtime_factor"] = result.wall_s > 0 ? result.time_s / result.wall_s : 0.0;
+  if (flow_pose) {
+    const auto& est = flow_pose->estimator();
+    j["flow_pose_frames"] = est.frames();
+    j["flow_pose_ok_share"] = est.ok_share();
+    // Drift: mean over the trajectory of the horizontal error of the estimate.
+    double err = 0;
+    for (const auto& p : result.trajectory) {
+      err += (p.T_world_body_estimate.translation() - p.T_world_body.translation())
+                 .head<2>()
+                 .norm();
+    }
+    j["pose_error_mean_m"] = result.trajectory.empty() ? 0.0 : err / result.trajectory.size();
+  }
   if (predictor) j["depth_groups"] = predictor->model().layout().groups.size();
 
   EpisodeOutcome outcome;

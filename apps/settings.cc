@@ -52,6 +52,8 @@ void describe(core::ConfigSchema& schema, Settings& s) {
   sim::describe(schema, "sim.flight", s.flight);
   sim::describe(schema, "sim.encounters", s.encounters);
   sim::describe(schema, "sim.known_obstacles", s.known_obstacles);
+  sim::describe(schema, "sim.flow_pose", s.flow_pose);
+  sim::describe(schema, "sim.failures", s.failures);
 }
 
 const std::vector<std::string>& config_sections() {

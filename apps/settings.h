@@ -20,7 +20,9 @@
 #include "thicket/render/renderer.h"
 #include "thicket/sim/encoders.h"
 #include "thicket/sim/eval_paths.h"
+#include "thicket/sim/failure_analysis.h"
 #include "thicket/sim/flight_loop.h"
+#include "thicket/sim/flow_pose.h"
 #include "thicket/sim/imu.h"
 #include "thicket/sim/quadrotor.h"
 #include "thicket/sim/rover.h"
@@ -66,6 +68,8 @@ struct Settings {
   sim::FlightOptions flight;                   // sim.flight: the closed loop of thicket fly
   sim::EncounterOptions encounters;            // sim.encounters: trees encountered / avoided
   sim::KnownObstaclesOptions known_obstacles;  // sim.known_obstacles: perfect obstacle points
+  sim::FlowPoseOptions flow_pose;              // sim.flow_pose: --pose flow in the loop
+  sim::FailureOptions failures;                // sim.failures: classes of interventions
 
   static core::CameraOptions default_front_camera();
   static core::CameraOptions default_down_camera();

@@ -80,3 +80,10 @@ sim:
   known_obstacles:
     max_range_m: 10  # obstacles farther than this are not seen [m] (>= 0.5)
     stride_px: 8  # one ray every stride_px pixels in u and v [px] (>= 1, <= 64)
+  flow_pose:
+    camera_rate_hz: 20  # downward frames rendered and tracked per second [Hz] (> 0, <= 500)
+    gyro_calibration_s: 2  # time at rest before the start over which the gyro bias is calibrated (0: none) [s] (>= 0, <= 60)
+  failures:
+    view_window_s: 2  # a collision is narrow_fov when the point hit was not in the front camera's view in this long before [s] (> 0, <= 60)
+    view_range_m: 10  # farther from the front camera does not count as in view [m] (> 0)
+    large_dbh_m: 0.25  # trunks at least this thick are large trees (keep equal to sim.encounters.large_dbh_m) [m] (>= 0)
