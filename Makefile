@@ -8,8 +8,9 @@ WERROR ?= OFF
 JOBS ?= 2
 THICKET_DATA_DIR ?= $(abspath ../shared/data)
 OUT ?= out
+MODEL ?= $(OUT)/model/depth.yml
 
-.PHONY: deps configure build run test bench clean
+.PHONY: deps configure build build-app model run test bench clean
 
 deps:
 	@scripts/install-deps.sh
@@ -21,8 +22,25 @@ configure: deps
 build: configure
 	@cmake --build $(BUILD) -j$(JOBS)
 
-run: build
-	$(BUILD)/apps/thicket demo --out $(OUT)/demo
+build-app: configure
+	@cmake --build $(BUILD) -j$(JOBS) --target thicket
+
+# The depth model the main job flies with: 1500 frame pairs of seeded training flights
+# (generated forests, both clutter levels, four illuminations), CLS on every feature group.
+model: build-app
+	@if [ ! -f $(MODEL) ]; then \
+	  echo "make: no depth model at $(MODEL): training one (a few minutes)"; \
+	  if [ ! -f $(OUT)/model/data/manifest.json ]; then \
+	    $(BUILD)/apps/thicket --seed 101 dataset generate --frames 1500 --out $(OUT)/model/data \
+	      || exit 1; \
+	  fi; \
+	  $(BUILD)/apps/thicket depth train --data $(OUT)/model/data --regressor cls --out $(MODEL); \
+	fi
+
+# The main job: the whole system (quadrotor, monocular depth with multiple predictions,
+# downward-camera odometry) through a generated forest at the paper's high clutter.
+run: model
+	$(BUILD)/apps/thicket --seed 1 fly --scenario whole-system --model $(MODEL) --out $(OUT)/whole-system
 
 test: build
 	@cd $(BUILD) && ctest --output-on-failure -j$(JOBS)
