@@ -198,6 +198,9 @@ FlightResult fly(ForestSource& forest, Perception& perception,
     const world::Forest& f = forest.around(p.head<2>());
     pose.step(f, truth, t);
     const core::Pose T = pose.T_world_body();  // what the flight stack believes
+    if (result.trajectory.empty() || t - result.trajectory.back().t_s >= 0.1 - 1e-9) {
+      result.trajectory.push_back({t, truth.T_world_body, T});
+    }
     if (k % perceive_every == 0) {
       const auto tic = std::chrono::steady_clock::now();
       auto points = perception.perceive(f, truth);
@@ -245,9 +248,6 @@ FlightResult fly(ForestSource& forest, Perception& perception,
     const core::Vec3 q = vehicle.state().T_world_body.translation();
     result.distance_m += (q - p).head<2>().norm();
     if ((q - path.back().p).head<2>().norm() >= 0.1) path.push_back({q, result.distance_m});
-    if (result.trajectory.empty() || t - result.trajectory.back().t_s >= 0.1 - 1e-9) {
-      result.trajectory.push_back({t, vehicle.state().T_world_body, T});
-    }
     const world::Forest& fq = forest.around(q.head<2>());
     encounters.observe(fq, q);
     if (const auto contact = fq.sphere_collision(q, o.airframe_radius_m)) {

@@ -72,3 +72,124 @@ TEST(FlightLoop, BlindFlightCollidesIsPutBackAndFliesOn) {
 
 }  // namespace
 }  // namespace thicket::sim
+
+namespace thicket::sim {
+namespace {
+
+// Counts its frames; sees nothing.
+class CountingBlind : public Perception {
+ public:
+  std::string name() const override { return "counting"; }
+  int interpretations() const override { return 1; }
+  std::vector<std::vector<core::Vec3>> perceive(const world::Forest&,
+                                                const VehicleState&) override {
+    ++frames;
+    return {{}};
+  }
+  int frames = 0;
+};
+
+// The truth with a sideways drift that grows at kDriftM_s from every reset (which, as the
+// contract says, puts the estimate on the true pose).
+class DriftingPose : public PoseEstimator {
+ public:
+  std::string name() const override { return "drifting"; }
+  void step(const world::Forest&, const VehicleState& truth, double t_s) override {
+    if (t0_s_ < 0) t0_s_ = t_s;
+    T_ = truth.T_world_body;
+    T_.translation().y() += kDriftM_s * (t_s - t0_s_);
+  }
+  core::Pose T_world_body() const override { return T_; }
+  void reset(const core::Pose& T) override {
+    T_ = T;
+    t0_s_ = -1;
+    ++resets;
+  }
+  static constexpr double kDriftM_s = 0.05;
+  int resets = 0;
+
+ private:
+  core::Pose T_ = core::Pose::Identity();
+  double t0_s_ = -1;
+};
+
+TEST(FlightLoop, PerceptionRunsAtItsOwnRate) {
+  FlightOptions o;
+  o.distance_m = 40;
+  o.perception_rate_hz = 10;
+  auto forest = dense_plot(7);
+  CountingBlind eyes;
+  const auto r = fly(forest, eyes, library(), o, {}, 1);
+  // One frame every 0.1 s of simulated time (the first at t = 0).
+  EXPECT_NEAR(eyes.frames, r.time_s * 10.0, 2.0);
+  EXPECT_EQ(r.perception_ms.size(), static_cast<std::size_t>(eyes.frames));
+  EXPECT_NEAR(static_cast<double>(r.replans.size()), r.time_s * 5.0, 2.0);
+}
+
+TEST(FlightLoop, InterventionsAreClassifiedByTheHook) {
+  FlightOptions o;
+  o.distance_m = 120;
+  auto forest = dense_plot(7);
+  Blind blind;
+  FlightHooks hooks;
+  int calls = 0;
+  hooks.on_intervention = [&](const world::Forest& f, const world::Contact& c,
+                              const core::Vec3& p, double) {
+    ++calls;
+    EXPECT_LE(f.nearest(p, 3.0).distance_m, o.airframe_radius_m + 1e-6);
+    return std::string(c.kind == world::ObstacleKind::kTrunk ? "trunk" : "other");
+  };
+  const auto r = fly(forest, blind, library(), o, {}, 1, hooks);
+  ASSERT_GT(r.interventions.size(), 0u);
+  EXPECT_EQ(calls, static_cast<int>(r.interventions.size()));
+  for (const auto& iv : r.interventions) {
+    EXPECT_EQ(iv.failure, iv.kind == world::ObstacleKind::kTrunk ? "trunk" : "other");
+  }
+}
+
+TEST(FlightLoop, TheStackFliesOnThePoseEstimate) {
+  // No trees: only the goal terms steer. Believing itself to drift left, the vehicle steers
+  // right of the goal line by as much.
+  FlightOptions o;
+  o.distance_m = 80;
+  world::WorldSpec spec;
+  spec.extent = {0, -50, 200, 50};
+  FixedForestSource forest(world::build_forest(spec), spec.extent);
+  KnownObstacles eyes(front_camera(), {});
+  DriftingPose pose;
+  FlightHooks hooks;
+  hooks.pose = &pose;
+  const auto r = fly(forest, eyes, library(), o, {}, 3, hooks);
+  EXPECT_EQ(pose.resets, 1);
+  ASSERT_GT(r.trajectory.size(), 100u);
+  const auto& first = r.trajectory.front();
+  const auto& last = r.trajectory.back();
+  const double drift_m = DriftingPose::kDriftM_s * (last.t_s - first.t_s);
+  EXPECT_NEAR(last.T_world_body_estimate.translation().y() - last.T_world_body.translation().y(),
+              drift_m, 0.05);
+  EXPECT_NEAR(last.T_world_body.translation().y() - first.T_world_body.translation().y(),
+              -drift_m, 0.4);
+  EXPECT_GT(drift_m, 1.5);
+}
+
+TEST(FlightLoop, TheRoverDrivesOnTheGroundAndAvoidsKnownTrees) {
+  FlightOptions o;
+  o.distance_m = 60;
+  auto forest = dense_plot(5);
+  KnownObstacles eyes(front_camera(), {});
+  FlightStackOptions stack;
+  stack.vehicle = VehicleKind::kRover;
+  const auto r = fly(forest, eyes, library(), o, stack, 3);
+  EXPECT_FALSE(r.timed_out);
+  EXPECT_GE(r.distance_m, 60.0);
+  // At most its own top speed, and on the ground (not at the flight height).
+  EXPECT_GE(r.time_s, 60.0 / stack.rover.max_speed_m_s);
+  for (const auto& s : r.trajectory) {
+    EXPECT_NEAR(s.T_world_body.translation().z(), stack.rover.body_height_m, 0.3);
+  }
+  EXPECT_GT(r.encounters.encountered, 3);
+  EXPECT_GE(r.encounters.avoided_pct(), 80.0);
+}
+
+}  // namespace
+}  // namespace thicket::sim
