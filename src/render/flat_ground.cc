@@ -4,7 +4,6 @@
 #include <cmath>
 #include <cstdint>
 #include <cstring>
-#include <opencv2/core/hal/intrin.hpp>
 
 #include "thicket/render/renderer.h"
 
@@ -32,35 +31,178 @@ FlatGround::FlatGround(const GroundTexture& texture, const Haze& haze, const Ill
     light_[k] = static_cast<float>(light_rgb_[2 - k]);
     haze_rgb_[k] = static_cast<float>(light.sky_horizon_rgb[2 - k]);
   }
+  light_[3] = haze_rgb_[3] = 0;
 }
 
-FlatGround::Row FlatGround::row(int v) const {
+const FlatGround::Row& FlatGround::row(int v) {
+  if (v == row_v_) return row_;
   const double yc = (v + 0.5 - K_.cy_px) / K_.fy_px;
-  Row r;
-  r.start = R_ * core::Vec3((0.5 - K_.cx_px) / K_.fx_px, yc, 1.0);
-  r.rx = static_cast<float>(r.start.x()), r.ry = static_cast<float>(r.start.y()),
-  r.rz = static_cast<float>(r.start.z());
-  r.yc2 = static_cast<float>(yc * yc);
-  return r;
+  row_.start = R_ * core::Vec3((0.5 - K_.cx_px) / K_.fx_px, yc, 1.0);
+  row_.rx = static_cast<float>(row_.start.x()), row_.ry = static_cast<float>(row_.start.y()),
+  row_.rz = static_cast<float>(row_.start.z());
+  row_.yc2 = static_cast<float>(yc * yc);
+  row_v_ = v;
+  return row_;
 }
 
-void FlatGround::shade(const Row& r, int u, float t, float z, const float a[3], cv::Vec3b* bgr,
-                       float* depth, uchar* cls) const {
+void FlatGround::shade(const Row& r, int u, float x, float y, float t, cv::Vec3b* bgr) const {
+  float a[3];
+  GroundTexture::albedo_bgr(sampler_, x, y, a);
   if (t < haze_.near_limit()) {
     const float keep = haze_.keep(t), away = 1.0f - keep;
-    bgr[u] = cv::Vec3b(static_cast<uchar>(std::min(
-                           255.0f, 255.0f * (a[0] * light_[0] * keep + haze_rgb_[0] * away))),
-                       static_cast<uchar>(std::min(
-                           255.0f, 255.0f * (a[1] * light_[1] * keep + haze_rgb_[1] * away))),
-                       static_cast<uchar>(std::min(
-                           255.0f, 255.0f * (a[2] * light_[2] * keep + haze_rgb_[2] * away))));
-  } else {
-    const Vec3 d = (r.start + static_cast<double>(u) * step_).normalized();
-    bgr[u] = to_bgr8(haze_.apply(Vec3(a[2], a[1], a[0]).cwiseProduct(light_rgb_), t, d));
+    uchar out[3];
+    for (int k = 0; k < 3; ++k) {
+      out[k] = static_cast<uchar>(
+          std::min(255.0f, 255.0f * (a[k] * light_[k] * keep + haze_rgb_[k] * away)));
+    }
+    *bgr = cv::Vec3b(out[0], out[1], out[2]);
+    return;
   }
-  depth[u] = z;
-  cls[u] = static_cast<uchar>(PixelClass::kGround);
+  const Vec3 d = (r.start + static_cast<double>(u) * step_).normalized();
+  *bgr = to_bgr8(haze_.apply(Vec3(a[2], a[1], a[0]).cwiseProduct(light_rgb_), t, d));
 }
+
+namespace {
+
+// The least float f with f >= x (so that for a float y, y >= x exactly when y >= f).
+float float_at_or_above(double x) {
+  if (!(x < 3e38)) return INFINITY;
+  const auto f = static_cast<float>(x);
+  return static_cast<double>(f) < x ? std::nextafter(f, INFINITY) : f;
+}
+
+}  // namespace
+
+void FlatGround::set_sampler(double footprint_m) {
+  sampler_ = texture_.sampler(footprint_m);
+  // For float footprints y: y >= foot_lo_m exactly when y >= foot_lo_, likewise below hi.
+  foot_lo_ = float_at_or_above(sampler_.foot_lo_m);
+  foot_hi_ = float_at_or_above(sampler_.foot_hi_m);
+  // shade4() finds texels by 16-bit row and column products.
+  auto fits16 = [](const GroundTexture::Level& l) {
+    return l.stride % 4 == 0 && l.stride / 4 < 32768 && l.mask_x < 32767 && l.mask_y < 32768;
+  };
+  simd_levels_ = fits16(*sampler_.tex) && fits16(*sampler_.mod);
+}
+
+#if defined(__SSE2__)
+namespace {
+
+// detail::fast_floor() of four floats.
+inline __m128i floor4(__m128 x) {
+  const __m128i i = _mm_cvttps_epi32(x);
+  return _mm_add_epi32(i, _mm_castps_si128(_mm_cmplt_ps(x, _mm_cvtepi32_ps(i))));
+}
+
+// Texel offsets (in 4-byte texels from the level's data) of the upper left texels of four
+// bilinear samples, and their weights, as detail::bilinear().
+inline void texels4(const GroundTexture::Level& l, __m128 wx, __m128 wy, int offset[4], __m128& fu,
+                    __m128& fv) {
+  const __m128 half = _mm_set1_ps(0.5f);
+  const __m128 tu = _mm_sub_ps(_mm_mul_ps(wx, _mm_set1_ps(l.texels_per_m_x)), half);
+  const __m128 tv =
+      _mm_sub_ps(_mm_mul_ps(_mm_sub_ps(_mm_setzero_ps(), wy), _mm_set1_ps(l.texels_per_m_y)), half);
+  const __m128i iu = floor4(tu), iv = floor4(tv);
+  fu = _mm_sub_ps(tu, _mm_cvtepi32_ps(iu));
+  fv = _mm_sub_ps(tv, _mm_cvtepi32_ps(iv));
+  const __m128i c0 = _mm_and_si128(iu, _mm_set1_epi32(l.mask_x));
+  const __m128i r0 = _mm_and_si128(iv, _mm_set1_epi32(l.mask_y));
+  // c0 * 1 + r0 * (texels per row) in one multiply-add of 16-bit halves.
+  const __m128i pairs = _mm_or_si128(c0, _mm_slli_epi32(r0, 16));
+  const auto row = static_cast<int>(l.stride / 4);
+  _mm_storeu_si128(reinterpret_cast<__m128i*>(offset),
+                   _mm_madd_epi16(pairs, _mm_set1_epi32(1 | (row << 16))));
+}
+
+// Four pairs of 4-byte texels (at p[k] and p[k] + 4) as two vectors: first and second of each.
+inline void pairs4(const uchar* const p[4], __m128& first, __m128& second) {
+  const __m128 a =
+      _mm_loadh_pi(_mm_loadl_pi(_mm_setzero_ps(), reinterpret_cast<const __m64*>(p[0])),
+                   reinterpret_cast<const __m64*>(p[1]));
+  const __m128 b =
+      _mm_loadh_pi(_mm_loadl_pi(_mm_setzero_ps(), reinterpret_cast<const __m64*>(p[2])),
+                   reinterpret_cast<const __m64*>(p[3]));
+  first = _mm_shuffle_ps(a, b, _MM_SHUFFLE(2, 0, 2, 0));
+  second = _mm_shuffle_ps(a, b, _MM_SHUFFLE(3, 1, 3, 1));
+}
+
+inline __m128 lerp4(__m128 a, __m128 b, __m128 w) {
+  return _mm_add_ps(a, _mm_mul_ps(_mm_sub_ps(b, a), w));
+}
+
+inline __m128 channel4(__m128 texels, int shift) {
+  const __m128i v = _mm_srli_epi32(_mm_castps_si128(texels), shift);
+  return _mm_cvtepi32_ps(_mm_and_si128(v, _mm_set1_epi32(0xFF)));
+}
+
+}  // namespace
+
+void FlatGround::shade4(__m128 wx, __m128 wy, __m128 t, cv::Vec3b* bgr, bool last) const {
+  const GroundTexture::Level& tl = *sampler_.tex;
+  const GroundTexture::Level& ml = *sampler_.mod;
+  alignas(16) int t_off[4], m_off[4];
+  __m128 tfu, tfv, mfu, mfv;
+  texels4(tl, wx, wy, t_off, tfu, tfv);
+  texels4(ml, wx, wy, m_off, mfu, mfv);
+  // Modulation, as detail::sample_grey().
+  const uchar* mp0[4];
+  const uchar* mp1[4];
+  for (int k = 0; k < 4; ++k) {
+    mp0[k] = ml.data + 4 * static_cast<std::size_t>(m_off[k]), mp1[k] = mp0[k] + ml.stride;
+  }
+  __m128 m00, m01, m10, m11;
+  pairs4(mp0, m00, m01);
+  pairs4(mp1, m10, m11);
+  const __m128 m_top = lerp4(m00, m01, mfu), m_bottom = lerp4(m10, m11, mfu);
+  const __m128 m = lerp4(m_top, m_bottom, mfv);
+  // Haze::keep().
+  const __m128 x = _mm_min_ps(_mm_mul_ps(t, _mm_set1_ps(haze_.scale())),
+                              _mm_set1_ps(static_cast<float>(Haze::kSteps)));
+  const __m128i xi = _mm_cvttps_epi32(x);
+  alignas(16) int idx[4];
+  _mm_store_si128(reinterpret_cast<__m128i*>(idx), xi);
+  const float* table = haze_.table();
+  const uchar* hp[4];
+  for (int k = 0; k < 4; ++k) hp[k] = reinterpret_cast<const uchar*>(table + idx[k]);
+  __m128 e0, e1;
+  pairs4(hp, e0, e1);
+  const __m128 keep = lerp4(e0, e1, _mm_sub_ps(x, _mm_cvtepi32_ps(xi)));
+  const __m128 away = _mm_sub_ps(_mm_set1_ps(1.0f), keep);
+  // Texture, as GroundTexture::albedo_bgr(), and the colour, as shade().
+  const uchar* tp0[4];
+  const uchar* tp1[4];
+  for (int k = 0; k < 4; ++k) {
+    tp0[k] = tl.data + 4 * static_cast<std::size_t>(t_off[k]), tp1[k] = tp0[k] + tl.stride;
+  }
+  __m128 q00, q01, q10, q11;
+  pairs4(tp0, q00, q01);
+  pairs4(tp1, q10, q11);
+  const __m128 v255 = _mm_set1_ps(255.0f);
+  __m128i packed = _mm_setzero_si128();
+  for (int ch = 0; ch < 3; ++ch) {
+    const int shift = 8 * ch;
+    const __m128 top = lerp4(channel4(q00, shift), channel4(q01, shift), tfu);
+    const __m128 bottom = lerp4(channel4(q10, shift), channel4(q11, shift), tfu);
+    const __m128 albedo = _mm_mul_ps(lerp4(top, bottom, tfv), m);
+    const __m128 lit = _mm_mul_ps(_mm_mul_ps(albedo, _mm_set1_ps(light_[ch])), keep);
+    const __m128 value = _mm_min_ps(
+        v255, _mm_mul_ps(v255, _mm_add_ps(lit, _mm_mul_ps(_mm_set1_ps(haze_rgb_[ch]), away))));
+    packed = _mm_or_si128(packed, _mm_slli_epi32(_mm_cvttps_epi32(value), shift));
+  }
+  // Four BGR0 words into three-byte pixels; the last must not write past its pixel.
+  alignas(16) std::uint32_t words[4];
+  _mm_store_si128(reinterpret_cast<__m128i*>(words), packed);
+  uchar* out = reinterpret_cast<uchar*>(bgr);
+  std::memcpy(out, &words[0], 4);
+  std::memcpy(out + 3, &words[1], 4);
+  std::memcpy(out + 6, &words[2], 4);
+  if (last) {
+    std::memcpy(out + 9, &words[3], 3);
+  } else {
+    std::memcpy(out + 9, &words[3], 4);
+  }
+}
+#endif
 
 bool FlatGround::pixel(const Row& r, int u, cv::Vec3b* bgr, float* depth, uchar* cls) {
   const auto fu = static_cast<float>(u);
@@ -71,125 +213,62 @@ bool FlatGround::pixel(const Row& r, int u, cv::Vec3b* bgr, float* depth, uchar*
   const float t = z * std::sqrt(n2);
   if (!(dz < 0 && t < range_)) return false;
   const float foot = z * z * n2 * inv_fx_oz_;  // t / (fx cos(incidence))
-  if (!sampler_.fits(foot)) sampler_ = texture_.sampler(foot);
-  float a[3];
-  GroundTexture::albedo_bgr(sampler_, ox_ + z * (r.rx + sx_ * fu), oy_ + z * (r.ry + sy_ * fu), a);
-  shade(r, u, t, z, a, bgr, depth, cls);
+  if (!sampler_.fits(foot)) set_sampler(foot);
+  shade(r, u, ox_ + z * (r.rx + sx_ * fu), oy_ + z * (r.ry + sy_ * fu), t, bgr + u);
+  depth[u] = z;
+  cls[u] = static_cast<uchar>(PixelClass::kGround);
   return true;
 }
 
 bool FlatGround::pixel(int u, int v, cv::Vec3b* bgr, float* depth, uchar* cls) {
-  if (v != row_v_) row_ = row(v), row_v_ = v;
-  return pixel(row_, u, bgr - u, depth - u, cls - u);
+  return pixel(row(v), u, bgr - u, depth - u, cls - u);
 }
 
-void FlatGround::run(int v, int u0, int u1, cv::Vec3b* bgr, float* depth, uchar* cls,
-                     const std::function<void(int, int)>& miss) {
-  const Row r = row(v);
+int FlatGround::run(int v, int u0, int u1, cv::Vec3b* bgr, float* depth, uchar* cls, int* missed) {
+  const Row& r = row(v);
+  int n_missed = 0;
   int u = u0;
-#if CV_SIMD128
-  using cv::v_float32x4;
-  const v_float32x4 v_rz = cv::v_setall_f32(r.rz), v_sz = cv::v_setall_f32(sz_),
-                    v_oz = cv::v_setall_f32(-oz_);
-  const v_float32x4 v_xc0 = cv::v_setall_f32(xc0_), v_ifx = cv::v_setall_f32(inv_fx_);
-  const v_float32x4 v_one = cv::v_setall_f32(1.0f), v_yc2 = cv::v_setall_f32(r.yc2);
-  const v_float32x4 v_zero = cv::v_setzero_f32();
-  const v_float32x4 v_near = cv::v_setall_f32(haze_.near_limit()),
-                    v_k = cv::v_setall_f32(inv_fx_oz_);
-  const v_float32x4 v_rx = cv::v_setall_f32(r.rx), v_sx = cv::v_setall_f32(sx_),
-                    v_ox = cv::v_setall_f32(ox_);
-  const v_float32x4 v_ry = cv::v_setall_f32(r.ry), v_sy = cv::v_setall_f32(sy_),
-                    v_oy = cv::v_setall_f32(oy_);
-  const v_float32x4 v255 = cv::v_setall_f32(255.0f), half = cv::v_setall_f32(0.5f);
-  const cv::v_int32x4 one_i = cv::v_setall_s32(1);
-  for (; u + 4 <= u1; u += 4) {
-    const v_float32x4 fu(static_cast<float>(u), static_cast<float>(u + 1),
-                         static_cast<float>(u + 2), static_cast<float>(u + 3));
-    const v_float32x4 dz = v_rz + v_sz * fu;
-    const v_float32x4 z = v_oz / dz;
-    const v_float32x4 xc = v_xc0 + v_ifx * fu;
-    const v_float32x4 n2 = v_one + xc * xc + v_yc2;
-    const v_float32x4 t = z * cv::v_sqrt(n2);
-    const v_float32x4 foot = z * z * n2 * v_k;
-    const float foot0 = cv::v_reduce_min(foot);
-    if (!sampler_.fits(foot0)) sampler_ = texture_.sampler(foot0);
-    const v_float32x4 lo = cv::v_setall_f32(static_cast<float>(sampler_.foot_lo_m));
-    const v_float32x4 hi = cv::v_setall_f32(static_cast<float>(std::min(sampler_.foot_hi_m, 1e30)));
-    const v_float32x4 ok = (dz < v_zero) & (t < v_near) & (foot >= lo) & (foot < hi);
-    if (!cv::v_check_all(ok)) {  // mixed levels, far haze or a miss: one at a time
+#if defined(__SSE2__)
+  const __m128 rz = _mm_set1_ps(r.rz), sz = _mm_set1_ps(sz_), minus_oz = _mm_set1_ps(-oz_);
+  const __m128 xc0 = _mm_set1_ps(xc0_), ifx = _mm_set1_ps(inv_fx_), one = _mm_set1_ps(1.0f);
+  const __m128 yc2 = _mm_set1_ps(r.yc2), zero = _mm_setzero_ps(), k_foot = _mm_set1_ps(inv_fx_oz_);
+  const __m128 near = _mm_set1_ps(haze_.near_limit());
+  const __m128 rx = _mm_set1_ps(r.rx), sx = _mm_set1_ps(sx_), ox = _mm_set1_ps(ox_);
+  const __m128 ry = _mm_set1_ps(r.ry), sy = _mm_set1_ps(sy_), oy = _mm_set1_ps(oy_);
+  const __m128 step = _mm_set1_ps(4.0f);
+  __m128 fu = _mm_setr_ps(static_cast<float>(u), static_cast<float>(u + 1),
+                          static_cast<float>(u + 2), static_cast<float>(u + 3));
+  for (; u + 4 <= u1; u += 4, fu = _mm_add_ps(fu, step)) {
+    const __m128 dz = _mm_add_ps(rz, _mm_mul_ps(sz, fu));
+    const __m128 z = _mm_div_ps(minus_oz, dz);
+    const __m128 xc = _mm_add_ps(xc0, _mm_mul_ps(ifx, fu));
+    const __m128 n2 = _mm_add_ps(_mm_add_ps(one, _mm_mul_ps(xc, xc)), yc2);
+    const __m128 t = _mm_mul_ps(z, _mm_sqrt_ps(n2));
+    const __m128 foot = _mm_mul_ps(_mm_mul_ps(_mm_mul_ps(z, z), n2), k_foot);
+    const __m128 half_min = _mm_min_ps(foot, _mm_movehl_ps(foot, foot));
+    const float foot_min = _mm_cvtss_f32(
+        _mm_min_ss(half_min, _mm_shuffle_ps(half_min, half_min, _MM_SHUFFLE(1, 1, 1, 1))));
+    if (!sampler_.fits(foot_min)) set_sampler(foot_min);
+    const __m128 lo = _mm_set1_ps(foot_lo_), hi = _mm_set1_ps(foot_hi_);
+    const __m128 ok = _mm_and_ps(_mm_and_ps(_mm_cmplt_ps(dz, zero), _mm_cmplt_ps(t, near)),
+                                 _mm_and_ps(_mm_cmpge_ps(foot, lo), _mm_cmplt_ps(foot, hi)));
+    if (_mm_movemask_ps(ok) != 0xF || !simd_levels_) {  // mixed levels, far haze or a miss
       for (int k = 0; k < 4; ++k) {
-        if (!pixel(r, u + k, bgr, depth, cls)) miss(u + k, v);
+        if (!pixel(r, u + k, bgr, depth, cls)) missed[n_missed++] = u + k;
       }
       continue;
     }
-    const v_float32x4 wx = v_ox + z * (v_rx + v_sx * fu), wy = v_oy + z * (v_ry + v_sy * fu);
-    // Texel corners and weights, as detail::bilinear() computes them.
-    auto corners = [&](const GroundTexture::Level& l, int c0[4], int c1[4], int r0[4], int r1[4],
-                       float wu[4], float wv[4]) {
-      const v_float32x4 tu = wx * cv::v_setall_f32(l.texels_per_m_x) - half;
-      const v_float32x4 tv = (v_zero - wy) * cv::v_setall_f32(l.texels_per_m_y) - half;
-      const cv::v_int32x4 iu = cv::v_floor(tu), iv = cv::v_floor(tv);
-      cv::v_store(wu, tu - cv::v_cvt_f32(iu)), cv::v_store(wv, tv - cv::v_cvt_f32(iv));
-      const cv::v_int32x4 mx = cv::v_setall_s32(l.mask_x), my = cv::v_setall_s32(l.mask_y);
-      cv::v_store(c0, iu & mx), cv::v_store(c1, (iu + one_i) & mx);
-      cv::v_store(r0, iv & my), cv::v_store(r1, (iv + one_i) & my);
-    };
-    int c0[4], c1[4], r0[4], r1[4], mc0[4], mc1[4], mr0[4], mr1[4];
-    float wu[4], wv[4], mwu[4], mwv[4], zs[4], ts[4], keep[4];
-    corners(*sampler_.tex, c0, c1, r0, r1, wu, wv);
-    corners(*sampler_.mod, mc0, mc1, mr0, mr1, mwu, mwv);
-    cv::v_store(zs, z), cv::v_store(ts, t);
-    for (int k = 0; k < 4; ++k) keep[k] = haze_.keep(ts[k]);
-    // The four pixels side by side in each vector: gather texels, split channels, lerp.
-    const cv::Mat& tex = sampler_.tex->image;
-    const cv::Mat& mod = sampler_.mod->image;
-    std::uint32_t q00[4], q01[4], q10[4], q11[4];
-    float g00[4], g01[4], g10[4], g11[4];
-    for (int k = 0; k < 4; ++k) {
-      const uchar* t0 = tex.ptr<uchar>(r0[k]);
-      const uchar* t1 = tex.ptr<uchar>(r1[k]);
-      std::memcpy(&q00[k], t0 + 4 * c0[k], 4), std::memcpy(&q01[k], t0 + 4 * c1[k], 4);
-      std::memcpy(&q10[k], t1 + 4 * c0[k], 4), std::memcpy(&q11[k], t1 + 4 * c1[k], 4);
-      const float* m0 = mod.ptr<float>(mr0[k]);
-      const float* m1 = mod.ptr<float>(mr1[k]);
-      g00[k] = m0[mc0[k]], g01[k] = m0[mc1[k]], g10[k] = m1[mc0[k]], g11[k] = m1[mc1[k]];
-    }
-    const v_float32x4 fu4 = cv::v_load(wu), fv4 = cv::v_load(wv);
-    const v_float32x4 mfu4 = cv::v_load(mwu), mfv4 = cv::v_load(mwv);
-    const v_float32x4 m00 = cv::v_load(g00), m01 = cv::v_load(g01), m10 = cv::v_load(g10),
-                      m11 = cv::v_load(g11);
-    const v_float32x4 m_top = m00 + (m01 - m00) * mfu4, m_bottom = m10 + (m11 - m10) * mfu4;
-    const v_float32x4 m = m_top + (m_bottom - m_top) * mfv4;
-    const cv::v_uint32x4 w00 = cv::v_load(q00), w01 = cv::v_load(q01), w10 = cv::v_load(q10),
-                         w11 = cv::v_load(q11);
-    const cv::v_uint32x4 byte = cv::v_setall_u32(0xFF);
-    const v_float32x4 keep4 = cv::v_load(keep), away4 = v_one - keep4;
-    int out[3][4];
-    for (int ch = 0; ch < 3; ++ch) {
-      auto channel = [&](const cv::v_uint32x4& w) {
-        const cv::v_uint32x4 shifted = ch == 0 ? w : (ch == 1 ? (w >> 8) : (w >> 16));
-        return cv::v_cvt_f32(cv::v_reinterpret_as_s32(shifted & byte));
-      };
-      const v_float32x4 p00 = channel(w00), p01 = channel(w01), p10 = channel(w10),
-                        p11 = channel(w11);
-      const v_float32x4 top = p00 + (p01 - p00) * fu4, bottom = p10 + (p11 - p10) * fu4;
-      const v_float32x4 albedo = (top + (bottom - top) * fv4) * m;
-      const v_float32x4 value =
-          cv::v_min(v255, v255 * (albedo * cv::v_setall_f32(light_[ch]) * keep4 +
-                                  cv::v_setall_f32(haze_rgb_[ch]) * away4));
-      cv::v_store(out[ch], cv::v_trunc(value));
-    }
-    for (int k = 0; k < 4; ++k) {
-      bgr[u + k] = cv::Vec3b(static_cast<uchar>(out[0][k]), static_cast<uchar>(out[1][k]),
-                             static_cast<uchar>(out[2][k]));
-      depth[u + k] = zs[k];
-      cls[u + k] = static_cast<uchar>(PixelClass::kGround);
-    }
+    const __m128 wx = _mm_add_ps(ox, _mm_mul_ps(z, _mm_add_ps(rx, _mm_mul_ps(sx, fu))));
+    const __m128 wy = _mm_add_ps(oy, _mm_mul_ps(z, _mm_add_ps(ry, _mm_mul_ps(sy, fu))));
+    _mm_storeu_ps(depth + u, z);
+    shade4(wx, wy, t, bgr + u, u + 4 == u1);
+    std::memset(cls + u, static_cast<int>(PixelClass::kGround), 4);
   }
 #endif
   for (; u < u1; ++u) {
-    if (!pixel(r, u, bgr, depth, cls)) miss(u, v);
+    if (!pixel(r, u, bgr, depth, cls)) missed[n_missed++] = u;
   }
+  return n_missed;
 }
 
 }  // namespace thicket::render::detail

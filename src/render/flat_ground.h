@@ -1,10 +1,13 @@
 // Shading of flat ground (z = 0) seen by a pinhole camera above it. Along an image row the
-// ray direction changes linearly, so a pixel costs one division; four pixels at a time go
-// through SIMD (OpenCV universal intrinsics) with the same arithmetic as the scalar path.
+// ray direction changes linearly, so a pixel costs one division; the geometry of four pixels
+// at a time, and their texels and haze, go through SSE2 with the same arithmetic as the
+// scalar path.
 #pragma once
 
-#include <functional>
 #include <opencv2/core.hpp>
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
 
 #include "shading.h"
 #include "thicket/core/camera.h"
@@ -19,22 +22,27 @@ class FlatGround {
              const core::PinholeIntrinsics& K, const core::Pose& T_world_camera, double range_m);
 
   // Shades pixel (u, v) as ground (colour, depth z, class); false when its ray does not meet
-  // the ground nearer than the range, and then writes nothing.
+  // the ground nearer than the range, and then writes nothing. Pointers are to pixel u.
   bool pixel(int u, int v, cv::Vec3b* bgr, float* depth, uchar* cls);
-  // Shades pixels [u0, u1) of row v (row pointers); calls miss(u, v) for those that do not
-  // see the ground.
-  void run(int v, int u0, int u1, cv::Vec3b* bgr, float* depth, uchar* cls,
-           const std::function<void(int, int)>& miss);
+  // Shades the pixels [u0, u1) of row v (row pointers) that see the ground; the others go
+  // to `missed` (room for u1 - u0), and their number is returned.
+  int run(int v, int u0, int u1, cv::Vec3b* bgr, float* depth, uchar* cls, int* missed);
 
  private:
   struct Row {
     core::Vec3 start;  // unnormalised direction (camera z = 1) at u = 0
     float rx, ry, rz, yc2;
   };
-  Row row(int v) const;
+  const Row& row(int v);
   bool pixel(const Row& r, int u, cv::Vec3b* bgr, float* depth, uchar* cls);
-  void shade(const Row& r, int u, float t, float z, const float albedo_bgr[3], cv::Vec3b* bgr,
-             float* depth, uchar* cls) const;
+  void set_sampler(double footprint_m);
+  // Colour of ground at world (x, y) and distance t seen by pixel u of row r.
+  void shade(const Row& r, int u, float x, float y, float t, cv::Vec3b* bgr) const;
+#if defined(__SSE2__)
+  // As shade() for four pixels side by side, nearer than the haze's near limit and within
+  // the current sampler's levels; `last`: the fourth is the last pixel of its run.
+  void shade4(__m128 wx, __m128 wy, __m128 t, cv::Vec3b* bgr, bool last) const;
+#endif
 
   const GroundTexture& texture_;
   const Haze& haze_;
@@ -42,10 +50,12 @@ class FlatGround {
   const core::Mat3 R_;
   const core::Vec3 step_;  // direction change per pixel along a row
   float ox_, oy_, oz_, sx_, sy_, sz_, xc0_, inv_fx_, inv_fx_oz_, range_;
-  float light_[3], haze_rgb_[3];  // BGR
+  float light_[4], haze_rgb_[4];  // BGR and 0
   Vec3 light_rgb_;
-  GroundTexture::Sampler sampler_;  // levels of the last footprint
-  int row_v_ = -1;                  // the row last set up, for single pixels
+  GroundTexture::Sampler sampler_;    // levels of the last footprint
+  float foot_lo_ = 0, foot_hi_ = -1;  // its footprint bounds, for float footprints
+  bool simd_levels_ = false;          // its levels suit shade4()
+  int row_v_ = -1;                    // the row last set up
   Row row_{};
 };
 

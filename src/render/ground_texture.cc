@@ -42,8 +42,10 @@ std::vector<GroundTexture::Level> GroundTexture::pyramid(cv::Mat image, double g
                                                          double gsd_y) {
   std::vector<Level> levels;
   for (;;) {
-    levels.push_back({image, static_cast<float>(1.0 / gsd_x), static_cast<float>(1.0 / gsd_y),
-                      image.cols - 1, image.rows - 1});
+    cv::Mat padded;
+    cv::copyMakeBorder(image, padded, 0, 1, 0, 1, cv::BORDER_WRAP);
+    levels.push_back({padded, static_cast<float>(1.0 / gsd_x), static_cast<float>(1.0 / gsd_y),
+                      image.cols - 1, image.rows - 1, padded.data, padded.step[0]});
     if (image.cols <= 4 || image.rows <= 4) break;
     cv::Mat down;
     cv::resize(image, down, cv::Size(image.cols / 2, image.rows / 2), 0, 0, cv::INTER_AREA);

@@ -16,7 +16,6 @@
 namespace thicket::render {
 
 using core::Mat3;
-using world::Primitive;
 
 void describe(core::ConfigSchema& s, const std::string& p, RenderOptions& o) {
   s.add(p + ".illumination", &o.illumination, "", "illumination preset")
@@ -64,6 +63,17 @@ Renderer::Renderer(const RenderOptions& opts)
       light_(illumination_preset(opts.illumination)),
       ground_(make_ground(opts, light_)) {}
 
+namespace {
+
+// A candidate of one tile as one row of pixels sees it: the pixels [lo, hi] it may cover.
+struct Span {
+  std::uint32_t slot;
+  float lower_bound_m;
+  int lo, hi;
+};
+
+}  // namespace
+
 Frame Renderer::render(const world::Forest& forest, const core::PinholeCamera& camera,
                        const core::Pose& T_world_camera) const {
   const auto& K = camera.intrinsics();
@@ -71,7 +81,6 @@ Frame Renderer::render(const world::Forest& forest, const core::PinholeCamera& c
   const core::Mat3 R = T_world_camera.linear();
   const Vec3 o = T_world_camera.translation();
   const double range = opts_.max_range_m;
-  const auto& prims = forest.primitives();
   const world::Ground& ground = forest.ground();
   const auto seed = static_cast<std::uint32_t>(opts_.texture_seed);
   const double inv_fx = 1.0 / K.fx_px, inv_fy = 1.0 / K.fy_px;
@@ -89,29 +98,34 @@ Frame Renderer::render(const world::Forest& forest, const core::PinholeCamera& c
   frame.depth_m.create(H, W, CV_32FC1);
   frame.classes.create(H, W, CV_8UC1);
 
-  // One pixel in general: the ground, then the tile's primitives nearest first.
-  auto trace = [&](int u, int v, const std::vector<detail::Candidate>& list, cv::Vec3b* bgr,
+  std::vector<double> xc(static_cast<std::size_t>(W));
+  for (int u = 0; u < W; ++u) xc[static_cast<std::size_t>(u)] = (u + 0.5 - K.cx_px) * inv_fx;
+
+  // One pixel in general: the ground, then the spans nearest first.
+  auto trace = [&](int u, int v, const Span* spans, const Span* spans_end, cv::Vec3b* bgr,
                    float* depth, uchar* cls) {
-    const Vec3 d_c((u + 0.5 - K.cx_px) * inv_fx, (v + 0.5 - K.cy_px) * inv_fy, 1.0);
+    const Vec3 d_c(xc[static_cast<std::size_t>(u)], (v + 0.5 - K.cy_px) * inv_fy, 1.0);
     const double inv_norm = 1.0 / d_c.norm();
     const Vec3 d = R * (d_c * inv_norm);
-    const core::Ray ray{o, d};
     double t_best = range;
-    int best = -2;  // -2 sky, -1 ground, else primitive
+    int best = -2;  // -2 sky, -1 ground, else a slot of grid.prims
+    bool best_cap = false;
     Vec3 normal = Vec3::UnitZ();
     if (ground.flat()) {
       if (d.z() < 0 && o.z() > 0) {
         const double t = -o.z() / d.z();
         if (t < t_best) t_best = t, best = -1;
       }
-    } else if (auto g = ground.intersect(ray, t_best)) {
+    } else if (auto g = ground.intersect(core::Ray{o, d}, t_best)) {
       t_best = g->t, best = -1, normal = g->normal;
     }
-    for (const detail::Candidate& c : list) {
-      if (c.lower_bound_m >= t_best) break;
-      if (!c.in_box(u, v)) continue;
-      if (auto hit = world::intersect(ray, prims[c.prim], 0.0, t_best)) {
-        t_best = hit->t, best = static_cast<int>(c.prim), normal = hit->normal;
+    for (const Span* s = spans; s != spans_end; ++s) {
+      if (s->lower_bound_m >= t_best) break;
+      if (u < s->lo || u > s->hi) continue;
+      double t;
+      bool cap;
+      if (grid.prims[s->slot].hit(d, t_best, t, cap)) {
+        t_best = t, best = static_cast<int>(s->slot), best_cap = cap;
       }
     }
     // Flat ground shades alike on every path.
@@ -131,9 +145,9 @@ Frame Renderer::render(const world::Forest& forest, const core::PinholeCamera& c
           ground_.albedo(p.x(), p.y(), t_best * inv_fx / std::max(0.1, std::abs(d.dot(normal))));
       cls[u] = static_cast<uchar>(PixelClass::kGround);
     } else {
-      const Primitive& prim = prims[static_cast<std::size_t>(best)];
-      const std::uint64_t id = forest.trees()[prim.tree].stem.id;
-      const double tint = 0.8 + 0.4 * core::hash_to_unit(core::mix64(id));
+      const detail::CameraPrimitive& prim = grid.prims[static_cast<std::size_t>(best)];
+      normal = prim.normal(d, t_best, best_cap);
+      const double tint = prim.tint;
       if (prim.kind == world::ObstacleKind::kFoliage) {
         const float n = value_noise3(px * 6, py * 6, pz * 6, seed + 2);
         albedo = light_.foliage_rgb * (tint * (0.45 + 1.0 * n));
@@ -154,36 +168,49 @@ Frame Renderer::render(const world::Forest& forest, const core::PinholeCamera& c
     depth[u] = static_cast<float>(t_best * inv_norm);
   };
 
-  const std::vector<detail::Candidate> none;
-  // Made once: a std::function per row would allocate on the hot path.
-  const std::function<void(int, int)> miss = [&](int u, int v) {
-    trace(u, v, none, frame.bgr.ptr<cv::Vec3b>(v), frame.depth_m.ptr<float>(v),
-          frame.classes.ptr<uchar>(v));
-  };
-  for (int ty = 0; ty < grid.ny; ++ty) {
+  // Row by row: each tile's candidates cut to the pixels of the row they may cover.
+  std::vector<Span> spans;
+  std::vector<std::size_t> first(static_cast<std::size_t>(grid.nx) + 1);
+  std::vector<uchar> covered(static_cast<std::size_t>(W));
+  std::vector<int> missed(static_cast<std::size_t>(W));
+  for (int v = 0; v < H; ++v) {
+    const int ty = v / grid.tile_px;
+    spans.clear();
+    std::fill(covered.begin(), covered.end(), uchar{0});
     for (int tx = 0; tx < grid.nx; ++tx) {
-      const auto& list = grid.at(tx, ty);
+      first[static_cast<std::size_t>(tx)] = spans.size();
       const int u0 = tx * grid.tile_px, u1 = std::min(W, u0 + grid.tile_px);
-      for (int v = ty * grid.tile_px; v < std::min(H, (ty + 1) * grid.tile_px); ++v) {
-        auto* bgr = frame.bgr.ptr<cv::Vec3b>(v);
-        auto* depth = frame.depth_m.ptr<float>(v);
-        auto* cls = frame.classes.ptr<uchar>(v);
-        if (!flat) {
-          for (int u = u0; u < u1; ++u) trace(u, v, list, bgr, depth, cls);
-          continue;
-        }
-        // Runs of pixels that no candidate covers are ground or sky; the others are traced.
-        int run = u0;
-        for (int u = u0; u < u1 && !list.empty(); ++u) {
-          const bool covered = std::any_of(
-              list.begin(), list.end(), [&](const detail::Candidate& c) { return c.covers(u, v); });
-          if (!covered) continue;
-          if (run < u) flat->run(v, run, u, bgr, depth, cls, miss);
-          trace(u, v, list, bgr, depth, cls);
-          run = u + 1;
-        }
-        if (run < u1) flat->run(v, run, u1, bgr, depth, cls, miss);
+      for (const detail::Candidate& c : grid.at(tx, ty)) {
+        int lo, hi;
+        if (!c.span(v, u0, u1, lo, hi)) continue;
+        spans.push_back({c.slot, c.lower_bound_m, lo, hi});
+        std::fill(covered.begin() + lo, covered.begin() + hi + 1, uchar{1});
       }
+    }
+    first[static_cast<std::size_t>(grid.nx)] = spans.size();
+    auto* bgr = frame.bgr.ptr<cv::Vec3b>(v);
+    auto* depth = frame.depth_m.ptr<float>(v);
+    auto* cls = frame.classes.ptr<uchar>(v);
+    auto trace_covered = [&](int u) {
+      const auto tx = static_cast<std::size_t>(u / grid.tile_px);
+      trace(u, v, spans.data() + first[tx], spans.data() + first[tx + 1], bgr, depth, cls);
+    };
+    if (!flat) {
+      for (int u = 0; u < W; ++u) trace_covered(u);
+      continue;
+    }
+    // Runs of pixels that no candidate covers are ground or sky; the others are traced.
+    for (int u = 0; u < W;) {
+      if (covered[static_cast<std::size_t>(u)]) {
+        trace_covered(u++);
+        continue;
+      }
+      int end = u + 1;
+      while (end < W && !covered[static_cast<std::size_t>(end)]) ++end;
+      const int n = flat->run(v, u, end, bgr, depth, cls, missed.data());
+      for (int k = 0; k < n; ++k)
+        trace(missed[static_cast<std::size_t>(k)], v, nullptr, nullptr, bgr, depth, cls);
+      u = end;
     }
   }
   return frame;

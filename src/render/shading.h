@@ -44,6 +44,10 @@ class Haze {
     const auto i = static_cast<std::size_t>(x);
     return table_[i] + (table_[i + 1] - table_[i]) * (x - static_cast<float>(i));
   }
+  // keep(t) is table()[i] + (table()[i + 1] - table()[i]) * (x - i) for x = min(t * scale(),
+  // kSteps) and i = floor(x).
+  const float* table() const { return table_.data(); }
+  float scale() const { return scale_; }
   // Nearer than this, no fade into the sky: apply() is keep() and the horizon colour only.
   float near_limit() const { return near_limit_; }
   Vec3 apply(const Vec3& rgb, double t, const Vec3& d) const {

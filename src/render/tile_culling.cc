@@ -2,6 +2,8 @@
 
 #include <cmath>
 
+#include "thicket/core/random.h"
+
 namespace thicket::render::detail {
 namespace {
 
@@ -50,11 +52,31 @@ TileGrid cull_into_tiles(const world::Forest& forest, const core::PinholeIntrins
   tiles.resize(static_cast<std::size_t>(ntx * nty));
   // Pixel (u, v) sees [u0, u1] x [v0, v1] only if its centre lies inside, so u in
   // [floor(u0), floor(u1)].
+  // The hull of discs (a, ra) and (b, rb) in pixels, plus half a pixel; with a point
+  // projected to s on a-b, within (ra + s (rb - ra)) / cos(alpha) of it, alpha the angle of
+  // the tangents to the axis (their offset across the axis grows so), and within the larger
+  // radius (the capsule around the larger disc holds the hull).
   struct Hull {
-    double au = 0, av = 0, bu = 0, bv = 0, width = 1e9;
+    double au = 0, av = 0, bu = 0, bv = 0;
+    float w0 = 1e9f, dw = 0, w_max = 1e9f;
+    Hull() = default;
+    Hull(double au_, double av_, double bu_, double bv_, double ra, double rb)
+        : au(au_), av(av_), bu(bu_), bv(bv_) {
+      const double len = std::hypot(bu - au, bv - av), dr = rb - ra;
+      w_max = static_cast<float>(std::max(ra, rb) + 0.5);
+      if (std::abs(dr) < 0.999 * len) {
+        const double inv_cos = 1.0 / std::sqrt(1.0 - (dr / len) * (dr / len));
+        // Rounded outwards a little: float arithmetic in covers().
+        w0 = static_cast<float>(ra * inv_cos * (1 + 1e-6) + 0.5);
+        dw = static_cast<float>(dr * inv_cos * (1 + 1e-6));
+      } else {
+        w0 = w_max, dw = 0;
+      }
+    }
   };
-  auto add_bbox = [&](std::uint32_t idx, float lb, double u0, double u1, double v0, double v1,
-                      const Hull& hull) {
+  std::vector<CameraPrimitive>& visible = grid.prims;
+  auto add_bbox = [&](const CameraPrimitive& cp, float lb, double u0, double u1, double v0,
+                      double v1, const Hull& hull) {
     if (!(u1 >= 0 && v1 >= 0 && u0 < W && v0 < H)) return;
     const auto lo_u = static_cast<std::int16_t>(std::floor(std::max(u0, 0.0)));
     const auto hi_u = static_cast<std::int16_t>(std::floor(std::min(u1, W - 0.5)));
@@ -63,12 +85,14 @@ TileGrid cull_into_tiles(const world::Forest& forest, const core::PinholeIntrins
     const auto du = static_cast<float>(hull.bu - hull.au),
                dv = static_cast<float>(hull.bv - hull.av);
     const float len2 = du * du + dv * dv;
+    const auto slot = static_cast<std::uint32_t>(visible.size());
+    visible.push_back(cp);
     for (int ty = lo_v / T; ty <= hi_v / T; ++ty) {
       for (int tx = lo_u / T; tx <= hi_u / T; ++tx) {
         tiles[static_cast<std::size_t>(ty * ntx + tx)].push_back(
-            {idx, lb, lo_u, hi_u, lo_v, hi_v, static_cast<float>(hull.au),
-             static_cast<float>(hull.av), du, dv, len2 > 0 ? 1.0f / len2 : 0.0f,
-             static_cast<float>(hull.width * hull.width)});
+            {slot, lb, lo_u, hi_u, lo_v, hi_v, static_cast<float>(hull.au),
+             static_cast<float>(hull.av), du, dv, len2 > 0 ? 1.0f / len2 : 0.0f, hull.w0, hull.dw,
+             hull.w_max});
       }
     }
   };
@@ -82,6 +106,9 @@ TileGrid cull_into_tiles(const world::Forest& forest, const core::PinholeIntrins
     for (std::uint32_t k = tb.first; k < tb.first + tb.count; ++k) {
       const Primitive& p = prims[k];
       if (skip_crowns && p.crown) continue;
+      const CameraPrimitive cp(
+          k, p, o, 0.8 + 0.4 * core::hash_to_unit(core::mix64(forest.trees()[p.tree].stem.id)));
+      if (cp.never_hit()) continue;  // e.g. the camera is inside it
       Vec3 a = Vec3::Zero(), b = Vec3::Zero();
       double r = 0;
       if (p.shape == Primitive::Shape::kCylinder) {
@@ -128,7 +155,7 @@ TileGrid cull_into_tiles(const world::Forest& forest, const core::PinholeIntrins
           if (y_hi < 0) cv1 = K.cy_px + K.fy_px * y_hi / z_cut;
         }
         if (hi_end.z() <= zc) {  // all of it is cut
-          if (!cut_unseen) add_bbox(k, static_cast<float>(lb), cu0, cu1, cv0, cv1, Hull{});
+          if (!cut_unseen) add_bbox(cp, static_cast<float>(lb), cu0, cu1, cv0, cv1, Hull{});
           continue;
         }
         (a_low ? a : b) = cut;
@@ -148,11 +175,11 @@ TileGrid cull_into_tiles(const world::Forest& forest, const core::PinholeIntrins
         ++end;
       }
       if (loose) {  // with the cut part, whose bounds have no hull
-        add_bbox(k, static_cast<float>(lb), std::min(u0, cu0), std::max(u1, cu1), std::min(v0, cv0),
-                 std::max(v1, cv1), Hull{});
+        add_bbox(cp, static_cast<float>(lb), std::min(u0, cu0), std::max(u1, cu1),
+                 std::min(v0, cv0), std::max(v1, cv1), Hull{});
       } else {
-        add_bbox(k, static_cast<float>(lb), u0, u1, v0, v1,
-                 Hull{cu[0], cv_[0], cu[1], cv_[1], std::max(half[0], half[1]) + 0.5});
+        add_bbox(cp, static_cast<float>(lb), u0, u1, v0, v1,
+                 Hull(cu[0], cv_[0], cu[1], cv_[1], half[0], half[1]));
       }
     }
   }

@@ -179,15 +179,16 @@ TEST(Renderer, DownCameraSeesTheGroundAtItsHeight) {
 }
 
 TEST(Renderer, TracedAndSteppedGroundPixelsAgree) {
-  // A bush around the camera is never seen (rays start inside it) but covers every tile,
-  // so every pixel takes the traced path; without it the stepped (SIMD) path shades them.
+  // A sphere buried under the ground ahead is never seen (the ground hides it) but its image
+  // covers the view of the ground, so those pixels take the traced path; without it the
+  // stepped (SIMD) path shades them.
   const core::PinholeCamera cam{core::CameraOptions{}};
   const Pose T =
       core::pose_from_xyz_ypr({0, 0, 1.5}, 0.3, core::deg_to_rad(30), 0.1) * cam.T_body_camera();
   world::Tree bush;
   bush.stem.id = 1;
   bush.trunk = world::Cylinder{core::Vec3(50, 50, 0), core::Vec3(50, 50, 1), 0.1};
-  bush.foliage.push_back({world::Sphere{T.translation() + core::Vec3(0.05, 0, 0), 0.3}, false});
+  bush.foliage.push_back({world::Sphere{core::Vec3(8, 2, -40.2), 40}, false});
   const world::Forest with_bush({bush}, world::Ground{}), bare({}, world::Ground{});
   const Renderer r{RenderOptions{}};
   const Frame a = r.render(with_bush, cam, T), b = r.render(bare, cam, T);

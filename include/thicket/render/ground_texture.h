@@ -6,6 +6,7 @@
 // wrapping is a mask: sampling is on the renderer's hot path.
 #pragma once
 
+#include <cstddef>
 #include <cstdint>
 #include <opencv2/core.hpp>
 #include <string>
@@ -27,11 +28,15 @@ class GroundTexture {
   static GroundTexture from_image(const std::string& path, double gsd_m, std::uint32_t seed);
 
   // One mip level: BGRA texels (CV_8UC4) or, for the modulation, scaled grey (CV_32FC1).
+  // The image has power-of-two sides plus a copy of its first column and row after the
+  // last, so that a texel's right and lower neighbours need no wrapping.
   struct Level {
-    cv::Mat image;         // power-of-two sides
+    cv::Mat image;         // (mask_y + 2) x (mask_x + 2)
     float texels_per_m_x;  // along world x (image columns)
     float texels_per_m_y;  // along world -y (image rows)
     int mask_x, mask_y;
+    const uchar* data;   // image.data
+    std::size_t stride;  // bytes per image row
   };
   // The texture and modulation levels for one pixel footprint.
   struct Sampler {
@@ -65,25 +70,25 @@ inline int fast_floor(float x) {
   return i - (x < static_cast<float>(i));
 }
 
-// Texel corners and weights of a bilinear sample of a wrapped power-of-two level (texel
-// centres at integer + 0.5).
+// The upper left texel of a bilinear sample of a level (texel centres at integer + 0.5),
+// wrapped, and the weights of its right and lower neighbours (which the padding holds).
 struct Bilinear {
-  int c0, c1, r0, r1;
+  int c0, r0;
   float fu, fv;
 };
 inline Bilinear bilinear(const GroundTexture::Level& l, float x_m, float y_m) {
   const float u = x_m * l.texels_per_m_x - 0.5f, v = -y_m * l.texels_per_m_y - 0.5f;
   const int iu = fast_floor(u), iv = fast_floor(v);
-  return {iu & l.mask_x,       (iu + 1) & l.mask_x,        iv & l.mask_y,
-          (iv + 1) & l.mask_y, u - static_cast<float>(iu), v - static_cast<float>(iv)};
+  return {iu & l.mask_x, iv & l.mask_y, u - static_cast<float>(iu), v - static_cast<float>(iv)};
 }
 
 inline float sample_grey(const GroundTexture::Level& l, float x_m, float y_m) {
   const Bilinear b = bilinear(l, x_m, y_m);
-  const float* row0 = l.image.ptr<float>(b.r0);
-  const float* row1 = l.image.ptr<float>(b.r1);
-  const float top = row0[b.c0] + (row0[b.c1] - row0[b.c0]) * b.fu;
-  const float bottom = row1[b.c0] + (row1[b.c1] - row1[b.c0]) * b.fu;
+  const uchar* row0 = l.data + l.stride * static_cast<std::size_t>(b.r0);
+  const float* p0 = reinterpret_cast<const float*>(row0) + b.c0;
+  const float* p1 = reinterpret_cast<const float*>(row0 + l.stride) + b.c0;
+  const float top = p0[0] + (p0[1] - p0[0]) * b.fu;
+  const float bottom = p1[0] + (p1[1] - p1[0]) * b.fu;
   return top + (bottom - top) * b.fv;
 }
 
@@ -91,10 +96,8 @@ inline float sample_grey(const GroundTexture::Level& l, float x_m, float y_m) {
 
 inline void GroundTexture::albedo_bgr(const Sampler& s, float x_m, float y_m, float bgr[3]) {
   const detail::Bilinear b = detail::bilinear(*s.tex, x_m, y_m);
-  const uchar* row0 = s.tex->image.ptr<uchar>(b.r0);
-  const uchar* row1 = s.tex->image.ptr<uchar>(b.r1);
-  const uchar *p00 = row0 + 4 * b.c0, *p01 = row0 + 4 * b.c1, *p10 = row1 + 4 * b.c0,
-              *p11 = row1 + 4 * b.c1;
+  const uchar* p00 = s.tex->data + s.tex->stride * static_cast<std::size_t>(b.r0) + 4 * b.c0;
+  const uchar *p01 = p00 + 4, *p10 = p00 + s.tex->stride, *p11 = p10 + 4;
   const float m = detail::sample_grey(*s.mod, x_m, y_m);
   for (int k = 0; k < 3; ++k) {
     const float top = static_cast<float>(p00[k]) + static_cast<float>(p01[k] - p00[k]) * b.fu;
