@@ -171,6 +171,25 @@ int main(int argc, char** argv) {
   fly_cmd->add_option("--speed", fly_args.speed_m_s, "Cruise speed m/s (default sim.flight)");
   fly_cmd->add_option("--distance", fly_args.distance_m, "Distance to fly m (default sim.flight)");
 
+  app::ExperimentArgs exp_args;
+  auto* experiment_cmd = app.add_subcommand(
+      "experiment",
+      "Reproduce the paper's experiments: fly every condition of a plan (episode modes, forest,\n"
+      "speed) over its seeds into --out DIR/runs/<condition>/seed-<n>/ (runs already there are\n"
+      "kept, so an interrupted experiment resumes), then write results.csv (one row per run),\n"
+      "results.json and table.md (per condition: total distance, large, small and all trees\n"
+      "avoided, mean distance between interventions, failure types, with 95 % confidence\n"
+      "intervals) and plots (scripts/plot_experiment.py, matplotlib). Plans: config/experiments/,\n"
+      "format in docs/cli.md. --config and --set apply to every condition; --set wins over\n"
+      "the plan's settings");
+  experiment_cmd
+      ->add_option("--plan", exp_args.plan, "Plan file, e.g. config/experiments/paper.yml")
+      ->required();
+  experiment_cmd->add_option("--jobs", exp_args.jobs, "Episodes flown at once, one thread each")
+      ->capture_default_str()
+      ->check(CLI::PositiveNumber);
+  experiment_cmd->add_flag("--no-plots", exp_args.no_plots, "Only the tables");
+
   int frames = 100;
   std::string labels = "groundtruth";
   auto* dataset_cmd = app.add_subcommand("dataset", "Training data for the depth predictor");
@@ -319,6 +338,8 @@ int main(int argc, char** argv) {
       app::cmd_odometry_eval(settings, common, oargs);
     } else if (fly_cmd->parsed()) {
       app::cmd_fly(settings, common, fly_args);
+    } else if (experiment_cmd->parsed()) {
+      app::cmd_experiment(settings, common, exp_args);
     } else if (library_build->parsed()) {
       app::cmd_library_build(settings, common);
     }

@@ -1,0 +1,260 @@
+#include "experiment_plan.h"
+
+#include <yaml-cpp/yaml.h>
+
+#include <algorithm>
+#include <cctype>
+#include <cstdlib>
+#include <functional>
+#include <set>
+
+#include "thicket/core/config.h"
+#include "thicket/core/errors.h"
+
+#ifndef THICKET_DATA_DIR
+#define THICKET_DATA_DIR "../shared/data"
+#endif
+
+namespace thicket::app {
+namespace {
+
+using core::InputError;
+
+class PlanReader {
+ public:
+  explicit PlanReader(std::string path) : path_(std::move(path)) {}
+
+  std::string where(const YAML::Node& n) const {
+    const auto m = n.Mark();
+    return m.line < 0 ? path_ : path_ + ":" + std::to_string(m.line + 1);
+  }
+  [[noreturn]] void fail(const YAML::Node& n, const std::string& key,
+                         const std::string& what) const {
+    throw InputError(where(n) + ": " + key + ": " + what);
+  }
+
+  // Every key of `map` must be one of `known`.
+  void check_keys(const YAML::Node& map, const std::string& context,
+                  const std::vector<std::string>& known) const {
+    if (!map.IsMap()) fail(map, context, "expected a mapping of keys");
+    for (auto it = map.begin(); it != map.end(); ++it) {
+      const std::string key = it->first.as<std::string>();
+      if (std::find(known.begin(), known.end(), key) == known.end()) {
+        std::string list;
+        for (const auto& k : known) list += (list.empty() ? "" : ", ") + k;
+        fail(it->first, key, "unknown key in " + context + " (known: " + list + ")");
+      }
+    }
+  }
+
+  std::string text(const YAML::Node& n, const std::string& key) const {
+    if (!n.IsScalar()) fail(n, key, "expected a text value");
+    return n.Scalar();
+  }
+  double number(const YAML::Node& n, const std::string& key) const {
+    if (!n.IsScalar()) fail(n, key, "expected a number");
+    try {
+      return n.as<double>();
+    } catch (const YAML::Exception&) {
+      fail(n, key, "expected a number, got '" + n.Scalar() + "'");
+    }
+  }
+  bool boolean(const YAML::Node& n, const std::string& key) const {
+    try {
+      return n.as<bool>();
+    } catch (const YAML::Exception&) {
+      fail(n, key, "expected true or false");
+    }
+  }
+  std::uint64_t count(const YAML::Node& n, const std::string& key) const {
+    const double v = number(n, key);
+    if (!(v >= 0 && v < 9e18 && v == static_cast<double>(static_cast<std::uint64_t>(v)))) {
+      fail(n, key, "expected a whole number >= 0, got '" + n.Scalar() + "'");
+    }
+    return static_cast<std::uint64_t>(v);
+  }
+
+  // ${NAME} from the environment (THICKET_DATA_DIR defaults to the build's data folder).
+  std::string expand(const YAML::Node& n, const std::string& key) const {
+    std::string s = text(n, key), out;
+    for (std::size_t i = 0; i < s.size();) {
+      if (s.compare(i, 2, "${") != 0) {
+        out += s[i++];
+        continue;
+      }
+      const std::size_t end = s.find('}', i);
+      if (end == std::string::npos) fail(n, key, "unclosed ${ in '" + s + "'");
+      const std::string var = s.substr(i + 2, end - i - 2);
+      const char* value = std::getenv(var.c_str());
+      if (value == nullptr && var == "THICKET_DATA_DIR") value = THICKET_DATA_DIR;
+      if (value == nullptr) fail(n, key, "environment variable " + var + " is not set");
+      out += value;
+      i = end + 1;
+    }
+    return out;
+  }
+
+  // A settings mapping (nested, or dotted keys) as --set assignments; keys are checked later
+  // against the configuration schema, with these sources in the message.
+  void settings(const YAML::Node& n, const std::string& prefix,
+                std::vector<PlanSetting>& out) const {
+    if (n.IsMap()) {
+      for (auto it = n.begin(); it != n.end(); ++it) {
+        const std::string k = it->first.as<std::string>();
+        settings(it->second, prefix.empty() ? k : prefix + "." + k, out);
+      }
+      return;
+    }
+    const auto scalar = [&](const YAML::Node& v) {
+      const std::string s = expand(v, prefix);
+      return v.Tag() == "!" ? core::yaml_quoted(s) : s;  // keep quoted strings strings
+    };
+    std::string value;
+    if (n.IsScalar()) {
+      value = scalar(n);
+    } else if (n.IsSequence()) {
+      for (const auto& item : n) {
+        if (!item.IsScalar()) fail(item, prefix, "nested lists");
+        value += (value.empty() ? "[" : ", ") + scalar(item);
+      }
+      value = value.empty() ? "[]" : value + "]";
+    } else {
+      fail(n, prefix.empty() ? "settings" : prefix, "has no value");
+    }
+    out.push_back({prefix + "=" + value, where(n)});
+  }
+
+  // The condition fields of `map` over `c` (defaults first, then each condition).
+  void condition_fields(const YAML::Node& map, ExperimentCondition& c, bool named) const {
+    std::vector<std::string> keys{
+        "scenario",   "perception",   "predictions",    "pose",
+        "vehicle",    "world_path",   "stem_map_path",  "virtual_obstacles_path",
+        "model_path", "illumination", "density_per_m2", "speed_m_s",
+        "distance_m", "budget_ms",    "depth_examples", "settings"};
+    if (named) keys.insert(keys.begin(), {"name", "label"});
+    check_keys(map, named ? "a condition" : "defaults", keys);
+    EpisodeSpec& s = c.spec;
+    for (auto it = map.begin(); it != map.end(); ++it) {
+      const std::string k = it->first.as<std::string>();
+      const YAML::Node v = it->second;
+      if (k == "name") c.name = text(v, k);
+      if (k == "label") c.label = text(v, k);
+      if (k == "scenario") s.scenario = text(v, k);
+      if (k == "perception") s.perception = text(v, k);
+      if (k == "predictions") s.predictions = text(v, k);
+      if (k == "pose") s.pose = text(v, k);
+      if (k == "vehicle") s.vehicle = text(v, k);
+      if (k == "world_path") s.world_path = expand(v, k);
+      if (k == "stem_map_path") s.stem_map_path = expand(v, k);
+      if (k == "virtual_obstacles_path") s.virtual_obstacles_path = expand(v, k);
+      if (k == "model_path") s.model_path = expand(v, k);
+      if (k == "illumination") s.illumination = text(v, k);
+      if (k == "density_per_m2") {
+        s.density_per_m2 = number(v, k);
+        if (!(s.density_per_m2 > 0 && s.density_per_m2 <= 0.5)) {
+          fail(v, k, "must be in (0, 0.5] trees per m^2");
+        }
+      }
+      if (k == "speed_m_s") {
+        s.speed_m_s = number(v, k);
+        if (!(s.speed_m_s > 0 && s.speed_m_s <= 10)) fail(v, k, "must be in (0, 10] m/s");
+      }
+      if (k == "distance_m") {
+        s.distance_m = number(v, k);
+        if (!(s.distance_m > 0)) fail(v, k, "must be > 0 m");
+      }
+      if (k == "budget_ms") {
+        s.budget_ms = number(v, k);
+        if (!(s.budget_ms >= 0)) fail(v, k, "must be >= 0 ms (0: every feature group)");
+      }
+      if (k == "depth_examples") s.depth_examples = boolean(v, k);
+      if (k == "settings") settings(v, "", c.settings);
+    }
+  }
+
+ private:
+  std::string path_;
+};
+
+bool valid_name(const std::string& s) {
+  return !s.empty() && s[0] != '.' && std::all_of(s.begin(), s.end(), [](char ch) {
+    return std::isalnum(static_cast<unsigned char>(ch)) || ch == '.' || ch == '_' || ch == '-';
+  });
+}
+
+}  // namespace
+
+std::string data_dir() {
+  const char* env = std::getenv("THICKET_DATA_DIR");
+  return env != nullptr ? env : THICKET_DATA_DIR;
+}
+
+ExperimentPlan load_plan(const std::string& path) {
+  YAML::Node root;
+  try {
+    root = YAML::LoadFile(path);
+  } catch (const YAML::BadFile&) {
+    throw InputError(path + ": cannot open the plan file");
+  } catch (const YAML::Exception& e) {
+    throw InputError(path + ":" + std::to_string(e.mark.line + 1) + ": not valid YAML: " + e.msg);
+  }
+  const PlanReader r(path);
+  try {
+    r.check_keys(root, "the plan",
+                 {"name", "description", "distance_m", "seeds", "speed_m_s", "settings", "defaults",
+                  "conditions"});
+    for (const char* required : {"name", "distance_m", "seeds", "conditions"}) {
+      if (!root[required]) throw InputError(path + ": " + required + ": missing (required)");
+    }
+    ExperimentPlan plan;
+    plan.path = path;
+    plan.name = r.text(root["name"], "name");
+    if (!valid_name(plan.name)) r.fail(root["name"], "name", "use letters, digits, . _ -");
+    if (root["description"]) plan.description = r.text(root["description"], "description");
+
+    ExperimentCondition base;
+    base.spec.predictions = "";  // as `thicket fly`: the perception mode's default
+    base.spec.distance_m = r.number(root["distance_m"], "distance_m");
+    if (!(base.spec.distance_m > 0)) r.fail(root["distance_m"], "distance_m", "must be > 0 m");
+    if (root["speed_m_s"]) {
+      base.spec.speed_m_s = r.number(root["speed_m_s"], "speed_m_s");
+      if (!(base.spec.speed_m_s > 0 && base.spec.speed_m_s <= 10)) {
+        r.fail(root["speed_m_s"], "speed_m_s", "must be in (0, 10] m/s");
+      }
+    }
+    if (root["settings"]) r.settings(root["settings"], "", base.settings);
+    if (root["defaults"]) r.condition_fields(root["defaults"], base, false);
+
+    const YAML::Node seeds = root["seeds"];
+    if (seeds.IsSequence()) {
+      for (const auto& s : seeds) plan.seeds.push_back(r.count(s, "seeds"));
+      std::set<std::uint64_t> unique(plan.seeds.begin(), plan.seeds.end());
+      if (unique.size() != plan.seeds.size()) r.fail(seeds, "seeds", "a seed is repeated");
+    } else {
+      const std::uint64_t n = r.count(seeds, "seeds");
+      if (n < 1 || n > 1000) r.fail(seeds, "seeds", "a count must be in [1, 1000]");
+      for (std::uint64_t s = 1; s <= n; ++s) plan.seeds.push_back(s);
+    }
+    if (plan.seeds.empty()) r.fail(seeds, "seeds", "no seeds");
+
+    const YAML::Node conditions = root["conditions"];
+    if (!conditions.IsSequence() || conditions.size() == 0) {
+      r.fail(conditions, "conditions", "expected a list of conditions");
+    }
+    std::set<std::string> names;
+    for (const auto& node : conditions) {
+      ExperimentCondition c = base;
+      r.condition_fields(node, c, true);
+      if (!node["name"]) r.fail(node, "name", "missing (every condition needs one)");
+      if (!valid_name(c.name)) r.fail(node["name"], "name", "use letters, digits, . _ -");
+      if (!names.insert(c.name).second) r.fail(node["name"], "name", c.name + " is repeated");
+      if (c.label.empty()) c.label = c.name;
+      plan.conditions.push_back(std::move(c));
+    }
+    return plan;
+  } catch (const YAML::Exception& e) {
+    throw InputError(path + ":" + std::to_string(e.mark.line + 1) + ": " + e.msg);
+  }
+}
+
+}  // namespace thicket::app

@@ -1,0 +1,344 @@
+#include "experiment_results.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <functional>
+#include <map>
+#include <sstream>
+
+#include "thicket/core/errors.h"
+#include "thicket/sim/experiment_stats.h"
+
+namespace thicket::app {
+namespace {
+
+using nlohmann::json;
+
+constexpr double kConfidence = 0.95;
+
+json interval_of(const sim::Interval& i, double scale = 1.0) {
+  return interval_json(i.estimate * scale, i.lower * scale, i.upper * scale);
+}
+
+double number(const RunRecord& r, const std::string& key, bool required = false) {
+  const auto it = r.summary.find(key);
+  if (it == r.summary.end() || !it->is_number()) {
+    if (required) throw core::InputError(r.dir + "/summary.json: " + key + ": missing number");
+    return 0.0;
+  }
+  return it->get<double>();
+}
+
+long whole(const RunRecord& r, const std::string& key, bool required = false) {
+  return std::lround(number(r, key, required));
+}
+
+// Trees avoided of one class ("trees", "large_trees", "small_trees"): the count when the
+// summary has it, else recovered from the percentage of the whole count encountered.
+long avoided(const RunRecord& r, const std::string& cls) {
+  if (r.summary.contains(cls + "_avoided")) return whole(r, cls + "_avoided");
+  const double n = number(r, cls + "_encountered");
+  return std::lround(number(r, cls + "_avoided_pct") * n / 100.0);
+}
+
+long failures_of(const RunRecord& r, const std::string& type) {
+  const auto it = r.summary.find("failures");
+  if (it == r.summary.end() || !it->is_object() || !it->contains(type)) return 0;
+  return std::lround((*it)[type].get<double>());
+}
+
+// Keys of nested objects joined with '.', in the summary's (sorted) order.
+void flatten(const json& j, const std::string& prefix,
+             std::vector<std::pair<std::string, json>>& out) {
+  for (auto it = j.begin(); it != j.end(); ++it) {
+    const std::string key = prefix.empty() ? it.key() : prefix + "." + it.key();
+    if (it->is_object()) {
+      flatten(*it, key, out);
+    } else {
+      out.emplace_back(key, *it);
+    }
+  }
+}
+
+std::string csv_field(const json& v) {
+  std::string s = v.is_string() ? v.get<std::string>() : v.is_null() ? "" : v.dump();
+  if (s.find_first_of(",\"\n") == std::string::npos) return s;
+  std::string q = "\"";
+  for (char ch : s) q += ch == '"' ? std::string("\"\"") : std::string(1, ch);
+  return q + "\"";
+}
+
+std::string fmt(const char* format, double v) {
+  char buf[64];
+  std::snprintf(buf, sizeof buf, format, v);
+  return buf;
+}
+
+std::string bound(const json& v, const char* format) {
+  if (v.is_null()) return "inf";
+  return fmt(format, v.get<double>());
+}
+
+// "96.6 % [94.1, 98.0]" (percentages) or "137 m [60, 400]".
+std::string with_interval(const json& i, const char* format, const std::string& unit) {
+  if (i["estimate"].is_null()) return "-";
+  std::string lower = i["lower"].is_null() ? "-inf" : bound(i["lower"], format);
+  return fmt(format, i["estimate"].get<double>()) + unit + " [" + lower + ", " +
+         bound(i["upper"], format) + "]";
+}
+
+json spec_json(const EpisodeSpec& s) {
+  return {{"scenario", s.scenario},
+          {"perception", s.perception},
+          {"predictions", s.predictions},
+          {"pose", s.pose},
+          {"vehicle", s.vehicle},
+          {"world_path", s.world_path},
+          {"stem_map_path", s.stem_map_path},
+          {"virtual_obstacles_path", s.virtual_obstacles_path},
+          {"model_path", s.model_path},
+          {"illumination", s.illumination},
+          {"density_per_m2", s.density_per_m2},
+          {"speed_m_s", s.speed_m_s},
+          {"distance_m", s.distance_m},
+          {"budget_ms", s.budget_ms},
+          {"depth_examples", s.depth_examples}};
+}
+
+}  // namespace
+
+const std::vector<std::string>& failure_types() {
+  static const std::vector<std::string> types{"large_tree", "thin_tree", "foliage", "narrow_fov"};
+  return types;
+}
+
+json interval_json(double estimate, double lower, double upper) {
+  const auto value = [](double v) { return std::isfinite(v) ? json(v) : json(nullptr); };
+  return {{"estimate", value(estimate)}, {"lower", value(lower)}, {"upper", value(upper)}};
+}
+
+json aggregate_condition(const ExperimentCondition& c, const std::vector<RunRecord>& runs) {
+  double distance = 0;
+  long interventions = 0;
+  std::vector<double> per_run_distance, per_run_avoided, realtime, replan_p50, replan_p99;
+  std::map<std::string, std::pair<long, long>> trees;  // class -> (avoided, encountered)
+  std::map<std::string, long> failures;
+  json seeds = json::array();
+  for (const auto& r : runs) {
+    seeds.push_back(r.seed);
+    const double d = number(r, "distance_m", true);
+    distance += d;
+    per_run_distance.push_back(d);
+    interventions += whole(r, "interventions", true);
+    for (const std::string cls : {"trees", "large_trees", "small_trees"}) {
+      trees[cls].first += avoided(r, cls);
+      trees[cls].second += whole(r, cls + "_encountered");
+    }
+    per_run_avoided.push_back(number(r, "trees_avoided_pct"));
+    for (const auto& t : failure_types()) failures[t] += failures_of(r, t);
+    realtime.push_back(number(r, "realtime_factor"));
+    replan_p50.push_back(number(r, "replan_ms_p50"));
+    replan_p99.push_back(number(r, "replan_ms_p99"));
+  }
+  json a;
+  a["name"] = c.name;
+  a["label"] = c.label;
+  a["spec"] = spec_json(c.spec);
+  a["runs"] = runs.size();
+  a["seeds"] = seeds;
+  a["total_distance_m"] = distance;
+  a["distance_per_run_m"] = interval_of(sim::mean_interval(per_run_distance, kConfidence));
+  a["interventions"] = interventions;
+  a["mean_distance_between_interventions_m"] =
+      interval_of(sim::distance_between_events(distance, interventions, kConfidence));
+  for (const auto& [cls, counts] : trees) {
+    a[cls + "_encountered"] = counts.second;
+    a[cls + "_avoided"] = counts.first;
+    a[cls + "_avoided_pct"] =
+        interval_of(sim::wilson_interval(counts.first, counts.second, kConfidence), 100.0);
+  }
+  sim::Interval per_run = sim::mean_interval(per_run_avoided, kConfidence);
+  per_run.lower = std::max(per_run.lower, 0.0);  // a share: the t interval clipped to [0, 100]
+  per_run.upper = std::min(per_run.upper, 100.0);
+  a["trees_avoided_pct_per_run"] = interval_of(per_run);
+  long failed = 0;
+  for (const auto& [t, n] : failures) failed += n;
+  json f = json::object(), fp = json::object();
+  for (const auto& t : failure_types()) {
+    f[t] = failures[t];
+    fp[t] = failed > 0 ? json(100.0 * failures[t] / failed) : json(nullptr);
+  }
+  a["failures"] = f;
+  a["failures_pct"] = fp;
+  a["timing"] = {{"realtime_factor", interval_of(sim::mean_interval(realtime, kConfidence))},
+                 {"replan_ms_p50", interval_of(sim::mean_interval(replan_p50, kConfidence))},
+                 {"replan_ms_p99", interval_of(sim::mean_interval(replan_p99, kConfidence))}};
+  return a;
+}
+
+ExperimentTables make_tables(const ExperimentPlan& plan, const std::vector<RunRecord>& runs) {
+  ExperimentTables t;
+  // results.json
+  json conditions = json::array(), run_list = json::array();
+  for (const auto& c : plan.conditions) {
+    std::vector<RunRecord> mine;
+    for (const auto& r : runs) {
+      if (r.condition == c.name) mine.push_back(r);
+    }
+    json a = aggregate_condition(c, mine);
+    json settings = json::array();
+    for (const auto& s : c.settings) settings.push_back(s.assignment);
+    a["settings"] = settings;
+    conditions.push_back(a);
+  }
+  for (const auto& r : runs) {
+    run_list.push_back(
+        {{"condition", r.condition}, {"seed", r.seed}, {"dir", r.dir}, {"summary", r.summary}});
+  }
+  t.json = {
+      {"plan", {{"name", plan.name}, {"description", plan.description}, {"seeds", plan.seeds}}},
+      {"confidence", kConfidence},
+      {"conditions", conditions},
+      {"runs", run_list}};
+
+  // results.csv: the preferred keys first, then the rest of every summary's keys, sorted.
+  static const std::vector<std::string> preferred{"distance_m",
+                                                  "time_s",
+                                                  "interventions",
+                                                  "mean_distance_between_interventions_m",
+                                                  "trees_encountered",
+                                                  "trees_avoided",
+                                                  "trees_avoided_pct",
+                                                  "large_trees_encountered",
+                                                  "large_trees_avoided",
+                                                  "large_trees_avoided_pct",
+                                                  "small_trees_encountered",
+                                                  "small_trees_avoided",
+                                                  "small_trees_avoided_pct",
+                                                  "failures.large_tree",
+                                                  "failures.thin_tree",
+                                                  "failures.foliage",
+                                                  "failures.narrow_fov",
+                                                  "realtime_factor",
+                                                  "replan_ms_p50",
+                                                  "replan_ms_p99",
+                                                  "perception_ms_p50",
+                                                  "perception_ms_p99"};
+  std::vector<std::vector<std::pair<std::string, json>>> flat(runs.size());
+  std::vector<std::string> keys, rest{"seed"};  // the summary's seed is the seed column
+  for (std::size_t i = 0; i < runs.size(); ++i) flatten(runs[i].summary, "", flat[i]);
+  for (const auto& k : preferred) {
+    for (const auto& f : flat) {
+      if (std::any_of(f.begin(), f.end(), [&](const auto& kv) { return kv.first == k; })) {
+        keys.push_back(k);
+        break;
+      }
+    }
+  }
+  for (const auto& f : flat) {
+    for (const auto& kv : f) {
+      if (std::find(keys.begin(), keys.end(), kv.first) == keys.end() &&
+          std::find(rest.begin(), rest.end(), kv.first) == rest.end()) {
+        rest.push_back(kv.first);
+      }
+    }
+  }
+  std::sort(rest.begin() + 1, rest.end());
+  keys.insert(keys.end(), rest.begin() + 1, rest.end());
+  std::ostringstream csv;
+  csv << "condition,seed";
+  for (const auto& k : keys) csv << "," << k;
+  csv << "\n";
+  for (std::size_t i = 0; i < runs.size(); ++i) {
+    csv << csv_field(runs[i].condition) << "," << runs[i].seed;
+    for (const auto& k : keys) {
+      const auto it = std::find_if(flat[i].begin(), flat[i].end(),
+                                   [&](const auto& kv) { return kv.first == k; });
+      csv << "," << (it == flat[i].end() ? "" : csv_field(it->second));
+    }
+    csv << "\n";
+  }
+  t.csv = csv.str();
+
+  // table.md: conditions side by side, as the paper's table.
+  std::ostringstream md;
+  md << "# Experiment " << plan.name << "\n\n";
+  if (!plan.description.empty()) md << plan.description << "\n\n";
+  md << "Plan `" << plan.path << "`, seeds";
+  for (auto s : plan.seeds) md << " " << s;
+  md << ". In brackets: 95 % confidence intervals (trees avoided: Wilson score interval on the "
+        "counts pooled over runs; mean distance between interventions: total distance / "
+        "(interventions + 1), interval from Garwood's exact Poisson interval on the count; "
+        "per-run means: Student t).\n\n";
+  md << "| |";
+  for (const auto& a : conditions) md << " " << a["label"].get<std::string>() << " |";
+  md << "\n|---|";
+  for (std::size_t i = 0; i < conditions.size(); ++i) md << "---|";
+  md << "\n";
+  const auto row = [&](const std::string& title,
+                       const std::function<std::string(const json&)>& cell) {
+    md << "| " << title << " |";
+    for (const auto& a : conditions) md << " " << cell(a) << " |";
+    md << "\n";
+  };
+  row("Total distance", [](const json& a) {
+    return fmt("%.0f m", a["total_distance_m"].get<double>()) + " (" +
+           std::to_string(a["runs"].get<int>()) + (a["runs"].get<int>() == 1 ? " run)" : " runs)");
+  });
+  const auto trees_cell = [](const std::string& cls) {
+    return [cls](const json& a) {
+      return with_interval(a[cls + "_avoided_pct"], "%.1f", " %") + " (" +
+             std::to_string(a[cls + "_avoided"].get<long>()) + "/" +
+             std::to_string(a[cls + "_encountered"].get<long>()) + ")";
+    };
+  };
+  row("Large trees avoided", trees_cell("large_trees"));
+  row("Small trees avoided", trees_cell("small_trees"));
+  row("**Overall accuracy**", trees_cell("trees"));
+  row("Mean distance between interventions", [](const json& a) {
+    return with_interval(a["mean_distance_between_interventions_m"], "%.0f", " m") + " (" +
+           std::to_string(a["interventions"].get<long>()) + " interventions)";
+  });
+  row("Trees avoided per run (mean)",
+      [](const json& a) { return with_interval(a["trees_avoided_pct_per_run"], "%.1f", " %"); });
+  static const std::map<std::string, std::string> titles{{"large_tree", "Failures: large tree"},
+                                                         {"thin_tree", "Failures: thin tree"},
+                                                         {"foliage", "Failures: foliage, branch"},
+                                                         {"narrow_fov", "Failures: narrow FOV"}};
+  for (const auto& type : failure_types()) {
+    row(titles.at(type), [type](const json& a) {
+      const json& pct = a["failures_pct"][type];
+      return std::to_string(a["failures"][type].get<long>()) +
+             (pct.is_null() ? "" : fmt(" (%.0f %%)", pct.get<double>()));
+    });
+  }
+  row("Realtime factor (mean)",
+      [](const json& a) { return with_interval(a["timing"]["realtime_factor"], "%.1f", ""); });
+  md << "\nConditions:\n\n";
+  for (const auto& c : plan.conditions) {
+    const auto& s = c.spec;
+    md << "- " << c.label << " (`" << c.name << "`): " << s.perception;
+    if (s.perception != "known-obstacles") md << ", " << s.predictions << " predictions";
+    md << ", pose " << s.pose << ", " << s.vehicle << ", " << fmt("%g m/s", s.speed_m_s) << ", "
+       << fmt("%g m", s.distance_m) << " per run, ";
+    if (!s.stem_map_path.empty()) {
+      md << "stem map " << s.stem_map_path;
+    } else if (!s.world_path.empty()) {
+      md << "world " << s.world_path;
+    } else if (s.density_per_m2 > 0) {
+      md << fmt("generated forest, one tree per %.0f m^2", 1.0 / s.density_per_m2);
+    } else {
+      md << "generated forest (world.generator's density)";
+    }
+    if (!s.scenario.empty()) md << ", scenario " << s.scenario;
+    if (s.budget_ms > 0) md << fmt(", feature budget %g ms", s.budget_ms);
+    if (!s.illumination.empty()) md << ", illumination " << s.illumination;
+    for (const auto& set : c.settings) md << ", `" << set.assignment << "`";
+    md << "\n";
+  }
+  t.markdown = md.str();
+  return t;
+}
+
+}  // namespace thicket::app

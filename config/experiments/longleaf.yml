@@ -1,0 +1,29 @@
+# The paper's comparison (sec. "Experiments") through a real measured forest: the longleaf
+# pine stem map (Platt, Evans, Rathbun 1988; 584 trees on 200 x 200 m, about one tree per
+# 68 m^2), crossed again and again. ${THICKET_DATA_DIR} is the environment's, else the
+# build's data folder (CMake option THICKET_DATA_DIR, by default ../shared/data beside the
+# repository). 5 seeds x 250 m per condition at 2 m/s.
+#   thicket experiment --plan config/experiments/longleaf.yml --out out/experiments/longleaf
+name: longleaf
+description: >-
+  Whole system through the longleaf pine stem map, multiple against single predictions,
+  ground-truth depth as the ceiling; 2 m/s, 5 seeds x 250 m per condition.
+distance_m: 250
+seeds: 5
+speed_m_s: 2
+defaults:
+  vehicle: quadrotor
+  pose: flow
+  stem_map_path: ${THICKET_DATA_DIR}/stem-maps/longleaf.csv
+conditions:
+  - name: longleaf-multiple
+    label: Longleaf, multiple
+    perception: monocular
+    predictions: multiple
+  - name: longleaf-single
+    label: Longleaf, single
+    perception: monocular
+    predictions: single
+  - name: longleaf-groundtruth
+    label: Longleaf, true depth
+    perception: groundtruth-depth
