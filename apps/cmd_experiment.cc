@@ -146,10 +146,22 @@ void record_condition(const fs::path& dir, const Resolved& r) {
   out.commit();
 }
 
-// A run folder without summary.json was not finished: remove it, and the temporary folders
-// of episodes whose process has died (a kill leaves them beside the run folders).
+// Whether `dir` holds a staged file that was never renamed into place (".name.tmp-PID").
+bool holds_staged(const fs::path& dir) {
+  for (const auto& entry : fs::directory_iterator(dir)) {
+    const std::string name = entry.path().filename().string();
+    if (name[0] == '.' && name.find(".tmp-") != std::string::npos) return true;
+  }
+  return false;
+}
+
+// A run folder without summary.json, or with files still staged (a kill while its files were
+// renamed into place), was not finished: remove it; and the temporary folders of episodes
+// whose process has died (a kill leaves them beside the run folders).
 void clear_unfinished(const fs::path& condition_dir, const fs::path& run_dir) {
-  if (fs::exists(run_dir) && !fs::exists(run_dir / "summary.json")) fs::remove_all(run_dir);
+  if (fs::exists(run_dir) && (!fs::exists(run_dir / "summary.json") || holds_staged(run_dir))) {
+    fs::remove_all(run_dir);
+  }
   std::string prefix = ".";
   prefix += run_dir.filename().string();
   prefix += ".tmp-";

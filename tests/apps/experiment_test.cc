@@ -155,13 +155,18 @@ TEST(ExperimentCli, ResumingAndJobsGiveTheResultsOfOneUninterruptedRun) {
   EXPECT_EQ(without_timing(results(a)), without_timing(results(b)));
   EXPECT_EQ(csv_without_timing(a / "results.csv"), csv_without_timing(b / "results.csv"));
 
-  // Interrupted: one run never finished, another left half-written (no summary.json).
+  // Interrupted: one run never finished, two left half-written (no summary.json; a file
+  // still staged).
   fs::remove_all(b / "runs" / "low" / "seed-2");
   fs::remove(b / "runs" / "high" / "seed-1" / "summary.json");
+  fs::rename(b / "runs" / "high" / "seed-2" / "overhead.png",
+             b / "runs" / "high" / "seed-2" / ".overhead.png.tmp-1");  // killed while renaming
   const cli::Outcome r = cli::run(plan + " --jobs 2 --out " + b.string());
   ASSERT_EQ(r.code, 0) << r.output;
-  EXPECT_NE(r.output.find("2 runs to fly"), std::string::npos) << r.output;
-  EXPECT_NE(r.output.find("2 done before"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("3 runs to fly"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("1 done before"), std::string::npos) << r.output;
+  EXPECT_TRUE(fs::exists(b / "runs" / "high" / "seed-2" / "overhead.png"));
+  EXPECT_FALSE(fs::exists(b / "runs" / "high" / "seed-2" / ".overhead.png.tmp-1"));
   EXPECT_TRUE(fs::exists(b / "runs" / "low" / "seed-2" / "summary.json"));
   EXPECT_EQ(without_timing(results(a)), without_timing(results(b)));
   EXPECT_EQ(csv_without_timing(a / "results.csv"), csv_without_timing(b / "results.csv"));
