@@ -4,6 +4,7 @@
 #include <fstream>
 #include <iomanip>
 #include <memory>
+#include <optional>
 #include <sstream>
 
 #include "commands.h"
@@ -14,6 +15,7 @@
 #include "thicket/render/illumination.h"
 #include "thicket/sim/depth_perception.h"
 #include "thicket/sim/flight_loop.h"
+#include "thicket/world/point_cloud.h"
 #include "world_loading.h"
 
 namespace thicket::app {
@@ -39,7 +41,6 @@ bool depth_mode(const std::string& perception) {
 // virtual one the planner is fed and collisions are counted against).
 struct ForestChoice {
   std::unique_ptr<sim::ForestSource> source;
-  world::WorldSpec spec;  // bounded forests
   bool bounded = false;
   std::string description;
 };
@@ -52,12 +53,30 @@ ForestChoice make_forest(const Settings& s, const EpisodeSpec& e) {
   if (hil && stem_map.empty()) {
     throw core::InputError("--scenario uav-hardware-in-the-loop needs --virtual-obstacles FILE");
   }
-  if (!world_path.empty() || !stem_map.empty()) {
-    f.spec = load_world(world_path, stem_map, s, e.seed);
-    f.source = std::make_unique<sim::FixedForestSource>(world::build_forest(f.spec),
-                                                        world::stems_extent(f.spec.stems));
+  if (hil && fs::path(stem_map).extension() == ".ply") {
+    // A point cloud: every point a small obstacle (world/point_cloud.h).
+    const world::PointCloud cloud = world::read_ply_points(stem_map);
+    world::Forest points = world::point_obstacle_forest(cloud.points, s.point_obstacles,
+                                                        world::Ground(s.ground, e.seed));
+    if (points.trees().empty()) {
+      throw core::InputError("--virtual-obstacles " + stem_map +
+                             ": no point above the ground (world.point_obstacles.min_z_m)");
+    }
+    std::ostringstream os;
+    os << "virtual obstacles of point cloud " << stem_map << " (" << points.trees().size()
+       << " points)";
+    f.description = os.str();
+    f.source = std::make_unique<sim::FixedForestSource>(std::move(points),
+                                                        world::points_extent(cloud.points));
     f.bounded = true;
-    f.description = (hil ? "virtual obstacles of " : "") + f.spec.source;
+    return f;
+  }
+  if (!world_path.empty() || !stem_map.empty()) {
+    const world::WorldSpec spec = load_world(world_path, stem_map, s, e.seed);
+    f.source = std::make_unique<sim::FixedForestSource>(world::build_forest(spec),
+                                                        world::stems_extent(spec.stems));
+    f.bounded = true;
+    f.description = (hil ? "virtual obstacles of " : "") + spec.source;
   } else {
     auto gen = s.generator;
     if (e.density_per_m2 > 0) gen.density_per_m2 = e.density_per_m2;
@@ -196,6 +215,8 @@ EpisodeSpec resolve_spec(const EpisodeSpec& spec) {
 EpisodeOutcome run_episode(const Settings& s, const EpisodeSpec& spec_in, const fs::path& out_dir,
                            const EpisodeProgress& progress) {
   const EpisodeSpec e = resolve_spec(spec_in);
+  // Refuses a non-empty folder that is not an earlier flight before anything is flown.
+  core::StagedFolder out(out_dir, "summary.json");
   auto flight = s.flight;
   if (e.speed_m_s > 0) flight.speed_m_s = e.speed_m_s;
   if (e.distance_m > 0) flight.distance_m = e.distance_m;
@@ -368,10 +389,9 @@ EpisodeOutcome run_episode(const Settings& s, const EpisodeSpec& spec_in, const 
   if (predictor) j["depth_groups"] = predictor->model().layout().groups.size();
 
   EpisodeOutcome outcome;
-  core::StagedOutput out(out_dir);
   auto stage = [&](const std::string& name) {
     outcome.files.push_back(name);
-    return out.stage(name);
+    return out.path() / name;
   };
   std::ofstream(stage("summary.json")) << j.dump(2) << "\n";
   {
@@ -386,17 +406,20 @@ EpisodeOutcome run_episode(const Settings& s, const EpisodeSpec& spec_in, const 
 
   // Overhead: the forest under the whole path (rebuilt from the generator when unbounded).
   const world::Rect box = path_box(result, 8.0);
-  world::WorldSpec view = forest.spec;
+  std::optional<world::Forest> generated;  // a bounded source holds its forest already
   if (!forest.bounded) {
     auto gen = s.generator;
     if (e.density_per_m2 > 0) gen.density_per_m2 = e.density_per_m2;
+    world::WorldSpec view;
     view.seed = e.seed;
     view.ground = s.ground;
     view.tree_shape = s.tree;
     view.stems = world::ForestGenerator(gen, e.seed).stems_in(box);
+    generated = world::build_forest(view);
   }
-  core::write_image(stage("overhead.png").string(),
-                    draw_overhead(world::build_forest(view), box, result));
+  const world::Forest& seen =
+      generated ? *generated : forest.source->around(core::Vec2(box.min_x, box.min_y));
+  core::write_image(stage("overhead.png").string(), draw_overhead(seen, box, result));
   if (snap.taken) {
     const world::Forest& f = forest.source->around(snap.T_world_body.translation().head<2>());
     core::write_image(stage("snapshot.png").string(), draw_snapshot(f, snap));

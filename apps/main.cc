@@ -163,7 +163,8 @@ int main(int argc, char** argv) {
   fly_cmd->add_option("--illumination", fly_args.illumination,
                       "summer | winter | overcast | low-sun (default render.illumination)");
   fly_cmd->add_option("--virtual-obstacles", fly_args.virtual_obstacles_path,
-                      "uav-hardware-in-the-loop: stem map CSV the planner is fed");
+                      "uav-hardware-in-the-loop: the planner's virtual obstacles, a stem map CSV or\n"
+                      "a PLY point cloud (x, y, z in metres)");
   fly_cmd->add_option("--world", fly_args.world_path, "World file (else generated)");
   fly_cmd->add_option("--stem-map", fly_args.stem_map_path, "Stem map CSV (else generated)");
   fly_cmd->add_option("--density", fly_args.density_per_m2,

@@ -30,6 +30,7 @@
 #include "thicket/sim/training_flight.h"
 #include "thicket/world/generator.h"
 #include "thicket/world/ground.h"
+#include "thicket/world/point_cloud.h"
 #include "thicket/world/streaming_forest.h"
 #include "thicket/world/tree.h"
 
@@ -40,6 +41,7 @@ struct Settings {
   world::TreeShapeOptions tree;
   world::GroundOptions ground;
   world::StreamingForestOptions streaming;
+  world::PointObstacleOptions point_obstacles;  // world.point_obstacles: PLY virtual obstacles
   render::RenderOptions render;
   core::CameraOptions front_camera = default_front_camera();
   core::CameraOptions down_camera = default_down_camera();

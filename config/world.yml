@@ -32,3 +32,9 @@ world:
   streaming:
     window_m: 160  # side of the window of trees kept around the vehicle [m] (>= 20)
     margin_m: 60  # rebuild when the vehicle is this close to the edge [m] (>= 5)
+  point_obstacles:
+    radius_m: 0.05  # each point is a vertical cylinder of this radius, twice as tall [m] (> 0, <= 1)
+    merge_m: 0.05  # points in one cube of this side are one (0: keep all) [m] (>= 0, <= 1)
+    column_m: 0.5  # points in one ground-plane column of this side are one obstacle [m] (> 0, <= 10)
+    min_z_m: 0.05  # points lower than this above the ground are dropped [m]
+    cell_m: 0.5  # cell of the forest's spatial index [m] (>= 0.05, <= 10)

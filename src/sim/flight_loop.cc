@@ -170,6 +170,13 @@ FlightResult fly(ForestSource& forest, Perception& perception,
       xy = {b.min_x - o.crossing_margin_m, b.min_y + (0.1 + 0.8 * unit(rng)) * (b.max_y - b.min_y)};
     }
     ++result.crossings;
+    // Not in a tree: sideways in growing steps until the airframe is well clear.
+    const double clear_m = o.airframe_radius_m + 0.5;
+    for (int i = 1; i < 40; ++i) {
+      const core::Vec3 p(xy.x(), xy.y(), height_at(xy));
+      if (forest.around(xy).nearest(p, 3.0).distance_m > clear_m) break;
+      xy.y() += (i % 2 ? 1.0 : -1.0) * 0.5 * i;
+    }
     return core::Vec3(xy.x(), xy.y(), height_at(xy));
   };
 
