@@ -2,16 +2,16 @@
 # figure): the whole system (quadrotor, monocular depth, flow pose) in high clutter (about one
 # tree per 6 x 6 m^2) and low clutter (one per 12 x 12 m^2), multiple predictions against the
 # single best one, at 2 m/s; ground-truth depth beside them as the ceiling of perception.
-# 5 seeds x 250 m = 1250 m per condition (the paper flew about 1 km each).
+# 8 seeds x 250 m = 2000 m per condition (the paper flew about 1 km each).
 # Run from the repository's root (the depth model is out/model/depth.yml, trained by make run):
 #   thicket experiment --plan config/experiments/paper.yml --out out/experiments/paper
 # Format: docs/cli.md.
 name: paper
 description: >-
   Whole system (monocular depth, flow pose) in high and low clutter, multiple against single
-  predictions, ground-truth depth as the ceiling; 2 m/s, 5 seeds x 250 m per condition.
+  predictions, ground-truth depth as the ceiling; 2 m/s, 8 seeds x 250 m per condition.
 distance_m: 250
-seeds: 5
+seeds: 8
 speed_m_s: 2
 defaults:
   vehicle: quadrotor
