@@ -91,23 +91,10 @@ json condition_record(const Resolved& r) {
   const auto& s = r.condition.spec;
   json settings = json::array();
   for (const auto& set : r.condition.settings) settings.push_back(set.assignment);
-  return {{"name", r.condition.name},
-          {"scenario", s.scenario},
-          {"perception", s.perception},
-          {"predictions", s.predictions},
-          {"pose", s.pose},
-          {"vehicle", s.vehicle},
-          {"world_path", s.world_path},
-          {"stem_map_path", s.stem_map_path},
-          {"virtual_obstacles_path", s.virtual_obstacles_path},
-          {"model_path", s.model_path},
-          {"illumination", s.illumination},
-          {"density_per_m2", s.density_per_m2},
-          {"speed_m_s", s.speed_m_s},
-          {"distance_m", s.distance_m},
-          {"budget_ms", s.budget_ms},
-          {"depth_examples", s.depth_examples},
-          {"settings", settings}};
+  json record = spec_to_json(s);
+  record["name"] = r.condition.name;
+  record["settings"] = settings;
+  return record;
 }
 
 constexpr const char* kSettingsHeader = "# The configuration this condition was flown with.\n";

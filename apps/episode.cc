@@ -162,6 +162,24 @@ const std::vector<std::string>& scenario_names() {
   return names;
 }
 
+json spec_to_json(const EpisodeSpec& s) {
+  return {{"scenario", s.scenario},
+          {"perception", s.perception},
+          {"predictions", s.predictions},
+          {"pose", s.pose},
+          {"vehicle", s.vehicle},
+          {"world_path", s.world_path},
+          {"stem_map_path", s.stem_map_path},
+          {"virtual_obstacles_path", s.virtual_obstacles_path},
+          {"model_path", s.model_path},
+          {"illumination", s.illumination},
+          {"density_per_m2", s.density_per_m2},
+          {"speed_m_s", s.speed_m_s},
+          {"distance_m", s.distance_m},
+          {"budget_ms", s.budget_ms},
+          {"depth_examples", s.depth_examples}};
+}
+
 EpisodeSpec resolve_spec(const EpisodeSpec& spec) {
   EpisodeSpec e = spec;
   if (!e.scenario.empty()) {

@@ -43,6 +43,9 @@ const std::vector<std::string>& scenario_names();
 // every name checked; throws core::InputError naming the flag and the choices.
 EpisodeSpec resolve_spec(const EpisodeSpec& spec);
 
+// Every field by name (for records of what was flown).
+nlohmann::json spec_to_json(const EpisodeSpec& spec);
+
 // Called now and then while flying: distance flown so far and the distance to fly.
 using EpisodeProgress = std::function<void(double flown_m, double total_m)>;
 

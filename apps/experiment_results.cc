@@ -88,24 +88,6 @@ std::string with_interval(const json& i, const char* format, const std::string& 
          bound(i["upper"], format) + "]";
 }
 
-json spec_json(const EpisodeSpec& s) {
-  return {{"scenario", s.scenario},
-          {"perception", s.perception},
-          {"predictions", s.predictions},
-          {"pose", s.pose},
-          {"vehicle", s.vehicle},
-          {"world_path", s.world_path},
-          {"stem_map_path", s.stem_map_path},
-          {"virtual_obstacles_path", s.virtual_obstacles_path},
-          {"model_path", s.model_path},
-          {"illumination", s.illumination},
-          {"density_per_m2", s.density_per_m2},
-          {"speed_m_s", s.speed_m_s},
-          {"distance_m", s.distance_m},
-          {"budget_ms", s.budget_ms},
-          {"depth_examples", s.depth_examples}};
-}
-
 }  // namespace
 
 const std::vector<std::string>& failure_types() {
@@ -144,7 +126,7 @@ json aggregate_condition(const ExperimentCondition& c, const std::vector<RunReco
   json a;
   a["name"] = c.name;
   a["label"] = c.label;
-  a["spec"] = spec_json(c.spec);
+  a["spec"] = spec_to_json(c.spec);
   a["runs"] = runs.size();
   a["seeds"] = seeds;
   a["total_distance_m"] = distance;
