@@ -80,6 +80,7 @@ cv::Mat draw_depth_examples(const std::vector<DepthExample>& examples, double ma
     for (std::size_t i = 0; i < cells.size(); ++i) {
       std::string label = titles[i];
       if (i == 0) label += " @ " + std::to_string(static_cast<int>(e.distance_m)) + " m";
+      if (i == 1) label += " (red 0 m, blue " + std::to_string(static_cast<int>(max_m)) + " m)";
       cv::putText(cells[i], label, {6, 18}, cv::FONT_HERSHEY_SIMPLEX, 0.5, {0, 0, 0}, 3,
                   cv::LINE_AA);
       cv::putText(cells[i], label, {6, 18}, cv::FONT_HERSHEY_SIMPLEX, 0.5, {255, 255, 255}, 1,
