@@ -32,6 +32,10 @@ FlatGround::FlatGround(const GroundTexture& texture, const Haze& haze, const Ill
     haze_rgb_[k] = static_cast<float>(light.sky_horizon_rgb[2 - k]);
   }
   light_[3] = haze_rgb_[3] = 0;
+#if THICKET_FLAT_GROUND_AVX2
+  static const bool has_avx2 = __builtin_cpu_supports("avx2");
+  avx2_ = has_avx2;
+#endif
 }
 
 const FlatGround::Row& FlatGround::row(int v) {
@@ -224,49 +228,64 @@ bool FlatGround::pixel(int u, int v, cv::Vec3b* bgr, float* depth, uchar* cls) {
   return pixel(row(v), u, bgr - u, depth - u, cls - u);
 }
 
+#if defined(__SSE2__)
+bool FlatGround::group4(const Row& r, int u, bool last, cv::Vec3b* bgr, float* depth, uchar* cls) {
+  const __m128 fu = _mm_setr_ps(static_cast<float>(u), static_cast<float>(u + 1),
+                                static_cast<float>(u + 2), static_cast<float>(u + 3));
+  const __m128 dz = _mm_add_ps(_mm_set1_ps(r.rz), _mm_mul_ps(_mm_set1_ps(sz_), fu));
+  const __m128 z = _mm_div_ps(_mm_set1_ps(-oz_), dz);
+  const __m128 xc = _mm_add_ps(_mm_set1_ps(xc0_), _mm_mul_ps(_mm_set1_ps(inv_fx_), fu));
+  const __m128 n2 =
+      _mm_add_ps(_mm_add_ps(_mm_set1_ps(1.0f), _mm_mul_ps(xc, xc)), _mm_set1_ps(r.yc2));
+  const __m128 t = _mm_mul_ps(z, _mm_sqrt_ps(n2));
+  const __m128 foot = _mm_mul_ps(_mm_mul_ps(_mm_mul_ps(z, z), n2), _mm_set1_ps(inv_fx_oz_));
+  const __m128 half_min = _mm_min_ps(foot, _mm_movehl_ps(foot, foot));
+  const float foot_min = _mm_cvtss_f32(
+      _mm_min_ss(half_min, _mm_shuffle_ps(half_min, half_min, _MM_SHUFFLE(1, 1, 1, 1))));
+  if (!sampler_.fits(foot_min)) set_sampler(foot_min);
+  const __m128 ok = _mm_and_ps(_mm_and_ps(_mm_cmplt_ps(dz, _mm_setzero_ps()),
+                                          _mm_cmplt_ps(t, _mm_set1_ps(haze_.near_limit()))),
+                               _mm_and_ps(_mm_cmpge_ps(foot, _mm_set1_ps(foot_lo_)),
+                                          _mm_cmplt_ps(foot, _mm_set1_ps(foot_hi_))));
+  // Mixed levels, far haze or a miss: for pixel() one at a time.
+  if (_mm_movemask_ps(ok) != 0xF || !simd_levels_) return false;
+  const __m128 wx =
+      _mm_add_ps(_mm_set1_ps(ox_),
+                 _mm_mul_ps(z, _mm_add_ps(_mm_set1_ps(r.rx), _mm_mul_ps(_mm_set1_ps(sx_), fu))));
+  const __m128 wy =
+      _mm_add_ps(_mm_set1_ps(oy_),
+                 _mm_mul_ps(z, _mm_add_ps(_mm_set1_ps(r.ry), _mm_mul_ps(_mm_set1_ps(sy_), fu))));
+  _mm_storeu_ps(depth + u, z);
+  shade4(wx, wy, t, bgr + u, last);
+  std::memset(cls + u, static_cast<int>(PixelClass::kGround), 4);
+  return true;
+}
+#endif
+
 int FlatGround::run(int v, int u0, int u1, cv::Vec3b* bgr, float* depth, uchar* cls, int* missed) {
   const Row& r = row(v);
   int n_missed = 0;
-  int u = u0;
-#if defined(__SSE2__)
-  const __m128 rz = _mm_set1_ps(r.rz), sz = _mm_set1_ps(sz_), minus_oz = _mm_set1_ps(-oz_);
-  const __m128 xc0 = _mm_set1_ps(xc0_), ifx = _mm_set1_ps(inv_fx_), one = _mm_set1_ps(1.0f);
-  const __m128 yc2 = _mm_set1_ps(r.yc2), zero = _mm_setzero_ps(), k_foot = _mm_set1_ps(inv_fx_oz_);
-  const __m128 near = _mm_set1_ps(haze_.near_limit());
-  const __m128 rx = _mm_set1_ps(r.rx), sx = _mm_set1_ps(sx_), ox = _mm_set1_ps(ox_);
-  const __m128 ry = _mm_set1_ps(r.ry), sy = _mm_set1_ps(sy_), oy = _mm_set1_ps(oy_);
-  const __m128 step = _mm_set1_ps(4.0f);
-  __m128 fu = _mm_setr_ps(static_cast<float>(u), static_cast<float>(u + 1),
-                          static_cast<float>(u + 2), static_cast<float>(u + 3));
-  for (; u + 4 <= u1; u += 4, fu = _mm_add_ps(fu, step)) {
-    const __m128 dz = _mm_add_ps(rz, _mm_mul_ps(sz, fu));
-    const __m128 z = _mm_div_ps(minus_oz, dz);
-    const __m128 xc = _mm_add_ps(xc0, _mm_mul_ps(ifx, fu));
-    const __m128 n2 = _mm_add_ps(_mm_add_ps(one, _mm_mul_ps(xc, xc)), yc2);
-    const __m128 t = _mm_mul_ps(z, _mm_sqrt_ps(n2));
-    const __m128 foot = _mm_mul_ps(_mm_mul_ps(_mm_mul_ps(z, z), n2), k_foot);
-    const __m128 half_min = _mm_min_ps(foot, _mm_movehl_ps(foot, foot));
-    const float foot_min = _mm_cvtss_f32(
-        _mm_min_ss(half_min, _mm_shuffle_ps(half_min, half_min, _MM_SHUFFLE(1, 1, 1, 1))));
-    if (!sampler_.fits(foot_min)) set_sampler(foot_min);
-    const __m128 lo = _mm_set1_ps(foot_lo_), hi = _mm_set1_ps(foot_hi_);
-    const __m128 ok = _mm_and_ps(_mm_and_ps(_mm_cmplt_ps(dz, zero), _mm_cmplt_ps(t, near)),
-                                 _mm_and_ps(_mm_cmpge_ps(foot, lo), _mm_cmplt_ps(foot, hi)));
-    if (_mm_movemask_ps(ok) != 0xF || !simd_levels_) {  // mixed levels, far haze or a miss
-      for (int k = 0; k < 4; ++k) {
-        if (!pixel(r, u + k, bgr, depth, cls)) missed[n_missed++] = u + k;
-      }
-      continue;
+  // Groups of pixels where they all see the ground alike; the last group of a run overlaps
+  // the one before (shading a pixel twice gives the same result).
+  for (int u = u0; u < u1;) {
+#if THICKET_FLAT_GROUND_AVX2
+    if (avx2_ && u1 - u0 >= 8) {
+      u = run8(r, u0, u, u1, bgr, depth, cls);
+      if (u == u1) break;
     }
-    const __m128 wx = _mm_add_ps(ox, _mm_mul_ps(z, _mm_add_ps(rx, _mm_mul_ps(sx, fu))));
-    const __m128 wy = _mm_add_ps(oy, _mm_mul_ps(z, _mm_add_ps(ry, _mm_mul_ps(sy, fu))));
-    _mm_storeu_ps(depth + u, z);
-    shade4(wx, wy, t, bgr + u, u + 4 == u1);
-    std::memset(cls + u, static_cast<int>(PixelClass::kGround), 4);
-  }
 #endif
-  for (; u < u1; ++u) {
-    if (!pixel(r, u, bgr, depth, cls)) missed[n_missed++] = u;
+#if defined(__SSE2__)
+    if (u1 - u0 >= 4) {
+      const int s = std::min(u, u1 - 4);
+      if (group4(r, s, s + 4 == u1, bgr, depth, cls)) {
+        u = s + 4;
+        continue;
+      }
+    }
+#endif
+    for (const int end = std::min(u1, u + 4); u < end; ++u) {
+      if (!pixel(r, u, bgr, depth, cls)) missed[n_missed++] = u;
+    }
   }
   return n_missed;
 }

@@ -8,6 +8,12 @@
 #if defined(__SSE2__)
 #include <emmintrin.h>
 #endif
+// An 8-pixel AVX2 path, chosen at run time, where the compiler can target it per function.
+#if defined(__x86_64__) && (defined(__GNUC__) || defined(__clang__))
+#define THICKET_FLAT_GROUND_AVX2 1
+#else
+#define THICKET_FLAT_GROUND_AVX2 0
+#endif
 
 #include "shading.h"
 #include "thicket/core/camera.h"
@@ -42,6 +48,16 @@ class FlatGround {
   // As shade() for four pixels side by side, nearer than the haze's near limit and within
   // the current sampler's levels; `last`: the fourth is the last pixel of its run.
   void shade4(__m128 wx, __m128 wy, __m128 t, cv::Vec3b* bgr, bool last) const;
+  // Shades pixels [u, u + 4) of row r when they all see the ground nearer than the haze's
+  // near limit within one sampler's levels; false (and nothing written) otherwise.
+  bool group4(const Row& r, int u, bool last, cv::Vec3b* bgr, float* depth, uchar* cls);
+#endif
+#if THICKET_FLAT_GROUND_AVX2
+  // As group4() for groups of 8 from u on in the run [u0, u1) (of 8 or more pixels), with
+  // AVX2 (flat_ground_avx2.cc): returns where the first group that cannot be so shaded
+  // starts, or u1.
+  int run8(const Row& r, int u0, int u, int u1, cv::Vec3b* bgr, float* depth, uchar* cls);
+  bool avx2_ = false;
 #endif
 
   const GroundTexture& texture_;

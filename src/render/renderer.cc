@@ -1,12 +1,15 @@
 #include "thicket/render/renderer.h"
 
 #include <algorithm>
+#include <bit>
 #include <cmath>
+#include <cstdint>
 #include <optional>
 #include <vector>
 
 #include "flat_ground.h"
 #include "shading.h"
+#include "surface_noise.h"
 #include "thicket/core/config.h"
 #include "thicket/core/errors.h"
 #include "thicket/core/random.h"
@@ -70,6 +73,36 @@ struct Span {
   std::uint32_t slot;
   float lower_bound_m;
   int lo, hi;
+};
+
+// Pixels of one image row as bits.
+class RowMask {
+ public:
+  explicit RowMask(int width) : width_(width), words_(static_cast<std::size_t>(width + 63) / 64) {}
+  void clear() { std::fill(words_.begin(), words_.end(), std::uint64_t{0}); }
+  void set(int lo, int hi) {  // [lo, hi]
+    for (int w = lo >> 6; w <= hi >> 6; ++w) {
+      const int a = std::max(lo, w * 64) - w * 64, b = std::min(hi, w * 64 + 63) - w * 64;
+      const std::uint64_t ones =
+          b - a == 63 ? ~std::uint64_t{0} : ((std::uint64_t{1} << (b - a + 1)) - 1);
+      words_[static_cast<std::size_t>(w)] |= ones << a;
+    }
+  }
+  bool test(int u) const { return (words_[static_cast<std::size_t>(u >> 6)] >> (u & 63)) & 1; }
+  // The first pixel from u on whose bit is `value`, or the width.
+  int next(int u, bool value) const {
+    for (int w = u >> 6; w < static_cast<int>(words_.size()); ++w) {
+      std::uint64_t bits = words_[static_cast<std::size_t>(w)];
+      if (!value) bits = ~bits;
+      if (w == u >> 6) bits &= ~std::uint64_t{0} << (u & 63);
+      if (bits) return std::min(width_, w * 64 + std::countr_zero(bits));
+    }
+    return width_;
+  }
+
+ private:
+  int width_;
+  std::vector<std::uint64_t> words_;
 };
 
 }  // namespace
@@ -149,14 +182,15 @@ Frame Renderer::render(const world::Forest& forest, const core::PinholeCamera& c
       normal = prim.normal(d, t_best, best_cap);
       const double tint = prim.tint;
       if (prim.kind == world::ObstacleKind::kFoliage) {
-        const float n = value_noise3(px * 6, py * 6, pz * 6, seed + 2);
+        const float n = detail::foliage_noise(px * 6, py * 6, pz * 6, seed + 2);
         albedo = light_.foliage_rgb * (tint * (0.45 + 1.0 * n));
         cls[u] = static_cast<uchar>(PixelClass::kFoliage);
       } else {
         // Bark streaks, fixed in world coordinates: around a trunk x and y vary together,
         // so two skew mixes of them with height make the texture.
-        const float n = 0.65f * value_noise2(14 * (0.8f * px + 0.6f * py), 1.2f * pz, seed + 3) +
-                        0.35f * value_noise2(40 * (0.6f * px - 0.8f * py), 8 * pz, seed + 4);
+        const float n =
+            detail::noise2_pair(0.65f, 14 * (0.8f * px + 0.6f * py), 1.2f * pz, seed + 3, 0.35f,
+                                40 * (0.6f * px - 0.8f * py), 8 * pz, seed + 4);
         albedo = light_.bark_rgb * (tint * (0.55 + 0.9 * n));
         const bool trunk = prim.kind == world::ObstacleKind::kTrunk;
         cls[u] = static_cast<uchar>(trunk ? PixelClass::kTrunk : PixelClass::kBranch);
@@ -171,20 +205,20 @@ Frame Renderer::render(const world::Forest& forest, const core::PinholeCamera& c
   // Row by row: each tile's candidates cut to the pixels of the row they may cover.
   std::vector<Span> spans;
   std::vector<std::size_t> first(static_cast<std::size_t>(grid.nx) + 1);
-  std::vector<uchar> covered(static_cast<std::size_t>(W));
+  RowMask covered(W);
   std::vector<int> missed(static_cast<std::size_t>(W));
   for (int v = 0; v < H; ++v) {
     const int ty = v / grid.tile_px;
     spans.clear();
-    std::fill(covered.begin(), covered.end(), uchar{0});
+    covered.clear();
     for (int tx = 0; tx < grid.nx; ++tx) {
       first[static_cast<std::size_t>(tx)] = spans.size();
       const int u0 = tx * grid.tile_px, u1 = std::min(W, u0 + grid.tile_px);
       for (const detail::Candidate& c : grid.at(tx, ty)) {
         int lo, hi;
-        if (!c.span(v, u0, u1, lo, hi)) continue;
+        if (!c.span(v, u0, u1, grid.outlines[c.slot], lo, hi)) continue;
         spans.push_back({c.slot, c.lower_bound_m, lo, hi});
-        std::fill(covered.begin() + lo, covered.begin() + hi + 1, uchar{1});
+        covered.set(lo, hi);
       }
     }
     first[static_cast<std::size_t>(grid.nx)] = spans.size();
@@ -201,12 +235,11 @@ Frame Renderer::render(const world::Forest& forest, const core::PinholeCamera& c
     }
     // Runs of pixels that no candidate covers are ground or sky; the others are traced.
     for (int u = 0; u < W;) {
-      if (covered[static_cast<std::size_t>(u)]) {
+      if (covered.test(u)) {
         trace_covered(u++);
         continue;
       }
-      int end = u + 1;
-      while (end < W && !covered[static_cast<std::size_t>(end)]) ++end;
+      const int end = covered.next(u, true);
       const int n = flat->run(v, u, end, bgr, depth, cls, missed.data());
       for (int k = 0; k < n; ++k)
         trace(missed[static_cast<std::size_t>(k)], v, nullptr, nullptr, bgr, depth, cls);

@@ -65,10 +65,13 @@ class Haze {
   std::array<float, kSteps + 2> table_{};
 };
 
+// 0..1 to 0..255, truncated (std::clamp's result, without its branches).
+inline uchar to_u8(double x) {
+  return static_cast<uchar>(std::min(std::max(x * 255.0, 0.0), 255.0));
+}
+
 inline cv::Vec3b to_bgr8(const Vec3& rgb) {
-  return cv::Vec3b(static_cast<uchar>(std::clamp(rgb.z() * 255.0, 0.0, 255.0)),
-                   static_cast<uchar>(std::clamp(rgb.y() * 255.0, 0.0, 255.0)),
-                   static_cast<uchar>(std::clamp(rgb.x() * 255.0, 0.0, 255.0)));
+  return cv::Vec3b(to_u8(rgb.z()), to_u8(rgb.y()), to_u8(rgb.x()));
 }
 
 }  // namespace thicket::render::detail

@@ -19,6 +19,41 @@ void sphere_extent(double a, double z, double r, double f, double c0, double& lo
   hi = f * std::tan(theta + alpha) + c0;
 }
 
+// The outline bounds of a cylinder a-b or a sphere at a (b = a) of radius r, camera frame.
+Outline outline_of(const Vec3& a, const Vec3& b, double r, bool sphere,
+                   const core::PinholeIntrinsics& K) {
+  Outline out;
+  if (sphere) {
+    const double k = a.squaredNorm() - r * r;
+    if (a.z() > r && k > 0) {
+      out.cone = true;
+      out.c0 = a.x(), out.c1 = a.y(), out.c2 = a.z(), out.k = k;
+      out.fx = K.fx_px, out.fy = K.fy_px, out.cx = K.cx_px, out.cy = K.cy_px;
+    }
+    return out;
+  }
+  const double len = (b - a).norm();
+  if (!(len > 0)) return out;
+  const Vec3 u = (b - a) / len;
+  const Vec3 p = a - a.dot(u) * u;  // from the camera centre to the axis, across it
+  const double dist = p.norm();
+  if (!(dist > r * (1 + 1e-9))) return out;
+  // Inward normals of the tangent planes: sin(beta) e1 -+ cos(beta) e2, e1 towards the axis,
+  // e2 = u x e1, sin(beta) = r / dist.
+  const Vec3 e1 = p / dist, e2 = u.cross(e1);
+  const double sb = r / dist, cb = std::sqrt(1 - sb * sb);
+  const Vec3 normals[2] = {sb * e1 - cb * e2, sb * e1 + cb * e2};
+  // m . d >= 0 for d = ((uc - cx) / fx, (vc - cy) / fy, 1), times fx.
+  out.planes = 2;
+  for (int i = 0; i < 2; ++i) {
+    const Vec3& m = normals[i];
+    out.a[i] = m.x();
+    out.b[i] = m.y() * K.fx_px / K.fy_px;
+    out.c[i] = K.fx_px * m.z() - m.x() * K.cx_px - m.y() * K.cy_px * K.fx_px / K.fy_px;
+  }
+  return out;
+}
+
 }  // namespace
 
 TileGrid cull_into_tiles(const world::Forest& forest, const core::PinholeIntrinsics& K,
@@ -75,8 +110,8 @@ TileGrid cull_into_tiles(const world::Forest& forest, const core::PinholeIntrins
     }
   };
   std::vector<CameraPrimitive>& visible = grid.prims;
-  auto add_bbox = [&](const CameraPrimitive& cp, float lb, double u0, double u1, double v0,
-                      double v1, const Hull& hull) {
+  auto add_bbox = [&](const CameraPrimitive& cp, const Outline& outline, float lb, double u0,
+                      double u1, double v0, double v1, const Hull& hull) {
     if (!(u1 >= 0 && v1 >= 0 && u0 < W && v0 < H)) return;
     const auto lo_u = static_cast<std::int16_t>(std::floor(std::max(u0, 0.0)));
     const auto hi_u = static_cast<std::int16_t>(std::floor(std::min(u1, W - 0.5)));
@@ -87,6 +122,7 @@ TileGrid cull_into_tiles(const world::Forest& forest, const core::PinholeIntrins
     const float len2 = du * du + dv * dv;
     const auto slot = static_cast<std::uint32_t>(visible.size());
     visible.push_back(cp);
+    grid.outlines.push_back(outline);
     for (int ty = lo_v / T; ty <= hi_v / T; ++ty) {
       for (int tx = lo_u / T; tx <= hi_u / T; ++tx) {
         tiles[static_cast<std::size_t>(ty * ntx + tx)].push_back(
@@ -117,6 +153,7 @@ TileGrid cull_into_tiles(const world::Forest& forest, const core::PinholeIntrins
         a = b = Rt * (p.sphere.center - o), r = p.sphere.radius_m;
       }
       if (outside(a, b, r)) continue;
+      const Outline outline = outline_of(a, b, r, p.shape == Primitive::Shape::kSphere, K);
       // Distance from the camera to the capsule around the primitive.
       const Vec3 ab = b - a;
       const double l2 = ab.squaredNorm();
@@ -155,7 +192,8 @@ TileGrid cull_into_tiles(const world::Forest& forest, const core::PinholeIntrins
           if (y_hi < 0) cv1 = K.cy_px + K.fy_px * y_hi / z_cut;
         }
         if (hi_end.z() <= zc) {  // all of it is cut
-          if (!cut_unseen) add_bbox(cp, static_cast<float>(lb), cu0, cu1, cv0, cv1, Hull{});
+          if (!cut_unseen)
+            add_bbox(cp, outline, static_cast<float>(lb), cu0, cu1, cv0, cv1, Hull{});
           continue;
         }
         (a_low ? a : b) = cut;
@@ -175,10 +213,10 @@ TileGrid cull_into_tiles(const world::Forest& forest, const core::PinholeIntrins
         ++end;
       }
       if (loose) {  // with the cut part, whose bounds have no hull
-        add_bbox(cp, static_cast<float>(lb), std::min(u0, cu0), std::max(u1, cu1),
+        add_bbox(cp, outline, static_cast<float>(lb), std::min(u0, cu0), std::max(u1, cu1),
                  std::min(v0, cv0), std::max(v1, cv1), Hull{});
       } else {
-        add_bbox(cp, static_cast<float>(lb), u0, u1, v0, v1,
+        add_bbox(cp, outline, static_cast<float>(lb), u0, u1, v0, v1,
                  Hull(cu[0], cv_[0], cu[1], cv_[1], half[0], half[1]));
       }
     }

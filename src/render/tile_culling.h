@@ -4,6 +4,7 @@
 #pragma once
 
 #include <algorithm>
+#include <cmath>
 #include <cstdint>
 #include <vector>
 
@@ -12,6 +13,49 @@
 #include "thicket/world/forest.h"
 
 namespace thicket::render::detail {
+
+// Bounds from a primitive's outline, row by row: for a cylinder the wedge between the two
+// planes through the camera centre tangent to its (infinite) surface, for a sphere in front
+// of the lens plane the cone of rays that meet it. Rays outside them cannot hit it.
+struct Outline {
+  // Half-planes a (u + 0.5) + b (v + 0.5) + c >= 0 of pixels (u, v).
+  int planes = 0;
+  double a[2] = {0, 0}, b[2] = {0, 0}, c[2] = {0, 0};
+  // The cone: (c . d)^2 >= k |d|^2 for d = ((u + 0.5 - cx) / fx, (v + 0.5 - cy) / fy, 1).
+  bool cone = false;
+  double c0 = 0, c1 = 0, c2 = 0, k = 0, fx = 1, fy = 1, cx = 0, cy = 0;
+  // Narrows [lo, hi] to the pixels of row v inside; false when none are.
+  bool clip(int v, int& lo, int& hi) const {
+    constexpr double kMarginPx = 1e-3;  // against rounding
+    const double vc = v + 0.5;
+    for (int i = 0; i < planes; ++i) {
+      const double rest = b[i] * vc + c[i];
+      if (std::abs(a[i]) > 1e-12 * std::abs(b[i])) {
+        const double u = -rest / a[i] - 0.5;  // the boundary, as a pixel index
+        if (a[i] > 0) {
+          lo = std::max(lo, static_cast<int>(std::ceil(std::max(u - kMarginPx, -1e9))));
+        } else {
+          hi = std::min(hi, static_cast<int>(std::floor(std::min(u + kMarginPx, 1e9))));
+        }
+      } else if (rest < -kMarginPx * std::abs(b[i])) {
+        return false;
+      }
+    }
+    if (cone) {
+      const double y = (vc - cy) / fy, beta = c1 * y + c2, gamma = y * y + 1;
+      const double a2 = c0 * c0 - k;  // < 0: the cone meets the image plane in an ellipse
+      const double disc = c0 * beta * c0 * beta - a2 * (beta * beta - k * gamma);
+      if (disc < 0) return false;
+      const double sq = std::sqrt(disc);
+      const double x_lo = (-c0 * beta + sq) / a2, x_hi = (-c0 * beta - sq) / a2;
+      lo = std::max(lo,
+                    static_cast<int>(std::ceil(std::max(x_lo * fx + cx - 0.5 - kMarginPx, -1e9))));
+      hi = std::min(hi,
+                    static_cast<int>(std::floor(std::min(x_hi * fx + cx - 0.5 + kMarginPx, 1e9))));
+    }
+    return lo <= hi;
+  }
+};
 
 // A primitive as one screen tile sees it. Its image lies inside the bounding box and within
 // the hull of the discs around its end spheres' images: within width(s) of the point a + s
@@ -34,9 +78,11 @@ struct Candidate {
   }
   // The pixels [lo, hi] of row v within [u0, u1) that covers() accepts (an interval: the
   // region is convex); false when there are none.
-  bool span(int v, int u0, int u1, int& lo, int& hi) const {
+  // Within the outline too.
+  bool span(int v, int u0, int u1, const Outline& outline, int& lo, int& hi) const {
     if (v < v_lo || v > v_hi) return false;
     lo = std::max(u0, static_cast<int>(u_lo)), hi = std::min(u1 - 1, static_cast<int>(u_hi));
+    if (!outline.clip(v, lo, hi)) return false;
     while (lo <= hi && !covers(lo, v)) ++lo;
     while (hi > lo && !covers(hi, v)) --hi;
     return lo <= hi;
@@ -47,6 +93,7 @@ struct TileGrid {
   int tile_px = 16, nx = 0, ny = 0;
   std::vector<std::vector<Candidate>> tiles;  // row-major, each sorted by lower_bound_m
   std::vector<CameraPrimitive> prims;         // the primitives the tiles refer to
+  std::vector<Outline> outlines;              // theirs
   const std::vector<Candidate>& at(int tx, int ty) const {
     return tiles[static_cast<std::size_t>(ty * nx + tx)];
   }

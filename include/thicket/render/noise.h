@@ -26,10 +26,16 @@ inline float lattice_value(std::int32_t x, std::int32_t y, std::int32_t z, std::
 
 inline float smooth(float t) { return t * t * (3.0f - 2.0f * t); }
 
+// floor() for |x| < 2^31, without a library call.
+inline std::int32_t floor_to_int(float x) {
+  const auto i = static_cast<std::int32_t>(x);
+  return i - (x < static_cast<float>(i));
+}
+
 // 2-D value noise in [0, 1]; `period` > 0 wraps the lattice (a tileable texture).
 inline float value_noise2(float x, float y, std::uint32_t seed, std::int32_t period = 0) {
-  const float fx = std::floor(x), fy = std::floor(y);
-  std::int32_t ix = static_cast<std::int32_t>(fx), iy = static_cast<std::int32_t>(fy);
+  std::int32_t ix = floor_to_int(x), iy = floor_to_int(y);
+  const auto fx = static_cast<float>(ix), fy = static_cast<float>(iy);
   const float tx = smooth(x - fx), ty = smooth(y - fy);
   std::int32_t ix1 = ix + 1, iy1 = iy + 1;
   if (period > 0) {
@@ -43,9 +49,8 @@ inline float value_noise2(float x, float y, std::uint32_t seed, std::int32_t per
 
 // 3-D value noise in [0, 1].
 inline float value_noise3(float x, float y, float z, std::uint32_t seed) {
-  const float fx = std::floor(x), fy = std::floor(y), fz = std::floor(z);
-  const std::int32_t ix = static_cast<std::int32_t>(fx), iy = static_cast<std::int32_t>(fy),
-                     iz = static_cast<std::int32_t>(fz);
+  const std::int32_t ix = floor_to_int(x), iy = floor_to_int(y), iz = floor_to_int(z);
+  const auto fx = static_cast<float>(ix), fy = static_cast<float>(iy), fz = static_cast<float>(iz);
   const float tx = smooth(x - fx), ty = smooth(y - fy), tz = smooth(z - fz);
   auto layer = [&](std::int32_t k) {
     const float a = lattice_value(ix, iy, k, seed), b = lattice_value(ix + 1, iy, k, seed);
