@@ -22,8 +22,14 @@ void describe(core::ConfigSchema& s, const std::string& p, FlightOptions& o) {
         "a sphere this big touching a tree is a collision")
       .min(0.05);
   s.add(p + ".reset_back_m", &o.reset_back_m, "m",
-        "after a collision, back along the path this far")
+        "after a collision with nothing clear ahead, back along the path this far")
       .min(0.5);
+  s.add(p + ".pass_max_m", &o.pass_max_m, "m",
+        "after a collision the pilot carries the vehicle at most this far past the obstacle")
+      .min(0);
+  s.add(p + ".pass_clearance_m", &o.pass_clearance_m, "m",
+        "... to the first point where the airframe clears every tree by this")
+      .min(0);
   s.add(p + ".altitude_gain_1_s", &o.altitude_gain_1_s, "1/s", "climb rate per m of height error")
       .min(0);
   s.add(p + ".timeout_factor", &o.timeout_factor, "", "give up after distance / speed times this")
@@ -262,13 +268,27 @@ FlightResult fly(ForestSource& forest, Perception& perception,
       if (hooks.on_intervention) iv.failure = hooks.on_intervention(fq, *contact, q, t);
       result.interventions.push_back(iv);
       encounters.hit(fq, contact->obstacle_id);
-      // Put back on the path, reset_back_m behind, at a point clear of every tree.
+      // The pilot carries it past the obstacle along the goal direction, to a clear point.
+      const double clear_m = o.airframe_radius_m + o.pass_clearance_m;
+      auto clear = [&](const core::Vec3& c) {
+        return forest.around(c.head<2>()).nearest(c, 3.0).distance_m > clear_m;
+      };
+      std::optional<core::Vec3> past;
+      for (double a = 0.25; a <= o.pass_max_m && !past; a += 0.25) {
+        core::Vec3 c = q + a * goal.direction_local;
+        c.z() = height_at(c.head<2>());
+        if (clear(c)) past = c;
+      }
       core::Vec3 back = path.front().p;
-      for (auto it = path.rbegin(); it != path.rend(); ++it) {
-        if (result.distance_m - it->distance_m < o.reset_back_m) continue;
-        if (fq.nearest(it->p, 3.0).distance_m > o.airframe_radius_m + 0.5) {
-          back = it->p;
-          break;
+      if (past) {
+        back = *past;
+      } else {  // nothing clear ahead: back along the path, reset_back_m behind
+        for (auto it = path.rbegin(); it != path.rend(); ++it) {
+          if (result.distance_m - it->distance_m < o.reset_back_m) continue;
+          if (clear(it->p)) {
+            back = it->p;
+            break;
+          }
         }
       }
       back.z() = height_at(back.head<2>());

@@ -2,8 +2,11 @@
 // "Validation of Modules" and "Experiments"): the vehicle flies toward the goal direction
 // (+x) under the receding-horizon planner and pure pursuit; perception feeds obstacle points
 // into one fading memory per interpretation and the planner replans at its period. A
-// collision is an intervention: it is recorded, the vehicle is put back on a safe point of
-// its path, behind the obstacle, and flies on. In a bounded forest (a stem map or a world
+// collision is an intervention (the paper's: the pilot overrides the commands): it is
+// recorded, and the pilot carries the vehicle past the obstacle along the goal direction to
+// the first point clear of every tree (or, when none is within pass_max_m, back along its
+// path), where it starts again at rest with empty memories; the carried distance is not
+// flown. In a bounded forest (a stem map or a world
 // file) the flight starts at the west edge and, when it leaves the far edge, starts another
 // crossing at a new lateral offset until the distance is flown.
 #pragma once
@@ -34,7 +37,9 @@ struct FlightOptions {
   double flight_height_m = 1.5;    // height above the ground held by the altitude loop
   double control_rate_hz = 50.0;   // pure pursuit and vehicle steps
   double airframe_radius_m = 0.3;  // a sphere this big touching a tree is a collision
-  double reset_back_m = 3.0;       // after a collision, back along the path this far
+  double reset_back_m = 3.0;       // fallback: back along the path this far (see below)
+  double pass_max_m = 15.0;        // the pilot carries the vehicle at most this far past
+  double pass_clearance_m = 0.5;   // ... to where the airframe clears every tree by this
   double altitude_gain_1_s = 1.5;  // climb rate per m of height error
   double timeout_factor = 6.0;     // give up after distance / speed times this
   double crossing_margin_m = 3.0;  // bounded forests: start and leave this far outside
