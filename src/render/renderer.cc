@@ -131,6 +131,7 @@ Frame Renderer::render(const world::Forest& forest, const core::PinholeCamera& c
   frame.depth_m.create(H, W, CV_32FC1);
   frame.classes.create(H, W, CV_8UC1);
 
+  const detail::SurfaceNoise noise;
   std::vector<double> xc(static_cast<std::size_t>(W));
   for (int u = 0; u < W; ++u) xc[static_cast<std::size_t>(u)] = (u + 0.5 - K.cx_px) * inv_fx;
 
@@ -182,15 +183,14 @@ Frame Renderer::render(const world::Forest& forest, const core::PinholeCamera& c
       normal = prim.normal(d, t_best, best_cap);
       const double tint = prim.tint;
       if (prim.kind == world::ObstacleKind::kFoliage) {
-        const float n = detail::foliage_noise(px * 6, py * 6, pz * 6, seed + 2);
+        const float n = noise.foliage(px * 6, py * 6, pz * 6, seed + 2);
         albedo = light_.foliage_rgb * (tint * (0.45 + 1.0 * n));
         cls[u] = static_cast<uchar>(PixelClass::kFoliage);
       } else {
         // Bark streaks, fixed in world coordinates: around a trunk x and y vary together,
         // so two skew mixes of them with height make the texture.
-        const float n =
-            detail::noise2_pair(0.65f, 14 * (0.8f * px + 0.6f * py), 1.2f * pz, seed + 3, 0.35f,
-                                40 * (0.6f * px - 0.8f * py), 8 * pz, seed + 4);
+        const float n = noise.pair(0.65f, 14 * (0.8f * px + 0.6f * py), 1.2f * pz, seed + 3, 0.35f,
+                                   40 * (0.6f * px - 0.8f * py), 8 * pz, seed + 4);
         albedo = light_.bark_rgb * (tint * (0.55 + 0.9 * n));
         const bool trunk = prim.kind == world::ObstacleKind::kTrunk;
         cls[u] = static_cast<uchar>(trunk ? PixelClass::kTrunk : PixelClass::kBranch);

@@ -1,6 +1,6 @@
 // The renderer's bark and foliage noise: value_noise2() and value_noise3() of noise.h with
-// their lattice hashes four at a time (SSE2). Same operations on the same values, so the
-// same results as the scalar functions.
+// their lattice hashes four (SSE2) or eight (AVX2, where the CPU has it) at a time. Same
+// operations on the same values, so the same results as the scalar functions.
 #pragma once
 
 #include <cstdint>
@@ -9,6 +9,11 @@
 
 #if defined(__SSE2__)
 #include <emmintrin.h>
+#endif
+#if defined(__SSE2__) && defined(__x86_64__) && (defined(__GNUC__) || defined(__clang__))
+#define THICKET_SURFACE_NOISE_AVX2 1
+#else
+#define THICKET_SURFACE_NOISE_AVX2 0
 #endif
 
 namespace thicket::render::detail {
@@ -95,5 +100,25 @@ inline float noise2_pair(float a, float xa, float ya, std::uint32_t seed_a, floa
   return a * value_noise2(xa, ya, seed_a) + b * value_noise2(xb, yb, seed_b);
 #endif
 }
+
+#if THICKET_SURFACE_NOISE_AVX2
+// The same with eight lattice points at a time (AVX2; surface_noise_avx2.cc).
+float foliage_noise_avx2(float x, float y, float z, std::uint32_t seed);
+float noise2_pair_avx2(float a, float xa, float ya, std::uint32_t seed_a, float b, float xb,
+                       float yb, std::uint32_t seed_b);
+#endif
+
+// The functions above, in the fastest form this CPU runs.
+struct SurfaceNoise {
+  float (*foliage)(float, float, float, std::uint32_t) = foliage_noise;
+  float (*pair)(float, float, float, std::uint32_t, float, float, float,
+                std::uint32_t) = noise2_pair;
+  SurfaceNoise() {
+#if THICKET_SURFACE_NOISE_AVX2
+    static const bool has_avx2 = __builtin_cpu_supports("avx2");
+    if (has_avx2) foliage = foliage_noise_avx2, pair = noise2_pair_avx2;
+#endif
+  }
+};
 
 }  // namespace thicket::render::detail

@@ -11,12 +11,14 @@ using core::Mat3;
 using core::Vec3;
 using world::Primitive;
 
-// Pixel interval [lo, hi) covered along one image axis by a sphere in front of the camera.
+// Pixel interval [lo, hi) covered along one image axis by a sphere at (a, z) of radius r < z,
+// in front of the camera: its tangents from the camera centre are at tan(theta -+ alpha),
+// tan(theta) = a / z, sin(alpha) = r / sqrt(a^2 + z^2), so at (a s -+ r z) / (z s +- a r)
+// with s = sqrt(a^2 + z^2 - r^2) (both denominators > 0 as z > r).
 void sphere_extent(double a, double z, double r, double f, double c0, double& lo, double& hi) {
-  const double theta = std::atan2(a, z);
-  const double alpha = std::asin(std::min(1.0, r / std::sqrt(a * a + z * z)));
-  lo = f * std::tan(theta - alpha) + c0;
-  hi = f * std::tan(theta + alpha) + c0;
+  const double s = std::sqrt(a * a + z * z - r * r);
+  lo = f * (a * s - r * z) / (z * s + a * r) + c0;
+  hi = f * (a * s + r * z) / (z * s - a * r) + c0;
 }
 
 // The outline bounds of a cylinder a-b or a sphere at a (b = a) of radius r, camera frame.
@@ -44,12 +46,9 @@ Outline outline_of(const Vec3& a, const Vec3& b, double r, bool sphere,
   const double sb = r / dist, cb = std::sqrt(1 - sb * sb);
   const Vec3 normals[2] = {sb * e1 - cb * e2, sb * e1 + cb * e2};
   // m . d >= 0 for d = ((uc - cx) / fx, (vc - cy) / fy, 1), times fx.
-  out.planes = 2;
-  for (int i = 0; i < 2; ++i) {
-    const Vec3& m = normals[i];
-    out.a[i] = m.x();
-    out.b[i] = m.y() * K.fx_px / K.fy_px;
-    out.c[i] = K.fx_px * m.z() - m.x() * K.cx_px - m.y() * K.cy_px * K.fx_px / K.fy_px;
+  for (const Vec3& m : normals) {
+    out.add_plane(m.x(), m.y() * K.fx_px / K.fy_px,
+                  K.fx_px * m.z() - m.x() * K.cx_px - m.y() * K.cy_px * K.fx_px / K.fy_px);
   }
   return out;
 }
@@ -87,48 +86,35 @@ TileGrid cull_into_tiles(const world::Forest& forest, const core::PinholeIntrins
   tiles.resize(static_cast<std::size_t>(ntx * nty));
   // Pixel (u, v) sees [u0, u1] x [v0, v1] only if its centre lies inside, so u in
   // [floor(u0), floor(u1)].
-  // The hull of discs (a, ra) and (b, rb) in pixels, plus half a pixel; with a point
-  // projected to s on a-b, within (ra + s (rb - ra)) / cos(alpha) of it, alpha the angle of
-  // the tangents to the axis (their offset across the axis grows so), and within the larger
-  // radius (the capsule around the larger disc holds the hull).
-  struct Hull {
-    double au = 0, av = 0, bu = 0, bv = 0;
-    float w0 = 1e9f, dw = 0, w_max = 1e9f;
-    Hull() = default;
-    Hull(double au_, double av_, double bu_, double bv_, double ra, double rb)
-        : au(au_), av(av_), bu(bu_), bv(bv_) {
-      const double len = std::hypot(bu - au, bv - av), dr = rb - ra;
-      w_max = static_cast<float>(std::max(ra, rb) + 0.5);
-      if (std::abs(dr) < 0.999 * len) {
-        const double inv_cos = 1.0 / std::sqrt(1.0 - (dr / len) * (dr / len));
-        // Rounded outwards a little: float arithmetic in covers().
-        w0 = static_cast<float>(ra * inv_cos * (1 + 1e-6) + 0.5);
-        dw = static_cast<float>(dr * inv_cos * (1 + 1e-6));
-      } else {
-        w0 = w_max, dw = 0;
-      }
+  // The image of a cylinder's part between end spheres whose images lie in the discs
+  // (a, ra) and (b, rb) lies between the lines across a-b beyond them (plus half a pixel).
+  struct Slab {
+    bool set = false;
+    double au = 0, av = 0, bu = 0, bv = 0, ra = 0, rb = 0;
+    void add_to(Outline& out) const {
+      const double len = std::hypot(bu - au, bv - av);
+      if (!set || !(len > 1e-9)) return;
+      const double ex = (bu - au) / len, ey = (bv - av) / len, at = au * ex + av * ey;
+      out.add_plane(ex, ey, ra + 0.5 - at);          // (p - a) . e >= -ra
+      out.add_plane(-ex, -ey, at + len + rb + 0.5);  // (p - a) . e <= len + rb
     }
   };
   std::vector<CameraPrimitive>& visible = grid.prims;
-  auto add_bbox = [&](const CameraPrimitive& cp, const Outline& outline, float lb, double u0,
-                      double u1, double v0, double v1, const Hull& hull) {
+  auto add_bbox = [&](const CameraPrimitive& cp, Outline outline, float lb, double u0, double u1,
+                      double v0, double v1, const Slab& slab) {
     if (!(u1 >= 0 && v1 >= 0 && u0 < W && v0 < H)) return;
     const auto lo_u = static_cast<std::int16_t>(std::floor(std::max(u0, 0.0)));
     const auto hi_u = static_cast<std::int16_t>(std::floor(std::min(u1, W - 0.5)));
     const auto lo_v = static_cast<std::int16_t>(std::floor(std::max(v0, 0.0)));
     const auto hi_v = static_cast<std::int16_t>(std::floor(std::min(v1, H - 0.5)));
-    const auto du = static_cast<float>(hull.bu - hull.au),
-               dv = static_cast<float>(hull.bv - hull.av);
-    const float len2 = du * du + dv * dv;
+    slab.add_to(outline);
     const auto slot = static_cast<std::uint32_t>(visible.size());
     visible.push_back(cp);
     grid.outlines.push_back(outline);
     for (int ty = lo_v / T; ty <= hi_v / T; ++ty) {
       for (int tx = lo_u / T; tx <= hi_u / T; ++tx) {
         tiles[static_cast<std::size_t>(ty * ntx + tx)].push_back(
-            {slot, lb, lo_u, hi_u, lo_v, hi_v, static_cast<float>(hull.au),
-             static_cast<float>(hull.av), du, dv, len2 > 0 ? 1.0f / len2 : 0.0f, hull.w0, hull.dw,
-             hull.w_max});
+            {slot, lb, lo_u, hi_u, lo_v, hi_v});
       }
     }
   };
@@ -193,7 +179,7 @@ TileGrid cull_into_tiles(const world::Forest& forest, const core::PinholeIntrins
         }
         if (hi_end.z() <= zc) {  // all of it is cut
           if (!cut_unseen)
-            add_bbox(cp, outline, static_cast<float>(lb), cu0, cu1, cv0, cv1, Hull{});
+            add_bbox(cp, outline, static_cast<float>(lb), cu0, cu1, cv0, cv1, Slab{});
           continue;
         }
         (a_low ? a : b) = cut;
@@ -214,10 +200,11 @@ TileGrid cull_into_tiles(const world::Forest& forest, const core::PinholeIntrins
       }
       if (loose) {  // with the cut part, whose bounds have no hull
         add_bbox(cp, outline, static_cast<float>(lb), std::min(u0, cu0), std::max(u1, cu1),
-                 std::min(v0, cv0), std::max(v1, cv1), Hull{});
+                 std::min(v0, cv0), std::max(v1, cv1), Slab{});
       } else {
         add_bbox(cp, outline, static_cast<float>(lb), u0, u1, v0, v1,
-                 Hull(cu[0], cv_[0], cu[1], cv_[1], half[0], half[1]));
+                 Slab{p.shape == Primitive::Shape::kCylinder, cu[0], cv_[0], cu[1], cv_[1], half[0],
+                      half[1]});
       }
     }
   }

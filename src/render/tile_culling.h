@@ -14,78 +14,82 @@
 
 namespace thicket::render::detail {
 
-// Bounds from a primitive's outline, row by row: for a cylinder the wedge between the two
-// planes through the camera centre tangent to its (infinite) surface, for a sphere in front
-// of the lens plane the cone of rays that meet it. Rays outside them cannot hit it.
+// Pixel bounds of a primitive, row by row: up to four half-planes in the image (for a
+// cylinder the wedge between the two planes through the camera centre tangent to its
+// infinite surface, and the slab across its axis that holds the images of its end spheres)
+// and, for a sphere in front of the lens plane, the cone of rays that meet it. No ray
+// outside them can hit the primitive.
 struct Outline {
-  // Half-planes a (u + 0.5) + b (v + 0.5) + c >= 0 of pixels (u, v).
+  // Half-plane a (u + 0.5) + b (v + 0.5) + c >= 0 of pixels (u, v), as a bound on u per row:
+  // u >= k v + m (kLower), u <= k v + m (kUpper), or k (v + 0.5) + m >= 0 (kRow).
+  struct Plane {
+    enum Kind : std::uint8_t { kLower, kUpper, kRow } kind = kRow;
+    double k = 0, m = 0;
+  };
+  static constexpr double kMarginPx = 1e-3;  // against rounding
   int planes = 0;
-  double a[2] = {0, 0}, b[2] = {0, 0}, c[2] = {0, 0};
+  Plane plane[4];
   // The cone: (c . d)^2 >= k |d|^2 for d = ((u + 0.5 - cx) / fx, (v + 0.5 - cy) / fy, 1).
   bool cone = false;
   double c0 = 0, c1 = 0, c2 = 0, k = 0, fx = 1, fy = 1, cx = 0, cy = 0;
+
+  void add_plane(double a, double b, double c) {
+    Plane& p = plane[planes++];
+    if (std::abs(a) > 1e-12 * std::abs(b)) {
+      p.kind = a > 0 ? Plane::kLower : Plane::kUpper;
+      p.k = -b / a, p.m = -(0.5 * b + c) / a - 0.5 + (a > 0 ? -kMarginPx : kMarginPx);
+    } else {
+      p.kind = Plane::kRow, p.k = b, p.m = c + kMarginPx * std::abs(b);
+    }
+  }
   // Narrows [lo, hi] to the pixels of row v inside; false when none are.
   bool clip(int v, int& lo, int& hi) const {
-    constexpr double kMarginPx = 1e-3;  // against rounding
-    const double vc = v + 0.5;
+    const double vd = v;
     for (int i = 0; i < planes; ++i) {
-      const double rest = b[i] * vc + c[i];
-      if (std::abs(a[i]) > 1e-12 * std::abs(b[i])) {
-        const double u = -rest / a[i] - 0.5;  // the boundary, as a pixel index
-        if (a[i] > 0) {
-          lo = std::max(lo, static_cast<int>(std::ceil(std::max(u - kMarginPx, -1e9))));
-        } else {
-          hi = std::min(hi, static_cast<int>(std::floor(std::min(u + kMarginPx, 1e9))));
-        }
-      } else if (rest < -kMarginPx * std::abs(b[i])) {
+      const Plane& p = plane[i];
+      const double u = std::min(std::max(p.k * vd + p.m, -1e9), 1e9);
+      if (p.kind == Plane::kLower) {
+        lo = std::max(lo, ceil_int(u));
+      } else if (p.kind == Plane::kUpper) {
+        hi = std::min(hi, floor_int(u));
+      } else if (p.k * (vd + 0.5) + p.m < 0) {
         return false;
       }
     }
     if (cone) {
-      const double y = (vc - cy) / fy, beta = c1 * y + c2, gamma = y * y + 1;
+      const double y = (vd + 0.5 - cy) / fy, beta = c1 * y + c2, gamma = y * y + 1;
       const double a2 = c0 * c0 - k;  // < 0: the cone meets the image plane in an ellipse
       const double disc = c0 * beta * c0 * beta - a2 * (beta * beta - k * gamma);
       if (disc < 0) return false;
       const double sq = std::sqrt(disc);
       const double x_lo = (-c0 * beta + sq) / a2, x_hi = (-c0 * beta - sq) / a2;
-      lo = std::max(lo,
-                    static_cast<int>(std::ceil(std::max(x_lo * fx + cx - 0.5 - kMarginPx, -1e9))));
-      hi = std::min(hi,
-                    static_cast<int>(std::floor(std::min(x_hi * fx + cx - 0.5 + kMarginPx, 1e9))));
+      lo = std::max(lo, ceil_int(std::max(x_lo * fx + cx - 0.5 - kMarginPx, -1e9)));
+      hi = std::min(hi, floor_int(std::min(x_hi * fx + cx - 0.5 + kMarginPx, 1e9)));
     }
     return lo <= hi;
   }
+  // For |x| < 2^31, without a library call.
+  static int floor_int(double x) {
+    const int i = static_cast<int>(x);
+    return i - (x < i);
+  }
+  static int ceil_int(double x) {
+    const int i = static_cast<int>(x);
+    return i + (x > i);
+  }
 };
 
-// A primitive as one screen tile sees it. Its image lies inside the bounding box and within
-// the hull of the discs around its end spheres' images: within width(s) of the point a + s
-// (b - a) nearest to it on the segment a-b, where width(s) = min(w0 + s dw, w_max).
+// A primitive as one screen tile sees it: the bounding box of its image, nearest first.
 struct Candidate {
-  std::uint32_t slot;                   // index into TileGrid::prims
+  std::uint32_t slot;                   // index into TileGrid::prims and outlines
   float lower_bound_m;                  // no point of the primitive is nearer the camera
   std::int16_t u_lo, u_hi, v_lo, v_hi;  // pixels whose centre may see it (inclusive)
-  float au, av, du, dv, inv_len2;       // segment a + s (du, dv), s in [0, 1]
-  float w0, dw, w_max;                  // width along it, px
-  bool in_box(int u, int v) const { return u >= u_lo && u <= u_hi && v >= v_lo && v <= v_hi; }
-  // Tighter than in_box: within the width of the segment.
-  bool covers(int u, int v) const {
-    if (!in_box(u, v)) return false;
-    const float pu = static_cast<float>(u) + 0.5f - au, pv = static_cast<float>(v) + 0.5f - av;
-    const float s = std::clamp((pu * du + pv * dv) * inv_len2, 0.0f, 1.0f);
-    const float eu = pu - s * du, ev = pv - s * dv;
-    const float w = std::min(w0 + s * dw, w_max);
-    return eu * eu + ev * ev <= w * w;
-  }
-  // The pixels [lo, hi] of row v within [u0, u1) that covers() accepts (an interval: the
-  // region is convex); false when there are none.
-  // Within the outline too.
+  // The pixels [lo, hi] of row v within [u0, u1) inside the box and the outline; false when
+  // there are none.
   bool span(int v, int u0, int u1, const Outline& outline, int& lo, int& hi) const {
     if (v < v_lo || v > v_hi) return false;
     lo = std::max(u0, static_cast<int>(u_lo)), hi = std::min(u1 - 1, static_cast<int>(u_hi));
-    if (!outline.clip(v, lo, hi)) return false;
-    while (lo <= hi && !covers(lo, v)) ++lo;
-    while (hi > lo && !covers(hi, v)) --hi;
-    return lo <= hi;
+    return outline.clip(v, lo, hi);
   }
 };
 
