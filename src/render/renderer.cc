@@ -1,19 +1,17 @@
 #include "thicket/render/renderer.h"
 
 #include <algorithm>
-#include <bit>
 #include <cmath>
 #include <cstdint>
 #include <optional>
 #include <vector>
 
 #include "flat_ground.h"
+#include "row_mask.h"
 #include "shading.h"
 #include "surface_noise.h"
 #include "thicket/core/config.h"
 #include "thicket/core/errors.h"
-#include "thicket/core/random.h"
-#include "thicket/render/noise.h"
 #include "tile_culling.h"
 
 namespace thicket::render {
@@ -75,36 +73,6 @@ struct Span {
   int lo, hi;
 };
 
-// Pixels of one image row as bits.
-class RowMask {
- public:
-  explicit RowMask(int width) : width_(width), words_(static_cast<std::size_t>(width + 63) / 64) {}
-  void clear() { std::fill(words_.begin(), words_.end(), std::uint64_t{0}); }
-  void set(int lo, int hi) {  // [lo, hi]
-    for (int w = lo >> 6; w <= hi >> 6; ++w) {
-      const int a = std::max(lo, w * 64) - w * 64, b = std::min(hi, w * 64 + 63) - w * 64;
-      const std::uint64_t ones =
-          b - a == 63 ? ~std::uint64_t{0} : ((std::uint64_t{1} << (b - a + 1)) - 1);
-      words_[static_cast<std::size_t>(w)] |= ones << a;
-    }
-  }
-  bool test(int u) const { return (words_[static_cast<std::size_t>(u >> 6)] >> (u & 63)) & 1; }
-  // The first pixel from u on whose bit is `value`, or the width.
-  int next(int u, bool value) const {
-    for (int w = u >> 6; w < static_cast<int>(words_.size()); ++w) {
-      std::uint64_t bits = words_[static_cast<std::size_t>(w)];
-      if (!value) bits = ~bits;
-      if (w == u >> 6) bits &= ~std::uint64_t{0} << (u & 63);
-      if (bits) return std::min(width_, w * 64 + std::countr_zero(bits));
-    }
-    return width_;
-  }
-
- private:
-  int width_;
-  std::vector<std::uint64_t> words_;
-};
-
 }  // namespace
 
 Frame Renderer::render(const world::Forest& forest, const core::PinholeCamera& camera,
@@ -132,6 +100,12 @@ Frame Renderer::render(const world::Forest& forest, const core::PinholeCamera& c
   frame.classes.create(H, W, CV_8UC1);
 
   const detail::SurfaceNoise noise;
+  const detail::NearShader near_shader(light_, haze);
+  float bark_bgr[3], foliage_bgr[3];
+  for (int k = 0; k < 3; ++k) {
+    bark_bgr[k] = static_cast<float>(light_.bark_rgb[2 - k]);
+    foliage_bgr[k] = static_cast<float>(light_.foliage_rgb[2 - k]);
+  }
   std::vector<double> xc(static_cast<std::size_t>(W));
   for (int u = 0; u < W; ++u) xc[static_cast<std::size_t>(u)] = (u + 0.5 - K.cx_px) * inv_fx;
 
@@ -171,79 +145,112 @@ Frame Renderer::render(const world::Forest& forest, const core::PinholeCamera& c
       return;
     }
     const Vec3 p = o + t_best * d;
-    const float px = static_cast<float>(p.x()), py = static_cast<float>(p.y()),
-                pz = static_cast<float>(p.z());
-    Vec3 albedo = Vec3::Zero();
+    depth[u] = static_cast<float>(t_best * inv_norm);
     if (best == -1) {
-      albedo =
+      const Vec3 albedo =
           ground_.albedo(p.x(), p.y(), t_best * inv_fx / std::max(0.1, std::abs(d.dot(normal))));
       cls[u] = static_cast<uchar>(PixelClass::kGround);
+      const double lambert = std::max(0.0, normal.dot(sun));
+      bgr[u] = detail::to_bgr8(haze.apply(
+          albedo.cwiseProduct(light_.ambient_rgb + light_.sun_rgb * lambert), t_best, d));
+      return;
+    }
+    const float px = static_cast<float>(p.x()), py = static_cast<float>(p.y()),
+                pz = static_cast<float>(p.z());
+    const detail::CameraPrimitive& prim = grid.prims[static_cast<std::size_t>(best)];
+    normal = prim.normal(d, t_best, best_cap);
+    const float* base = bark_bgr;
+    float scale = 0;
+    if (prim.kind == world::ObstacleKind::kFoliage) {
+      const float n = noise.foliage(px * 6, py * 6, pz * 6, seed + 2);
+      base = foliage_bgr, scale = static_cast<float>(prim.tint * (0.45 + 1.0 * n));
+      cls[u] = static_cast<uchar>(PixelClass::kFoliage);
     } else {
-      const detail::CameraPrimitive& prim = grid.prims[static_cast<std::size_t>(best)];
-      normal = prim.normal(d, t_best, best_cap);
-      const double tint = prim.tint;
-      if (prim.kind == world::ObstacleKind::kFoliage) {
-        const float n = noise.foliage(px * 6, py * 6, pz * 6, seed + 2);
-        albedo = light_.foliage_rgb * (tint * (0.45 + 1.0 * n));
-        cls[u] = static_cast<uchar>(PixelClass::kFoliage);
-      } else {
-        // Bark streaks, fixed in world coordinates: around a trunk x and y vary together,
-        // so two skew mixes of them with height make the texture.
-        const float n = noise.pair(0.65f, 14 * (0.8f * px + 0.6f * py), 1.2f * pz, seed + 3, 0.35f,
-                                   40 * (0.6f * px - 0.8f * py), 8 * pz, seed + 4);
-        albedo = light_.bark_rgb * (tint * (0.55 + 0.9 * n));
-        const bool trunk = prim.kind == world::ObstacleKind::kTrunk;
-        cls[u] = static_cast<uchar>(trunk ? PixelClass::kTrunk : PixelClass::kBranch);
-      }
+      // Bark streaks, fixed in world coordinates: around a trunk x and y vary together,
+      // so two skew mixes of them with height make the texture.
+      const float n = noise.pair(0.65f, 14 * (0.8f * px + 0.6f * py), 1.2f * pz, seed + 3, 0.35f,
+                                 40 * (0.6f * px - 0.8f * py), 8 * pz, seed + 4);
+      scale = static_cast<float>(prim.tint * (0.55 + 0.9 * n));
+      const bool trunk = prim.kind == world::ObstacleKind::kTrunk;
+      cls[u] = static_cast<uchar>(trunk ? PixelClass::kTrunk : PixelClass::kBranch);
     }
     const double lambert = std::max(0.0, normal.dot(sun));
+    if (t_best < haze.near_limit()) {
+      const float albedo[4] = {base[0] * scale, base[1] * scale, base[2] * scale, 0};
+      bgr[u] = near_shader(albedo, static_cast<float>(lambert), static_cast<float>(t_best));
+      return;
+    }
+    const Vec3 albedo = Vec3(base[2], base[1], base[0]) * static_cast<double>(scale);
     bgr[u] = detail::to_bgr8(
         haze.apply(albedo.cwiseProduct(light_.ambient_rgb + light_.sun_rgb * lambert), t_best, d));
-    depth[u] = static_cast<float>(t_best * inv_norm);
   };
 
-  // Row by row: each tile's candidates cut to the pixels of the row they may cover.
-  std::vector<Span> spans;
-  std::vector<std::size_t> first(static_cast<std::size_t>(grid.nx) + 1);
-  RowMask covered(W);
+  // Band by band of tiles: each tile's candidates cut to the pixels of each row they may
+  // cover, then row by row: runs of pixels that none covers are ground or sky, the others
+  // are traced.
+  const int T = grid.tile_px;
+  const auto nx1 = static_cast<std::size_t>(grid.nx) + 1;
+  std::vector<std::vector<Span>> spans(static_cast<std::size_t>(T));
+  std::vector<std::size_t> first(nx1 * static_cast<std::size_t>(T));
+  std::vector<detail::RowMask> covered(static_cast<std::size_t>(T), detail::RowMask(W));
   std::vector<int> missed(static_cast<std::size_t>(W));
-  for (int v = 0; v < H; ++v) {
-    const int ty = v / grid.tile_px;
-    spans.clear();
-    covered.clear();
+  for (int ty = 0; ty < grid.ny; ++ty) {
+    const int v0 = ty * T, v1 = std::min(H, v0 + T);
+    for (int r = 0; r < v1 - v0; ++r) {
+      spans[static_cast<std::size_t>(r)].clear();
+      covered[static_cast<std::size_t>(r)].clear();
+    }
     for (int tx = 0; tx < grid.nx; ++tx) {
-      first[static_cast<std::size_t>(tx)] = spans.size();
-      const int u0 = tx * grid.tile_px, u1 = std::min(W, u0 + grid.tile_px);
+      for (int r = 0; r < v1 - v0; ++r) {
+        first[static_cast<std::size_t>(r) * nx1 + static_cast<std::size_t>(tx)] =
+            spans[static_cast<std::size_t>(r)].size();
+      }
+      const int u0 = tx * T, u1 = std::min(W, u0 + T);
       for (const detail::Candidate& c : grid.at(tx, ty)) {
-        int lo, hi;
-        if (!c.span(v, u0, u1, grid.outlines[c.slot], lo, hi)) continue;
-        spans.push_back({c.slot, c.lower_bound_m, lo, hi});
-        covered.set(lo, hi);
+        const detail::Outline& outline = grid.outlines[c.slot];
+        for (int v = std::max(v0, static_cast<int>(c.v_lo)),
+                 v_end = std::min(v1 - 1, static_cast<int>(c.v_hi));
+             v <= v_end; ++v) {
+          int lo, hi;
+          if (!c.span(v, u0, u1, outline, lo, hi)) continue;
+          const auto r = static_cast<std::size_t>(v - v0);
+          spans[r].push_back({c.slot, c.lower_bound_m, lo, hi});
+          covered[r].set(lo, hi);
+        }
       }
     }
-    first[static_cast<std::size_t>(grid.nx)] = spans.size();
-    auto* bgr = frame.bgr.ptr<cv::Vec3b>(v);
-    auto* depth = frame.depth_m.ptr<float>(v);
-    auto* cls = frame.classes.ptr<uchar>(v);
-    auto trace_covered = [&](int u) {
-      const auto tx = static_cast<std::size_t>(u / grid.tile_px);
-      trace(u, v, spans.data() + first[tx], spans.data() + first[tx + 1], bgr, depth, cls);
-    };
-    if (!flat) {
-      for (int u = 0; u < W; ++u) trace_covered(u);
-      continue;
+    for (int r = 0; r < v1 - v0; ++r) {
+      first[static_cast<std::size_t>(r) * nx1 + nx1 - 1] =
+          spans[static_cast<std::size_t>(r)].size();
     }
-    // Runs of pixels that no candidate covers are ground or sky; the others are traced.
-    for (int u = 0; u < W;) {
-      if (covered.test(u)) {
-        trace_covered(u++);
+    for (int v = v0; v < v1; ++v) {
+      const auto r = static_cast<std::size_t>(v - v0);
+      const Span* row_spans = spans[r].data();
+      const std::size_t* row_first = first.data() + r * nx1;
+      const detail::RowMask& row_covered = covered[r];
+      auto* bgr = frame.bgr.ptr<cv::Vec3b>(v);
+      auto* depth = frame.depth_m.ptr<float>(v);
+      auto* cls = frame.classes.ptr<uchar>(v);
+      auto trace_covered = [&](int u) {
+        const auto tx = static_cast<std::size_t>(u / T);
+        trace(u, v, row_spans + row_first[tx], row_spans + row_first[tx + 1], bgr, depth, cls);
+      };
+      if (!flat) {
+        for (int u = 0; u < W; ++u) trace_covered(u);
         continue;
       }
-      const int end = covered.next(u, true);
-      const int n = flat->run(v, u, end, bgr, depth, cls, missed.data());
-      for (int k = 0; k < n; ++k)
-        trace(missed[static_cast<std::size_t>(k)], v, nullptr, nullptr, bgr, depth, cls);
-      u = end;
+      for (int u = 0; u < W;) {
+        if (row_covered.test(u)) {
+          trace_covered(u++);
+          continue;
+        }
+        const int end = row_covered.next(u, true);
+        const int n = flat->run(v, u, end, bgr, depth, cls, missed.data());
+        for (int k = 0; k < n; ++k) {
+          trace(missed[static_cast<std::size_t>(k)], v, nullptr, nullptr, bgr, depth, cls);
+        }
+        u = end;
+      }
     }
   }
   return frame;

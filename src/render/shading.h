@@ -6,6 +6,9 @@
 #include <cmath>
 #include <cstddef>
 #include <opencv2/core.hpp>
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
 
 #include "thicket/render/illumination.h"
 
@@ -63,6 +66,49 @@ class Haze {
   double range_;
   float scale_, near_limit_;
   std::array<float, kSteps + 2> table_{};
+};
+
+// The colour of a lit surface point nearer than the haze's near limit, in float (SSE2 where
+// there is one): albedo (linear RGB) * (ambient + sun * lambert), hazed by keep, to BGR8.
+class NearShader {
+ public:
+  NearShader(const Illumination& light, const Haze& haze) : haze_(haze) {
+    for (int k = 0; k < 3; ++k) {  // BGR, then 0
+      ambient_[k] = static_cast<float>(light.ambient_rgb[2 - k]);
+      sun_[k] = static_cast<float>(light.sun_rgb[2 - k]);
+      horizon_[k] = static_cast<float>(light.sky_horizon_rgb[2 - k]);
+    }
+  }
+  // `albedo` as BGR and 0.
+  cv::Vec3b operator()(const float albedo[4], float lambert, float t) const {
+    const float keep = haze_.keep(t), away = 1.0f - keep;
+#if defined(__SSE2__)
+    const __m128 light =
+        _mm_add_ps(_mm_loadu_ps(ambient_), _mm_mul_ps(_mm_loadu_ps(sun_), _mm_set1_ps(lambert)));
+    const __m128 rgb = _mm_mul_ps(_mm_loadu_ps(albedo), light);
+    const __m128 hazed = _mm_add_ps(_mm_mul_ps(rgb, _mm_set1_ps(keep)),
+                                    _mm_mul_ps(_mm_loadu_ps(horizon_), _mm_set1_ps(away)));
+    const __m128 v = _mm_min_ps(
+        _mm_max_ps(_mm_mul_ps(hazed, _mm_set1_ps(255.0f)), _mm_setzero_ps()), _mm_set1_ps(255.0f));
+    const __m128i i = _mm_cvttps_epi32(v);
+    const auto w = static_cast<unsigned>(
+        _mm_cvtsi128_si32(_mm_packus_epi16(_mm_packs_epi32(i, i), _mm_packs_epi32(i, i))));
+    return cv::Vec3b(static_cast<uchar>(w), static_cast<uchar>(w >> 8),
+                     static_cast<uchar>(w >> 16));
+#else
+    uchar out[3];
+    for (int k = 0; k < 3; ++k) {
+      const float rgb = albedo[k] * (ambient_[k] + sun_[k] * lambert);
+      const float x = (rgb * keep + horizon_[k] * away) * 255.0f;
+      out[k] = static_cast<uchar>(std::min(std::max(x, 0.0f), 255.0f));
+    }
+    return cv::Vec3b(out[0], out[1], out[2]);
+#endif
+  }
+
+ private:
+  const Haze& haze_;
+  float ambient_[4] = {}, sun_[4] = {}, horizon_[4] = {};
 };
 
 // 0..1 to 0..255, truncated (std::clamp's result, without its branches).

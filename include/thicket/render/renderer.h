@@ -3,7 +3,9 @@
 // metric depth (z along the optical axis, +inf for sky) and a class mask.
 // Speed comes from culling primitives into screen tiles by their exact projected bounds,
 // nearest first, so that a pixel tests a handful of primitives (a tiled form of the
-// bounding-volume culling of Rubin and Whitted, SIGGRAPH 1980).
+// bounding-volume culling of Rubin and Whitted, SIGGRAPH 1980), cut row by row to their
+// outlines (tangent planes and cones), so that nearly every traced pixel sees one; the
+// pixels no primitive covers are ground or sky, shaded in runs with SIMD.
 #pragma once
 
 #include <opencv2/core.hpp>
