@@ -26,42 +26,54 @@ THICKET_AVX2 inline __m256 lattice_values8(__m256i x, __m256i y, __m256i z, __m2
                        _mm256_set1_ps(1.0f / 16777216.0f));
 }
 
+// floor_to_int() of four floats and smooth() of their fractions.
+THICKET_AVX2 inline __m256i floor_and_weights(__m128 p, __m128& weights) {
+  const __m128 fl = _mm_floor_ps(p);
+  const __m128 f = _mm_sub_ps(p, fl);
+  weights =
+      _mm_mul_ps(_mm_mul_ps(f, f), _mm_sub_ps(_mm_set1_ps(3.0f), _mm_mul_ps(_mm_set1_ps(2.0f), f)));
+  return _mm256_castsi128_si256(_mm_cvttps_epi32(fl));
+}
+
 }  // namespace
 
 THICKET_AVX2 float foliage_noise_avx2(float x, float y, float z, std::uint32_t seed) {
-  const std::int32_t ix = floor_to_int(x), iy = floor_to_int(y), iz = floor_to_int(z);
-  const float tx = smooth(x - static_cast<float>(ix)), ty = smooth(y - static_cast<float>(iy)),
-              tz = smooth(z - static_cast<float>(iz));
+  __m128 t;
+  const __m256i i = floor_and_weights(_mm_setr_ps(x, y, z, 0.0f), t);
   // Corners (x, y), (x + 1, y), (x, y + 1), (x + 1, y + 1) at z, then at z + 1.
-  const __m256 v = lattice_values8(
-      _mm256_add_epi32(_mm256_set1_epi32(ix), _mm256_setr_epi32(0, 1, 0, 1, 0, 1, 0, 1)),
-      _mm256_add_epi32(_mm256_set1_epi32(iy), _mm256_setr_epi32(0, 0, 1, 1, 0, 0, 1, 1)),
-      _mm256_add_epi32(_mm256_set1_epi32(iz), _mm256_setr_epi32(0, 0, 0, 0, 1, 1, 1, 1)),
-      _mm256_set1_epi32(static_cast<int>(seed)));
+  const __m256 v =
+      lattice_values8(_mm256_add_epi32(_mm256_permutevar8x32_epi32(i, _mm256_set1_epi32(0)),
+                                       _mm256_setr_epi32(0, 1, 0, 1, 0, 1, 0, 1)),
+                      _mm256_add_epi32(_mm256_permutevar8x32_epi32(i, _mm256_set1_epi32(1)),
+                                       _mm256_setr_epi32(0, 0, 1, 1, 0, 0, 1, 1)),
+                      _mm256_add_epi32(_mm256_permutevar8x32_epi32(i, _mm256_set1_epi32(2)),
+                                       _mm256_setr_epi32(0, 0, 0, 0, 1, 1, 1, 1)),
+                      _mm256_set1_epi32(static_cast<int>(seed)));
   float l[2];
-  bilinear2(_mm256_castps256_ps128(v), _mm256_extractf128_ps(v, 1), _mm_set1_ps(tx),
-            _mm_set1_ps(ty), l);
+  bilinear2(_mm256_castps256_ps128(v), _mm256_extractf128_ps(v, 1),
+            _mm_shuffle_ps(t, t, _MM_SHUFFLE(0, 0, 0, 0)),
+            _mm_shuffle_ps(t, t, _MM_SHUFFLE(1, 1, 1, 1)), l);
+  const float tz = _mm_cvtss_f32(_mm_shuffle_ps(t, t, _MM_SHUFFLE(2, 2, 2, 2)));
   return l[0] + (l[1] - l[0]) * tz;
 }
 
 THICKET_AVX2 float noise2_pair_avx2(float a, float xa, float ya, std::uint32_t seed_a, float b,
                                     float xb, float yb, std::uint32_t seed_b) {
-  const std::int32_t ixa = floor_to_int(xa), iya = floor_to_int(ya);
-  const std::int32_t ixb = floor_to_int(xb), iyb = floor_to_int(yb);
-  const float txa = smooth(xa - static_cast<float>(ixa)),
-              tya = smooth(ya - static_cast<float>(iya));
-  const float txb = smooth(xb - static_cast<float>(ixb)),
-              tyb = smooth(yb - static_cast<float>(iyb));
-  const __m256i xs = _mm256_add_epi32(_mm256_setr_epi32(ixa, ixa, ixa, ixa, ixb, ixb, ixb, ixb),
-                                      _mm256_setr_epi32(0, 1, 0, 1, 0, 1, 0, 1));
-  const __m256i ys = _mm256_add_epi32(_mm256_setr_epi32(iya, iya, iya, iya, iyb, iyb, iyb, iyb),
-                                      _mm256_setr_epi32(0, 0, 1, 1, 0, 0, 1, 1));
+  __m128 t;  // txa tya txb tyb
+  const __m256i i = floor_and_weights(_mm_setr_ps(xa, ya, xb, yb), t);
+  const __m256i xs =
+      _mm256_add_epi32(_mm256_permutevar8x32_epi32(i, _mm256_setr_epi32(0, 0, 0, 0, 2, 2, 2, 2)),
+                       _mm256_setr_epi32(0, 1, 0, 1, 0, 1, 0, 1));
+  const __m256i ys =
+      _mm256_add_epi32(_mm256_permutevar8x32_epi32(i, _mm256_setr_epi32(1, 1, 1, 1, 3, 3, 3, 3)),
+                       _mm256_setr_epi32(0, 0, 1, 1, 0, 0, 1, 1));
   const auto sa = static_cast<int>(seed_a), sb = static_cast<int>(seed_b);
   const __m256 v = lattice_values8(xs, ys, _mm256_setzero_si256(),
                                    _mm256_setr_epi32(sa, sa, sa, sa, sb, sb, sb, sb));
   float n[2];
-  bilinear2(_mm256_castps256_ps128(v), _mm256_extractf128_ps(v, 1), _mm_setr_ps(txa, txa, txb, txb),
-            _mm_setr_ps(tya, tyb, tya, tyb), n);
+  bilinear2(_mm256_castps256_ps128(v), _mm256_extractf128_ps(v, 1),
+            _mm_shuffle_ps(t, t, _MM_SHUFFLE(2, 2, 0, 0)),
+            _mm_shuffle_ps(t, t, _MM_SHUFFLE(3, 1, 3, 1)), n);
   return a * n[0] + b * n[1];
 }
 
