@@ -83,8 +83,7 @@ ForestChoice make_forest(const Settings& s, const EpisodeSpec& e) {
     f.source = std::make_unique<sim::StreamingForestSource>(
         world::StreamingForest(s.streaming, gen, s.tree, s.ground, e.seed));
     std::ostringstream os;
-    os << "generated, one tree per " << std::setprecision(3) << 1.0 / gen.density_per_m2
-       << " m^2";
+    os << "generated, one tree per " << std::setprecision(3) << 1.0 / gen.density_per_m2 << " m^2";
     f.description = os.str();
   }
   return f;
@@ -211,8 +210,8 @@ EpisodeSpec resolve_spec(const EpisodeSpec& spec) {
   }
   check_choice("--pose", e.pose, {"groundtruth", "flow"});
   check_choice("--vehicle", e.vehicle, {"quadrotor", "rover"});
-  if (!e.illumination.empty()) check_choice("--illumination", e.illumination,
-                                            render::illumination_names());
+  if (!e.illumination.empty())
+    check_choice("--illumination", e.illumination, render::illumination_names());
   if (e.speed_m_s != 0 && !(e.speed_m_s > 0 && e.speed_m_s <= 10)) {
     throw core::InputError("--speed " + std::to_string(e.speed_m_s) + ": must be in (0, 10] m/s");
   }
@@ -258,10 +257,9 @@ EpisodeOutcome run_episode(const Settings& s, const EpisodeSpec& spec_in, const 
                                                  render_opts, camera, projection,
                                                  1.0 / s.training_flight.camera_rate_hz);
   } else {
-    eyes = std::make_unique<sim::RenderedDepth>(e.perception == "stereo-depth" ? "stereo"
-                                                                               : "groundtruth",
-                                                render_opts, camera, s.patch_grid, s.labels,
-                                                s.stereo, projection);
+    eyes = std::make_unique<sim::RenderedDepth>(
+        e.perception == "stereo-depth" ? "stereo" : "groundtruth", render_opts, camera,
+        s.patch_grid, s.labels, s.stereo, projection);
   }
   std::unique_ptr<FlowPose> flow_pose;
   if (e.pose == "flow") {
@@ -302,8 +300,8 @@ EpisodeOutcome run_episode(const Settings& s, const EpisodeSpec& spec_in, const 
   };
   hooks.on_intervention = [&](const world::Forest& f, const world::Contact& contact,
                               const core::Vec3& p_world, double t_s) {
-    const auto kind = sim::classify_failure(f, camera, views, contact, p_world, t_s, s.failures,
-                                            occluders);
+    const auto kind =
+        sim::classify_failure(f, camera, views, contact, p_world, t_s, s.failures, occluders);
     views.clear();  // the vehicle is put back: what it saw before is no longer in view
     return std::string(sim::failure_name(kind));
   };
@@ -327,7 +325,8 @@ EpisodeOutcome run_episode(const Settings& s, const EpisodeSpec& spec_in, const 
       DepthExample ex;
       ex.distance_m = v.distance_m;
       const core::Pose T_world_camera = last_truth.T_world_body * camera.T_body_camera();
-      const world::Forest& f = forest.source->around(last_truth.T_world_body.translation().head<2>());
+      const world::Forest& f =
+          forest.source->around(last_truth.T_world_body.translation().head<2>());
       const auto frame = truth_renderer->render(f, camera, T_world_camera);
       const auto labels = perception::patch_depth_labels(frame.depth_m, grid, s.labels);
       ex.truth_m = cv::Mat(grid.rows(), grid.cols(), CV_32F);
@@ -361,8 +360,8 @@ EpisodeOutcome run_episode(const Settings& s, const EpisodeSpec& spec_in, const 
   j["vehicle"] = e.vehicle;
   j["forest"] = forest.description;
   j["illumination"] = render_opts.illumination;
-  j["speed_m_s"] = e.vehicle == "rover" ? std::min(flight.speed_m_s, s.rover.max_speed_m_s)
-                                        : flight.speed_m_s;
+  j["speed_m_s"] =
+      e.vehicle == "rover" ? std::min(flight.speed_m_s, s.rover.max_speed_m_s) : flight.speed_m_s;
   j["seed"] = e.seed;
   j["distance_m"] = result.distance_m;
   j["time_s"] = result.time_s;
@@ -398,9 +397,8 @@ EpisodeOutcome run_episode(const Settings& s, const EpisodeSpec& spec_in, const 
     // Drift: mean over the trajectory of the horizontal error of the estimate.
     double err = 0;
     for (const auto& p : result.trajectory) {
-      err += (p.T_world_body_estimate.translation() - p.T_world_body.translation())
-                 .head<2>()
-                 .norm();
+      err +=
+          (p.T_world_body_estimate.translation() - p.T_world_body.translation()).head<2>().norm();
     }
     j["pose_error_mean_m"] = result.trajectory.empty() ? 0.0 : err / result.trajectory.size();
   }

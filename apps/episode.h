@@ -19,22 +19,23 @@ namespace thicket::app {
 inline constexpr const char* kDefaultModelPath = "out/model/depth.yml";
 
 struct EpisodeSpec {
-  std::string scenario;                        // "" or one of scenario_names(); sets the modes
-  std::string perception = "known-obstacles";  // known-obstacles|groundtruth-depth|stereo-depth|monocular
-  std::string predictions = "multiple";        // single|multiple (depth modes)
-  std::string pose = "groundtruth";            // groundtruth|flow
-  std::string vehicle = "quadrotor";           // quadrotor|rover
-  std::string world_path;                      // world file (else a generated forest)
-  std::string stem_map_path;                   // stem map CSV (else a generated forest)
-  std::string virtual_obstacles_path;          // uav-hardware-in-the-loop: PLY or stem map CSV
-  std::string model_path;                      // depth model ("" : kDefaultModelPath)
-  std::string illumination;                    // render preset ("" : render.illumination)
-  double density_per_m2 = 0;                   // generated forests (0: world.generator's)
-  double speed_m_s = 0;                        // cruise speed (0: sim.flight.speed_m_s)
-  double distance_m = 0;                       // distance to fly (0: sim.flight.distance_m)
-  double budget_ms = 0;                        // feature budget of the predictor (0: all groups)
-  std::uint64_t seed = 1;                      // forest, sensors and vehicle noise
-  bool depth_examples = true;                  // write depth_examples.png (depth modes)
+  std::string scenario;  // "" or one of scenario_names(); sets the modes
+  std::string perception =
+      "known-obstacles";                 // known-obstacles|groundtruth-depth|stereo-depth|monocular
+  std::string predictions = "multiple";  // single|multiple (depth modes)
+  std::string pose = "groundtruth";      // groundtruth|flow
+  std::string vehicle = "quadrotor";     // quadrotor|rover
+  std::string world_path;                // world file (else a generated forest)
+  std::string stem_map_path;             // stem map CSV (else a generated forest)
+  std::string virtual_obstacles_path;    // uav-hardware-in-the-loop: PLY or stem map CSV
+  std::string model_path;                // depth model ("" : kDefaultModelPath)
+  std::string illumination;              // render preset ("" : render.illumination)
+  double density_per_m2 = 0;             // generated forests (0: world.generator's)
+  double speed_m_s = 0;                  // cruise speed (0: sim.flight.speed_m_s)
+  double distance_m = 0;                 // distance to fly (0: sim.flight.distance_m)
+  double budget_ms = 0;                  // feature budget of the predictor (0: all groups)
+  std::uint64_t seed = 1;                // forest, sensors and vehicle noise
+  bool depth_examples = true;            // write depth_examples.png (depth modes)
 };
 
 const std::vector<std::string>& scenario_names();
@@ -50,7 +51,7 @@ nlohmann::json spec_to_json(const EpisodeSpec& spec);
 using EpisodeProgress = std::function<void(double flown_m, double total_m)>;
 
 struct EpisodeOutcome {
-  nlohmann::json summary;  // as written to summary.json
+  nlohmann::json summary;          // as written to summary.json
   std::vector<std::string> files;  // written into the folder, by name
 };
 

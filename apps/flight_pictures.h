@@ -32,9 +32,9 @@ cv::Mat draw_overhead(const world::Forest& forest, const world::Rect& box,
 world::Rect path_box(const sim::FlightResult& result, double margin_m);
 
 struct DepthExample {
-  cv::Mat image_bgr;               // the front camera's frame
+  cv::Mat image_bgr;                          // the front camera's frame
   cv::Mat truth_m, nominal_m, near_m, far_m;  // per patch (rows x cols of the grid)
-  double distance_m = 0;           // flown when it was taken
+  double distance_m = 0;                      // flown when it was taken
 };
 
 // One row per example: image, truth, nominal, near, far, colour-mapped to [0, max_m].

@@ -139,16 +139,18 @@ int main(int argc, char** argv) {
       "Fly the closed loop toward +x through a generated forest, a world file or a stem map\n"
       "(crossing it again and again): perception at sim.flight.perception_rate_hz, the\n"
       "receding-horizon planner at 1 / planning.planner.replan_period_s, pure pursuit, the\n"
-      "quadrotor or the rover. Collisions are interventions: recorded, classified, put back,\n"
-      "flown on. Writes summary.json, trajectory.csv, events.csv, overhead.png, snapshot.png\n"
-      "and (depth modes) depth_examples.png into --out DIR");
+      "quadrotor or the rover. Collisions are interventions: recorded, classified, the vehicle\n"
+      "carried past the obstacle (the pilot's override) and flown on. Writes summary.json,\n"
+      "trajectory.csv, events.csv, overhead.png, snapshot.png and (depth modes)\n"
+      "depth_examples.png into --out DIR");
   fly_cmd->add_option("--scenario", fly_args.scenario,
                       "A validation scenario of the paper (sets vehicle, perception, pose):\n"
                       "rover-stereo, rover-monocular, uav-known-obstacles,\n"
                       "uav-hardware-in-the-loop (needs --virtual-obstacles), whole-system\n"
                       "(quadrotor, monocular, multiple predictions, flow pose)");
-  fly_cmd->add_option("--perception", fly_args.perception,
-                      "known-obstacles | groundtruth-depth | stereo-depth | monocular")
+  fly_cmd
+      ->add_option("--perception", fly_args.perception,
+                   "known-obstacles | groundtruth-depth | stereo-depth | monocular")
       ->capture_default_str();
   fly_cmd->add_option("--predictions", fly_args.predictions,
                       "single | multiple (monocular only: nominal, near, far; default multiple)");
@@ -162,9 +164,10 @@ int main(int argc, char** argv) {
                       "Feature budget per frame (needs a selection folder as --model)");
   fly_cmd->add_option("--illumination", fly_args.illumination,
                       "summer | winter | overcast | low-sun (default render.illumination)");
-  fly_cmd->add_option("--virtual-obstacles", fly_args.virtual_obstacles_path,
-                      "uav-hardware-in-the-loop: the planner's virtual obstacles, a stem map CSV or\n"
-                      "a PLY point cloud (x, y, z in metres)");
+  fly_cmd->add_option(
+      "--virtual-obstacles", fly_args.virtual_obstacles_path,
+      "uav-hardware-in-the-loop: the planner's virtual obstacles, a stem map CSV or\n"
+      "a PLY point cloud (x, y, z in metres)");
   fly_cmd->add_option("--world", fly_args.world_path, "World file (else generated)");
   fly_cmd->add_option("--stem-map", fly_args.stem_map_path, "Stem map CSV (else generated)");
   fly_cmd->add_option("--density", fly_args.density_per_m2,

@@ -133,8 +133,8 @@ TEST(FlightLoop, InterventionsAreClassifiedByTheHook) {
   Blind blind;
   FlightHooks hooks;
   int calls = 0;
-  hooks.on_intervention = [&](const world::Forest& f, const world::Contact& c,
-                              const core::Vec3& p, double) {
+  hooks.on_intervention = [&](const world::Forest& f, const world::Contact& c, const core::Vec3& p,
+                              double) {
     ++calls;
     EXPECT_LE(f.nearest(p, 3.0).distance_m, o.airframe_radius_m + 1e-6);
     return std::string(c.kind == world::ObstacleKind::kTrunk ? "trunk" : "other");
@@ -167,8 +167,8 @@ TEST(FlightLoop, TheStackFliesOnThePoseEstimate) {
   const double drift_m = DriftingPose::kDriftM_s * (last.t_s - first.t_s);
   EXPECT_NEAR(last.T_world_body_estimate.translation().y() - last.T_world_body.translation().y(),
               drift_m, 0.05);
-  EXPECT_NEAR(last.T_world_body.translation().y() - first.T_world_body.translation().y(),
-              -drift_m, 0.4);
+  EXPECT_NEAR(last.T_world_body.translation().y() - first.T_world_body.translation().y(), -drift_m,
+              0.4);
   EXPECT_GT(drift_m, 1.5);
 }
 

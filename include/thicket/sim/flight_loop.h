@@ -32,18 +32,18 @@ class ConfigSchema;
 namespace thicket::sim {
 
 struct FlightOptions {
-  double speed_m_s = 2.0;          // cruise speed (pure pursuit's bound)
-  double distance_m = 1000.0;      // the flight ends when this far has been flown
-  double flight_height_m = 1.5;    // height above the ground held by the altitude loop
-  double control_rate_hz = 50.0;   // pure pursuit and vehicle steps
-  double airframe_radius_m = 0.3;  // a sphere this big touching a tree is a collision
-  double reset_back_m = 3.0;       // fallback: back along the path this far (see below)
-  double pass_max_m = 15.0;        // the pilot carries the vehicle at most this far past
-  double pass_clearance_m = 0.5;   // ... to where the airframe clears every tree by this
-  double altitude_gain_1_s = 1.5;  // climb rate per m of height error
-  double timeout_factor = 6.0;     // give up after distance / speed times this
-  double crossing_margin_m = 3.0;  // bounded forests: start and leave this far outside
-  double perception_rate_hz = 5.0; // front camera frames turned into points per second
+  double speed_m_s = 2.0;           // cruise speed (pure pursuit's bound)
+  double distance_m = 1000.0;       // the flight ends when this far has been flown
+  double flight_height_m = 1.5;     // height above the ground held by the altitude loop
+  double control_rate_hz = 50.0;    // pure pursuit and vehicle steps
+  double airframe_radius_m = 0.3;   // a sphere this big touching a tree is a collision
+  double reset_back_m = 3.0;        // fallback: back along the path this far (see below)
+  double pass_max_m = 15.0;         // the pilot carries the vehicle at most this far past
+  double pass_clearance_m = 0.5;    // ... to where the airframe clears every tree by this
+  double altitude_gain_1_s = 1.5;   // climb rate per m of height error
+  double timeout_factor = 6.0;      // give up after distance / speed times this
+  double crossing_margin_m = 3.0;   // bounded forests: start and leave this far outside
+  double perception_rate_hz = 5.0;  // front camera frames turned into points per second
 };
 
 void describe(core::ConfigSchema& schema, const std::string& prefix, FlightOptions& opts);
@@ -145,7 +145,7 @@ class TruePose : public PoseEstimator {
   core::Pose T_ = core::Pose::Identity();
 };
 
-// Called when an intervention is recorded, before the vehicle is put back: the contact with
+// Called when an intervention is recorded, before the vehicle is moved on: the contact with
 // the forest it happened in and the time (for failure analysis). Its return value is stored
 // with the intervention.
 using InterventionCallback =
