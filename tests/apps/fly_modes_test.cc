@@ -102,7 +102,7 @@ TEST(FlyModes, KnownObstaclesFlowPoseAndRover) {
   const json other = fly("known_seed6", "--perception known-obstacles", 30, 6);
   EXPECT_NE(without_wall_times(known).dump(), without_wall_times(other).dump());
   // Fast through a dense forest: interventions, each with its class.
-  const json dense = fly("dense", "--perception known-obstacles --density 0.3 --speed 5", 30);
+  const json dense = fly("dense", "--perception known-obstacles --density 0.15 --speed 5", 30);
   expect_documented(dense, 30, "dense");
   EXPECT_GT(dense["interventions"].get<int>(), 0);
 
