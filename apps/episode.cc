@@ -293,7 +293,7 @@ EpisodeOutcome run_episode(const Settings& s, const EpisodeSpec& spec_in, const 
   sim::VehicleState last_truth;  // at the last perception frame (on_replan follows it)
   sim::ViewHistory views(s.failures.view_window_s);
   world::RayFilter occluders;
-  occluders.skip_crowns = render::Renderer(render_opts).illumination().bare_trees;
+  occluders.skip_crowns = render::illumination_preset(render_opts.illumination).bare_trees;
   hooks.on_perceive = [&](const sim::VehicleState& truth, double t_s) {
     last_truth = truth;
     views.record(t_s, truth.T_world_body * camera.T_body_camera());
