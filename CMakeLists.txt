@@ -39,8 +39,10 @@ thicket_module(core DEPS Eigen3::Eigen opencv_core opencv_imgproc opencv_imgcode
 thicket_module(world DEPS thicket::core PRIVATE_DEPS yaml-cpp)
 thicket_module(perception DEPS thicket::core opencv_video opencv_calib3d opencv_ml)
 thicket_module(render DEPS thicket::core thicket::world)
+thicket_module(stack DEPS thicket::core thicket::perception thicket::odometry thicket::planning
+               thicket::control)
 thicket_module(sim DEPS thicket::core thicket::world thicket::render thicket::perception
-               thicket::planning thicket::control thicket::odometry)
+               thicket::planning thicket::control thicket::odometry thicket::stack)
 thicket_module(odometry DEPS thicket::core opencv_video)
 thicket_module(planning DEPS thicket::core PRIVATE_DEPS yaml-cpp)
 thicket_module(control DEPS thicket::core)

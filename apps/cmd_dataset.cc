@@ -99,7 +99,7 @@ void cmd_dataset_generate(const Settings& s, const Common& c, int frames,
   fs::create_directories(dir / "features");
 
   const core::PinholeCamera cam(s.front_camera);
-  const perception::PatchGrid grid(cam.width(), cam.height(), s.patch_grid);
+  const perception::PatchGrid grid(cam.width(), cam.height(), s.stack.depth_grid);
   const int patches = grid.patch_count();
   const std::vector<std::string> cached{"flow", "radon", "structure_tensor", "laws", "hog"};
   const perception::FeatureExtractor probe(cached, s.features);
@@ -113,7 +113,7 @@ void cmd_dataset_generate(const Settings& s, const Common& c, int frames,
   m.height_px = cam.height();
   m.patch_px = grid.patch_px();
   m.labels = labels;
-  m.max_depth_m = s.labels.max_depth_m;
+  m.max_depth_m = s.stack.depth_labels.max_depth_m;
   m.seed = c.seed;
   m.frame_info.resize(static_cast<std::size_t>(frames));
   cv::Mat label_rows(frames, patches, CV_32F), truth_rows(frames, patches, CV_32F);
@@ -174,9 +174,9 @@ void cmd_dataset_generate(const Settings& s, const Common& c, int frames,
         write_png(image_path(dir, f, "_prev"), prev.bgr);
         write_png(image_path(dir, f, ""), cur.bgr);
         write_png(image_path(dir, f, "_classes"), cur.classes);
-        const auto truth = perception::patch_depth_labels(cur.depth_m, grid, s.labels);
+        const auto truth = perception::patch_depth_labels(cur.depth_m, grid, s.stack.depth_labels);
         const auto lab = labels == "stereo"
-                             ? perception::patch_depth_labels(label_depth, grid, s.labels)
+                             ? perception::patch_depth_labels(label_depth, grid, s.stack.depth_labels)
                              : truth;
         std::copy(truth.begin(), truth.end(), truth_rows.ptr<float>(f));
         std::copy(lab.begin(), lab.end(), label_rows.ptr<float>(f));

@@ -63,7 +63,7 @@ std::unique_ptr<Resolved> resolve(const Settings& base, const Common& c,
   } catch (const core::InputError& e) {
     throw core::InputError(where + e.what());
   }
-  if (spec.speed_m_s == 0) spec.speed_m_s = r->settings.flight.speed_m_s;
+  if (spec.speed_m_s == 0) spec.speed_m_s = r->settings.stack.pursuit.max_speed_m_s;
   // Files a run would stop on, checked before any flying.
   const auto need = [&](const std::string& path, const std::string& what,
                         const std::string& hint = "") {

@@ -109,7 +109,7 @@ void cmd_odometry_eval(const Settings& s, const Common& c, const OdometryEvalArg
   const world::Forest forest({}, world::Ground(s.ground, c.seed));
   const render::Renderer renderer(ropts);  // reads the ground image (throws naming it)
   const core::PinholeCamera camera(s.down_camera);
-  odometry::FlowOdometryOptions fopts = s.odometry_flow;
+  odometry::FlowOdometryOptions fopts = s.stack.odometry;
   if (a.no_derotation) fopts.derotate = false;
   odometry::FlowOdometry odo(fopts, camera);
   core::Rng rng(c.seed);

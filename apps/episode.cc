@@ -15,6 +15,7 @@
 #include "thicket/render/illumination.h"
 #include "thicket/sim/depth_perception.h"
 #include "thicket/sim/flight_loop.h"
+#include "thicket/stack/flight_stack.h"
 #include "thicket/world/point_cloud.h"
 #include "world_loading.h"
 
@@ -115,23 +116,6 @@ std::string csv_pose(const core::Pose& T) {
      << std::atan2(x.y(), x.x()) * 180.0 / core::kPi;
   return os.str();
 }
-
-// The downward-camera odometry as the loop's pose.
-class FlowPose : public sim::PoseEstimator {
- public:
-  explicit FlowPose(std::unique_ptr<sim::FlowPoseEstimator> estimator)
-      : estimator_(std::move(estimator)) {}
-  std::string name() const override { return "flow"; }
-  void step(const world::Forest& forest, const sim::VehicleState& truth, double t_s) override {
-    estimator_->step(forest, truth, t_s);
-  }
-  core::Pose T_world_body() const override { return estimator_->T_world_body(); }
-  void reset(const core::Pose& T_world_body) override { estimator_->reset(T_world_body); }
-  const sim::FlowPoseEstimator& estimator() const { return *estimator_; }
-
- private:
-  std::unique_ptr<sim::FlowPoseEstimator> estimator_;
-};
 
 void write_events(const fs::path& path, const sim::FlightResult& r) {
   std::ofstream csv(path);
@@ -235,53 +219,55 @@ EpisodeOutcome run_episode(const Settings& s, const EpisodeSpec& spec_in, const 
   // Refuses a non-empty folder that is not an earlier flight before anything is flown.
   core::StagedFolder out(out_dir, "summary.json");
   auto flight = s.flight;
-  if (e.speed_m_s > 0) flight.speed_m_s = e.speed_m_s;
   if (e.distance_m > 0) flight.distance_m = e.distance_m;
+  const double speed_m_s = e.speed_m_s > 0 ? e.speed_m_s : s.stack.pursuit.max_speed_m_s;
   auto render_opts = s.render;
   if (!e.illumination.empty()) render_opts.illumination = e.illumination;
 
   ForestChoice forest = make_forest(s, e);
   const core::PinholeCamera camera(s.front_camera);
-  auto projection = s.projection;
-  // The rover drives on the ground: what is less than 0.1 m above it is not an obstacle.
-  if (e.vehicle == "rover") {
-    projection.min_height_m = std::max(projection.min_height_m, 0.1 - s.rover.body_height_m);
+  const bool rover = e.vehicle == "rover";
+  // The flight stack: every option from the configuration, the modes from the spec.
+  stack::FlightStackOptions so = s.stack;
+  so.pursuit.max_speed_m_s = rover ? std::min(speed_m_s, s.rover.max_speed_m_s) : speed_m_s;
+  so.pose = e.pose == "flow" ? stack::PoseSource::kFlowOdometry : stack::PoseSource::kExternal;
+  so.multiple_predictions = e.predictions == "multiple";
+  so.perception = e.perception == "known-obstacles" ? stack::PerceptionMode::kPoints
+                  : e.perception == "monocular"     ? stack::PerceptionMode::kMonocular
+                                                    : stack::PerceptionMode::kDepthImage;
+  if (rover) {
+    so.altitude.enabled = false;  // it drives on the ground
+    // What is less than 0.1 m above the ground is not an obstacle.
+    so.projection.min_height_m = std::max(so.projection.min_height_m, 0.1 - s.rover.body_height_m);
   }
-  std::unique_ptr<sim::Perception> eyes;
+  std::unique_ptr<sim::FrontSensor> eyes;
   std::shared_ptr<const perception::DepthPredictor> predictor;
   if (e.perception == "known-obstacles") {
     eyes = std::make_unique<sim::KnownObstacles>(camera, s.known_obstacles);
   } else if (e.perception == "monocular") {
     predictor = load_predictor(s, e);
-    eyes = std::make_unique<sim::MonocularDepth>(predictor, e.predictions == "multiple",
-                                                 render_opts, camera, projection,
-                                                 1.0 / s.training_flight.camera_rate_hz);
+    eyes = std::make_unique<sim::FrontCamera>(render_opts, camera,
+                                              1.0 / s.training_flight.camera_rate_hz);
   } else {
-    eyes = std::make_unique<sim::RenderedDepth>(
-        e.perception == "stereo-depth" ? "stereo" : "groundtruth", render_opts, camera,
-        s.patch_grid, s.labels, s.stereo, projection);
+    eyes = std::make_unique<sim::RenderedDepth>(e.perception == "stereo-depth"
+                                                    ? sim::DepthSource::kStereo
+                                                    : sim::DepthSource::kGroundTruth,
+                                                render_opts, camera, s.stereo);
   }
-  std::unique_ptr<FlowPose> flow_pose;
-  if (e.pose == "flow") {
-    // Anchored where the flight starts; the loop resets it at every (re)start anyway.
-    flow_pose = std::make_unique<FlowPose>(std::make_unique<sim::FlowPoseEstimator>(
-        s.flow_pose, render_opts, core::PinholeCamera(s.down_camera), s.imu, s.sonar,
-        s.odometry_flow, core::Pose::Identity(), e.seed ^ 0x9e3779b97f4a7c15ULL));
-  }
+  const core::PinholeCamera down_camera(s.down_camera);
+  sim::SensorRig rig(s.sensor_rig, render_opts, down_camera, s.imu, s.sonar, e.pose == "flow",
+                     e.seed ^ 0x9e3779b97f4a7c15ULL);
   const auto library = planning::TrajectoryLibrary::build(s.library);
-  sim::FlightStackOptions stack;
-  stack.vehicle = e.vehicle == "rover" ? sim::VehicleKind::kRover : sim::VehicleKind::kQuadrotor;
-  stack.rover = s.rover;
-  stack.planner = s.planner;
-  stack.memory = s.memory;
-  stack.pursuit = s.pursuit;
-  stack.quadrotor = s.quadrotor;
-  stack.encounters = s.encounters;
+  stack::FlightStack flight_stack(so, library, down_camera, predictor);
+  sim::VehicleOptions vehicle;
+  vehicle.kind = rover ? sim::VehicleKind::kRover : sim::VehicleKind::kQuadrotor;
+  vehicle.rover = s.rover;
+  vehicle.quadrotor = s.quadrotor;
 
   // Depth examples: a few frames spread along the flight, with the truth rendered beside.
   std::vector<DepthExample> examples;
   const int n_examples = depth_mode(e.perception) && e.depth_examples ? 4 : 0;
-  const perception::PatchGrid grid(camera.width(), camera.height(), s.patch_grid);
+  const perception::PatchGrid grid(camera.width(), camera.height(), s.stack.depth_grid);
   std::unique_ptr<render::Renderer> truth_renderer;
   if (n_examples > 0) truth_renderer = std::make_unique<render::Renderer>(render_opts);
   double next_example_m = std::min(20.0, 0.1 * flight.distance_m);
@@ -289,7 +275,6 @@ EpisodeOutcome run_episode(const Settings& s, const EpisodeSpec& spec_in, const 
   Snapshot snap;
   double next_progress_m = 0;
   sim::FlightHooks hooks;
-  if (flow_pose) hooks.pose = flow_pose.get();
   sim::VehicleState last_truth;  // at the last perception frame (on_replan follows it)
   sim::ViewHistory views(s.failures.view_window_s);
   world::RayFilter occluders;
@@ -307,7 +292,7 @@ EpisodeOutcome run_episode(const Settings& s, const EpisodeSpec& spec_in, const 
   };
   hooks.on_replan = [&](const sim::ReplanView& v) {
     if (!snap.taken && v.distance_m >= std::min(50.0, 0.25 * flight.distance_m) &&
-        v.plan.best >= 0 && !v.memories[0].empty()) {
+        v.plan.best >= 0 && !v.stack.memories()[0].empty()) {
       snap.taken = true;
       snap.T_world_body = v.T_world_body;
       snap.best = v.plan.best;
@@ -317,7 +302,7 @@ EpisodeOutcome run_episode(const Settings& s, const EpisodeSpec& spec_in, const 
         snap.fan.push_back(w);
         snap.in_collision.push_back(v.plan.scores[i].in_collision);
       }
-      for (const auto& m : v.memories[0].points()) snap.points.push_back(m.p_local);
+      for (const auto& m : v.stack.memories()[0].points()) snap.points.push_back(m.p_local);
     }
     if (v.perceived && static_cast<int>(examples.size()) < n_examples &&
         v.distance_m >= next_example_m) {
@@ -328,16 +313,15 @@ EpisodeOutcome run_episode(const Settings& s, const EpisodeSpec& spec_in, const 
       const world::Forest& f =
           forest.source->around(last_truth.T_world_body.translation().head<2>());
       const auto frame = truth_renderer->render(f, camera, T_world_camera);
-      const auto labels = perception::patch_depth_labels(frame.depth_m, grid, s.labels);
+      const auto labels = perception::patch_depth_labels(frame.depth_m, grid, s.stack.depth_labels);
       ex.truth_m = cv::Mat(grid.rows(), grid.cols(), CV_32F);
       std::copy(labels.begin(), labels.end(), ex.truth_m.ptr<float>());
       ex.image_bgr = frame.bgr;
-      if (auto* mono = dynamic_cast<sim::MonocularDepth*>(eyes.get())) {
-        ex.nominal_m = mono->last_maps().nominal.clone();
-        ex.near_m = mono->last_maps().near.clone();
-        ex.far_m = mono->last_maps().far.clone();
-      } else if (auto* rendered = dynamic_cast<sim::RenderedDepth*>(eyes.get())) {
-        ex.nominal_m = rendered->last_depth().clone();
+      const perception::DepthMaps& maps = v.stack.last_depth();
+      ex.nominal_m = maps.nominal.clone();
+      if (e.perception == "monocular") {
+        ex.near_m = maps.near.clone();
+        ex.far_m = maps.far.clone();
       }
       examples.push_back(std::move(ex));
     }
@@ -347,8 +331,8 @@ EpisodeOutcome run_episode(const Settings& s, const EpisodeSpec& spec_in, const 
     }
   };
 
-  const sim::FlightResult result =
-      sim::fly(*forest.source, *eyes, library, flight, stack, e.seed, hooks);
+  const sim::FlightResult result = sim::fly(*forest.source, *eyes, rig, flight_stack, flight,
+                                            vehicle, s.encounters, e.seed, hooks);
   if (progress) progress(result.distance_m, flight.distance_m);
 
   const auto& n = result.encounters;
@@ -360,8 +344,7 @@ EpisodeOutcome run_episode(const Settings& s, const EpisodeSpec& spec_in, const 
   j["vehicle"] = e.vehicle;
   j["forest"] = forest.description;
   j["illumination"] = render_opts.illumination;
-  j["speed_m_s"] =
-      e.vehicle == "rover" ? std::min(flight.speed_m_s, s.rover.max_speed_m_s) : flight.speed_m_s;
+  j["speed_m_s"] = so.pursuit.max_speed_m_s;
   j["seed"] = e.seed;
   j["distance_m"] = result.distance_m;
   j["time_s"] = result.time_s;
@@ -387,13 +370,12 @@ EpisodeOutcome run_episode(const Settings& s, const EpisodeSpec& spec_in, const 
   j["replan_ms_p99"] = result.replan_ms_quantile(0.99);
   j["perception_ms_p50"] = result.perception_ms_quantile(0.5);
   j["perception_ms_p99"] = result.perception_ms_quantile(0.99);
-  j["perception_rate_hz"] = flight.perception_rate_hz;
-  j["replan_rate_hz"] = 1.0 / s.planner.replan_period_s;
+  j["perception_rate_hz"] = so.perception_rate_hz;
+  j["replan_rate_hz"] = 1.0 / so.planner.replan_period_s;
   j["realtime_factor"] = result.wall_s > 0 ? result.time_s / result.wall_s : 0.0;
-  if (flow_pose) {
-    const auto& est = flow_pose->estimator();
-    j["flow_pose_frames"] = est.frames();
-    j["flow_pose_ok_share"] = est.ok_share();
+  if (e.pose == "flow") {
+    j["flow_pose_frames"] = rig.frames();
+    j["flow_pose_ok_share"] = result.odometry_ok_share;
     // Drift: mean over the trajectory of the horizontal error of the estimate.
     double err = 0;
     for (const auto& p : result.trajectory) {

@@ -137,9 +137,10 @@ int main(int argc, char** argv) {
   auto* fly_cmd = app.add_subcommand(
       "fly",
       "Fly the closed loop toward +x through a generated forest, a world file or a stem map\n"
-      "(crossing it again and again): perception at sim.flight.perception_rate_hz, the\n"
-      "receding-horizon planner at 1 / planning.planner.replan_period_s, pure pursuit, the\n"
-      "quadrotor or the rover. Collisions are interventions: recorded, classified, the vehicle\n"
+      "(crossing it again and again): the simulator renders the sensors for the flight stack\n"
+      "(perception at stack.perception_rate_hz, the receding-horizon planner at\n"
+      "1 / planning.planner.replan_period_s, pure pursuit, altitude on the sonar) and moves the\n"
+      "quadrotor or the rover with its command. Collisions are interventions: recorded, classified, the vehicle\n"
       "carried past the obstacle (the pilot's override) and flown on. Writes summary.json,\n"
       "trajectory.csv, events.csv, overhead.png, snapshot.png and (depth modes)\n"
       "depth_examples.png into --out DIR");
@@ -172,7 +173,7 @@ int main(int argc, char** argv) {
   fly_cmd->add_option("--stem-map", fly_args.stem_map_path, "Stem map CSV (else generated)");
   fly_cmd->add_option("--density", fly_args.density_per_m2,
                       "Trees per m^2 of the generated forest (default world.generator)");
-  fly_cmd->add_option("--speed", fly_args.speed_m_s, "Cruise speed m/s (default sim.flight)");
+  fly_cmd->add_option("--speed", fly_args.speed_m_s, "Cruise speed m/s (default control.pursuit.max_speed_m_s)");
   fly_cmd->add_option("--distance", fly_args.distance_m, "Distance to fly m (default sim.flight)");
 
   app::ExperimentArgs exp_args;

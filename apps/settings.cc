@@ -34,32 +34,26 @@ void describe(core::ConfigSchema& schema, Settings& s) {
   sim::describe(schema, "sim.encoders", s.encoders);
   sim::describe(schema, "sim.quadrotor", s.quadrotor);
   sim::describe(schema, "sim.rover", s.rover);
-  perception::describe(schema, "perception.patch_grid", s.patch_grid);
   sim::describe(schema, "sim.training_flight", s.training_flight);
   describe(schema, "sim.dataset", s.dataset);
   perception::describe(schema, "perception", s.features);
   perception::describe(schema, "perception.tree_classifier", s.tree_classifier);
-  perception::describe(schema, "perception.labels", s.labels);
   perception::describe(schema, "perception.depth", s.depth);
   perception::describe(schema, "perception.stereo", s.stereo);
-  odometry::describe(schema, "odometry.flow", s.odometry_flow);
   odometry::describe(schema, "odometry.wheel", s.odometry_wheel);
   sim::describe(schema, "odometry.eval", s.odometry_eval);
   planning::describe(schema, "planning.library", s.library);
-  planning::describe(schema, "planning.points", s.projection);
-  planning::describe(schema, "planning.memory", s.memory);
-  planning::describe(schema, "planning.planner", s.planner);
-  control::describe(schema, "control.pursuit", s.pursuit);
+  stack::describe(schema, "stack", s.stack);
   sim::describe(schema, "sim.flight", s.flight);
   sim::describe(schema, "sim.encounters", s.encounters);
   sim::describe(schema, "sim.known_obstacles", s.known_obstacles);
-  sim::describe(schema, "sim.flow_pose", s.flow_pose);
+  sim::describe(schema, "sim.sensor_rig", s.sensor_rig);
   sim::describe(schema, "sim.failures", s.failures);
 }
 
 const std::vector<std::string>& config_sections() {
-  static const std::vector<std::string> sections{"world", "render", "sim", "perception",
-                                                   "odometry", "planning", "control"};
+  static const std::vector<std::string> sections{"world",      "render",   "sim",     "perception",
+                                                   "odometry",   "planning", "control", "stack"};
   return sections;
 }
 
@@ -73,7 +67,7 @@ std::string dump_config(const core::ConfigSchema& schema, const std::string& sec
   if (!section.empty() && std::find(sections.begin(), sections.end(), section) == sections.end()) {
     throw core::InputError("--section " + section +
                            ": expected one of world, render, sim, perception, odometry, "
-                           "planning, control");
+                           "planning, control, stack");
   }
   if (!as_yaml) {
     std::string all = schema.dump(), out;

@@ -22,7 +22,7 @@
 #include "thicket/sim/eval_paths.h"
 #include "thicket/sim/failure_analysis.h"
 #include "thicket/sim/flight_loop.h"
-#include "thicket/sim/flow_pose.h"
+#include "thicket/sim/sensor_rig.h"
 #include "thicket/sim/imu.h"
 #include "thicket/sim/quadrotor.h"
 #include "thicket/sim/rover.h"
@@ -32,6 +32,7 @@
 #include "thicket/world/ground.h"
 #include "thicket/world/point_cloud.h"
 #include "thicket/world/streaming_forest.h"
+#include "thicket/stack/flight_stack_options.h"
 #include "thicket/world/tree.h"
 
 namespace thicket::app {
@@ -50,27 +51,23 @@ struct Settings {
   sim::EncoderOptions encoders;
   sim::QuadrotorOptions quadrotor;
   sim::RoverOptions rover;
-  perception::PatchGridOptions patch_grid;
   sim::TrainingFlightOptions training_flight;
   DatasetOptions dataset;
   perception::FeatureOptions features;  // perception.flow, .radon, ... (one key set per group)
   perception::TreeClassifierOptions tree_classifier;
-  perception::PatchLabelOptions labels;
   perception::DepthModelOptions depth;
   perception::StereoOptions stereo;
-  odometry::FlowOdometryOptions odometry_flow;    // odometry.flow.*
   odometry::WheelOdometryOptions odometry_wheel;  // odometry.wheel.*
   sim::EvalPathOptions odometry_eval;             // odometry.eval.*: paths of odometry eval
 
   planning::TrajectoryLibraryOptions library;  // planning.library
-  planning::ProjectionOptions projection;      // planning.points
-  planning::FadingMemoryOptions memory;        // planning.memory
-  planning::PlannerOptions planner;            // planning.planner
-  control::PurePursuitOptions pursuit;         // control.pursuit
+  // stack.* and the keys of its components: perception.patch_grid, perception.labels,
+  // planning.points, planning.memory, planning.planner, control.pursuit, odometry.flow.
+  stack::FlightStackOptions stack;
   sim::FlightOptions flight;                   // sim.flight: the closed loop of thicket fly
   sim::EncounterOptions encounters;            // sim.encounters: trees encountered / avoided
   sim::KnownObstaclesOptions known_obstacles;  // sim.known_obstacles: perfect obstacle points
-  sim::FlowPoseOptions flow_pose;              // sim.flow_pose: --pose flow in the loop
+  sim::SensorRigOptions sensor_rig;            // sim.sensor_rig: IMU, sonar, downward camera
   sim::FailureOptions failures;                // sim.failures: classes of interventions
 
   static core::CameraOptions default_front_camera();

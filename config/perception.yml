@@ -1,8 +1,6 @@
 # thicket defaults for perception, written by `thicket config dump --yaml --section perception`.
 # Every key: value  # description [unit] (rule). Pass with --config FILE.yml.
 perception:
-  patch_grid:
-    patch_px: 16  # side of a square patch (divides the image size) [px] (>= 4, <= 256)
   flow:
     method: "farneback"  # dense flow backend (one of farneback|dis)
     pyr_scale: 0.5  # Farneback: scale between pyramid levels (>= 0.1, <= 0.9)
@@ -33,10 +31,6 @@ perception:
     active_features: 0  # features tried at each split; 0 = sqrt(feature count) (>= 0, <= 36)
     samples_per_image: 1000  # training pixels drawn per image, half tree and half not [px] (>= 2)
     scale: 0.25  # classify on the image resized by this factor (> 0, <= 1)
-  labels:
-    quantile: 0.25  # quantile of a patch's pixel depths that labels it (>= 0, <= 1)
-    max_depth_m: 30  # farther pixels and sky count as this depth [m] (>= 1)
-    min_valid_fraction: 0.25  # a patch with fewer valid pixels is unlabelled (> 0, <= 1)
   depth:
     target: "log"  # what the regressor fits (one of log|metres)
     min_depth_m: 0.5  # predictions are clamped to at least this [m] (> 0)
@@ -72,3 +66,9 @@ perception:
     grey: false  # match grey images instead of colour
     reject_range_ends: true  # a best match at either end of the search range is unknown
     pad_left: true  # pad the images on the left so that the leftmost columns get disparities
+  patch_grid:
+    patch_px: 16  # side of a square patch (divides the image size) [px] (>= 4, <= 256)
+  labels:
+    quantile: 0.25  # quantile of a patch's pixel depths that labels it (>= 0, <= 1)
+    max_depth_m: 30  # farther pixels and sky count as this depth [m] (>= 1)
+    min_valid_fraction: 0.25  # a patch with fewer valid pixels is unlabelled (> 0, <= 1)

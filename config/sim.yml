@@ -64,26 +64,22 @@ sim:
     tree_training_frames: 150  # frames whose class masks train the tree classifier (>= 1)
     tree_training_seed: 5  # seed of the tree classifier's pixel sampling
   flight:
-    speed_m_s: 2  # cruise speed [m/s] (> 0, <= 10)
     distance_m: 1000  # the flight ends when this far has been flown [m] (> 0)
-    flight_height_m: 1.5  # height above the ground held [m] (>= 0.3)
-    control_rate_hz: 50  # pure pursuit and vehicle step rate [Hz] (>= 5, <= 1000)
+    control_rate_hz: 50  # flight stack and vehicle step rate [Hz] (>= 5, <= 1000)
     airframe_radius_m: 0.3  # a sphere this big touching a tree is a collision [m] (>= 0.05)
     reset_back_m: 3  # after a collision with nothing clear ahead, back along the path this far [m] (>= 0.5)
     pass_max_m: 15  # after a collision the pilot carries the vehicle at most this far past the obstacle [m] (>= 0)
     pass_clearance_m: 0.5  # ... to the first point where the airframe clears every tree by this [m] (>= 0)
-    altitude_gain_1_s: 1.5  # climb rate per m of height error [1/s] (>= 0)
     timeout_factor: 6  # give up after distance / speed times this (>= 1)
     crossing_margin_m: 3  # bounded forests: crossings start and end this far outside [m] (>= 0)
-    perception_rate_hz: 5  # front camera frames turned into obstacle points per second [Hz] (>= 1, <= 60)
   encounters:
     encounter_distance_m: 2  # passing this near a trunk's surface encounters the tree [m] (> 0)
     large_dbh_m: 0.25  # trees at least this thick count as large [m] (>= 0)
   known_obstacles:
     max_range_m: 10  # obstacles farther than this are not seen [m] (>= 0.5)
     stride_px: 8  # one ray every stride_px pixels in u and v [px] (>= 1, <= 64)
-  flow_pose:
-    camera_rate_hz: 20  # downward frames rendered and tracked per second [Hz] (> 0, <= 500)
+  sensor_rig:
+    camera_rate_hz: 20  # downward frames rendered per second [Hz] (> 0, <= 500)
     gyro_calibration_s: 2  # time at rest before the start over which the gyro bias is calibrated (0: none) [s] (>= 0, <= 60)
   failures:
     view_window_s: 2  # a collision is narrow_fov when the point hit was not in the front camera's view in this long before [s] (> 0, <= 60)

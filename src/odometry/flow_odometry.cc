@@ -162,6 +162,11 @@ void FlowOdometry::add_sonar(const core::SonarReading& r) {
 
 void FlowOdometry::reset_tracking() { has_prev_ = false; }
 
+std::optional<double> FlowOdometry::height_m(core::Seconds t_s) const {
+  if (!has_range_ || t_s - height_t_s_ > opts_.max_sonar_age_s) return std::nullopt;
+  return height_m_ + height_rate_m_s_ * (t_s - height_t_s_);
+}
+
 std::optional<double> FlowOdometry::camera_height_m(core::Seconds t_s,
                                                     const Mat3& R_odom_body) const {
   if (!has_range_ || t_s - height_t_s_ > opts_.max_sonar_age_s) return std::nullopt;

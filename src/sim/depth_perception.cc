@@ -18,76 +18,59 @@ core::Pose pose_before(const VehicleState& state, double dt_s) {
   return T;
 }
 
-RenderedDepth::RenderedDepth(std::string source, const render::RenderOptions& render,
-                             const core::PinholeCamera& camera,
-                             const perception::PatchGridOptions& grid,
-                             const perception::PatchLabelOptions& labels,
-                             const perception::StereoOptions& stereo,
-                             const planning::ProjectionOptions& projection)
-    : source_(std::move(source)),
-      renderer_(render),
-      camera_(camera),
-      grid_(camera.width(), camera.height(), grid),
-      labels_(labels),
-      stereo_(stereo),
-      projection_(projection) {
-  if (source_ != "groundtruth" && source_ != "stereo") {
-    throw core::InputError("depth perception: source " + source_ +
-                           ": expected groundtruth or stereo");
-  }
+namespace {
+
+core::CameraFrame frame_of(const core::PinholeCamera& camera, double t_s, cv::Mat image) {
+  core::CameraFrame f;
+  f.t_s = t_s;
+  f.image = std::move(image);
+  f.intrinsics = camera.intrinsics();
+  f.T_body_camera = camera.T_body_camera();
+  return f;
 }
 
-std::vector<std::vector<core::Vec3>> RenderedDepth::perceive(const world::Forest& forest,
-                                                             const VehicleState& state) {
-  const core::Pose T_world_camera = state.T_world_body * camera_.T_body_camera();
-  cv::Mat depth;
-  if (source_ == "groundtruth") {
-    depth = renderer_.render(forest, camera_, T_world_camera).depth_m;
+}  // namespace
+
+RenderedDepth::RenderedDepth(DepthSource source, const render::RenderOptions& render,
+                             const core::PinholeCamera& camera,
+                             const perception::StereoOptions& stereo)
+    : source_(source), renderer_(render), camera_(camera), stereo_(stereo) {}
+
+void RenderedDepth::capture(const world::Forest& forest, const VehicleState& truth, double t_s,
+                            stack::FlightStack& stack) {
+  const core::Pose T_world_camera = truth.T_world_body * camera_.T_body_camera();
+  core::DepthFrame f;
+  f.t_s = t_s;
+  f.intrinsics = camera_.intrinsics();
+  f.T_body_camera = camera_.T_body_camera();
+  if (source_ == DepthSource::kGroundTruth) {
+    f.depth_m = renderer_.render(forest, camera_, T_world_camera).depth_m;
   } else {
     const auto pair = renderer_.render_stereo(forest, camera_, T_world_camera);
     const cv::Mat disparity = perception::compute_disparity(pair.left.bgr, pair.right.bgr, stereo_);
-    depth =
+    f.depth_m =
         perception::disparity_to_depth(disparity, camera_.intrinsics().fx_px, pair.baseline_m, 0.0);
     // No match is unknown, not sky.
-    depth.setTo(std::numeric_limits<float>::quiet_NaN(),
-                depth == std::numeric_limits<float>::infinity());
+    f.depth_m.setTo(std::numeric_limits<float>::quiet_NaN(),
+                    f.depth_m == std::numeric_limits<float>::infinity());
   }
-  const auto labels = perception::patch_depth_labels(depth, grid_, labels_);
-  last_ = cv::Mat(grid_.rows(), grid_.cols(), CV_32F);
-  std::copy(labels.begin(), labels.end(), last_.ptr<float>());
-  return {planning::project_to_points(last_, camera_, state.T_world_body, projection_)};
+  stack.add_depth(f);
 }
 
-MonocularDepth::MonocularDepth(std::shared_ptr<const perception::DepthPredictor> predictor,
-                               bool multiple, const render::RenderOptions& render,
-                               const core::PinholeCamera& camera,
-                               const planning::ProjectionOptions& projection,
-                               double prev_frame_dt_s)
-    : predictor_(std::move(predictor)),
-      multiple_(multiple),
-      renderer_(render),
-      camera_(camera),
-      projection_(projection),
-      prev_dt_s_(prev_frame_dt_s) {
-  if (!predictor_) throw core::InputError("monocular perception: no depth model");
+FrontCamera::FrontCamera(const render::RenderOptions& render, const core::PinholeCamera& camera,
+                         double prev_frame_dt_s)
+    : renderer_(render), camera_(camera), prev_dt_s_(prev_frame_dt_s) {
+  if (!(prev_frame_dt_s > 0)) throw core::InputError("front camera: frame spacing must be > 0");
 }
 
-std::vector<std::vector<core::Vec3>> MonocularDepth::perceive(const world::Forest& forest,
-                                                              const VehicleState& state) {
+void FrontCamera::capture(const world::Forest& forest, const VehicleState& truth, double t_s,
+                          stack::FlightStack& stack) {
   const core::Pose T_body_camera = camera_.T_body_camera();
-  const cv::Mat prev =
-      renderer_.render(forest, camera_, pose_before(state, prev_dt_s_) * T_body_camera).bgr;
-  last_image_ = renderer_.render(forest, camera_, state.T_world_body * T_body_camera).bgr;
-  last_ = predictor_->predict(prev, last_image_);
-  std::vector<std::vector<core::Vec3>> out;
-  out.push_back(
-      planning::project_to_points(last_.nominal, camera_, state.T_world_body, projection_));
-  if (multiple_) {
-    out.push_back(
-        planning::project_to_points(last_.near, camera_, state.T_world_body, projection_));
-    out.push_back(planning::project_to_points(last_.far, camera_, state.T_world_body, projection_));
-  }
-  return out;
+  stack.add_front_frame(frame_of(
+      camera_, t_s - prev_dt_s_,
+      renderer_.render(forest, camera_, pose_before(truth, prev_dt_s_) * T_body_camera).bgr));
+  last_image_ = renderer_.render(forest, camera_, truth.T_world_body * T_body_camera).bgr;
+  stack.add_front_frame(frame_of(camera_, t_s, last_image_));
 }
 
 }  // namespace thicket::sim

@@ -11,11 +11,9 @@
 namespace thicket::sim {
 
 void describe(core::ConfigSchema& s, const std::string& p, FlightOptions& o) {
-  s.add(p + ".speed_m_s", &o.speed_m_s, "m/s", "cruise speed").min(0, true).max(10);
   s.add(p + ".distance_m", &o.distance_m, "m", "the flight ends when this far has been flown")
       .min(0, true);
-  s.add(p + ".flight_height_m", &o.flight_height_m, "m", "height above the ground held").min(0.3);
-  s.add(p + ".control_rate_hz", &o.control_rate_hz, "Hz", "pure pursuit and vehicle step rate")
+  s.add(p + ".control_rate_hz", &o.control_rate_hz, "Hz", "flight stack and vehicle step rate")
       .min(5)
       .max(1000);
   s.add(p + ".airframe_radius_m", &o.airframe_radius_m, "m",
@@ -30,17 +28,11 @@ void describe(core::ConfigSchema& s, const std::string& p, FlightOptions& o) {
   s.add(p + ".pass_clearance_m", &o.pass_clearance_m, "m",
         "... to the first point where the airframe clears every tree by this")
       .min(0);
-  s.add(p + ".altitude_gain_1_s", &o.altitude_gain_1_s, "1/s", "climb rate per m of height error")
-      .min(0);
   s.add(p + ".timeout_factor", &o.timeout_factor, "", "give up after distance / speed times this")
       .min(1);
   s.add(p + ".crossing_margin_m", &o.crossing_margin_m, "m",
         "bounded forests: crossings start and end this far outside")
       .min(0);
-  s.add(p + ".perception_rate_hz", &o.perception_rate_hz, "Hz",
-        "front camera frames turned into obstacle points per second")
-      .min(1)
-      .max(60);
 }
 
 double FlightResult::mean_distance_between_interventions_m() const {
@@ -77,20 +69,24 @@ void describe(core::ConfigSchema& s, const std::string& p, KnownObstaclesOptions
 KnownObstacles::KnownObstacles(const core::PinholeCamera& camera, const KnownObstaclesOptions& o)
     : camera_(camera), max_range_m_(o.max_range_m), stride_px_(std::max(1, o.stride_px)) {}
 
-std::vector<std::vector<core::Vec3>> KnownObstacles::perceive(const world::Forest& forest,
-                                                              const VehicleState& state) {
-  const core::Pose T_world_camera = state.T_world_body * camera_.T_body_camera();
+void KnownObstacles::capture(const world::Forest& forest, const VehicleState& truth, double t_s,
+                             stack::FlightStack& stack) {
+  const core::Pose T_world_camera = truth.T_world_body * camera_.T_body_camera();
+  const core::Pose T_body_world = truth.T_world_body.inverse();
   world::RayFilter filter;
   filter.skip_ground = true;
-  std::vector<core::Vec3> points;
+  core::PointSet points;
+  points.t_s = t_s;
   for (int v = stride_px_ / 2; v < camera_.height(); v += stride_px_) {
     for (int u = stride_px_ / 2; u < camera_.width(); u += stride_px_) {
       const core::Vec3 d = T_world_camera.linear() * camera_.direction({u + 0.5, v + 0.5});
       const core::Ray ray{T_world_camera.translation(), d.normalized()};
-      if (const auto hit = forest.ray_cast(ray, max_range_m_, filter)) points.push_back(hit->point);
+      if (const auto hit = forest.ray_cast(ray, max_range_m_, filter)) {
+        points.p_body.push_back(T_body_world * hit->point);
+      }
     }
   }
-  return {points};
+  stack.add_points(points);
 }
 
 namespace {
@@ -108,13 +104,12 @@ core::Pose level_pose(const core::Vec3& p, double yaw_rad) {
 // assignable).
 class Vehicle {
  public:
-  Vehicle(const FlightStackOptions& stack, const world::Ground& ground)
-      : stack_(stack), ground_(ground) {}
+  Vehicle(const VehicleOptions& opts, const world::Ground& ground) : opts_(opts), ground_(ground) {}
   void place(const core::Vec3& p, double speed_m_s) {
-    if (stack_.vehicle == VehicleKind::kRover) {
-      rover_.emplace(stack_.rover, ground_, level_pose(p, 0.0));
+    if (opts_.kind == VehicleKind::kRover) {
+      rover_.emplace(opts_.rover, ground_, level_pose(p, 0.0));
     } else {
-      quad_.emplace(stack_.quadrotor, level_pose(p, 0.0), speed_m_s * core::Vec3::UnitX());
+      quad_.emplace(opts_.quadrotor, level_pose(p, 0.0), speed_m_s * core::Vec3::UnitX());
     }
   }
   const VehicleState& state() const { return rover_ ? rover_->state() : quad_->state(); }
@@ -125,10 +120,9 @@ class Vehicle {
       quad_->step(cmd, dt, rng);
     }
   }
-  bool flies() const { return !rover_; }
 
  private:
-  const FlightStackOptions& stack_;
+  const VehicleOptions& opts_;
   const world::Ground& ground_;
   std::optional<Quadrotor> quad_;
   std::optional<Rover> rover_;
@@ -136,37 +130,26 @@ class Vehicle {
 
 }  // namespace
 
-FlightResult fly(ForestSource& forest, Perception& perception,
-                 const planning::TrajectoryLibrary& library, const FlightOptions& o,
-                 const FlightStackOptions& stack, std::uint64_t seed, const FlightHooks& hooks) {
-  if (library.size() == 0) throw core::InputError("flight: the trajectory library is empty");
+FlightResult fly(ForestSource& forest, FrontSensor& front, SensorRig& rig,
+                 stack::FlightStack& stack, const FlightOptions& o, const VehicleOptions& vehicle_opts,
+                 const EncounterOptions& encounter_opts, std::uint64_t seed,
+                 const FlightHooks& hooks) {
   const auto wall0 = std::chrono::steady_clock::now();
   core::Rng rng(seed);
   std::uniform_real_distribution<double> unit(0.0, 1.0);
   const double dt = 1.0 / o.control_rate_hz;
-  auto every = [&](double period_s) {
-    return std::max(1L, std::lround(period_s * o.control_rate_hz));
-  };
-  const long replan_every = every(stack.planner.replan_period_s);
-  const long perceive_every = every(1.0 / o.perception_rate_hz);
-  const bool rover = stack.vehicle == VehicleKind::kRover;
-  const double speed_m_s = rover ? std::min(o.speed_m_s, stack.rover.max_speed_m_s) : o.speed_m_s;
-  const planning::RecedingHorizonPlanner planner(library, stack.planner);
-  auto pursuit_opts = stack.pursuit;
-  pursuit_opts.max_speed_m_s = speed_m_s;
-  control::PurePursuit pursuit(pursuit_opts);
-  std::vector<planning::FadingMemory> memories(
-      static_cast<std::size_t>(std::max(1, perception.interpretations())),
-      planning::FadingMemory(stack.memory));
-  TreeEncounters encounters(stack.encounters);
-  TruePose true_pose;
-  PoseEstimator& pose = hooks.pose ? *hooks.pose : true_pose;
+  const auto& so = stack.options();
+  const long perceive_every = std::max(1L, std::lround(o.control_rate_hz / so.perception_rate_hz));
+  const double speed_m_s = so.pursuit.max_speed_m_s;
+  const bool external_pose = so.pose == stack::PoseSource::kExternal;
+  TreeEncounters encounters(encounter_opts);
+  StackSensors sensors(stack);
   FlightResult result;
 
   // One ground for the whole flight (a streaming forest's windows share it).
   const world::Ground ground = forest.around({0.0, 0.0}).ground();
   auto height_at = [&](const core::Vec2& xy) {
-    return ground.height(xy.x(), xy.y()) + o.flight_height_m;
+    return ground.height(xy.x(), xy.y()) + so.altitude.height_m;
   };
   // A crossing's start: west of a bounded forest at a random lateral offset, else the origin.
   auto crossing_start = [&]() {
@@ -186,76 +169,58 @@ FlightResult fly(ForestSource& forest, Perception& perception,
     return core::Vec3(xy.x(), xy.y(), height_at(xy));
   };
 
-  Vehicle vehicle(stack, ground);
+  Vehicle vehicle(vehicle_opts, ground);
+  // The operator puts the vehicle at p and restarts the stack there.
   auto restart_at = [&](const core::Vec3& p, double speed) {
     vehicle.place(p, speed);
-    pose.reset(vehicle.state().T_world_body);
-    for (auto& m : memories) m.clear();
-    pursuit.clear();
+    stack.reset(vehicle.state().T_world_body);
+    rig.restart();
+    if (hooks.pose) hooks.pose->reset();
   };
   core::Vec3 start = crossing_start();
   planning::Goal goal{start, core::Vec3::UnitX()};
+  stack.set_goal(goal);
+  if (const auto at_rest = rig.at_rest(level_pose(start, 0.0)); !at_rest.empty()) {
+    stack.calibrate_gyro(at_rest);
+  }
   restart_at(start, speed_m_s);
   std::vector<PathPoint> path{{start, 0.0}};
   double t = 0;
   const double t_max = o.timeout_factor * o.distance_m / speed_m_s;
-  bool perceived = false;
 
   for (long k = 0; result.distance_m < o.distance_m; ++k) {
     if (t > t_max) {
       result.timed_out = true;
       break;
     }
+    // The sensors up to t, then the stack's command for t.
     const VehicleState& truth = vehicle.state();
     const core::Vec3 p = truth.T_world_body.translation();
     const world::Forest& f = forest.around(p.head<2>());
-    pose.step(f, truth, t);
-    const core::Pose T = pose.T_world_body();  // what the flight stack believes
+    rig.step(f, truth, t, sensors);
+    if (external_pose) {
+      stack.add_pose({t, hooks.pose ? hooks.pose->measure(truth, t) : truth.T_world_body});
+    }
+    const bool perceive = k % perceive_every == 0;
+    if (perceive) {
+      front.capture(f, truth, t, stack);
+      if (hooks.on_perceive) hooks.on_perceive(truth, t);
+    }
+    const stack::StackOutput out = stack.step(t);
+    result.odometry_ok_share = out.status.odometry_ok_share;
+    const core::Pose T = stack.T_world_body(t);  // what the flight stack believes
     if (result.trajectory.empty() || t - result.trajectory.back().t_s >= 0.1 - 1e-9) {
       result.trajectory.push_back({t, truth.T_world_body, T});
     }
-    if (k % perceive_every == 0) {
-      const auto tic = std::chrono::steady_clock::now();
-      auto points = perception.perceive(f, truth);
-      result.perception_ms.push_back(
-          std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - tic)
-              .count());
-      // Points were seen from the true pose; the stack places them from its estimate.
-      const core::Pose T_estimate_world = T * truth.T_world_body.inverse();
-      for (std::size_t i = 0; i < memories.size() && i < points.size(); ++i) {
-        if (hooks.pose) {
-          for (auto& q : points[i]) q = T_estimate_world * q;
-        }
-        memories[i].add(points[i], t);
+    if (out.status.perceived) result.perception_ms.push_back(out.status.perception_ms);
+    if (out.status.replanned) {
+      result.replans.push_back(
+          {t, out.status.plan, out.status.best, out.status.replan_ms, out.status.memory_points});
+      if (hooks.on_replan) {
+        hooks.on_replan({t, result.distance_m, T, stack.last_plan(), stack, out.status.perceived});
       }
-      if (hooks.on_perceive) hooks.on_perceive(truth, t);
-      perceived = true;
     }
-    if (k % replan_every == 0) {
-      std::vector<const planning::FadingMemory*> ptrs;
-      for (auto& m : memories) {
-        m.update(t);
-        ptrs.push_back(&m);
-      }
-      const auto tic = std::chrono::steady_clock::now();
-      const planning::PlanResult plan = planner.plan(ptrs, T, goal);
-      const double ms =
-          std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - tic).count();
-      if (plan.ok()) {
-        pursuit.set_path(plan.path_local);
-      } else {
-        // Blocked: turn toward the goal line's side, so that the turn also heads home.
-        pursuit.set_blocked(T.translation().y() > goal.origin_local.y() ? -1 : 1);
-      }
-      result.replans.push_back({t, plan.status, plan.best, ms, memories[0].size()});
-      if (hooks.on_replan) hooks.on_replan({t, result.distance_m, T, plan, memories, perceived});
-      perceived = false;
-    }
-    core::MotionCommand cmd = pursuit.command(T, t);
-    // Height is held on the true height above the ground (the sonar's job on the vehicle).
-    cmd.setpoint.z() =
-        std::clamp(o.altitude_gain_1_s * (height_at(p.head<2>()) - p.z()), -1.0, 1.0);
-    vehicle.step(cmd, dt, rng);
+    vehicle.step(out.command, dt, rng);
     t += dt;
 
     const core::Vec3 q = vehicle.state().T_world_body.translation();
@@ -299,6 +264,7 @@ FlightResult fly(ForestSource& forest, Perception& perception,
     if (forest.bounded() && q.x() > forest.bounds().max_x + o.crossing_margin_m) {
       start = crossing_start();
       goal.origin_local = start;
+      stack.set_goal(goal);
       restart_at(start, speed_m_s);
       path = {{start, result.distance_m}};
     }

@@ -13,6 +13,25 @@ core::PinholeCamera front_camera() {
   return core::PinholeCamera(c);
 }
 
+core::PinholeCamera down_camera() {
+  core::CameraOptions c;
+  c.mount_xyz_m = {0.0, 0.0, -0.05};
+  c.mount_pitch_deg = 90.0;
+  return core::PinholeCamera(c);
+}
+
+const planning::TrajectoryLibrary& library() {
+  static const auto lib = planning::TrajectoryLibrary::build({});
+  return lib;
+}
+
+stack::FlightStackOptions depth_stack() {
+  stack::FlightStackOptions o;
+  o.perception = stack::PerceptionMode::kDepthImage;
+  o.pose = stack::PoseSource::kExternal;
+  return o;
+}
+
 TEST(DepthPerception, GroundTruthPointsLieOnTheTreeAhead) {
   world::WorldSpec spec;
   spec.seed = 4;
@@ -20,13 +39,18 @@ TEST(DepthPerception, GroundTruthPointsLieOnTheTreeAhead) {
   spec.tree_shape.lean_max_deg = 0;
   spec.stems = {{1, {6.0, 0.0}, 0.5, 14.0}};
   const world::Forest forest = world::build_forest(spec);
-  RenderedDepth eyes("groundtruth", {}, front_camera(), {}, {}, {}, {});
+  RenderedDepth eyes(DepthSource::kGroundTruth, {}, front_camera(), {});
   VehicleState s;
   s.T_world_body = core::pose_from_xyz_ypr({0, 0, 1.5}, 0, 0, 0);
-  const auto points = eyes.perceive(forest, s);
-  ASSERT_EQ(points.size(), 1u);
+  stack::FlightStack stack(depth_stack(), library(), down_camera());
+  stack.reset(s.T_world_body);
+  eyes.capture(forest, s, 0.0, stack);
+  ASSERT_EQ(stack.memories().size(), 1u);
+  std::vector<core::Vec3> points;
+  for (const auto& m : stack.memories()[0].points()) points.push_back(m.p_local);
+  ASSERT_FALSE(points.empty());
   int on_trunk = 0;
-  for (const auto& p : points[0]) {
+  for (const auto& p : points) {
     // Every point is either on the ground (z near 0) or on the tree (within its crown).
     const double to_axis = (p.head<2>() - core::Vec2(6.0, 0.0)).norm();
     if (p.z() > 0.3 && p.z() < 3.0 && to_axis < 0.6) ++on_trunk;
@@ -34,7 +58,7 @@ TEST(DepthPerception, GroundTruthPointsLieOnTheTreeAhead) {
   }
   EXPECT_GE(on_trunk, 6);  // the trunk covers several patches of the central columns
   // The patch map has sky patches with no point: fewer points than patches.
-  EXPECT_LT(points[0].size(), 300u);
+  EXPECT_LT(points.size(), 300u);
 }
 
 TEST(DepthPerception, PoseBeforeUndoesTheMotion) {
@@ -54,11 +78,12 @@ TEST(DepthPerception, GroundTruthDepthFliesThroughADensePlot) {
   spec.extent = {0, -20, 60, 20};
   spec.stems = world::ForestGenerator(world::ForestGeneratorOptions{}, 8).stems_in(spec.extent);
   FixedForestSource forest(world::build_forest(spec), spec.extent);
-  RenderedDepth eyes("groundtruth", {}, front_camera(), {}, {}, {}, {});
+  RenderedDepth eyes(DepthSource::kGroundTruth, {}, front_camera(), {});
   FlightOptions o;
   o.distance_m = 80;
-  const auto lib = planning::TrajectoryLibrary::build({});
-  const auto r = fly(forest, eyes, lib, o, {}, 2);
+  stack::FlightStack stack(depth_stack(), library(), down_camera());
+  SensorRig rig({}, {}, down_camera(), {}, {}, false, 9);
+  const auto r = fly(forest, eyes, rig, stack, o, {}, {}, 2);
   EXPECT_GE(r.distance_m, 80.0);
   EXPECT_GT(r.encounters.encountered, 5);
   EXPECT_GE(r.encounters.avoided_pct(), 85.0);

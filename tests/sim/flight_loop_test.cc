@@ -21,20 +21,45 @@ core::PinholeCamera front_camera() {
   return core::PinholeCamera(c);
 }
 
+core::PinholeCamera down_camera() {
+  core::CameraOptions c;
+  c.mount_xyz_m = {0.0, 0.0, -0.05};
+  c.mount_pitch_deg = 90.0;
+  return core::PinholeCamera(c);
+}
+
 const planning::TrajectoryLibrary& library() {
   static const auto lib = planning::TrajectoryLibrary::build({});
   return lib;
 }
 
+stack::FlightStackOptions points_stack() {
+  stack::FlightStackOptions o;
+  o.perception = stack::PerceptionMode::kPoints;
+  o.pose = stack::PoseSource::kExternal;
+  return o;
+}
+
+// A stack, its IMU and sonar (no downward camera), flown through `forest`.
+FlightResult fly_points(ForestSource& forest, FrontSensor& eyes, const FlightOptions& o,
+                        std::uint64_t seed, const FlightHooks& hooks = {},
+                        const stack::FlightStackOptions& so = points_stack(),
+                        const VehicleOptions& vehicle = {}) {
+  stack::FlightStack stack(so, library(), down_camera());
+  SensorRig rig({}, {}, down_camera(), {}, {}, false, seed + 100);
+  return fly(forest, eyes, rig, stack, o, vehicle, {}, seed, hooks);
+}
+
 // Sees nothing: the vehicle flies straight into whatever is ahead.
-class Blind : public Perception {
+class Blind : public FrontSensor {
  public:
   std::string name() const override { return "blind"; }
-  int interpretations() const override { return 1; }
-  std::vector<std::vector<core::Vec3>> perceive(const world::Forest&,
-                                                const VehicleState&) override {
-    return {{}};
+  void capture(const world::Forest&, const VehicleState&, double t_s,
+               stack::FlightStack& stack) override {
+    ++frames;
+    stack.add_points({t_s, {}});
   }
+  int frames = 0;
 };
 
 TEST(FlightLoop, KnownObstaclesAreAvoidedAndTheRunIsRepeatable) {
@@ -43,8 +68,8 @@ TEST(FlightLoop, KnownObstaclesAreAvoidedAndTheRunIsRepeatable) {
   auto forest_a = dense_plot(5);
   auto forest_b = dense_plot(5);
   KnownObstacles eyes_a(front_camera(), {}), eyes_b(front_camera(), {});
-  const auto a = fly(forest_a, eyes_a, library(), o, {}, 3);
-  const auto b = fly(forest_b, eyes_b, library(), o, {}, 3);
+  const auto a = fly_points(forest_a, eyes_a, o, 3);
+  const auto b = fly_points(forest_b, eyes_b, o, 3);
   EXPECT_FALSE(a.timed_out);
   EXPECT_GE(a.distance_m, 150.0);
   EXPECT_GE(a.crossings, 2);  // a 60 m plot: it has to cross more than once
@@ -61,7 +86,7 @@ TEST(FlightLoop, BlindFlightCollidesIsPutBackAndFliesOn) {
   o.distance_m = 120;
   auto forest = dense_plot(7);
   Blind blind;
-  const auto r = fly(forest, blind, library(), o, {}, 1);
+  const auto r = fly_points(forest, blind, o, 1);
   EXPECT_GE(r.distance_m, 120.0);
   EXPECT_GT(r.interventions.size(), 0u);
   EXPECT_LT(r.encounters.avoided_pct(), 100.0);
@@ -70,38 +95,34 @@ TEST(FlightLoop, BlindFlightCollidesIsPutBackAndFliesOn) {
               r.distance_m / (r.interventions.size() + 1), 1e-9);
 }
 
-}  // namespace
-}  // namespace thicket::sim
-
-namespace thicket::sim {
-namespace {
-
-// Counts its frames; sees nothing.
-class CountingBlind : public Perception {
- public:
-  std::string name() const override { return "counting"; }
-  int interpretations() const override { return 1; }
-  std::vector<std::vector<core::Vec3>> perceive(const world::Forest&,
-                                                const VehicleState&) override {
-    ++frames;
-    return {{}};
+TEST(FlightLoop, HeightIsHeldOnTheSonar) {
+  FlightOptions o;
+  o.distance_m = 40;
+  world::WorldSpec spec;
+  spec.extent = {0, -50, 200, 50};
+  FixedForestSource forest(world::build_forest(spec), spec.extent);
+  Blind blind;
+  auto so = points_stack();
+  so.altitude.height_m = 2.2;
+  const auto r = fly_points(forest, blind, o, 4, {}, so);
+  ASSERT_GT(r.trajectory.size(), 50u);
+  const world::Ground& ground = forest.around({0, 0}).ground();
+  for (std::size_t i = r.trajectory.size() / 2; i < r.trajectory.size(); ++i) {
+    const core::Vec3 p = r.trajectory[i].T_world_body.translation();
+    EXPECT_NEAR(p.z() - ground.height(p.x(), p.y()), 2.2, 0.25);
   }
-  int frames = 0;
-};
+}
 
-// The truth with a sideways drift that grows at kDriftM_s from every reset (which, as the
-// contract says, puts the estimate on the true pose).
-class DriftingPose : public PoseEstimator {
+// The truth with a sideways drift that grows at kDriftM_s from every reset.
+class DriftingPose : public PoseSensor {
  public:
-  std::string name() const override { return "drifting"; }
-  void step(const world::Forest&, const VehicleState& truth, double t_s) override {
+  core::Pose measure(const VehicleState& truth, double t_s) override {
     if (t0_s_ < 0) t0_s_ = t_s;
-    T_ = truth.T_world_body;
-    T_.translation().y() += kDriftM_s * (t_s - t0_s_);
+    core::Pose T = truth.T_world_body;
+    T.translation().y() += kDriftM_s * (t_s - t0_s_);
+    return T;
   }
-  core::Pose T_world_body() const override { return T_; }
-  void reset(const core::Pose& T) override {
-    T_ = T;
+  void reset() override {
     t0_s_ = -1;
     ++resets;
   }
@@ -109,17 +130,17 @@ class DriftingPose : public PoseEstimator {
   int resets = 0;
 
  private:
-  core::Pose T_ = core::Pose::Identity();
   double t0_s_ = -1;
 };
 
 TEST(FlightLoop, PerceptionRunsAtItsOwnRate) {
   FlightOptions o;
   o.distance_m = 40;
-  o.perception_rate_hz = 10;
+  auto so = points_stack();
+  so.perception_rate_hz = 10;
   auto forest = dense_plot(7);
-  CountingBlind eyes;
-  const auto r = fly(forest, eyes, library(), o, {}, 1);
+  Blind eyes;
+  const auto r = fly_points(forest, eyes, o, 1, {}, so);
   // One frame every 0.1 s of simulated time (the first at t = 0).
   EXPECT_NEAR(eyes.frames, r.time_s * 10.0, 2.0);
   EXPECT_EQ(r.perception_ms.size(), static_cast<std::size_t>(eyes.frames));
@@ -139,7 +160,7 @@ TEST(FlightLoop, InterventionsAreClassifiedByTheHook) {
     EXPECT_LE(f.nearest(p, 3.0).distance_m, o.airframe_radius_m + 1e-6);
     return std::string(c.kind == world::ObstacleKind::kTrunk ? "trunk" : "other");
   };
-  const auto r = fly(forest, blind, library(), o, {}, 1, hooks);
+  const auto r = fly_points(forest, blind, o, 1, hooks);
   ASSERT_GT(r.interventions.size(), 0u);
   EXPECT_EQ(calls, static_cast<int>(r.interventions.size()));
   for (const auto& iv : r.interventions) {
@@ -147,7 +168,7 @@ TEST(FlightLoop, InterventionsAreClassifiedByTheHook) {
   }
 }
 
-TEST(FlightLoop, TheStackFliesOnThePoseEstimate) {
+TEST(FlightLoop, TheStackFliesOnThePoseItIsGiven) {
   // No trees: only the goal terms steer. Believing itself to drift left, the vehicle steers
   // right of the goal line by as much.
   FlightOptions o;
@@ -159,7 +180,7 @@ TEST(FlightLoop, TheStackFliesOnThePoseEstimate) {
   DriftingPose pose;
   FlightHooks hooks;
   hooks.pose = &pose;
-  const auto r = fly(forest, eyes, library(), o, {}, 3, hooks);
+  const auto r = fly_points(forest, eyes, o, 3, hooks);
   EXPECT_EQ(pose.resets, 1);
   ASSERT_GT(r.trajectory.size(), 100u);
   const auto& first = r.trajectory.front();
@@ -177,15 +198,18 @@ TEST(FlightLoop, TheRoverDrivesOnTheGroundAndAvoidsKnownTrees) {
   o.distance_m = 60;
   auto forest = dense_plot(5);
   KnownObstacles eyes(front_camera(), {});
-  FlightStackOptions stack;
-  stack.vehicle = VehicleKind::kRover;
-  const auto r = fly(forest, eyes, library(), o, stack, 3);
+  VehicleOptions rover;
+  rover.kind = VehicleKind::kRover;
+  auto so = points_stack();
+  so.altitude.enabled = false;
+  so.pursuit.max_speed_m_s = rover.rover.max_speed_m_s;
+  const auto r = fly_points(forest, eyes, o, 3, {}, so, rover);
   EXPECT_FALSE(r.timed_out);
   EXPECT_GE(r.distance_m, 60.0);
   // At most its own top speed, and on the ground (not at the flight height).
-  EXPECT_GE(r.time_s, 60.0 / stack.rover.max_speed_m_s);
+  EXPECT_GE(r.time_s, 60.0 / rover.rover.max_speed_m_s);
   for (const auto& s : r.trajectory) {
-    EXPECT_NEAR(s.T_world_body.translation().z(), stack.rover.body_height_m, 0.3);
+    EXPECT_NEAR(s.T_world_body.translation().z(), rover.rover.body_height_m, 0.3);
   }
   EXPECT_GT(r.encounters.encountered, 3);
   EXPECT_GE(r.encounters.avoided_pct(), 80.0);

@@ -3,7 +3,10 @@
 
 #include <array>
 #include <cstdint>
+#include <opencv2/core/mat.hpp>
+#include <vector>
 
+#include "thicket/core/camera.h"
 #include "thicket/core/geometry.h"
 
 namespace thicket::core {
@@ -27,6 +30,36 @@ struct SonarReading {
 struct EncoderReading {
   Seconds t_s = 0;
   std::array<std::int64_t, 4> counts{0, 0, 0, 0};
+};
+
+// A camera image with the intrinsics and mount it was taken with.
+struct CameraFrame {
+  Seconds t_s = 0;  // capture time
+  cv::Mat image;    // 8-bit BGR or grey
+  PinholeIntrinsics intrinsics;
+  Pose T_body_camera = Pose::Identity();
+};
+
+// A depth image (stereo, lidar or any depth sensor): z along the optical axis in metres,
+// CV_32F, per pixel of `intrinsics`; NaN where nothing was measured, +inf for nothing in range.
+struct DepthFrame {
+  Seconds t_s = 0;
+  cv::Mat depth_m;
+  PinholeIntrinsics intrinsics;
+  Pose T_body_camera = Pose::Identity();
+};
+
+// Obstacle points seen at t_s, in the body frame of that time (known obstacles, motion
+// capture, hardware-in-the-loop virtual obstacles).
+struct PointSet {
+  Seconds t_s = 0;
+  std::vector<Vec3> p_body;
+};
+
+// A pose from outside the stack (motion capture, a VIO, the simulator's truth).
+struct PoseReading {
+  Seconds t_s = 0;
+  Pose T_world_body = Pose::Identity();
 };
 
 }  // namespace thicket::core

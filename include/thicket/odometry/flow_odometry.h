@@ -104,6 +104,9 @@ class FlowOdometry {
   // Forgets the previous frame (the next one restarts tracking); keeps pose and velocity.
   void reset_tracking();
 
+  // The filtered sonar height of the body above the ground, carried to t_s at its rate;
+  // nullopt without a valid reading within max_sonar_age_s.
+  std::optional<double> height_m(core::Seconds t_s) const;
   const core::Pose& T_odom_body() const { return T_odom_body_; }
   const core::Vec3& v_odom_m_s() const { return v_odom_m_s_; }
   const FlowOdometryOptions& options() const { return opts_; }

@@ -1,8 +1,8 @@
 // A closed-loop flight through the simulated forest (Dey, Shankar, Zeng et al., sec.
-// "Validation of Modules" and "Experiments"): the vehicle flies toward the goal direction
-// (+x) under the receding-horizon planner and pure pursuit; perception feeds obstacle points
-// into one fading memory per interpretation and the planner replans at its period. A
-// collision is an intervention (the paper's: the pilot overrides the commands): it is
+// "Validation of Modules" and "Experiments"): the simulator renders the sensors from the
+// vehicle's true state, hands them to stack::FlightStack (the control cycle, which sees only
+// sensor messages) and steps the vehicle with the stack's command toward the goal direction
+// (+x). The simulator judges: collisions, interventions, encounters and metrics. A collision is an intervention (the paper's: the pilot overrides the commands): it is
 // recorded, and the pilot carries the vehicle past the obstacle along the goal direction to
 // the first point clear of every tree (or, when none is within pass_max_m, back along its
 // path), where it starts again at rest with empty memories; the carried distance is not
@@ -16,13 +16,13 @@
 #include <string>
 #include <vector>
 
-#include "thicket/control/pure_pursuit.h"
 #include "thicket/core/camera.h"
-#include "thicket/planning/fading_memory.h"
 #include "thicket/planning/planner.h"
 #include "thicket/sim/quadrotor.h"
 #include "thicket/sim/rover.h"
+#include "thicket/sim/sensor_rig.h"
 #include "thicket/sim/tree_encounters.h"
+#include "thicket/stack/flight_stack.h"
 #include "thicket/world/streaming_forest.h"
 
 namespace thicket::core {
@@ -32,18 +32,14 @@ class ConfigSchema;
 namespace thicket::sim {
 
 struct FlightOptions {
-  double speed_m_s = 2.0;           // cruise speed (pure pursuit's bound)
   double distance_m = 1000.0;       // the flight ends when this far has been flown
-  double flight_height_m = 1.5;     // height above the ground held by the altitude loop
-  double control_rate_hz = 50.0;    // pure pursuit and vehicle steps
+  double control_rate_hz = 50.0;    // stack steps and vehicle steps
   double airframe_radius_m = 0.3;   // a sphere this big touching a tree is a collision
   double reset_back_m = 3.0;        // fallback: back along the path this far (see below)
   double pass_max_m = 15.0;         // the pilot carries the vehicle at most this far past
   double pass_clearance_m = 0.5;    // ... to where the airframe clears every tree by this
-  double altitude_gain_1_s = 1.5;   // climb rate per m of height error
   double timeout_factor = 6.0;      // give up after distance / speed times this
   double crossing_margin_m = 3.0;   // bounded forests: start and leave this far outside
-  double perception_rate_hz = 5.0;  // front camera frames turned into points per second
 };
 
 void describe(core::ConfigSchema& schema, const std::string& prefix, FlightOptions& opts);
@@ -82,22 +78,20 @@ class FixedForestSource : public ForestSource {
   world::Rect bounds_;
 };
 
-// What the vehicle perceives at a replan: obstacle points in the world frame, one list per
-// interpretation (the flight keeps one memory per list).
-class Perception {
+// The front sensor of a perception mode: at each perception instant it renders (or ray
+// casts) what the vehicle sees from its true state and hands it to the stack as sensor
+// messages (point sets, depth frames or front frames).
+class FrontSensor {
  public:
-  virtual ~Perception() = default;
+  virtual ~FrontSensor() = default;
   virtual std::string name() const = 0;
-  virtual int interpretations() const = 0;
-  // `state` is the vehicle's true state (its pose, and its velocity for a camera that needs
-  // the frame before, e.g. for optical flow).
-  virtual std::vector<std::vector<core::Vec3>> perceive(const world::Forest& forest,
-                                                        const VehicleState& state) = 0;
+  virtual void capture(const world::Forest& forest, const VehicleState& truth, double t_s,
+                       stack::FlightStack& stack) = 0;
 };
 
 // The points of real obstacles within the front camera's field of view and range, as a
 // perfect depth sensor would return them: rays through a grid of pixels, ground excluded
-// (the paper's motion-capture validation with known obstacles).
+// (the paper's motion-capture validation with known obstacles), in the body frame.
 struct KnownObstaclesOptions {
   double max_range_m = 10.0;  // obstacles farther than this are not seen
   int stride_px = 8;          // one ray every stride_px pixels in u and v
@@ -105,13 +99,12 @@ struct KnownObstaclesOptions {
 
 void describe(core::ConfigSchema& schema, const std::string& prefix, KnownObstaclesOptions& opts);
 
-class KnownObstacles : public Perception {
+class KnownObstacles : public FrontSensor {
  public:
   KnownObstacles(const core::PinholeCamera& camera, const KnownObstaclesOptions& opts);
   std::string name() const override { return "known-obstacles"; }
-  int interpretations() const override { return 1; }
-  std::vector<std::vector<core::Vec3>> perceive(const world::Forest& forest,
-                                                const VehicleState& state) override;
+  void capture(const world::Forest& forest, const VehicleState& truth, double t_s,
+               stack::FlightStack& stack) override;
 
  private:
   core::PinholeCamera camera_;
@@ -119,30 +112,13 @@ class KnownObstacles : public Perception {
   int stride_px_;
 };
 
-// Where the flight stack believes the body is: the simulator's pose, or an estimate such as
-// the downward-camera odometry. Its world frame is the estimate's; reset() re-anchors it on the
-// true pose (after an intervention the operator puts the vehicle back and restarts it).
-class PoseEstimator {
+// The external pose the stack is given when it does not estimate its own: the truth, or a
+// model of a pose sensor (e.g. one that drifts). reset(): the vehicle was put at `truth`.
+class PoseSensor {
  public:
-  virtual ~PoseEstimator() = default;
-  virtual std::string name() const = 0;
-  // Called every control step with the true state at t_s (increasing).
-  virtual void step(const world::Forest& forest, const VehicleState& truth, double t_s) = 0;
-  virtual core::Pose T_world_body() const = 0;
-  virtual void reset(const core::Pose& T_world_body) = 0;
-};
-
-class TruePose : public PoseEstimator {
- public:
-  std::string name() const override { return "groundtruth"; }
-  void step(const world::Forest&, const VehicleState& truth, double) override {
-    T_ = truth.T_world_body;
-  }
-  core::Pose T_world_body() const override { return T_; }
-  void reset(const core::Pose& T_world_body) override { T_ = T_world_body; }
-
- private:
-  core::Pose T_ = core::Pose::Identity();
+  virtual ~PoseSensor() = default;
+  virtual core::Pose measure(const VehicleState& truth, double t_s) = 0;
+  virtual void reset() {}
 };
 
 // Called when an intervention is recorded, before the vehicle is moved on: the contact with
@@ -172,7 +148,7 @@ struct ReplanEvent {
 struct PoseSample {
   double t_s = 0;
   core::Pose T_world_body = core::Pose::Identity();           // true
-  core::Pose T_world_body_estimate = core::Pose::Identity();  // the PoseEstimator's
+  core::Pose T_world_body_estimate = core::Pose::Identity();  // the stack's
 };
 
 struct FlightResult {
@@ -186,6 +162,7 @@ struct FlightResult {
   std::vector<PoseSample> trajectory;  // at 10 Hz
   std::vector<ReplanEvent> replans;
   std::vector<double> perception_ms;  // wall time of each perception frame
+  double odometry_ok_share = 0;       // the stack's share of ok odometry updates at the end
   double mean_distance_between_interventions_m() const;
   double replan_ms_quantile(double q) const;
   double perception_ms_quantile(double q) const;
@@ -193,14 +170,11 @@ struct FlightResult {
 
 enum class VehicleKind { kQuadrotor, kRover };
 
-struct FlightStackOptions {
-  VehicleKind vehicle = VehicleKind::kQuadrotor;
-  RoverOptions rover;
-  planning::PlannerOptions planner;
-  planning::FadingMemoryOptions memory;
-  control::PurePursuitOptions pursuit;
+// The simulated vehicle (the stack's command moves it).
+struct VehicleOptions {
+  VehicleKind kind = VehicleKind::kQuadrotor;
   QuadrotorOptions quadrotor;
-  EncounterOptions encounters;
+  RoverOptions rover;
 };
 
 // Called at every replan with the state of the flight, for pictures and progress.
@@ -209,24 +183,39 @@ struct ReplanView {
   double distance_m;
   const core::Pose& T_world_body;
   const planning::PlanResult& plan;
-  const std::vector<planning::FadingMemory>& memories;
-  bool perceived;  // the perception ran just before this replan
+  const stack::FlightStack& stack;  // its memories, depth maps and odometry
+  bool perceived;                   // the perception ran just before this replan
 };
 using ReplanCallback = std::function<void(const ReplanView&)>;
 
+// The rig's samples into a flight stack.
+class StackSensors : public SensorSink {
+ public:
+  explicit StackSensors(stack::FlightStack& stack) : stack_(stack) {}
+  void add_imu(const core::ImuSample& s) override { stack_.add_imu(s); }
+  void add_range(const core::SonarReading& r) override { stack_.add_range(r); }
+  void add_down_frame(const core::CameraFrame& f) override { stack_.add_down_frame(f); }
+
+ private:
+  stack::FlightStack& stack_;
+};
+
 struct FlightHooks {
-  PoseEstimator* pose = nullptr;  // nullptr: the true pose
+  PoseSensor* pose = nullptr;  // external pose mode: nullptr gives the true pose
   ReplanCallback on_replan;
   InterventionCallback on_intervention;
   // Called after every perception frame with the true state (e.g. to record the camera's view).
   std::function<void(const VehicleState& truth, double t_s)> on_perceive;
 };
 
-// The rover ignores flight_height_m (it stays on the ground) and is bounded by its own
-// max_speed_m_s.
-FlightResult fly(ForestSource& forest, Perception& perception,
-                 const planning::TrajectoryLibrary& library, const FlightOptions& opts,
-                 const FlightStackOptions& stack, std::uint64_t seed,
+// Flies `stack` (fed only sensor messages: the rig's IMU, sonar and downward frames, the
+// front sensor's frames, and in external pose mode the pose sensor's readings) with the
+// vehicle; the cruise speed is the stack's control.pursuit.max_speed_m_s (the rover is bounded
+// by its own max_speed_m_s too), the flight height its stack.altitude.height_m.
+FlightResult fly(ForestSource& forest, FrontSensor& front, SensorRig& rig,
+                 stack::FlightStack& stack,
+                 const FlightOptions& opts, const VehicleOptions& vehicle,
+                 const EncounterOptions& encounters, std::uint64_t seed,
                  const FlightHooks& hooks = {});
 
 }  // namespace thicket::sim

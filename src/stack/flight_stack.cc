@@ -1,0 +1,287 @@
+#include "thicket/stack/flight_stack.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+
+#include "thicket/core/errors.h"
+#include "thicket/perception/patch_labels.h"
+#include "thicket/planning/points.h"
+
+namespace thicket::stack {
+
+namespace {
+
+constexpr double kTimeEps = 1e-6;
+
+double yaw_of(const core::Mat3& R) { return std::atan2(R(1, 0), R(0, 0)); }
+
+double ms_since(std::chrono::steady_clock::time_point tic) {
+  return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - tic).count();
+}
+
+core::CameraFrame deep_copy(const core::CameraFrame& f) {
+  core::CameraFrame c = f;
+  c.image = f.image.clone();
+  return c;
+}
+
+core::PinholeCamera camera_of(const core::PinholeIntrinsics& k, const core::Pose& T_body_camera) {
+  return core::PinholeCamera(k, T_body_camera);
+}
+
+}  // namespace
+
+const char* to_string(SafeAction a) {
+  switch (a) {
+    case SafeAction::kNone:
+      return "none";
+    case SafeAction::kSlow:
+      return "slow";
+    case SafeAction::kHold:
+      return "hold";
+  }
+  return "?";
+}
+
+FlightStack::FlightStack(const FlightStackOptions& opts,
+                         const planning::TrajectoryLibrary& library,
+                         const core::PinholeCamera& down_camera,
+                         std::shared_ptr<const perception::DepthPredictor> predictor)
+    : opts_(opts),
+      planner_(library, opts.planner),
+      down_camera_(down_camera),
+      predictor_(std::move(predictor)),
+      pursuit_(opts.pursuit),
+      memories_(opts.perception == PerceptionMode::kMonocular && opts.multiple_predictions ? 3 : 1,
+                planning::FadingMemory(opts.memory)) {
+  validate(opts_);
+  if (library.size() == 0) throw core::InputError("flight stack: the trajectory library is empty");
+  if (opts_.perception == PerceptionMode::kMonocular && !predictor_) {
+    throw core::InputError("flight stack: monocular perception needs a depth model");
+  }
+  start_odometry(core::Pose::Identity());
+}
+
+void FlightStack::start_odometry(const core::Pose& T_world_body) {
+  odo_.emplace(opts_.odometry, down_camera_);
+  if (!at_rest_.empty()) odo_->calibrate_gyro(at_rest_);
+  T_world_odom_ =
+      core::pose_from_xyz_ypr(T_world_body.translation(), yaw_of(T_world_body.linear()), 0.0, 0.0);
+  T_reset_ = T_world_body;
+  has_frame_ = false;
+}
+
+void FlightStack::calibrate_gyro(const std::vector<core::ImuSample>& at_rest) {
+  if (log_) record(GyroCalibrationMessage{at_rest});
+  if (at_rest.empty()) throw core::InputError("flight stack: gyro calibration without samples");
+  at_rest_ = at_rest;
+  odo_->calibrate_gyro(at_rest_);
+}
+
+void FlightStack::reset(const core::Pose& T_world_body) {
+  if (log_) record(ResetMessage{T_world_body});
+  start_odometry(T_world_body);
+  external_.reset();
+  for (auto& m : memories_) m.clear();
+  pursuit_.clear();
+  prev_front_.reset();
+  t_pose_ok_s_ = t_s_;  // put there by hand: the pose is known now
+}
+
+void FlightStack::set_goal(const planning::Goal& goal_world) {
+  if (log_) record(GoalMessage{goal_world});
+  goal_ = goal_world;
+}
+
+void FlightStack::add_imu(const core::ImuSample& sample) {
+  if (log_) record(sample);
+  t_s_ = std::max(t_s_, sample.t_s);
+  odo_->add_imu(sample);
+}
+
+void FlightStack::add_range(const core::SonarReading& reading) {
+  if (log_) record(reading);
+  t_s_ = std::max(t_s_, reading.t_s);
+  odo_->add_sonar(reading);
+}
+
+void FlightStack::add_down_frame(const core::CameraFrame& frame) {
+  if (log_) record(DownFrameMessage{deep_copy(frame)});
+  t_s_ = std::max(t_s_, frame.t_s);
+  const auto tic = std::chrono::steady_clock::now();
+  last_update_ = odo_->add_frame(frame.t_s, frame.image);
+  odometry_ms_ = ms_since(tic);
+  has_frame_ = true;
+  t_frame_s_ = frame.t_s;
+  if (last_update_) {
+    ++updates_;
+    if (last_update_->quality == odometry::Quality::kOk) {
+      ++ok_updates_;
+      if (opts_.pose == PoseSource::kFlowOdometry) t_pose_ok_s_ = frame.t_s;
+    }
+  }
+}
+
+void FlightStack::add_pose(const core::PoseReading& pose) {
+  if (log_) record(pose);
+  t_s_ = std::max(t_s_, pose.t_s);
+  external_ = pose;
+  if (opts_.pose == PoseSource::kExternal) t_pose_ok_s_ = pose.t_s;
+}
+
+core::Pose FlightStack::T_world_body(core::Seconds t_s) const {
+  if (opts_.pose == PoseSource::kExternal) return external_ ? external_->T_world_body : T_reset_;
+  if (!has_frame_) return T_reset_;
+  core::Pose T_odom_body = odo_->T_odom_body();
+  T_odom_body.translation() += odo_->v_odom_m_s() * (t_s - t_frame_s_);
+  return T_world_odom_ * T_odom_body;
+}
+
+bool FlightStack::perception_due(core::Seconds t_s) const {
+  return !have_perceived_ || t_s >= t_perceived_s_ + 1.0 / opts_.perception_rate_hz - kTimeEps;
+}
+
+void FlightStack::add_world_points(const std::vector<std::vector<core::Vec3>>& p_world,
+                                   core::Seconds t_s, double ms) {
+  for (std::size_t i = 0; i < memories_.size() && i < p_world.size(); ++i) {
+    memories_[i].add(p_world[i], t_s);
+  }
+  have_perceived_ = true;
+  t_perceived_s_ = t_s;
+  perceived_since_step_ = true;
+  perception_ms_ = ms;
+}
+
+void FlightStack::require(PerceptionMode mode, const char* what) const {
+  if (opts_.perception != mode) {
+    throw core::InputError(std::string("flight stack: ") + what + " given in " +
+                           to_string(opts_.perception) + " perception mode");
+  }
+}
+
+void FlightStack::add_front_frame(const core::CameraFrame& frame) {
+  if (log_) record(FrontFrameMessage{deep_copy(frame)});
+  require(PerceptionMode::kMonocular, "a front frame");
+  t_s_ = std::max(t_s_, frame.t_s);
+  if (perception_due(frame.t_s) && prev_front_ && frame.t_s > prev_front_->t_s &&
+      frame.t_s - prev_front_->t_s <= opts_.max_pair_gap_s + kTimeEps) {
+    const auto tic = std::chrono::steady_clock::now();
+    depth_ = predictor_->predict(prev_front_->image, frame.image);
+    const core::PinholeCamera camera = camera_of(frame.intrinsics, frame.T_body_camera);
+    const core::Pose T = T_world_body(frame.t_s);
+    std::vector<std::vector<core::Vec3>> points;
+    points.push_back(planning::project_to_points(depth_.nominal, camera, T, opts_.projection));
+    if (opts_.multiple_predictions) {
+      points.push_back(planning::project_to_points(depth_.near, camera, T, opts_.projection));
+      points.push_back(planning::project_to_points(depth_.far, camera, T, opts_.projection));
+    }
+    add_world_points(points, frame.t_s, ms_since(tic));
+  }
+  prev_front_ = frame;
+}
+
+void FlightStack::add_depth(const core::DepthFrame& frame) {
+  if (log_) {
+    core::DepthFrame copy = frame;
+    copy.depth_m = frame.depth_m.clone();
+    record(std::move(copy));
+  }
+  require(PerceptionMode::kDepthImage, "a depth frame");
+  t_s_ = std::max(t_s_, frame.t_s);
+  if (!perception_due(frame.t_s)) return;
+  const auto tic = std::chrono::steady_clock::now();
+  const perception::PatchGrid grid(frame.intrinsics.width_px, frame.intrinsics.height_px,
+                                   opts_.depth_grid);
+  const auto labels = perception::patch_depth_labels(frame.depth_m, grid, opts_.depth_labels);
+  depth_ = {};
+  depth_.nominal = cv::Mat(grid.rows(), grid.cols(), CV_32F);
+  std::copy(labels.begin(), labels.end(), depth_.nominal.ptr<float>());
+  const core::PinholeCamera camera = camera_of(frame.intrinsics, frame.T_body_camera);
+  add_world_points({planning::project_to_points(depth_.nominal, camera,
+                                                T_world_body(frame.t_s), opts_.projection)},
+                   frame.t_s, ms_since(tic));
+}
+
+void FlightStack::add_points(const core::PointSet& points) {
+  if (log_) record(points);
+  require(PerceptionMode::kPoints, "a point set");
+  t_s_ = std::max(t_s_, points.t_s);
+  if (!perception_due(points.t_s)) return;
+  const auto tic = std::chrono::steady_clock::now();
+  const core::Pose T = T_world_body(points.t_s);
+  std::vector<core::Vec3> p_world;
+  p_world.reserve(points.p_body.size());
+  for (const auto& p : points.p_body) p_world.push_back(T * p);
+  add_world_points({std::move(p_world)}, points.t_s, ms_since(tic));
+}
+
+StackOutput FlightStack::step(core::Seconds t_s) {
+  if (log_) record(StepMessage{t_s});
+  t_s_ = std::max(t_s_, t_s);
+  StackOutput out;
+  StackStatus& st = out.status;
+  st.t_s = t_s;
+  const core::Pose T = T_world_body(t_s);
+  if (!have_replanned_ || t_s >= t_replan_s_ + opts_.planner.replan_period_s - kTimeEps) {
+    std::vector<const planning::FadingMemory*> ptrs;
+    for (auto& m : memories_) {
+      m.update(t_s);
+      ptrs.push_back(&m);
+    }
+    const auto tic = std::chrono::steady_clock::now();
+    plan_ = planner_.plan(ptrs, T, goal_);
+    replan_ms_ = ms_since(tic);
+    if (plan_.ok()) {
+      pursuit_.set_path(plan_.path_local);
+    } else {
+      // Blocked: turn toward the goal line's side, so that the turn also heads home.
+      pursuit_.set_blocked(T.translation().y() > goal_.origin_local.y() ? -1 : 1);
+    }
+    have_replanned_ = true;
+    t_replan_s_ = t_s;
+    st.replanned = true;
+  }
+  st.plan = plan_.status;
+  st.best = plan_.best;
+  st.replan_ms = replan_ms_;
+  st.perceived = perceived_since_step_;
+  perceived_since_step_ = false;
+  st.perception_ms = perception_ms_;
+  st.perception_age_s = have_perceived_ ? t_s - t_perceived_s_ : 1e9;
+  st.pose_age_s = t_s - t_pose_ok_s_;
+  if (last_update_) st.odometry_quality = last_update_->quality;
+  st.odometry_ok_share = odometry_ok_share();
+  st.memory_points = memories_[0].size();
+  out.command = altitude_and_safety(pursuit_.command(T, t_s), t_s, st);
+  if (log_) log_->commands.push_back(out.command);
+  return out;
+}
+
+core::MotionCommand FlightStack::altitude_and_safety(core::MotionCommand cmd, core::Seconds t_s,
+                                                     StackStatus& st) const {
+  const auto& a = opts_.altitude;
+  cmd.setpoint.z() = 0.0;
+  if (a.enabled) {
+    st.height_m = odo_->height_m(t_s);
+    if (st.height_m) {
+      cmd.setpoint.z() =
+          std::clamp(a.gain_1_s * (a.height_m - *st.height_m), -a.max_rate_m_s, a.max_rate_m_s);
+    }
+  }
+  const auto& s = opts_.safety;
+  const double age_s = std::max(st.perception_age_s, st.pose_age_s);
+  if (age_s > s.hold_after_s) {
+    st.action = SafeAction::kHold;
+    cmd.mode = core::MotionCommand::Mode::kVelocity;
+    cmd.setpoint.x() = cmd.setpoint.y() = 0.0;
+    cmd.yaw_rate_rad_s = 0.0;
+  } else if (age_s > s.slow_after_s) {
+    st.action = SafeAction::kSlow;
+    cmd.setpoint.x() *= s.slow_factor;
+    cmd.setpoint.y() *= s.slow_factor;
+  }
+  return cmd;
+}
+
+}  // namespace thicket::stack

@@ -1,0 +1,83 @@
+#include "thicket/stack/flight_stack_options.h"
+
+#include "thicket/core/config.h"
+
+namespace thicket::stack {
+
+const char* to_string(PerceptionMode m) {
+  switch (m) {
+    case PerceptionMode::kMonocular:
+      return "monocular";
+    case PerceptionMode::kDepthImage:
+      return "depth_image";
+    case PerceptionMode::kPoints:
+      return "points";
+  }
+  return "?";
+}
+
+const char* to_string(PoseSource p) {
+  return p == PoseSource::kFlowOdometry ? "flow_odometry" : "external";
+}
+
+namespace {
+
+void describe_own(core::ConfigSchema& s, const std::string& p, FlightStackOptions& o) {
+  s.add(p + ".perception_rate_hz", &o.perception_rate_hz, "Hz",
+        "front frames (or depth frames, point sets) turned into obstacle points per second")
+      .min(1)
+      .max(60);
+  s.add(p + ".max_pair_gap_s", &o.max_pair_gap_s, "s",
+        "monocular: the frame before (for optical flow) is at most this much older")
+      .min(0, true)
+      .max(1);
+  s.add(p + ".altitude.enabled", &o.altitude.enabled, "",
+        "hold the height above the ground (false: no vertical command, a ground vehicle)");
+  s.add(p + ".altitude.height_m", &o.altitude.height_m, "m",
+        "height above the ground held, on the sonar height")
+      .min(0.3)
+      .max(50);
+  s.add(p + ".altitude.gain_1_s", &o.altitude.gain_1_s, "1/s",
+        "climb rate per m of height error")
+      .min(0)
+      .max(20);
+  s.add(p + ".altitude.max_rate_m_s", &o.altitude.max_rate_m_s, "m/s", "bound of the climb rate")
+      .min(0, true)
+      .max(10);
+  s.add(p + ".safety.slow_after_s", &o.safety.slow_after_s, "s",
+        "perception or an ok pose older than this: the command slows down")
+      .min(0, true)
+      .max(60);
+  s.add(p + ".safety.hold_after_s", &o.safety.hold_after_s, "s",
+        "perception or an ok pose older than this: the command holds (hover, no yaw)")
+      .min(0, true)
+      .max(600);
+  s.add(p + ".safety.slow_factor", &o.safety.slow_factor, "",
+        "horizontal command scale while slowing")
+      .min(0)
+      .max(1);
+  s.check(p + ".safety.hold_after_s", "must be >= " + p + ".safety.slow_after_s",
+          [&o] { return o.safety.hold_after_s >= o.safety.slow_after_s; });
+}
+
+}  // namespace
+
+void describe(core::ConfigSchema& s, const std::string& p, FlightStackOptions& o) {
+  describe_own(s, p, o);
+  perception::describe(s, "perception.patch_grid", o.depth_grid);
+  perception::describe(s, "perception.labels", o.depth_labels);
+  planning::describe(s, "planning.points", o.projection);
+  planning::describe(s, "planning.memory", o.memory);
+  planning::describe(s, "planning.planner", o.planner);
+  control::describe(s, "control.pursuit", o.pursuit);
+  odometry::describe(s, "odometry.flow", o.odometry);
+}
+
+void validate(const FlightStackOptions& opts) {
+  FlightStackOptions copy = opts;
+  core::ConfigSchema schema;
+  describe(schema, "stack", copy);
+  schema.validate();
+}
+
+}  // namespace thicket::stack
