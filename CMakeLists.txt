@@ -44,6 +44,14 @@ thicket_module(sim DEPS thicket::core thicket::world thicket::render thicket::pe
 thicket_module(odometry DEPS thicket::core opencv_video)
 thicket_module(planning DEPS thicket::core PRIVATE_DEPS yaml-cpp)
 thicket_module(control DEPS thicket::core)
+find_package(nlohmann_json 3 REQUIRED)
+thicket_module(experiment DEPS thicket::core thicket::world thicket::perception thicket::render
+               thicket::sim thicket::planning thicket::control thicket::odometry
+               nlohmann_json::nlohmann_json PRIVATE_DEPS yaml-cpp)
+# The plan's ${THICKET_DATA_DIR} default and the plotting script's folder.
+target_compile_definitions(thicket_experiment PRIVATE
+                           THICKET_SCRIPTS_DIR="${CMAKE_SOURCE_DIR}/scripts"
+                           THICKET_DATA_DIR="${THICKET_DATA_DIR}")
 
 add_subdirectory(apps)
 

@@ -4,7 +4,7 @@
 #include "thicket/core/image_io.h"
 #include "thicket/core/output.h"
 #include "thicket/render/overhead.h"
-#include "world_loading.h"
+#include "thicket/experiment/world_loading.h"
 
 namespace thicket::app {
 namespace fs = std::filesystem;
@@ -21,7 +21,7 @@ void cmd_demo(const Settings& s, const Common& c) {
   spec.tree_shape = s.tree;
   spec.stems = world::ForestGenerator(s.generator, c.seed).stems_in(spec.extent);
   const world::Forest forest = world::build_forest(spec);
-  fill_heights(spec, forest);
+  experiment::fill_heights(spec, forest);
 
   const fs::path dir = c.out.empty() ? fs::path("out/demo") : fs::path(c.out);
   core::StagedOutput out(dir);

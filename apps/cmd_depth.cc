@@ -7,7 +7,9 @@
 #include <sstream>
 
 #include "commands.h"
-#include "dataset.h"
+#include "thicket/experiment/dataset.h"
+#include "thicket/experiment/selection_folder.h"
+#include "thicket/experiment/training_split.h"
 #include "thicket/core/errors.h"
 #include "thicket/core/image_io.h"
 #include "thicket/core/output.h"
@@ -20,60 +22,6 @@ namespace thicket::app {
 namespace fs = std::filesystem;
 using nlohmann::json;
 using perception::RowMatrixXf;
-
-Split split_rows(const cv::Mat& x, const cv::Mat& y, int patches,
-                 const std::vector<bool>& held_out_frame) {
-  std::vector<int> train, val;
-  for (int r = 0; r < x.rows; ++r) {
-    const float label = y.at<float>(r);
-    if (!std::isfinite(label) || label <= 0) continue;
-    (held_out_frame[static_cast<std::size_t>(r / patches)] ? val : train).push_back(r);
-  }
-  Split s;
-  auto take = [&](const std::vector<int>& rows, RowMatrixXf& xo, Eigen::VectorXf& yo) {
-    xo.resize(static_cast<Eigen::Index>(rows.size()), x.cols);
-    yo.resize(static_cast<Eigen::Index>(rows.size()));
-    for (std::size_t i = 0; i < rows.size(); ++i) {
-      std::copy(x.ptr<float>(rows[i]), x.ptr<float>(rows[i]) + x.cols,
-                xo.row(static_cast<Eigen::Index>(i)).data());
-      yo[static_cast<Eigen::Index>(i)] = y.at<float>(rows[i]);
-    }
-  };
-  take(train, s.x_train, s.y_train);
-  take(val, s.x_val, s.y_val);
-  return s;
-}
-
-perception::FeatureLayout layout_of(const DatasetManifest& m,
-                                    const std::vector<std::string>& names) {
-  perception::FeatureLayout l;
-  l.width_px = m.width_px;
-  l.height_px = m.height_px;
-  l.patch_px = m.patch_px;
-  int offset = 0;
-  for (const auto& name : names) {
-    for (const auto& g : m.groups) {
-      if (g.name == name) {
-        l.groups.push_back({name, offset, g.dims});
-        offset += g.dims;
-      }
-    }
-  }
-  return l;
-}
-
-std::vector<bool> held_out_frames(const DatasetManifest& m) {
-  // Held out: the last tenth of the forests (whole forests, so that neighbouring frames of
-  // one flight are not on both sides); a one-forest set holds out its last tenth of frames.
-  std::vector<bool> held_out(static_cast<std::size_t>(m.frames), false);
-  const int val_worlds = std::max(1, m.worlds / 10);
-  for (int f = 0; f < m.frames; ++f) {
-    held_out[static_cast<std::size_t>(f)] = m.worlds >= 2
-                                                ? m.frame_info[f].world >= m.worlds - val_worlds
-                                                : f >= m.frames - std::max(1, m.frames / 10);
-  }
-  return held_out;
-}
 
 namespace {
 
@@ -111,7 +59,7 @@ std::string fmt(double v, int digits = 3) {
 void cmd_depth_train(const Settings& s, const Common& c, const std::string& data,
                      const std::string& regressor, const std::string& groups_text) {
   const auto names = perception::parse_feature_groups(groups_text);  // before any file is read
-  const DatasetManifest m = read_manifest(data);
+  const experiment::DatasetManifest m = experiment::read_manifest(data);
   auto opts = s.depth;
   if (!regressor.empty()) {
     if (regressor != "linear" && regressor != "cls") {
@@ -120,9 +68,9 @@ void cmd_depth_train(const Settings& s, const Common& c, const std::string& data
     opts.regressor.kind = regressor;
   }
   say(c, "loading " + std::to_string(m.frames) + " frames of " + data);
-  const cv::Mat x = load_features(data, m, names);
-  const cv::Mat y = load_labels(data, m, "labels.bin");
-  const Split split = split_rows(x, y, m.patches(), held_out_frames(m));
+  const cv::Mat x = experiment::load_features(data, m, names);
+  const cv::Mat y = experiment::load_labels(data, m, "labels.bin");
+  const experiment::Split split = experiment::split_rows(x, y, m.patches(), experiment::held_out_frames(m));
   if (split.x_train.rows() == 0 || split.x_val.rows() == 0) {
     throw core::InputError(data + ": too few labelled patches to train and hold out");
   }
@@ -139,7 +87,7 @@ void cmd_depth_train(const Settings& s, const Common& c, const std::string& data
              std::to_string(split.x_val.rows()));
   perception::FitReport report;
   const auto model = perception::DepthModel::train(
-      layout_of(m, names), split.x_train, split.y_train, split.x_val, split.y_val, opts, tree,
+      experiment::layout_of(m, names), split.x_train, split.y_train, split.x_val, split.y_val, opts, tree,
       &report, [&](const perception::IterationLoss& it) {
         say(c, "  iteration " + std::to_string(it.iteration) + ": train rmse " +
                    fmt(it.train_rmse, 4) + ", held-out rmse " + fmt(it.validation_rmse, 4) + " (" +
@@ -160,7 +108,7 @@ void cmd_depth_eval(const Settings& s, const Common& c, const std::string& model
                     const std::string& data) {
   (void)s;
   const auto model = perception::DepthModel::load(model_path);
-  const DatasetManifest m = read_manifest(data);
+  const experiment::DatasetManifest m = experiment::read_manifest(data);
   const auto& l = model.layout();
   if (m.width_px != l.width_px || m.height_px != l.height_px || m.patch_px != l.patch_px) {
     throw core::InputError(data + ": frames are " + std::to_string(m.width_px) + "x" +
@@ -172,7 +120,7 @@ void cmd_depth_eval(const Settings& s, const Common& c, const std::string& model
   const auto names = l.names();
   std::vector<cv::Mat> blocks;
   for (const auto& g : l.groups) {
-    if (g.name == "tree" && tree_fingerprint(*model.tree_classifier()) != m.tree_fingerprint) {
+    if (g.name == "tree" && experiment::tree_fingerprint(*model.tree_classifier()) != m.tree_fingerprint) {
       // The set's tree features come from another classifier: compute the model's.
       const perception::TreeFeatures group(model.tree_classifier());
       const perception::PatchGrid grid(m.width_px, m.height_px, {m.patch_px});
@@ -180,8 +128,8 @@ void cmd_depth_eval(const Settings& s, const Common& c, const std::string& model
       core::Progress progress("tree features (model's classifier)",
                               static_cast<std::size_t>(m.frames), !c.quiet);
       for (int f = 0; f < m.frames; ++f) {
-        const cv::Mat prev = core::read_color_image(image_path(data, f, "_prev").string());
-        const cv::Mat cur = core::read_color_image(image_path(data, f, "").string());
+        const cv::Mat prev = core::read_color_image(experiment::image_path(data, f, "_prev").string());
+        const cv::Mat cur = core::read_color_image(experiment::image_path(data, f, "").string());
         cv::Mat block;
         group.compute(perception::make_feature_frame(prev, cur), grid, block);
         block.copyTo(rows.rowRange(f * m.patches(), (f + 1) * m.patches()));
@@ -189,7 +137,7 @@ void cmd_depth_eval(const Settings& s, const Common& c, const std::string& model
       }
       blocks.push_back(rows);
     } else {
-      blocks.push_back(load_features(data, m, {g.name}));
+      blocks.push_back(experiment::load_features(data, m, {g.name}));
     }
     if (blocks.back().cols != g.dims) {
       throw core::InputError(data + ": group " + g.name + " has " +
@@ -199,8 +147,8 @@ void cmd_depth_eval(const Settings& s, const Common& c, const std::string& model
   }
   cv::Mat x;
   cv::hconcat(blocks, x);
-  const cv::Mat y = load_labels(data, m, "labels_groundtruth.bin");
-  const Split all = split_rows(x, y, m.patches(), std::vector<bool>(m.frames, false));
+  const cv::Mat y = experiment::load_labels(data, m, "labels_groundtruth.bin");
+  const experiment::Split all = experiment::split_rows(x, y, m.patches(), std::vector<bool>(m.frames, false));
   if (all.x_train.rows() == 0) throw core::InputError(data + ": no labelled patch");
   const auto in = model.interpret_rows(all.x_train);
   perception::DepthMetricOptions mo;
@@ -239,7 +187,7 @@ void cmd_depth_predict(const Settings& s, const Common& c, const std::string& mo
   std::string model_path = model_arg;
   if (fs::is_directory(model_arg)) {
     // A selection folder (features select): the longest prefix within the budget.
-    const PrefixChoice choice = choose_prefix(model_arg, budget_ms);
+    const experiment::PrefixChoice choice = experiment::choose_prefix(model_arg, budget_ms);
     model_path = choice.model_path;
     say(c, "budget " + (budget_ms > 0 ? fmt(budget_ms, 1) + " ms" : std::string("unlimited")) +
                ": prefix " + std::to_string(choice.prefix) + " (" + fmt(choice.cumulative_ms, 1) +

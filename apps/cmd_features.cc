@@ -19,9 +19,12 @@
 #include <sstream>
 
 #include "commands.h"
-#include "dataset.h"
+#include "thicket/experiment/dataset.h"
+#include "thicket/experiment/selection_folder.h"
+#include "thicket/experiment/training_split.h"
 #include "thicket/core/errors.h"
 #include "thicket/core/image_io.h"
+#include "thicket/core/opencv_threads.h"
 #include "thicket/core/output.h"
 #include "thicket/core/progress.h"
 #include "thicket/perception/depth_metrics.h"
@@ -34,9 +37,6 @@ using nlohmann::json;
 using perception::RowMatrixXf;
 
 namespace {
-
-constexpr int kCostsVersion = 1;
-constexpr int kSequenceVersion = 1;
 
 std::string fmt(double v, int digits = 3) {
   std::ostringstream os;
@@ -64,70 +64,6 @@ double thread_cpu_ms() {
   timespec t{};
   clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
   return 1e3 * static_cast<double>(t.tv_sec) + 1e-6 * static_cast<double>(t.tv_nsec);
-}
-
-// Sets OpenCV's thread count for a scope.
-class OpenCvThreads {
- public:
-  explicit OpenCvThreads(int n) : before_(cv::getNumThreads()) { cv::setNumThreads(n); }
-  ~OpenCvThreads() { cv::setNumThreads(before_); }
-  OpenCvThreads(const OpenCvThreads&) = delete;
-  OpenCvThreads& operator=(const OpenCvThreads&) = delete;
-
- private:
-  int before_;
-};
-
-struct GroupCost {
-  std::string name;
-  int dims = 0;
-  double median_ms = 0.0;
-};
-
-// costs.json: one cost per group of the manifest, checked against the set.
-std::vector<GroupCost> read_costs(const fs::path& path, const fs::path& data,
-                                  const DatasetManifest& m) {
-  std::ifstream in(path);
-  if (!in) {
-    throw core::InputError(path.string() +
-                           ": no feature costs; run `thicket features time --data " +
-                           data.string() + "` first (or pass --costs FILE)");
-  }
-  std::vector<GroupCost> out;
-  try {
-    const json j = json::parse(in);
-    if (j.at("kind").get<std::string>() != "thicket-feature-costs") {
-      throw core::InputError(path.string() + ": not a feature cost file (kind)");
-    }
-    if (j.at("format_version").get<int>() != kCostsVersion) {
-      throw core::InputError(path.string() + ": format version " +
-                             std::to_string(j.at("format_version").get<int>()) +
-                             ", this thicket reads " + std::to_string(kCostsVersion));
-    }
-    for (const auto& g : m.groups) {
-      const json* found = nullptr;
-      for (const auto& e : j.at("groups")) {
-        if (e.at("name").get<std::string>() == g.name) found = &e;
-      }
-      if (!found) {
-        throw core::InputError(path.string() + ": no cost of group " + g.name +
-                               "; run `thicket features time --data " + data.string() + "`");
-      }
-      GroupCost c{g.name, found->at("dims").get<int>(), found->at("median_ms").get<double>()};
-      if (c.dims != g.dims) {
-        throw core::InputError(path.string() + ": group " + g.name + " was timed with " +
-                               std::to_string(c.dims) + " features, the set has " +
-                               std::to_string(g.dims) + "; time it again");
-      }
-      if (!(c.median_ms > 0.0)) {
-        throw core::InputError(path.string() + ": cost of group " + g.name + " must be > 0");
-      }
-      out.push_back(c);
-    }
-  } catch (const json::exception& e) {
-    throw core::InputError(path.string() + ": malformed cost file (" + e.what() + ")");
-  }
-  return out;
 }
 
 // Columns `groups` (slices of x) side by side, in the given order.
@@ -204,7 +140,7 @@ std::string mask_names(std::uint32_t mask, const std::vector<perception::GroupSl
 
 void cmd_features_time(const Settings& s, const Common& c, const std::string& data, int frames,
                        int repeats) {
-  const DatasetManifest m = read_manifest(data);
+  const experiment::DatasetManifest m = experiment::read_manifest(data);
   if (frames < 1) throw core::InputError("--frames must be >= 1");
   if (repeats < 1) throw core::InputError("--repeats must be >= 1");
   frames = std::min(frames, m.frames);
@@ -222,14 +158,14 @@ void cmd_features_time(const Settings& s, const Common& c, const std::string& da
   const perception::PatchGrid grid(m.width_px, m.height_px, {m.patch_px});
   std::vector<std::vector<double>> ms(groups.size()), wall_ms(groups.size());
   {
-    const OpenCvThreads single(1);
+    const core::OpenCvThreads single(1);
     core::Progress progress("timing feature groups", static_cast<std::size_t>(frames), !c.quiet);
     cv::Mat out;
     for (int i = 0; i < frames; ++i) {
       const int f = static_cast<int>(static_cast<long>(i) * m.frames / frames);  // spread out
       const auto frame = perception::make_feature_frame(
-          core::read_color_image(image_path(data, f, "_prev").string()),
-          core::read_color_image(image_path(data, f, "").string()));
+          core::read_color_image(experiment::image_path(data, f, "_prev").string()),
+          core::read_color_image(experiment::image_path(data, f, "").string()));
       if (i == 0) {
         for (const auto& g : groups) g->compute(frame, grid, out);  // warm caches, untimed
       }
@@ -249,7 +185,7 @@ void cmd_features_time(const Settings& s, const Common& c, const std::string& da
   }
   json j;
   j["kind"] = "thicket-feature-costs";
-  j["format_version"] = kCostsVersion;
+  j["format_version"] = experiment::kCostsVersion;
   j["data"] = data;
   j["frames"] = frames;
   j["repeats"] = repeats;
@@ -295,23 +231,23 @@ void cmd_features_select(const Settings& s, const Common& c, const std::string& 
                          const std::string& method_text, const std::string& costs_path) {
   const auto method = perception::parse_selection_method(method_text);
   if (c.out.empty()) throw core::InputError("features select needs --out DIR");
-  const DatasetManifest m = read_manifest(data);
+  const experiment::DatasetManifest m = experiment::read_manifest(data);
   const fs::path costs_file =
       costs_path.empty() ? fs::path(data) / "costs.json" : fs::path(costs_path);
-  const auto costs = read_costs(costs_file, data, m);
+  const auto costs = experiment::read_costs(costs_file, data, m);
   std::vector<std::string> names;
   std::vector<double> cost_ms;
   for (const auto& g : costs) {
     names.push_back(g.name);
     cost_ms.push_back(g.median_ms);
   }
-  const auto layout = layout_of(m, names);
+  const auto layout = experiment::layout_of(m, names);
   say(c, "loading " + std::to_string(m.frames) + " frames of " + data);
-  Split split;
+  experiment::Split split;
   {
-    const cv::Mat x = load_features(data, m, names);
-    const cv::Mat y = load_labels(data, m, "labels.bin");
-    split = split_rows(x, y, m.patches(), held_out_frames(m));
+    const cv::Mat x = experiment::load_features(data, m, names);
+    const cv::Mat y = experiment::load_labels(data, m, "labels.bin");
+    split = experiment::split_rows(x, y, m.patches(), experiment::held_out_frames(m));
   }
   if (split.x_train.rows() == 0 || split.x_val.rows() == 0) {
     throw core::InputError(data + ": too few labelled patches to train and hold out");
@@ -342,7 +278,7 @@ void cmd_features_select(const Settings& s, const Common& c, const std::string& 
   std::vector<double> rmse;
   json seq;
   seq["kind"] = "thicket-feature-sequence";
-  seq["format_version"] = kSequenceVersion;
+  seq["format_version"] = experiment::kSequenceVersion;
   seq["method"] = to_string(method);
   seq["data"] = data;
   seq["costs"] = costs_file.string();
@@ -363,7 +299,7 @@ void cmd_features_select(const Settings& s, const Common& c, const std::string& 
     const bool needs_tree =
         std::find(prefix_names.begin(), prefix_names.end(), "tree") != prefix_names.end();
     const auto model =
-        perception::DepthModel::train(layout_of(m, prefix_names), xt, split.y_train, xv,
+        perception::DepthModel::train(experiment::layout_of(m, prefix_names), xt, split.y_train, xv,
                                       split.y_val, opts, needs_tree ? tree : nullptr);
     const std::string file = "prefix_" + std::to_string(k + 1) + ".yml";
     model.save(staged.stage(file).string());
@@ -432,45 +368,6 @@ void cmd_features_select(const Settings& s, const Common& c, const std::string& 
   say(c, "lowest near-optimality ratio over " + std::to_string(cmp.size()) +
              " budgets: " + fmt(min_ratio));
   say(c, "wrote " + c.out + "/{sequence.json,optimality.json,sequence.png,prefix_*.yml}");
-}
-
-PrefixChoice choose_prefix(const std::string& selection_dir, double budget_ms) {
-  const fs::path path = fs::path(selection_dir) / "sequence.json";
-  std::ifstream in(path);
-  if (!in) {
-    throw core::InputError(path.string() +
-                           ": cannot open (is it a folder from `thicket features select`?)");
-  }
-  PrefixChoice out;
-  try {
-    const json j = json::parse(in);
-    if (j.at("kind").get<std::string>() != "thicket-feature-sequence" ||
-        j.at("format_version").get<int>() != kSequenceVersion) {
-      throw core::InputError(path.string() + ": not a feature sequence of format version " +
-                             std::to_string(kSequenceVersion));
-    }
-    const auto& steps = j.at("steps");
-    if (steps.empty()) throw core::InputError(path.string() + ": no steps");
-    std::vector<double> cumulative;
-    for (const auto& s : steps) cumulative.push_back(s.at("cumulative_ms").get<double>());
-    const int k = budget_ms <= 0.0 ? static_cast<int>(cumulative.size())
-                                   : perception::longest_prefix_within(cumulative, budget_ms);
-    if (k == 0) {
-      throw core::InputError("budget " + fmt(budget_ms, 2) +
-                             " ms is below the cost of the first "
-                             "group (" +
-                             steps[0].at("group").get<std::string>() + ", " +
-                             fmt(cumulative[0], 2) + " ms per frame in " + path.string() + ")");
-    }
-    const auto& step = steps[static_cast<std::size_t>(k - 1)];
-    out.prefix = k;
-    out.cumulative_ms = cumulative[static_cast<std::size_t>(k - 1)];
-    out.groups = step.at("groups").get<std::vector<std::string>>();
-    out.model_path = (fs::path(selection_dir) / step.at("model").get<std::string>()).string();
-  } catch (const json::exception& e) {
-    throw core::InputError(path.string() + ": malformed sequence (" + e.what() + ")");
-  }
-  return out;
 }
 
 }  // namespace thicket::app

@@ -1,23 +1,36 @@
-// thicket fly: one closed-loop episode (apps/episode.h) with its outputs in --out.
+// thicket fly: one closed-loop episode (thicket/experiment/episode.h) with its outputs in --out.
 #include <iomanip>
-#include <opencv2/core/utility.hpp>
 #include <sstream>
 
 #include "commands.h"
+#include "thicket/core/opencv_threads.h"
 #include "thicket/core/progress.h"
 
 namespace thicket::app {
 namespace fs = std::filesystem;
 
-void cmd_fly(const Settings& s, const Common& c, EpisodeSpec spec) {
+void cmd_fly(const Settings& s, const Common& c, const FlyArgs& a) {
+  using namespace experiment;
+  EpisodeSpec spec;
+  spec.scenario = parse_mode<Scenario>("--scenario", a.scenario);
+  spec.perception = parse_mode<PerceptionMode>("--perception", a.perception);
+  spec.predictions = parse_mode<Predictions>("--predictions", a.predictions);
+  spec.pose = parse_mode<PoseSource>("--pose", a.pose);
+  spec.vehicle = parse_mode<Vehicle>("--vehicle", a.vehicle);
+  spec.world_path = a.world_path;
+  spec.stem_map_path = a.stem_map_path;
+  spec.virtual_obstacles_path = a.virtual_obstacles_path;
+  spec.model_path = a.model_path;
   spec.seed = c.seed;
   const EpisodeSpec e = resolve_spec(spec);
-  cv::setNumThreads(0);  // one core: the realtime factor is the single-threaded one
+  const core::OpenCvThreads one_core(0);  // the realtime factor is the single-threaded one
   const fs::path dir = c.out.empty() ? fs::path("flight") : fs::path(c.out);
   std::ostringstream head;
-  head << "flying " << (e.scenario.empty() ? "" : e.scenario + ": ") << e.vehicle << ", "
-       << e.perception << (e.perception == "monocular" ? " (" + e.predictions + ")" : "")
-       << ", pose " << e.pose;
+  head << "flying " << (e.scenario == Scenario::kNone ? "" : mode_name(e.scenario) + ": ")
+       << mode_name(e.vehicle) << ", " << mode_name(e.perception)
+       << (e.perception == PerceptionMode::kMonocular ? " (" + mode_name(e.predictions) + ")"
+                                                      : "")
+       << ", pose " << mode_name(e.pose);
   say(c, head.str());
   std::unique_ptr<core::Progress> bar;  // metres flown
   const auto outcome = run_episode(s, e, dir, [&](double flown_m, double total_m) {
@@ -26,18 +39,15 @@ void cmd_fly(const Settings& s, const Common& c, EpisodeSpec spec) {
     if (m > bar->done()) bar->advance(m - bar->done());
   });
   bar.reset();
-  const auto& j = outcome.summary;
+  const EpisodeSummary& m = outcome.summary;
   std::ostringstream line;
-  line << std::fixed << std::setprecision(1) << j["distance_m"].get<double>() << " m, "
-       << j["interventions"].get<int>() << " interventions (mean "
-       << j["mean_distance_between_interventions_m"].get<double>() << " m between), "
-       << j["trees_encountered"].get<int>() << " trees encountered, " << std::setprecision(2)
-       << j["trees_avoided_pct"].get<double>() << " % avoided ("
-       << j["large_trees_avoided_pct"].get<double>() << " % large, "
-       << j["small_trees_avoided_pct"].get<double>() << " % small); replan p50 "
-       << std::setprecision(3) << j["replan_ms_p50"].get<double>() << " ms, perception p50 "
-       << std::setprecision(1) << j["perception_ms_p50"].get<double>() << " ms, realtime x"
-       << j["realtime_factor"].get<double>();
+  line << std::fixed << std::setprecision(1) << m.distance_m << " m, " << m.interventions
+       << " interventions (mean " << m.mean_distance_between_interventions_m << " m between), "
+       << m.trees_encountered << " trees encountered, " << std::setprecision(2)
+       << m.trees_avoided_pct << " % avoided (" << m.large_trees_avoided_pct << " % large, "
+       << m.small_trees_avoided_pct << " % small); replan p50 " << std::setprecision(3)
+       << m.replan_ms_p50 << " ms, perception p50 " << std::setprecision(1) << m.perception_ms_p50
+       << " ms, realtime x" << m.realtime_factor;
   say(c, line.str());
   std::string files;
   for (const auto& f : outcome.files) files += (files.empty() ? "" : ",") + f;

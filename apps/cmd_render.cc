@@ -4,7 +4,7 @@
 #include "thicket/core/errors.h"
 #include "thicket/core/image_io.h"
 #include "thicket/core/output.h"
-#include "world_loading.h"
+#include "thicket/experiment/world_loading.h"
 
 namespace thicket::app {
 namespace fs = std::filesystem;
@@ -46,17 +46,13 @@ void stage_frame(core::StagedOutput& out, const render::Frame& f, const std::str
 }  // namespace
 
 void cmd_render(const Settings& s, const Common& c, const WorldArgs& w, const std::string& camera,
-                const std::string& pose, const std::string& illumination, bool stereo) {
+                const std::string& pose, bool stereo) {
   if (camera != "front" && camera != "down") {
     throw core::InputError("--camera " + camera + ": expected front or down");
   }
   const core::Pose T_world_body = parse_pose(pose);
-  auto ropts = s.render;
-  if (!illumination.empty()) {
-    render::illumination_preset(illumination);  // throws for an unknown name
-    ropts.illumination = illumination;
-  }
-  const auto spec = load_world(w.world_path, w.stem_map_path, s, c.seed);
+  const auto& ropts = s.render;  // --illumination is render.illumination
+  const auto spec = experiment::load_world(w.world_path, w.stem_map_path, s, c.seed);
   const world::Forest forest = world::build_forest(spec);
   const core::PinholeCamera cam(camera == "front" ? s.front_camera : s.down_camera);
   const render::Renderer renderer(ropts);

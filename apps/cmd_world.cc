@@ -6,7 +6,7 @@
 #include "thicket/core/image_io.h"
 #include "thicket/core/output.h"
 #include "thicket/render/overhead.h"
-#include "world_loading.h"
+#include "thicket/experiment/world_loading.h"
 
 namespace thicket::app {
 namespace fs = std::filesystem;
@@ -63,18 +63,18 @@ void cmd_world_generate(const Settings& s, const Common& c, const std::string& e
   spec.ground = s.ground;
   spec.tree_shape = s.tree;
   spec.stems = world::ForestGenerator(opts, c.seed).stems_in(spec.extent);
-  fill_heights(spec, world::build_forest(spec));
+  experiment::fill_heights(spec, world::build_forest(spec));
   write_world(c, spec, "world.yml");
 }
 
 void cmd_world_import(const Settings& s, const Common& c, const std::string& stem_map) {
-  auto spec = load_world("", stem_map, s, c.seed);
-  fill_heights(spec, world::build_forest(spec));
+  auto spec = experiment::load_world("", stem_map, s, c.seed);
+  experiment::fill_heights(spec, world::build_forest(spec));
   write_world(c, spec, "world.yml");
 }
 
 void cmd_world_show(const Settings& s, const Common& c, const WorldArgs& w, double px_per_m) {
-  const auto spec = load_world(w.world_path, w.stem_map_path, s, c.seed);
+  const auto spec = experiment::load_world(w.world_path, w.stem_map_path, s, c.seed);
   const world::Forest forest = world::build_forest(spec);
   render::OverheadOptions o;
   o.px_per_m = px_per_m;

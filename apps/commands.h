@@ -5,10 +5,15 @@
 #include <cstdint>
 #include <string>
 
-#include "episode.h"
-#include "settings.h"
+#include "thicket/experiment/episode.h"
+#include "thicket/experiment/odometry_eval.h"
+#include "thicket/experiment/settings.h"
 
 namespace thicket::app {
+
+using experiment::EpisodeSpec;
+using experiment::OdometryEvalArgs;
+using experiment::Settings;
 
 struct Common {
   std::string config_path;        // --config FILE.yml
@@ -29,7 +34,7 @@ void cmd_world_generate(const Settings& s, const Common& c, const std::string& e
 void cmd_world_import(const Settings& s, const Common& c, const std::string& stem_map);
 void cmd_world_show(const Settings& s, const Common& c, const WorldArgs& w, double px_per_m);
 void cmd_render(const Settings& s, const Common& c, const WorldArgs& w, const std::string& camera,
-                const std::string& pose, const std::string& illumination, bool stereo);
+                const std::string& pose, bool stereo);
 void cmd_demo(const Settings& s, const Common& c);
 
 struct StereoArgs {
@@ -48,15 +53,6 @@ struct FlowEvalArgs {
 // {epe_px, time_ms} of the dense flow of a grey pair against .flo ground truth into c.out.
 void cmd_flow_eval(const Settings& s, const Common& c, const FlowEvalArgs& a);
 
-struct OdometryEvalArgs {
-  std::string ground = "procedural";  // --ground procedural|IMAGE
-  double gsd_m = 0.1;                 // --gsd-m: metres per pixel of IMAGE
-  std::string path = "figure8";       // --path figure8|walk|line
-  double speed_m_s = 2.0;             // --speed
-  double seconds = 20.0;              // --seconds
-  double rate_hz = 120.0;             // --rate-hz: downward camera frame rate
-  bool no_derotation = false;         // --no-derotation
-};
 // The flow odometry along a known path over rendered ground, scored against the truth, into
 // the folder c.out: metrics.json, track.csv, tracks.png.
 void cmd_odometry_eval(const Settings& s, const Common& c, const OdometryEvalArgs& a);
@@ -71,9 +67,18 @@ void apply_library_args(core::ConfigSchema& schema, const Settings& s, const Lib
 // <stem>_dispersion.csv beside it.
 void cmd_library_build(const Settings& s, const Common& c);
 
-// A closed-loop episode (apps/episode.h) into the folder c.out, seeded by c.seed, OpenCV
-// single-threaded (the realtime factor is one core's).
-void cmd_fly(const Settings& s, const Common& c, EpisodeSpec spec);
+// The modes and paths of `thicket fly` as given (its numbers are configuration keys).
+struct FlyArgs {
+  std::string scenario;                       // --scenario ("": none)
+  std::string perception = "known-obstacles"; // --perception
+  std::string predictions;                    // --predictions ("": the perception's default)
+  std::string pose = "groundtruth";           // --pose
+  std::string vehicle = "quadrotor";          // --vehicle
+  std::string world_path, stem_map_path, virtual_obstacles_path, model_path;
+};
+// A closed-loop episode (thicket/experiment/episode.h) into the folder c.out, seeded by
+// c.seed, OpenCV single-threaded (the realtime factor is one core's).
+void cmd_fly(const Settings& s, const Common& c, const FlyArgs& a);
 
 struct ExperimentArgs {
   std::string plan;       // --plan FILE.yml (config/experiments/)
@@ -99,21 +104,6 @@ void cmd_depth_eval(const Settings& s, const Common& c, const std::string& model
 void cmd_depth_predict(const Settings& s, const Common& c, const std::string& model,
                        const std::string& prev, const std::string& image, double budget_ms = -1);
 
-// Shared by depth train and features select (cmd_depth.cc): rows of `x` (and their labels)
-// whose label is finite and positive, split into those of held-out frames and the rest.
-struct Split {
-  perception::RowMatrixXf x_train, x_val;
-  Eigen::VectorXf y_train, y_val;
-};
-Split split_rows(const cv::Mat& x, const cv::Mat& y, int patches,
-                 const std::vector<bool>& held_out_frame);
-// The layout of `names` (in that order) with the dims of the set's groups.
-perception::FeatureLayout layout_of(const DatasetManifest& m,
-                                    const std::vector<std::string>& names);
-// The frames held out for early stopping, the LUT and held-out errors: the last tenth of the
-// forests (the last tenth of the frames in a one-forest set).
-std::vector<bool> held_out_frames(const DatasetManifest& m);
-
 // Each feature group's median time per frame (one thread, frames x repeats runs over the
 // set's own images) into c.out (default DIR/costs.json), printed as a table.
 void cmd_features_time(const Settings& s, const Common& c, const std::string& data, int frames,
@@ -122,16 +112,6 @@ void cmd_features_time(const Settings& s, const Common& c, const std::string& da
 // comparison with the best subset per budget into the folder c.out; costs "" is DIR/costs.json.
 void cmd_features_select(const Settings& s, const Common& c, const std::string& data,
                          const std::string& method, const std::string& costs);
-// The prefix of a selection folder that `depth predict --budget-ms` uses: the longest within
-// budget_ms (<= 0: all). core::InputError when the budget is below the first group's cost.
-struct PrefixChoice {
-  std::string model_path;
-  int prefix = 0;
-  double cumulative_ms = 0.0;
-  std::vector<std::string> groups;
-};
-PrefixChoice choose_prefix(const std::string& selection_dir, double budget_ms);
-
 // "WxH" in metres, e.g. "200x100".
 std::pair<double, double> parse_extent(const std::string& text);
 // "x,y,z,yaw_deg,pitch_deg,roll_deg" as a pose.

@@ -105,7 +105,7 @@ int main(int argc, char** argv) {
   flow_eval->add_option("--method", fargs.method,
                         "farneback or dis (default perception.flow.method)");
 
-  app::OdometryEvalArgs oargs;
+  experiment::OdometryEvalArgs oargs;
   auto* odometry_cmd =
       app.add_subcommand("odometry", "Relative pose from the downward camera (odometry.*)");
   odometry_cmd->require_subcommand(1);
@@ -132,8 +132,8 @@ int main(int argc, char** argv) {
   odometry_eval->add_flag("--no-derotation", oargs.no_derotation,
                           "Leave the gyro's rotation in the flow (for comparison)");
 
-  app::EpisodeSpec fly_args;
-  fly_args.predictions = "";
+  app::FlyArgs fly_args;
+  std::string speed, distance, fly_budget_ms;
   auto* fly_cmd = app.add_subcommand(
       "fly",
       "Fly the closed loop toward +x through a generated forest, a world file or a stem map\n"
@@ -159,21 +159,22 @@ int main(int argc, char** argv) {
   fly_cmd->add_option("--vehicle", fly_args.vehicle, "quadrotor | rover")->capture_default_str();
   fly_cmd->add_option("--model", fly_args.model_path,
                       std::string("Depth model file or selection folder (default ") +
-                          app::kDefaultModelPath + ", trained by make run)");
-  fly_cmd->add_option("--budget-ms", fly_args.budget_ms,
-                      "Feature budget per frame (needs a selection folder as --model)");
-  fly_cmd->add_option("--illumination", fly_args.illumination,
-                      "summer | winter | overcast | low-sun (default render.illumination)");
+                          experiment::kDefaultModelPath + ", trained by make run)");
+  fly_cmd->add_option("--budget-ms", fly_budget_ms,
+                      "Feature budget per frame, perception.depth.budget_ms (needs a selection\n"
+                      "folder as --model)");
+  fly_cmd->add_option("--illumination", illumination,
+                      "summer | winter | overcast | low-sun (render.illumination)");
   fly_cmd->add_option(
       "--virtual-obstacles", fly_args.virtual_obstacles_path,
       "uav-hardware-in-the-loop: the planner's virtual obstacles, a stem map CSV or\n"
       "a PLY point cloud (x, y, z in metres)");
   fly_cmd->add_option("--world", fly_args.world_path, "World file (else generated)");
   fly_cmd->add_option("--stem-map", fly_args.stem_map_path, "Stem map CSV (else generated)");
-  fly_cmd->add_option("--density", fly_args.density_per_m2,
-                      "Trees per m^2 of the generated forest (default world.generator)");
-  fly_cmd->add_option("--speed", fly_args.speed_m_s, "Cruise speed m/s (default sim.flight)");
-  fly_cmd->add_option("--distance", fly_args.distance_m, "Distance to fly m (default sim.flight)");
+  fly_cmd->add_option("--density", density,
+                      "Trees per m^2 of the generated forest (world.generator.density_per_m2)");
+  fly_cmd->add_option("--speed", speed, "Cruise speed m/s (control.pursuit.max_speed_m_s)");
+  fly_cmd->add_option("--distance", distance, "Distance to fly m (sim.flight.distance_m)");
 
   app::ExperimentArgs exp_args;
   auto* experiment_cmd = app.add_subcommand(
@@ -299,17 +300,26 @@ int main(int argc, char** argv) {
     return code == 0 ? 0 : 2;
   }
   try {
-    app::Settings settings;
+    experiment::Settings settings;
     core::ConfigSchema schema;
-    app::describe(schema, settings);
+    experiment::describe(schema, settings);
     if (!common.config_path.empty()) schema.load_file(common.config_path);
     for (const auto& s : common.sets) schema.set(s);
-    if (!density.empty()) schema.set("world.generator.density_per_m2=" + density, "--density");
+    // Shorthand flags: each is one key of the configuration, as --set would give it.
+    const auto shorthand = [&](const std::string& value, const std::string& key,
+                               const std::string& flag) {
+      if (!value.empty()) schema.set(key + "=" + value, flag);
+    };
+    shorthand(density, "world.generator.density_per_m2", "--density");
+    shorthand(speed, "control.pursuit.max_speed_m_s", "--speed");
+    shorthand(distance, "sim.flight.distance_m", "--distance");
+    shorthand(fly_budget_ms, "perception.depth.budget_ms", "--budget-ms");
+    shorthand(illumination, "render.illumination", "--illumination");
     if (library_build->parsed()) app::apply_library_args(schema, settings, largs);
     schema.validate();
 
     if (dump->parsed()) {
-      std::cout << app::dump_config(schema, section, as_yaml);
+      std::cout << experiment::dump_config(schema, section, as_yaml);
     } else if (generate->parsed()) {
       app::cmd_world_generate(settings, common, extent);
     } else if (import->parsed()) {
@@ -317,7 +327,7 @@ int main(int argc, char** argv) {
     } else if (show->parsed()) {
       app::cmd_world_show(settings, common, wargs, px_per_m);
     } else if (render_cmd->parsed()) {
-      app::cmd_render(settings, common, wargs, camera, pose, illumination, stereo);
+      app::cmd_render(settings, common, wargs, camera, pose, stereo);
     } else if (demo->parsed()) {
       app::cmd_demo(settings, common);
     } else if (dataset_generate->parsed()) {

@@ -15,10 +15,6 @@ sim:
     max_range_m: 6  # farther ground gives an invalid reading [m] (> 0)
     min_range_m: 0.15  # dead zone: nearer ground reads this value [m] (>= 0)
     noise_sigma_m: 0.01  # std dev of the range noise [m] (>= 0)
-  encoders:
-    counts_per_rev: 1633  # counts per wheel revolution [counts] (>= 1)
-    wheel_radius_m: 0.1  # nominal wheel radius used to turn counts into distance [m] (> 0)
-    rate_hz: 50  # reading rate [Hz] (> 0, <= 1000)
   quadrotor:
     mass_kg: 1.5  # vehicle mass [kg] (> 0)
     max_thrust_to_weight: 2  # maximum thrust over m g (> 1, <= 10)
@@ -44,8 +40,8 @@ sim:
     lateral_slip_m_per_sqrt_m: 0  # std dev of sideways slip per sqrt of distance travelled [m/sqrt(m)] (>= 0)
     follow_ground_normal: true  # roll and pitch follow the ground normal (false: stay level)
   training_flight:
-    speed_min_mps: 1  # slowest forward speed of a flight [m/s] (> 0)
-    speed_max_mps: 2.5  # fastest forward speed of a flight [m/s] (> 0)
+    speed_min_m_s: 1  # slowest forward speed of a flight [m/s] (> 0)
+    speed_max_m_s: 2.5  # fastest forward speed of a flight [m/s] (> 0)
     height_min_m: 1  # lowest flight height above the ground [m] (>= 0.2)
     height_max_m: 2  # highest flight height above the ground [m] (>= 0.2)
     camera_rate_hz: 30  # front camera rate (pair spacing in time) [Hz] (>= 1)
@@ -64,7 +60,6 @@ sim:
     tree_training_frames: 150  # frames whose class masks train the tree classifier (>= 1)
     tree_training_seed: 5  # seed of the tree classifier's pixel sampling
   flight:
-    speed_m_s: 2  # cruise speed [m/s] (> 0, <= 10)
     distance_m: 1000  # the flight ends when this far has been flown [m] (> 0)
     flight_height_m: 1.5  # height above the ground held [m] (>= 0.3)
     control_rate_hz: 50  # pure pursuit and vehicle step rate [Hz] (>= 5, <= 1000)

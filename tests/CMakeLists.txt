@@ -22,6 +22,7 @@ thicket_tests(sim thicket::sim)
 thicket_tests(odometry thicket::odometry)
 thicket_tests(planning thicket::planning)
 thicket_tests(control thicket::control)
+thicket_tests(experiment thicket::experiment)
 thicket_tests(apps thicket_app)
 
 # The command-line tests run the real binary.

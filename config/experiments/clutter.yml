@@ -4,17 +4,18 @@
 #   thicket experiment --plan config/experiments/clutter.yml --out out/experiments/clutter
 name: clutter
 description: Whole system at 2 m/s from one tree per 16 m^2 to one per 256 m^2; 3 seeds x 200 m each.
-distance_m: 200
+settings:
+  sim.flight.distance_m: 200
+  control.pursuit.max_speed_m_s: 2
 seeds: 3
-speed_m_s: 2
 defaults:
   perception: monocular
   predictions: multiple
   pose: flow
 conditions:
-  - {name: per-16m2, label: 1 per 16 m^2, density_per_m2: 0.0625}
-  - {name: per-36m2, label: 1 per 36 m^2, density_per_m2: 0.0277778}
-  - {name: per-64m2, label: 1 per 64 m^2, density_per_m2: 0.015625}
-  - {name: per-100m2, label: 1 per 100 m^2, density_per_m2: 0.01}
-  - {name: per-144m2, label: 1 per 144 m^2, density_per_m2: 0.0069444}
-  - {name: per-256m2, label: 1 per 256 m^2, density_per_m2: 0.00390625}
+  - {name: per-16m2, label: 1 per 16 m^2, settings: {world.generator.density_per_m2: 0.0625}}
+  - {name: per-36m2, label: 1 per 36 m^2, settings: {world.generator.density_per_m2: 0.0277778}}
+  - {name: per-64m2, label: 1 per 64 m^2, settings: {world.generator.density_per_m2: 0.015625}}
+  - {name: per-100m2, label: 1 per 100 m^2, settings: {world.generator.density_per_m2: 0.01}}
+  - {name: per-144m2, label: 1 per 144 m^2, settings: {world.generator.density_per_m2: 0.0069444}}
+  - {name: per-256m2, label: 1 per 256 m^2, settings: {world.generator.density_per_m2: 0.00390625}}

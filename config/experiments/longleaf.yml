@@ -8,9 +8,10 @@ name: longleaf
 description: >-
   Whole system through the longleaf pine stem map, multiple against single predictions,
   ground-truth depth as the ceiling; 2 m/s, 5 seeds x 250 m per condition.
-distance_m: 250
+settings:
+  sim.flight.distance_m: 250
+  control.pursuit.max_speed_m_s: 2
 seeds: 5
-speed_m_s: 2
 defaults:
   vehicle: quadrotor
   pose: flow

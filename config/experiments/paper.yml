@@ -10,9 +10,10 @@ name: paper
 description: >-
   Whole system (monocular depth, flow pose) in high and low clutter, multiple against single
   predictions, ground-truth depth as the ceiling; 2 m/s, 8 seeds x 250 m per condition.
-distance_m: 250
+settings:
+  sim.flight.distance_m: 250
+  control.pursuit.max_speed_m_s: 2
 seeds: 8
-speed_m_s: 2
 defaults:
   vehicle: quadrotor
   pose: flow
@@ -21,27 +22,27 @@ conditions:
     label: High clutter, multiple
     perception: monocular
     predictions: multiple
-    density_per_m2: 0.0277778   # one tree per 36 m^2
+    settings: {world.generator.density_per_m2: 0.0277778}   # one tree per 36 m^2
   - name: high-single
     label: High clutter, single
     perception: monocular
     predictions: single
-    density_per_m2: 0.0277778
+    settings: {world.generator.density_per_m2: 0.0277778}
   - name: high-groundtruth
     label: High clutter, true depth
     perception: groundtruth-depth
-    density_per_m2: 0.0277778
+    settings: {world.generator.density_per_m2: 0.0277778}
   - name: low-multiple
     label: Low clutter, multiple
     perception: monocular
     predictions: multiple
-    density_per_m2: 0.0069444   # one tree per 144 m^2
+    settings: {world.generator.density_per_m2: 0.0069444}   # one tree per 144 m^2
   - name: low-single
     label: Low clutter, single
     perception: monocular
     predictions: single
-    density_per_m2: 0.0069444
+    settings: {world.generator.density_per_m2: 0.0069444}
   - name: low-groundtruth
     label: Low clutter, true depth
     perception: groundtruth-depth
-    density_per_m2: 0.0069444
+    settings: {world.generator.density_per_m2: 0.0069444}

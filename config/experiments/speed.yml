@@ -4,16 +4,17 @@
 #   thicket experiment --plan config/experiments/speed.yml --out out/experiments/speed
 name: speed
 description: Whole system in high clutter at 1, 2, 3, 4 and 5 m/s; 5 seeds x 200 m per speed.
-distance_m: 200
+settings:
+  sim.flight.distance_m: 200
 seeds: 5
 defaults:
   perception: monocular
   predictions: multiple
   pose: flow
-  density_per_m2: 0.0277778
+  settings: {world.generator.density_per_m2: 0.0277778}
 conditions:
-  - {name: speed-1, label: 1 m/s, speed_m_s: 1}
-  - {name: speed-2, label: 2 m/s, speed_m_s: 2}
-  - {name: speed-3, label: 3 m/s, speed_m_s: 3}
-  - {name: speed-4, label: 4 m/s, speed_m_s: 4}
-  - {name: speed-5, label: 5 m/s, speed_m_s: 5}
+  - {name: speed-1, label: 1 m/s, settings: {control.pursuit.max_speed_m_s: 1}}
+  - {name: speed-2, label: 2 m/s, settings: {control.pursuit.max_speed_m_s: 2}}
+  - {name: speed-3, label: 3 m/s, settings: {control.pursuit.max_speed_m_s: 3}}
+  - {name: speed-4, label: 4 m/s, settings: {control.pursuit.max_speed_m_s: 4}}
+  - {name: speed-5, label: 5 m/s, settings: {control.pursuit.max_speed_m_s: 5}}

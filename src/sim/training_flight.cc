@@ -9,9 +9,9 @@
 namespace thicket::sim {
 
 void describe(core::ConfigSchema& s, const std::string& p, TrainingFlightOptions& o) {
-  s.add(p + ".speed_min_mps", &o.speed_min_mps, "m/s", "slowest forward speed of a flight")
+  s.add(p + ".speed_min_m_s", &o.speed_min_m_s, "m/s", "slowest forward speed of a flight")
       .min(0, true);
-  s.add(p + ".speed_max_mps", &o.speed_max_mps, "m/s", "fastest forward speed of a flight")
+  s.add(p + ".speed_max_m_s", &o.speed_max_m_s, "m/s", "fastest forward speed of a flight")
       .min(0, true);
   s.add(p + ".height_min_m", &o.height_min_m, "m", "lowest flight height above the ground")
       .min(0.2);
@@ -29,8 +29,8 @@ void describe(core::ConfigSchema& s, const std::string& p, TrainingFlightOptions
       .min(0)
       .max(30);
   s.add(p + ".max_roll_deg", &o.max_roll_deg, "deg", "roll jitter amplitude").min(0).max(30);
-  s.check(p + ".speed_max_mps", ">= speed_min_mps",
-          [&o] { return o.speed_max_mps >= o.speed_min_mps; });
+  s.check(p + ".speed_max_m_s", ">= speed_min_m_s",
+          [&o] { return o.speed_max_m_s >= o.speed_min_m_s; });
   s.check(p + ".height_max_m", ">= height_min_m",
           [&o] { return o.height_max_m >= o.height_min_m; });
 }
@@ -39,7 +39,7 @@ namespace {
 
 struct Flight {
   core::Vec2 xy;
-  double yaw_rad, speed_mps, height_m;
+  double yaw_rad, speed_m_s, height_m;
 };
 
 double clearance(const world::Forest& f, const core::Vec2& xy, double z, double radius) {
@@ -67,7 +67,7 @@ std::vector<FramePairPoses> plan_training_flight(const world::Forest& forest,
       if (clearance(forest, f.xy, z, o.avoid_radius_m) > o.avoid_radius_m || tries > 50) break;
     }
     f.yaw_rad = core::deg_to_rad(20.0) * (2 * unit(rng) - 1);
-    f.speed_mps = o.speed_min_mps + unit(rng) * (o.speed_max_mps - o.speed_min_mps);
+    f.speed_m_s = o.speed_min_m_s + unit(rng) * (o.speed_max_m_s - o.speed_min_m_s);
     return f;
   };
 
@@ -86,7 +86,7 @@ std::vector<FramePairPoses> plan_training_flight(const world::Forest& forest,
   while (static_cast<int>(out.size()) < count && steps++ < max_steps && restarts <= max_restarts) {
     const double z = forest.ground().height(f.xy.x(), f.xy.y()) + f.height_m;
     // Steering: wander, return towards +x, keep inside the area, turn away from trunks.
-    const double step_s = kStepM / f.speed_mps;
+    const double step_s = kStepM / f.speed_m_s;
     yaw_rate += -2.0 * yaw_rate * step_s +
                 core::deg_to_rad(o.wander_rate_dps) * std::sqrt(2.0 * step_s) * normal(rng);
     core::Vec2 dir(std::cos(f.yaw_rad), std::sin(f.yaw_rad));
@@ -119,7 +119,7 @@ std::vector<FramePairPoses> plan_training_flight(const world::Forest& forest,
     if (since_save_m < o.frame_spacing_m) continue;
     const double z_now = forest.ground().height(f.xy.x(), f.xy.y()) + f.height_m;
     const core::Vec2 xy_prev =
-        f.xy - f.speed_mps * dt_s * core::Vec2(std::cos(f.yaw_rad), std::sin(f.yaw_rad));
+        f.xy - f.speed_m_s * dt_s * core::Vec2(std::cos(f.yaw_rad), std::sin(f.yaw_rad));
     const double z_prev = forest.ground().height(xy_prev.x(), xy_prev.y()) + f.height_m;
     // Searched as far as the clearance itself: beyond the avoid radius "no tree found" is
     // no proof of clearance.
@@ -130,11 +130,11 @@ std::vector<FramePairPoses> plan_training_flight(const world::Forest& forest,
     }
     since_save_m = 0;
     const double pitch =
-        core::deg_to_rad(o.max_pitch_deg) * f.speed_mps / o.speed_max_mps * (0.7 + 0.3 * unit(rng));
+        core::deg_to_rad(o.max_pitch_deg) * f.speed_m_s / o.speed_max_m_s * (0.7 + 0.3 * unit(rng));
     const double roll = core::deg_to_rad(o.max_roll_deg) * (2 * unit(rng) - 1);
     const double roll_prev = roll - core::deg_to_rad(1.0) * normal(rng);
     FramePairPoses pair;
-    pair.speed_mps = f.speed_mps;
+    pair.speed_m_s = f.speed_m_s;
     pair.T_world_body =
         core::pose_from_xyz_ypr({f.xy.x(), f.xy.y(), z_now}, f.yaw_rad, pitch, roll);
     pair.T_world_body_prev = core::pose_from_xyz_ypr(

@@ -9,11 +9,14 @@
 #include <sstream>
 
 #include "cli_run.h"
-#include "settings.h"
+#include "thicket/experiment/settings.h"
 #include "thicket/core/image_io.h"
 #include "thicket/world/world_file.h"
 
 namespace thicket::app {
+using experiment::config_sections;
+using experiment::dump_config;
+using experiment::Settings;
 namespace {
 
 namespace fs = std::filesystem;
@@ -157,7 +160,9 @@ TEST(Cli, BadInputExitsTwoAndWritesNothing) {
             std::string::npos);
   r = run("render --stem-map " + good + " --illumination autumn --out " + out.string());
   EXPECT_EQ(r.code, 2);
-  EXPECT_NE(r.output.find("unknown illumination 'autumn'"), std::string::npos);
+  EXPECT_NE(r.output.find("render.illumination = autumn (--illumination): must be one of"),
+            std::string::npos)
+      << r.output;
   r = run("render --stem-map " + good + " --set render.ground_image=/nonexistent.png --out " +
           out.string());
   EXPECT_EQ(r.code, 2);

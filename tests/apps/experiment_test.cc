@@ -9,8 +9,6 @@
 #include <sstream>
 
 #include "cli_run.h"
-#include "experiment_plan.h"
-#include "experiment_results.h"
 #include "thicket/core/errors.h"
 
 namespace thicket::app {
@@ -207,7 +205,7 @@ TEST(ExperimentCli, BadPlansExitTwoNamingTheKey) {
     write(plan, text);
     return cli::run("experiment --no-plots --plan " + plan.string() + " --out " + out.string());
   };
-  const std::string head = "name: bad\ndistance_m: 10\nseeds: 1\nconditions:\n";
+  const std::string head = "name: bad\nsettings: {sim.flight.distance_m: 10}\nseeds: 1\nconditions:\n";
   cli::Outcome r = run_plan(head + "  - name: a\n    densty_per_m2: 0.02\n");
   EXPECT_EQ(r.code, 2) << r.output;
   EXPECT_NE(r.output.find(plan.string() + ":6"), std::string::npos) << r.output;
@@ -246,143 +244,6 @@ TEST(ExperimentCli, WithoutMatplotlibTheTablesAreStillWritten) {
   EXPECT_TRUE(fs::exists(out / "table.md"));
   EXPECT_TRUE(fs::exists(out / "results.csv"));
   EXPECT_FALSE(fs::exists(out / "plot_failures.png"));
-}
-
-TEST(ExperimentPlan, SeedsDefaultsPathsAndSettings) {
-  const fs::path plan = scratch("plan.yml");
-  write(plan,
-        "name: p\n"
-        "distance_m: 100\n"
-        "seeds: [4, 9]\n"
-        "speed_m_s: 3\n"
-        "settings:\n"
-        "  sim:\n"
-        "    encounters.large_dbh_m: 0.3\n"
-        "defaults:\n"
-        "  pose: flow\n"
-        "  stem_map_path: ${THICKET_DATA_DIR}/stem-maps/longleaf.csv\n"
-        "conditions:\n"
-        "  - name: one\n"
-        "    speed_m_s: 5\n"
-        "    settings: {render.illumination: \"winter\"}\n"
-        "  - name: two\n"
-        "    label: Two\n"
-        "    pose: groundtruth\n"
-        "    distance_m: 50\n");
-  const ExperimentPlan p = load_plan(plan.string());
-  EXPECT_EQ(p.name, "p");
-  EXPECT_EQ(p.seeds, (std::vector<std::uint64_t>{4, 9}));
-  ASSERT_EQ(p.conditions.size(), 2u);
-  const auto& one = p.conditions[0].spec;
-  const auto& two = p.conditions[1].spec;
-  EXPECT_EQ(one.pose, "flow");
-  EXPECT_EQ(two.pose, "groundtruth");
-  EXPECT_DOUBLE_EQ(one.speed_m_s, 5.0);
-  EXPECT_DOUBLE_EQ(two.speed_m_s, 3.0);
-  EXPECT_DOUBLE_EQ(one.distance_m, 100.0);
-  EXPECT_DOUBLE_EQ(two.distance_m, 50.0);
-  EXPECT_EQ(one.stem_map_path, data_dir() + "/stem-maps/longleaf.csv");
-  EXPECT_EQ(p.conditions[0].label, "one");
-  EXPECT_EQ(p.conditions[1].label, "Two");
-  ASSERT_EQ(p.conditions[0].settings.size(), 2u);
-  EXPECT_EQ(p.conditions[0].settings[0].assignment, "sim.encounters.large_dbh_m=0.3");
-  EXPECT_EQ(p.conditions[0].settings[0].source, plan.string() + ":7");
-  EXPECT_EQ(p.conditions[0].settings[1].assignment, "render.illumination=\"winter\"");
-  EXPECT_EQ(p.conditions[1].settings.size(), 1u);
-
-  write(plan, "name: p\ndistance_m: 100\nseeds: 3\nconditions:\n  - name: a\n");
-  EXPECT_EQ(load_plan(plan.string()).seeds, (std::vector<std::uint64_t>{1, 2, 3}));
-  write(plan, "name: p\ndistance_m: 100\nseeds: 0\nconditions:\n  - name: a\n");
-  EXPECT_THROW(load_plan(plan.string()), core::InputError);
-  write(plan, "name: p\ndistance_m: 100\nseeds: [1, 1]\nconditions:\n  - name: a\n");
-  EXPECT_THROW(load_plan(plan.string()), core::InputError);
-  write(plan, "name: p\ndistance_m: -1\nseeds: 1\nconditions:\n  - name: a\n");
-  EXPECT_THROW(load_plan(plan.string()), core::InputError);
-  write(plan, "name: p\ndistance_m: 1\nseeds: 1\nconditions:\n  - name: a/b\n");
-  EXPECT_THROW(load_plan(plan.string()), core::InputError);
-  write(plan,
-        "name: p\ndistance_m: 1\nseeds: 1\nconditions:\n  - {name: a, model_path: "
-        "${NO_SUCH_VAR_X}}\n");
-  EXPECT_THROW(load_plan(plan.string()), core::InputError);
-  write(plan, "name: p\nseeds: 1\nconditions:\n  - name: a\n");
-  EXPECT_THROW(load_plan(plan.string()), core::InputError);  // no distance_m
-}
-
-TEST(ExperimentPlan, ThePlansOfTheRepositoryLoad) {
-  for (const std::string name : {"smoke", "paper", "longleaf", "speed", "clutter"}) {
-    const std::string path =
-        std::string(THICKET_SOURCE_DIR) + "/config/experiments/" + name + ".yml";
-    ExperimentPlan p;
-    ASSERT_NO_THROW(p = load_plan(path)) << path;
-    double per_condition_m = 0;
-    for (const auto& c : p.conditions) {
-      per_condition_m = c.spec.distance_m * static_cast<double>(p.seeds.size());
-      if (name == "paper" || name == "longleaf") {
-        EXPECT_GE(per_condition_m, 1000.0) << c.name;
-      }
-      if (name != "speed") {
-        EXPECT_DOUBLE_EQ(c.spec.speed_m_s, 2.0) << name << " " << c.name;
-      }
-    }
-  }
-}
-
-// The tables from hand-written summaries, against counts worked out by hand.
-TEST(ExperimentResults, PooledCountsAndIntervals) {
-  ExperimentPlan plan;
-  plan.name = "t";
-  plan.path = "t.yml";
-  plan.seeds = {1, 2};
-  ExperimentCondition c;
-  c.name = "a";
-  c.label = "A, multiple";
-  c.spec.distance_m = 500;
-  plan.conditions = {c};
-  const auto summary = [](double d, int ints, int le, int la, int se, int sa, int large) {
-    return json{{"distance_m", d},
-                {"interventions", ints},
-                {"trees_encountered", le + se},
-                {"trees_avoided_pct", 100.0 * (la + sa) / (le + se)},  // counts recovered
-                {"large_trees_encountered", le},
-                {"large_trees_avoided_pct", 100.0 * la / le},
-                {"small_trees_encountered", se},
-                {"small_trees_avoided", sa},
-                {"small_trees_avoided_pct", 100.0 * sa / se},
-                {"failures", {{"large_tree", large}, {"foliage", ints - large}}},
-                {"forest", "generated, density 0.03"},
-                {"realtime_factor", 6.0}};
-  };
-  std::vector<RunRecord> runs{{"a", 1, "runs/a/seed-1", summary(500, 3, 10, 9, 30, 28, 1)},
-                              {"a", 2, "runs/a/seed-2", summary(500, 2, 20, 18, 40, 39, 2)}};
-  const ExperimentTables t = make_tables(plan, runs);
-  const json& a = t.json["conditions"][0];
-  EXPECT_DOUBLE_EQ(a["total_distance_m"].get<double>(), 1000.0);
-  EXPECT_EQ(a["interventions"], 5);
-  // 1000 m / (5 + 1), Garwood for 5: [1.6235, 11.6683].
-  EXPECT_NEAR(a["mean_distance_between_interventions_m"]["estimate"].get<double>(), 1000.0 / 6,
-              1e-9);
-  EXPECT_NEAR(a["mean_distance_between_interventions_m"]["lower"].get<double>(), 85.70, 0.01);
-  EXPECT_NEAR(a["mean_distance_between_interventions_m"]["upper"].get<double>(), 615.96, 0.01);
-  // Large: 27 of 30 pooled (Wilson [74.4, 96.5] %); small 67 of 70; all 94 of 100.
-  EXPECT_EQ(a["large_trees_avoided"], 27);
-  EXPECT_EQ(a["large_trees_encountered"], 30);
-  EXPECT_NEAR(a["large_trees_avoided_pct"]["estimate"].get<double>(), 90.0, 1e-9);
-  EXPECT_NEAR(a["large_trees_avoided_pct"]["lower"].get<double>(), 74.38, 0.01);
-  EXPECT_NEAR(a["large_trees_avoided_pct"]["upper"].get<double>(), 96.54, 0.01);
-  EXPECT_EQ(a["small_trees_avoided"], 67);
-  EXPECT_EQ(a["trees_avoided"], 94);
-  EXPECT_EQ(a["trees_encountered"], 100);
-  EXPECT_EQ(a["failures"]["large_tree"], 3);
-  EXPECT_EQ(a["failures"]["foliage"], 2);
-  EXPECT_EQ(a["failures"]["narrow_fov"], 0);
-  EXPECT_NEAR(a["failures_pct"]["large_tree"].get<double>(), 60.0, 1e-9);
-  // Two runs with the same realtime factor: a zero-width t interval.
-  EXPECT_DOUBLE_EQ(a["timing"]["realtime_factor"]["lower"].get<double>(), 6.0);
-  // The CSV quotes a field holding a comma; the table shows the condition's label.
-  EXPECT_NE(t.csv.find("\"generated, density 0.03\""), std::string::npos) << t.csv;
-  EXPECT_NE(t.markdown.find("| A, multiple |"), std::string::npos) << t.markdown;
-  EXPECT_NE(t.markdown.find("90.0 % [74.4, 96.5] (27/30)"), std::string::npos) << t.markdown;
-  EXPECT_NE(t.markdown.find("167 m [86, 616] (5 interventions)"), std::string::npos) << t.markdown;
 }
 
 }  // namespace

@@ -37,9 +37,9 @@ TEST(TrainingFlight, KeepsClearOfTreesAndWithinItsBounds) {
     }
     // The previous frame is one camera period of travel behind.
     const double gap = (p.T_world_body.translation() - p.T_world_body_prev.translation()).norm();
-    EXPECT_NEAR(gap, p.speed_mps / o.camera_rate_hz, 1e-6);
-    EXPECT_GE(p.speed_mps, o.speed_min_mps);
-    EXPECT_LE(p.speed_mps, o.speed_max_mps);
+    EXPECT_NEAR(gap, p.speed_m_s / o.camera_rate_hz, 1e-6);
+    EXPECT_GE(p.speed_m_s, o.speed_min_m_s);
+    EXPECT_LE(p.speed_m_s, o.speed_max_m_s);
     // Forward is mostly +x (the goal direction).
     EXPECT_GT(p.T_world_body.linear()(0, 0), 0.0);
   }

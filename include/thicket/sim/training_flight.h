@@ -21,8 +21,8 @@ class ConfigSchema;
 namespace thicket::sim {
 
 struct TrainingFlightOptions {
-  double speed_min_mps = 1.0;  // forward speed, uniform in [min, max] per flight
-  double speed_max_mps = 2.5;
+  double speed_min_m_s = 1.0;  // forward speed, uniform in [min, max] per flight
+  double speed_max_m_s = 2.5;
   double height_min_m = 1.0;  // flight height above the ground, uniform per flight
   double height_max_m = 2.0;
   double camera_rate_hz = 30.0;   // front camera rate: the pair is 1 / rate apart
@@ -39,7 +39,7 @@ void describe(core::ConfigSchema& schema, const std::string& prefix, TrainingFli
 struct FramePairPoses {
   core::Pose T_world_body_prev;  // one camera period before
   core::Pose T_world_body;       // the frame that is labelled
-  double speed_mps = 0;
+  double speed_m_s = 0;
 };
 
 // `count` pose pairs inside `area` (flights restart at the low-x edge at a new lateral offset

@@ -19,7 +19,7 @@
 #include "thicket/perception/feature_group.h"
 #include "thicket/perception/feature_set.h"
 
-namespace thicket::app {
+namespace thicket::experiment {
 
 struct DatasetOptions {
   int frames_per_world = 40;                                     // pairs rendered in one forest
@@ -37,7 +37,7 @@ struct DatasetFrame {
   int world = 0;
   double density_per_m2 = 0;
   std::string illumination;
-  double speed_mps = 0;
+  double speed_m_s = 0;  // manifest key speed_mps (format 1)
 };
 
 struct DatasetManifest {
@@ -74,4 +74,4 @@ cv::Mat load_labels(const std::filesystem::path& dir, const DatasetManifest& m,
 // A fingerprint (hex hash) of a tree classifier's serialised form.
 std::string tree_fingerprint(const perception::TreePixelClassifier& classifier);
 
-}  // namespace thicket::app
+}  // namespace thicket::experiment

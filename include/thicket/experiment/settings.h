@@ -2,12 +2,11 @@
 // (`thicket config dump` lists them; config/*.yml holds the defaults, one file per module).
 #pragma once
 
-#include "dataset.h"
+#include "thicket/experiment/dataset.h"
 #include "thicket/core/camera.h"
 #include "thicket/control/pure_pursuit.h"
 #include "thicket/core/config.h"
 #include "thicket/odometry/flow_odometry.h"
-#include "thicket/odometry/wheel_odometry.h"
 #include "thicket/perception/depth_model.h"
 #include "thicket/perception/feature_set.h"
 #include "thicket/perception/patch_grid.h"
@@ -18,7 +17,6 @@
 #include "thicket/planning/points.h"
 #include "thicket/planning/trajectory_library.h"
 #include "thicket/render/renderer.h"
-#include "thicket/sim/encoders.h"
 #include "thicket/sim/eval_paths.h"
 #include "thicket/sim/failure_analysis.h"
 #include "thicket/sim/flight_loop.h"
@@ -34,7 +32,7 @@
 #include "thicket/world/streaming_forest.h"
 #include "thicket/world/tree.h"
 
-namespace thicket::app {
+namespace thicket::experiment {
 
 struct Settings {
   world::ForestGeneratorOptions generator;
@@ -47,7 +45,6 @@ struct Settings {
   core::CameraOptions down_camera = default_down_camera();
   sim::ImuOptions imu;
   sim::SonarOptions sonar;
-  sim::EncoderOptions encoders;
   sim::QuadrotorOptions quadrotor;
   sim::RoverOptions rover;
   perception::PatchGridOptions patch_grid;
@@ -59,15 +56,16 @@ struct Settings {
   perception::DepthModelOptions depth;
   perception::StereoOptions stereo;
   odometry::FlowOdometryOptions odometry_flow;    // odometry.flow.*
-  odometry::WheelOdometryOptions odometry_wheel;  // odometry.wheel.*
-  sim::EvalPathOptions odometry_eval;             // odometry.eval.*: paths of odometry eval
+  sim::EvalPathOptions odometry_eval;             // experiment.odometry_eval.*: its paths
 
   planning::TrajectoryLibraryOptions library;  // planning.library
   planning::ProjectionOptions projection;      // planning.points
   planning::FadingMemoryOptions memory;        // planning.memory
   planning::PlannerOptions planner;            // planning.planner
   control::PurePursuitOptions pursuit;         // control.pursuit
-  sim::FlightOptions flight;                   // sim.flight: the closed loop of thicket fly
+  // sim.flight: the closed loop of thicket fly. Its speed_m_s is not a key: the cruise speed
+  // is control.pursuit.max_speed_m_s (build_episode copies it in).
+  sim::FlightOptions flight;
   sim::EncounterOptions encounters;            // sim.encounters: trees encountered / avoided
   sim::KnownObstaclesOptions known_obstacles;  // sim.known_obstacles: perfect obstacle points
   sim::FlowPoseOptions flow_pose;              // sim.flow_pose: --pose flow in the loop
@@ -87,4 +85,4 @@ std::string dump_config(const core::ConfigSchema& schema, const std::string& sec
 // The modules whose keys make one file each in config/.
 const std::vector<std::string>& config_sections();
 
-}  // namespace thicket::app
+}  // namespace thicket::experiment

@@ -12,7 +12,7 @@
 
 #include <vector>
 
-namespace thicket::sim {
+namespace thicket::experiment {
 
 // An estimate and its two-sided interval; a bound with no information is +-infinity and an
 // estimate from no data is NaN.
@@ -46,4 +46,4 @@ Interval poisson_interval(long events, double confidence = 0.95);
 // measure), with the interval distance / Garwood's bounds on the count (upper +inf for 0).
 Interval distance_between_events(double distance, long events, double confidence = 0.95);
 
-}  // namespace thicket::sim
+}  // namespace thicket::experiment

@@ -1,4 +1,4 @@
-#include "experiment_plots.h"
+#include "thicket/experiment/plots.h"
 
 #include <sys/wait.h>
 
@@ -11,7 +11,7 @@
 #define THICKET_SCRIPTS_DIR "scripts"
 #endif
 
-namespace thicket::app {
+namespace thicket::experiment {
 namespace {
 
 std::string shell_quoted(const std::string& s) {
@@ -70,4 +70,4 @@ PlotOutcome plot_experiment(const std::filesystem::path& results_json) {
   return {true, out};
 }
 
-}  // namespace thicket::app
+}  // namespace thicket::experiment

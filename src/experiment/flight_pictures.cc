@@ -1,4 +1,4 @@
-#include "flight_pictures.h"
+#include "thicket/experiment/flight_pictures.h"
 
 #include <algorithm>
 #include <opencv2/imgproc.hpp>
@@ -6,7 +6,7 @@
 #include "thicket/core/image_io.h"
 #include "thicket/render/overhead.h"
 
-namespace thicket::app {
+namespace thicket::experiment {
 
 cv::Mat draw_snapshot(const world::Forest& forest, const Snapshot& s) {
   const core::Vec3 p = s.T_world_body.translation();
@@ -96,4 +96,4 @@ cv::Mat draw_depth_examples(const std::vector<DepthExample>& examples, double ma
   return sheet;
 }
 
-}  // namespace thicket::app
+}  // namespace thicket::experiment

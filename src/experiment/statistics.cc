@@ -1,11 +1,11 @@
-#include "thicket/sim/experiment_stats.h"
+#include "thicket/experiment/statistics.h"
 
 #include <cmath>
 #include <limits>
 #include <numeric>
 #include <stdexcept>
 
-namespace thicket::sim {
+namespace thicket::experiment {
 namespace {
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
@@ -237,4 +237,4 @@ Interval distance_between_events(double distance, long events, double confidence
           count.lower > 0 ? distance / count.lower : kInf};
 }
 
-}  // namespace thicket::sim
+}  // namespace thicket::experiment

@@ -1,4 +1,4 @@
-#include "dataset.h"
+#include "thicket/experiment/dataset.h"
 
 #include <cstdio>
 #include <fstream>
@@ -8,7 +8,7 @@
 #include "thicket/core/matrix_io.h"
 #include "thicket/core/random.h"
 
-namespace thicket::app {
+namespace thicket::experiment {
 namespace fs = std::filesystem;
 using nlohmann::json;
 
@@ -53,7 +53,7 @@ void write_manifest(const fs::path& path, const DatasetManifest& m) {
     j["frame_info"].push_back({{"world", f.world},
                                {"density_per_m2", f.density_per_m2},
                                {"illumination", f.illumination},
-                               {"speed_mps", f.speed_mps}});
+                               {"speed_mps", f.speed_m_s}});
   }
   std::ofstream out(path);
   out << j.dump(1) << "\n";
@@ -161,4 +161,4 @@ std::string tree_fingerprint(const perception::TreePixelClassifier& classifier) 
   return hex;
 }
 
-}  // namespace thicket::app
+}  // namespace thicket::experiment

@@ -1,4 +1,4 @@
-#include "experiment_results.h"
+#include "thicket/experiment/results.h"
 
 #include <algorithm>
 #include <cmath>
@@ -8,44 +8,17 @@
 #include <sstream>
 
 #include "thicket/core/errors.h"
-#include "thicket/sim/experiment_stats.h"
+#include "thicket/experiment/statistics.h"
 
-namespace thicket::app {
+namespace thicket::experiment {
 namespace {
 
 using nlohmann::json;
 
 constexpr double kConfidence = 0.95;
 
-json interval_of(const sim::Interval& i, double scale = 1.0) {
+json interval_of(const Interval& i, double scale = 1.0) {
   return interval_json(i.estimate * scale, i.lower * scale, i.upper * scale);
-}
-
-double number(const RunRecord& r, const std::string& key, bool required = false) {
-  const auto it = r.summary.find(key);
-  if (it == r.summary.end() || !it->is_number()) {
-    if (required) throw core::InputError(r.dir + "/summary.json: " + key + ": missing number");
-    return 0.0;
-  }
-  return it->get<double>();
-}
-
-long whole(const RunRecord& r, const std::string& key, bool required = false) {
-  return std::lround(number(r, key, required));
-}
-
-// Trees avoided of one class ("trees", "large_trees", "small_trees"): the count when the
-// summary has it, else recovered from the percentage of the whole count encountered.
-long avoided(const RunRecord& r, const std::string& cls) {
-  if (r.summary.contains(cls + "_avoided")) return whole(r, cls + "_avoided");
-  const double n = number(r, cls + "_encountered");
-  return std::lround(number(r, cls + "_avoided_pct") * n / 100.0);
-}
-
-long failures_of(const RunRecord& r, const std::string& type) {
-  const auto it = r.summary.find("failures");
-  if (it == r.summary.end() || !it->is_object() || !it->contains(type)) return 0;
-  return std::lround((*it)[type].get<double>());
 }
 
 // Keys of nested objects joined with '.', in the summary's (sorted) order.
@@ -90,85 +63,87 @@ std::string with_interval(const json& i, const char* format, const std::string& 
 
 }  // namespace
 
-const std::vector<std::string>& failure_types() {
-  static const std::vector<std::string> types{"large_tree", "thin_tree", "foliage", "narrow_fov"};
-  return types;
-}
-
 json interval_json(double estimate, double lower, double upper) {
   const auto value = [](double v) { return std::isfinite(v) ? json(v) : json(nullptr); };
   return {{"estimate", value(estimate)}, {"lower", value(lower)}, {"upper", value(upper)}};
 }
 
-json aggregate_condition(const ExperimentCondition& c, const std::vector<RunRecord>& runs) {
+json aggregate_condition(const ResolvedCondition& rc, const std::vector<RunRecord>& runs) {
+  const ExperimentCondition& c = rc.condition;
   double distance = 0;
   long interventions = 0;
   std::vector<double> per_run_distance, per_run_avoided, realtime, replan_p50, replan_p99;
   std::map<std::string, std::pair<long, long>> trees;  // class -> (avoided, encountered)
-  std::map<std::string, long> failures;
+  FailureCounts failures;
   json seeds = json::array();
   for (const auto& r : runs) {
+    const EpisodeSummary& m = r.summary;
     seeds.push_back(r.seed);
-    const double d = number(r, "distance_m", true);
-    distance += d;
-    per_run_distance.push_back(d);
-    interventions += whole(r, "interventions", true);
-    for (const std::string cls : {"trees", "large_trees", "small_trees"}) {
-      trees[cls].first += avoided(r, cls);
-      trees[cls].second += whole(r, cls + "_encountered");
-    }
-    per_run_avoided.push_back(number(r, "trees_avoided_pct"));
-    for (const auto& t : failure_types()) failures[t] += failures_of(r, t);
-    realtime.push_back(number(r, "realtime_factor"));
-    replan_p50.push_back(number(r, "replan_ms_p50"));
-    replan_p99.push_back(number(r, "replan_ms_p99"));
+    distance += m.distance_m;
+    per_run_distance.push_back(m.distance_m);
+    interventions += m.interventions;
+    trees["trees"].first += m.trees_avoided;
+    trees["trees"].second += m.trees_encountered;
+    trees["large_trees"].first += m.large_trees_avoided;
+    trees["large_trees"].second += m.large_trees_encountered;
+    trees["small_trees"].first += m.small_trees_avoided;
+    trees["small_trees"].second += m.small_trees_encountered;
+    per_run_avoided.push_back(m.trees_avoided_pct);
+    for (const auto k : kFailureKinds) failures[k] += m.failures[k];
+    realtime.push_back(m.realtime_factor);
+    replan_p50.push_back(m.replan_ms_p50);
+    replan_p99.push_back(m.replan_ms_p99);
   }
   json a;
   a["name"] = c.name;
   a["label"] = c.label;
   a["spec"] = spec_to_json(c.spec);
+  a["speed_m_s"] = rc.settings.pursuit.max_speed_m_s;
+  a["distance_m"] = rc.settings.flight.distance_m;
   a["runs"] = runs.size();
   a["seeds"] = seeds;
   a["total_distance_m"] = distance;
-  a["distance_per_run_m"] = interval_of(sim::mean_interval(per_run_distance, kConfidence));
+  a["distance_per_run_m"] = interval_of(mean_interval(per_run_distance, kConfidence));
   a["interventions"] = interventions;
   a["mean_distance_between_interventions_m"] =
-      interval_of(sim::distance_between_events(distance, interventions, kConfidence));
+      interval_of(distance_between_events(distance, interventions, kConfidence));
   for (const auto& [cls, counts] : trees) {
     a[cls + "_encountered"] = counts.second;
     a[cls + "_avoided"] = counts.first;
     a[cls + "_avoided_pct"] =
-        interval_of(sim::wilson_interval(counts.first, counts.second, kConfidence), 100.0);
+        interval_of(wilson_interval(counts.first, counts.second, kConfidence), 100.0);
   }
-  sim::Interval per_run = sim::mean_interval(per_run_avoided, kConfidence);
+  Interval per_run = mean_interval(per_run_avoided, kConfidence);
   per_run.lower = std::max(per_run.lower, 0.0);  // a share: the t interval clipped to [0, 100]
   per_run.upper = std::min(per_run.upper, 100.0);
   a["trees_avoided_pct_per_run"] = interval_of(per_run);
-  long failed = 0;
-  for (const auto& [t, n] : failures) failed += n;
+  const long failed = failures.total();
   json f = json::object(), fp = json::object();
-  for (const auto& t : failure_types()) {
-    f[t] = failures[t];
-    fp[t] = failed > 0 ? json(100.0 * failures[t] / failed) : json(nullptr);
+  for (const auto k : kFailureKinds) {
+    f[sim::failure_name(k)] = failures[k];
+    fp[sim::failure_name(k)] = failed > 0 ? json(100.0 * failures[k] / failed) : json(nullptr);
   }
   a["failures"] = f;
   a["failures_pct"] = fp;
-  a["timing"] = {{"realtime_factor", interval_of(sim::mean_interval(realtime, kConfidence))},
-                 {"replan_ms_p50", interval_of(sim::mean_interval(replan_p50, kConfidence))},
-                 {"replan_ms_p99", interval_of(sim::mean_interval(replan_p99, kConfidence))}};
+  a["timing"] = {{"realtime_factor", interval_of(mean_interval(realtime, kConfidence))},
+                 {"replan_ms_p50", interval_of(mean_interval(replan_p50, kConfidence))},
+                 {"replan_ms_p99", interval_of(mean_interval(replan_p99, kConfidence))}};
   return a;
 }
 
-ExperimentTables make_tables(const ExperimentPlan& plan, const std::vector<RunRecord>& runs) {
+ExperimentTables make_tables(const ExperimentPlan& plan,
+                             const std::vector<ResolvedCondition>& resolved,
+                             const std::vector<RunRecord>& runs) {
   ExperimentTables t;
   // results.json
   json conditions = json::array(), run_list = json::array();
-  for (const auto& c : plan.conditions) {
+  for (const auto& rc : resolved) {
+    const ExperimentCondition& c = rc.condition;
     std::vector<RunRecord> mine;
     for (const auto& r : runs) {
       if (r.condition == c.name) mine.push_back(r);
     }
-    json a = aggregate_condition(c, mine);
+    json a = aggregate_condition(rc, mine);
     json settings = json::array();
     for (const auto& s : c.settings) settings.push_back(s.assignment);
     a["settings"] = settings;
@@ -176,7 +151,7 @@ ExperimentTables make_tables(const ExperimentPlan& plan, const std::vector<RunRe
   }
   for (const auto& r : runs) {
     run_list.push_back(
-        {{"condition", r.condition}, {"seed", r.seed}, {"dir", r.dir}, {"summary", r.summary}});
+        {{"condition", r.condition}, {"seed", r.seed}, {"dir", r.dir}, {"summary", to_json(r.summary)}});
   }
   t.json = {
       {"plan", {{"name", plan.name}, {"description", plan.description}, {"seeds", plan.seeds}}},
@@ -209,7 +184,7 @@ ExperimentTables make_tables(const ExperimentPlan& plan, const std::vector<RunRe
                                                   "perception_ms_p99"};
   std::vector<std::vector<std::pair<std::string, json>>> flat(runs.size());
   std::vector<std::string> keys, rest{"seed"};  // the summary's seed is the seed column
-  for (std::size_t i = 0; i < runs.size(); ++i) flatten(runs[i].summary, "", flat[i]);
+  for (std::size_t i = 0; i < runs.size(); ++i) flatten(to_json(runs[i].summary), "", flat[i]);
   for (const auto& k : preferred) {
     for (const auto& f : flat) {
       if (std::any_of(f.begin(), f.end(), [&](const auto& kv) { return kv.first == k; })) {
@@ -288,7 +263,8 @@ ExperimentTables make_tables(const ExperimentPlan& plan, const std::vector<RunRe
                                                          {"thin_tree", "Failures: thin tree"},
                                                          {"foliage", "Failures: foliage, branch"},
                                                          {"narrow_fov", "Failures: narrow FOV"}};
-  for (const auto& type : failure_types()) {
+  for (const auto k : kFailureKinds) {
+    const std::string type = sim::failure_name(k);
     row(titles.at(type), [type](const json& a) {
       const json& pct = a["failures_pct"][type];
       return std::to_string(a["failures"][type].get<long>()) +
@@ -298,29 +274,32 @@ ExperimentTables make_tables(const ExperimentPlan& plan, const std::vector<RunRe
   row("Realtime factor (mean)",
       [](const json& a) { return with_interval(a["timing"]["realtime_factor"], "%.1f", ""); });
   md << "\nConditions:\n\n";
-  for (const auto& c : plan.conditions) {
+  for (const auto& rc : resolved) {
+    const ExperimentCondition& c = rc.condition;
     const auto& s = c.spec;
-    md << "- " << c.label << " (`" << c.name << "`): " << s.perception;
-    if (s.perception != "known-obstacles") md << ", " << s.predictions << " predictions";
-    md << ", pose " << s.pose << ", " << s.vehicle << ", " << fmt("%g m/s", s.speed_m_s) << ", "
-       << fmt("%g m", s.distance_m) << " per run, ";
+    const Settings& set = rc.settings;
+    md << "- " << c.label << " (`" << c.name << "`): " << mode_name(s.perception);
+    if (s.perception != PerceptionMode::kKnownObstacles) {
+      md << ", " << mode_name(s.predictions) << " predictions";
+    }
+    md << ", pose " << mode_name(s.pose) << ", " << mode_name(s.vehicle) << ", "
+       << fmt("%g m/s", set.pursuit.max_speed_m_s) << ", " << fmt("%g m", set.flight.distance_m)
+       << " per run, ";
     if (!s.stem_map_path.empty()) {
       md << "stem map " << s.stem_map_path;
     } else if (!s.world_path.empty()) {
       md << "world " << s.world_path;
-    } else if (s.density_per_m2 > 0) {
-      md << fmt("generated forest, one tree per %.0f m^2", 1.0 / s.density_per_m2);
     } else {
-      md << "generated forest (world.generator's density)";
+      md << fmt("generated forest, one tree per %.0f m^2", 1.0 / set.generator.density_per_m2);
     }
-    if (!s.scenario.empty()) md << ", scenario " << s.scenario;
-    if (s.budget_ms > 0) md << fmt(", feature budget %g ms", s.budget_ms);
-    if (!s.illumination.empty()) md << ", illumination " << s.illumination;
-    for (const auto& set : c.settings) md << ", `" << set.assignment << "`";
+    if (s.scenario != Scenario::kNone) md << ", scenario " << mode_name(s.scenario);
+    if (set.depth.budget_ms > 0) md << fmt(", feature budget %g ms", set.depth.budget_ms);
+    md << ", illumination " << set.render.illumination;
+    for (const auto& a : c.settings) md << ", `" << a.assignment << "`";
     md << "\n";
   }
   t.markdown = md.str();
   return t;
 }
 
-}  // namespace thicket::app
+}  // namespace thicket::experiment

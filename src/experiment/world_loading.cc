@@ -1,9 +1,9 @@
-#include "world_loading.h"
+#include "thicket/experiment/world_loading.h"
 
 #include "thicket/core/errors.h"
 #include "thicket/world/stem_map.h"
 
-namespace thicket::app {
+namespace thicket::experiment {
 
 world::WorldSpec load_world(const std::string& world_path, const std::string& stem_map_path,
                             const Settings& s, std::uint64_t seed) {
@@ -27,4 +27,4 @@ void fill_heights(world::WorldSpec& spec, const world::Forest& forest) {
   }
 }
 
-}  // namespace thicket::app
+}  // namespace thicket::experiment

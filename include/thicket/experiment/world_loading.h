@@ -3,10 +3,10 @@
 
 #include <string>
 
-#include "settings.h"
+#include "thicket/experiment/settings.h"
 #include "thicket/world/world_file.h"
 
-namespace thicket::app {
+namespace thicket::experiment {
 
 // Exactly one of world_path and stem_map_path must be given; throws core::InputError
 // otherwise or when the file is bad. A stem map takes ground and tree shapes from `s`.
@@ -16,4 +16,4 @@ world::WorldSpec load_world(const std::string& world_path, const std::string& st
 // Heights as grown, so that a written world file says how tall each tree is.
 void fill_heights(world::WorldSpec& spec, const world::Forest& forest);
 
-}  // namespace thicket::app
+}  // namespace thicket::experiment

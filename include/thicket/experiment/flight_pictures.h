@@ -8,7 +8,7 @@
 #include "thicket/sim/flight_loop.h"
 #include "thicket/world/forest.h"
 
-namespace thicket::app {
+namespace thicket::experiment {
 
 // A replan as drawn from above: the forest around the vehicle, the memory's points, the fan
 // coloured by collision and the chosen trajectory.
@@ -40,4 +40,4 @@ struct DepthExample {
 // One row per example: image, truth, nominal, near, far, colour-mapped to [0, max_m].
 cv::Mat draw_depth_examples(const std::vector<DepthExample>& examples, double max_m);
 
-}  // namespace thicket::app
+}  // namespace thicket::experiment

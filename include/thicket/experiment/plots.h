@@ -5,7 +5,7 @@
 #include <filesystem>
 #include <string>
 
-namespace thicket::app {
+namespace thicket::experiment {
 
 struct PlotOutcome {
   bool drawn = false;
@@ -18,4 +18,4 @@ struct PlotOutcome {
 // matplotlib. Never throws for a missing interpreter or library: the outcome says so.
 PlotOutcome plot_experiment(const std::filesystem::path& results_json);
 
-}  // namespace thicket::app
+}  // namespace thicket::experiment

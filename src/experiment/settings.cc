@@ -1,11 +1,11 @@
-#include "settings.h"
+#include "thicket/experiment/settings.h"
 
 #include <algorithm>
 #include <sstream>
 
 #include "thicket/core/errors.h"
 
-namespace thicket::app {
+namespace thicket::experiment {
 
 core::CameraOptions Settings::default_front_camera() {
   core::CameraOptions c;  // PlayStation Eye at QVGA, about 75 degrees horizontal
@@ -20,6 +20,44 @@ core::CameraOptions Settings::default_down_camera() {
   return c;
 }
 
+namespace {
+
+// sim::describe of FlightOptions without speed_m_s (a second key for the pursuit's bound).
+// (Until sim::fly takes its speed from the pursuit options.)
+void describe_flight(core::ConfigSchema& s, const std::string& p, sim::FlightOptions& o) {
+  s.add(p + ".distance_m", &o.distance_m, "m", "the flight ends when this far has been flown")
+      .min(0, true);
+  s.add(p + ".flight_height_m", &o.flight_height_m, "m", "height above the ground held").min(0.3);
+  s.add(p + ".control_rate_hz", &o.control_rate_hz, "Hz", "pure pursuit and vehicle step rate")
+      .min(5)
+      .max(1000);
+  s.add(p + ".airframe_radius_m", &o.airframe_radius_m, "m",
+        "a sphere this big touching a tree is a collision")
+      .min(0.05);
+  s.add(p + ".reset_back_m", &o.reset_back_m, "m",
+        "after a collision with nothing clear ahead, back along the path this far")
+      .min(0.5);
+  s.add(p + ".pass_max_m", &o.pass_max_m, "m",
+        "after a collision the pilot carries the vehicle at most this far past the obstacle")
+      .min(0);
+  s.add(p + ".pass_clearance_m", &o.pass_clearance_m, "m",
+        "... to the first point where the airframe clears every tree by this")
+      .min(0);
+  s.add(p + ".altitude_gain_1_s", &o.altitude_gain_1_s, "1/s", "climb rate per m of height error")
+      .min(0);
+  s.add(p + ".timeout_factor", &o.timeout_factor, "", "give up after distance / speed times this")
+      .min(1);
+  s.add(p + ".crossing_margin_m", &o.crossing_margin_m, "m",
+        "bounded forests: crossings start and end this far outside")
+      .min(0);
+  s.add(p + ".perception_rate_hz", &o.perception_rate_hz, "Hz",
+        "front camera frames turned into obstacle points per second")
+      .min(1)
+      .max(60);
+}
+
+}  // namespace
+
 void describe(core::ConfigSchema& schema, Settings& s) {
   world::describe(schema, "world.generator", s.generator);
   world::describe(schema, "world.tree", s.tree);
@@ -31,7 +69,6 @@ void describe(core::ConfigSchema& schema, Settings& s) {
   core::describe(schema, "render.down_camera", s.down_camera);
   sim::describe(schema, "sim.imu", s.imu);
   sim::describe(schema, "sim.sonar", s.sonar);
-  sim::describe(schema, "sim.encoders", s.encoders);
   sim::describe(schema, "sim.quadrotor", s.quadrotor);
   sim::describe(schema, "sim.rover", s.rover);
   perception::describe(schema, "perception.patch_grid", s.patch_grid);
@@ -43,14 +80,15 @@ void describe(core::ConfigSchema& schema, Settings& s) {
   perception::describe(schema, "perception.depth", s.depth);
   perception::describe(schema, "perception.stereo", s.stereo);
   odometry::describe(schema, "odometry.flow", s.odometry_flow);
-  odometry::describe(schema, "odometry.wheel", s.odometry_wheel);
-  sim::describe(schema, "odometry.eval", s.odometry_eval);
+  sim::describe(schema, "experiment.odometry_eval", s.odometry_eval);
   planning::describe(schema, "planning.library", s.library);
   planning::describe(schema, "planning.points", s.projection);
   planning::describe(schema, "planning.memory", s.memory);
   planning::describe(schema, "planning.planner", s.planner);
   control::describe(schema, "control.pursuit", s.pursuit);
-  sim::describe(schema, "sim.flight", s.flight);
+  schema.check("control.pursuit.max_speed_m_s", "<= 10 (the flight loop's cruise speed)",
+               [&s] { return s.pursuit.max_speed_m_s <= 10; });
+  describe_flight(schema, "sim.flight", s.flight);
   sim::describe(schema, "sim.encounters", s.encounters);
   sim::describe(schema, "sim.known_obstacles", s.known_obstacles);
   sim::describe(schema, "sim.flow_pose", s.flow_pose);
@@ -58,14 +96,14 @@ void describe(core::ConfigSchema& schema, Settings& s) {
 }
 
 const std::vector<std::string>& config_sections() {
-  static const std::vector<std::string> sections{"world", "render", "sim", "perception",
-                                                   "odometry", "planning", "control"};
+  static const std::vector<std::string> sections{"world",    "render",   "sim",     "perception",
+                                                   "odometry", "planning", "control", "experiment"};
   return sections;
 }
 
-}  // namespace thicket::app
+}  // namespace thicket::experiment
 
-namespace thicket::app {
+namespace thicket::experiment {
 
 std::string dump_config(const core::ConfigSchema& schema, const std::string& section,
                         bool as_yaml) {
@@ -73,7 +111,7 @@ std::string dump_config(const core::ConfigSchema& schema, const std::string& sec
   if (!section.empty() && std::find(sections.begin(), sections.end(), section) == sections.end()) {
     throw core::InputError("--section " + section +
                            ": expected one of world, render, sim, perception, odometry, "
-                           "planning, control");
+                           "planning, control, experiment");
   }
   if (!as_yaml) {
     std::string all = schema.dump(), out;
@@ -96,4 +134,4 @@ std::string dump_config(const core::ConfigSchema& schema, const std::string& sec
   return os.str();
 }
 
-}  // namespace thicket::app
+}  // namespace thicket::experiment

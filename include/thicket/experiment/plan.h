@@ -1,4 +1,5 @@
-// The plan of `thicket experiment`: conditions (episode specs) flown over several seeds, as in
+// The plan of `thicket experiment`: conditions (episode modes plus settings) flown over several
+// seeds, as in
 // the experiments of Dey, Shankar, Zeng et al. (sec. "Experiments": high and low clutter,
 // multiple against single predictions, over 1 km each). Format: docs/cli.md.
 #pragma once
@@ -7,9 +8,9 @@
 #include <string>
 #include <vector>
 
-#include "episode.h"
+#include "thicket/experiment/episode.h"
 
-namespace thicket::app {
+namespace thicket::experiment {
 
 // A configuration override of a plan: "key=value" (as for --set) and where it was written.
 struct PlanSetting {
@@ -20,8 +21,8 @@ struct PlanSetting {
 struct ExperimentCondition {
   std::string name;                   // folder name under runs/ ([A-Za-z0-9._-])
   std::string label;                  // for tables and plots ("": name)
-  EpisodeSpec spec;                   // seed left at 1; distance and speed always set
-  std::vector<PlanSetting> settings;  // the plan's, then the condition's own
+  EpisodeSpec spec;                   // modes and paths; seed left at 1
+  std::vector<PlanSetting> settings;  // the plan's, then the condition's own (speed, distance...)
 };
 
 struct ExperimentPlan {
@@ -38,7 +39,21 @@ struct ExperimentPlan {
 // written (relative to the working folder, as for `thicket fly`).
 ExperimentPlan load_plan(const std::string& path);
 
+// One condition made concrete: its settings (the command's, then the plan's overrides, then
+// the command line's --set again so that it wins) and its resolved spec.
+struct ResolvedCondition {
+  ExperimentCondition condition;  // spec resolved (resolve_spec)
+  Settings settings;              // validated
+  std::string settings_yaml;      // the whole resolved configuration, to detect a changed one
+};
+
+// Every condition of `plan` resolved and checked before anything is flown: settings keys and
+// rules, mode combinations and the files a run would stop on. core::InputError naming the
+// plan, the condition and the key or file.
+std::vector<ResolvedCondition> resolve_plan(const ExperimentPlan& plan, const Settings& base,
+                                            const std::vector<std::string>& sets);
+
 // The external data folder: $THICKET_DATA_DIR, else the build's THICKET_DATA_DIR.
 std::string data_dir();
 
-}  // namespace thicket::app
+}  // namespace thicket::experiment

@@ -1,14 +1,14 @@
 // Confidence intervals of thicket experiment against values from statistics tables (t and
 // chi-square tables, e.g. Abramowitz and Stegun 26.7 and 26.4; Garwood's Poisson limits as
 // tabulated by Ulm 1990; Wilson's interval as in Brown, Cai, DasGupta 2001).
-#include "thicket/sim/experiment_stats.h"
+#include "thicket/experiment/statistics.h"
 
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <limits>
 
-namespace thicket::sim {
+namespace thicket::experiment {
 namespace {
 
 TEST(ExperimentStats, NormalQuantiles) {
@@ -125,4 +125,4 @@ TEST(ExperimentStats, DistanceBetweenInterventions) {
 }
 
 }  // namespace
-}  // namespace thicket::sim
+}  // namespace thicket::experiment

@@ -1,4 +1,4 @@
-#include "experiment_plan.h"
+#include "thicket/experiment/plan.h"
 
 #include <yaml-cpp/yaml.h>
 
@@ -15,7 +15,7 @@
 #define THICKET_DATA_DIR "../shared/data"
 #endif
 
-namespace thicket::app {
+namespace thicket::experiment {
 namespace {
 
 using core::InputError;
@@ -124,13 +124,19 @@ class PlanReader {
     out.push_back({prefix + "=" + value, where(n)});
   }
 
+  template <typename Mode>
+  Mode mode(const YAML::Node& n, const std::string& key) const {
+    return parse_mode<Mode>(where(n) + ": " + key, text(n, key));
+  }
+
   // The condition fields of `map` over `c` (defaults first, then each condition).
   void condition_fields(const YAML::Node& map, ExperimentCondition& c, bool named) const {
-    std::vector<std::string> keys{
-        "scenario",   "perception",   "predictions",    "pose",
-        "vehicle",    "world_path",   "stem_map_path",  "virtual_obstacles_path",
-        "model_path", "illumination", "density_per_m2", "speed_m_s",
-        "distance_m", "budget_ms",    "depth_examples", "settings"};
+    std::vector<std::string> keys{"scenario",      "perception",
+                                  "predictions",   "pose",
+                                  "vehicle",       "world_path",
+                                  "stem_map_path", "virtual_obstacles_path",
+                                  "model_path",    "depth_examples",
+                                  "settings"};
     if (named) keys.insert(keys.begin(), {"name", "label"});
     check_keys(map, named ? "a condition" : "defaults", keys);
     EpisodeSpec& s = c.spec;
@@ -139,34 +145,15 @@ class PlanReader {
       const YAML::Node v = it->second;
       if (k == "name") c.name = text(v, k);
       if (k == "label") c.label = text(v, k);
-      if (k == "scenario") s.scenario = text(v, k);
-      if (k == "perception") s.perception = text(v, k);
-      if (k == "predictions") s.predictions = text(v, k);
-      if (k == "pose") s.pose = text(v, k);
-      if (k == "vehicle") s.vehicle = text(v, k);
+      if (k == "scenario") s.scenario = mode<Scenario>(v, k);
+      if (k == "perception") s.perception = mode<PerceptionMode>(v, k);
+      if (k == "predictions") s.predictions = mode<Predictions>(v, k);
+      if (k == "pose") s.pose = mode<PoseSource>(v, k);
+      if (k == "vehicle") s.vehicle = mode<Vehicle>(v, k);
       if (k == "world_path") s.world_path = expand(v, k);
       if (k == "stem_map_path") s.stem_map_path = expand(v, k);
       if (k == "virtual_obstacles_path") s.virtual_obstacles_path = expand(v, k);
       if (k == "model_path") s.model_path = expand(v, k);
-      if (k == "illumination") s.illumination = text(v, k);
-      if (k == "density_per_m2") {
-        s.density_per_m2 = number(v, k);
-        if (!(s.density_per_m2 > 0 && s.density_per_m2 <= 0.5)) {
-          fail(v, k, "must be in (0, 0.5] trees per m^2");
-        }
-      }
-      if (k == "speed_m_s") {
-        s.speed_m_s = number(v, k);
-        if (!(s.speed_m_s > 0 && s.speed_m_s <= 10)) fail(v, k, "must be in (0, 10] m/s");
-      }
-      if (k == "distance_m") {
-        s.distance_m = number(v, k);
-        if (!(s.distance_m > 0)) fail(v, k, "must be > 0 m");
-      }
-      if (k == "budget_ms") {
-        s.budget_ms = number(v, k);
-        if (!(s.budget_ms >= 0)) fail(v, k, "must be >= 0 ms (0: every feature group)");
-      }
       if (k == "depth_examples") s.depth_examples = boolean(v, k);
       if (k == "settings") settings(v, "", c.settings);
     }
@@ -183,6 +170,31 @@ bool valid_name(const std::string& s) {
 }
 
 }  // namespace
+
+std::vector<ResolvedCondition> resolve_plan(const ExperimentPlan& plan, const Settings& base,
+                                            const std::vector<std::string>& sets) {
+  std::vector<ResolvedCondition> out;
+  for (const auto& cond : plan.conditions) {
+    ResolvedCondition r;
+    r.condition = cond;
+    r.settings = base;
+    core::ConfigSchema schema;
+    describe(schema, r.settings);
+    for (const auto& s : cond.settings) schema.set(s.assignment, s.source);
+    for (const auto& s : sets) schema.set(s);
+    schema.validate();
+    r.settings_yaml = schema.dump_yaml();
+    const std::string where = plan.path + ": condition " + cond.name + ": ";
+    try {
+      r.condition.spec = resolve_spec(cond.spec);
+    } catch (const InputError& e) {
+      throw InputError(where + e.what());
+    }
+    check_episode_files(r.condition.spec, where);
+    out.push_back(std::move(r));
+  }
+  return out;
+}
 
 std::string data_dir() {
   const char* env = std::getenv("THICKET_DATA_DIR");
@@ -201,9 +213,8 @@ ExperimentPlan load_plan(const std::string& path) {
   const PlanReader r(path);
   try {
     r.check_keys(root, "the plan",
-                 {"name", "description", "distance_m", "seeds", "speed_m_s", "settings", "defaults",
-                  "conditions"});
-    for (const char* required : {"name", "distance_m", "seeds", "conditions"}) {
+                 {"name", "description", "seeds", "settings", "defaults", "conditions"});
+    for (const char* required : {"name", "seeds", "conditions"}) {
       if (!root[required]) throw InputError(path + ": " + required + ": missing (required)");
     }
     ExperimentPlan plan;
@@ -213,15 +224,6 @@ ExperimentPlan load_plan(const std::string& path) {
     if (root["description"]) plan.description = r.text(root["description"], "description");
 
     ExperimentCondition base;
-    base.spec.predictions = "";  // as `thicket fly`: the perception mode's default
-    base.spec.distance_m = r.number(root["distance_m"], "distance_m");
-    if (!(base.spec.distance_m > 0)) r.fail(root["distance_m"], "distance_m", "must be > 0 m");
-    if (root["speed_m_s"]) {
-      base.spec.speed_m_s = r.number(root["speed_m_s"], "speed_m_s");
-      if (!(base.spec.speed_m_s > 0 && base.spec.speed_m_s <= 10)) {
-        r.fail(root["speed_m_s"], "speed_m_s", "must be in (0, 10] m/s");
-      }
-    }
     if (root["settings"]) r.settings(root["settings"], "", base.settings);
     if (root["defaults"]) r.condition_fields(root["defaults"], base, false);
 
@@ -257,4 +259,4 @@ ExperimentPlan load_plan(const std::string& path) {
   }
 }
 
-}  // namespace thicket::app
+}  // namespace thicket::experiment

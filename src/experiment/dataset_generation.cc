@@ -1,0 +1,246 @@
+#include "thicket/experiment/dataset_generation.h"
+
+#include <atomic>
+#include <cmath>
+#include <exception>
+#include <mutex>
+#include <opencv2/core/utility.hpp>
+#include <opencv2/imgcodecs.hpp>
+#include <sstream>
+
+#include "thicket/experiment/dataset.h"
+#include "thicket/core/errors.h"
+#include "thicket/core/image_io.h"
+#include "thicket/core/matrix_io.h"
+#include "thicket/core/opencv_threads.h"
+#include "thicket/core/output.h"
+#include "thicket/core/parallel.h"
+#include "thicket/core/progress.h"
+#include "thicket/perception/patch_labels.h"
+#include "thicket/perception/stereo.h"
+#include "thicket/perception/tree_features.h"
+#include "thicket/render/renderer.h"
+#include "thicket/sim/training_flight.h"
+#include "thicket/world/world_file.h"
+
+namespace thicket::experiment {
+namespace fs = std::filesystem;
+
+namespace {
+
+std::vector<std::string> split_list(const std::string& text) {
+  std::vector<std::string> out;
+  std::stringstream ss(text);
+  for (std::string item; std::getline(ss, item, ',');) {
+    if (!item.empty()) out.push_back(item);
+  }
+  return out;
+}
+
+// Runs body(i) for i in [0, n) on as many threads as OpenCV would use, OpenCV itself
+// sequential inside each; the first exception is rethrown.
+template <typename Body>
+void parallel_items(int n, const Body& body) {
+  const int workers = cv::getNumThreads();
+  const core::OpenCvThreads sequential(0);
+  core::parallel_for(static_cast<std::size_t>(n), workers,
+                     [&](std::size_t i) { body(static_cast<int>(i)); });
+}
+
+void write_png(const fs::path& path, const cv::Mat& image) {
+  if (!cv::imwrite(path.string(), image)) throw core::InputError(path.string() + ": cannot write");
+}
+
+// Stereo labels: SGBM on the rendered pair, unknown (NaN) where it finds no match.
+cv::Mat stereo_depth(const render::StereoFrame& pair, const core::PinholeCamera& cam,
+                     const perception::StereoOptions& opts) {
+  const cv::Mat disparity = perception::compute_disparity(pair.left.bgr, pair.right.bgr, opts);
+  cv::Mat depth =
+      perception::disparity_to_depth(disparity, cam.intrinsics().fx_px, pair.baseline_m, 0.0);
+  depth.setTo(std::numeric_limits<float>::quiet_NaN(),
+              depth == std::numeric_limits<float>::infinity());
+  return depth;
+}
+
+}  // namespace
+
+fs::path generate_dataset(const Settings& s, int frames, const std::string& labels,
+                          std::uint64_t seed, const fs::path& out_dir, const DatasetLog& log) {
+  const auto say = [&](const std::string& line) {
+    if (log.say) log.say(line);
+  };
+  if (frames < 1) throw core::InputError("--frames " + std::to_string(frames) + ": must be >= 1");
+  if (labels != "groundtruth" && labels != "stereo") {
+    throw core::InputError("--labels " + labels + ": expected groundtruth or stereo");
+  }
+  const auto illuminations = split_list(s.dataset.illuminations);
+  if (illuminations.empty()) throw core::InputError("sim.dataset.illuminations: empty list");
+  for (const auto& name : illuminations) render::illumination_preset(name);  // throws if unknown
+  // Each density replaces world.generator.density_per_m2, whose own check it bypasses.
+  for (const double density : s.dataset.densities_per_m2) {
+    auto gen = s.generator;
+    gen.density_per_m2 = density;
+    if (!std::isfinite(world::ForestGenerator(gen, 0).candidate_density_per_m2())) {
+      throw core::InputError("sim.dataset.densities_per_m2: " + std::to_string(density) +
+                             " trees per m^2 is too high for the diameters and min_gap_m of "
+                             "world.generator to fit");
+    }
+  }
+
+  core::StagedFolder folder(out_dir, "manifest.json");
+  const fs::path dir = folder.path();
+  fs::create_directories(dir / "images");
+  fs::create_directories(dir / "features");
+
+  const core::PinholeCamera cam(s.front_camera);
+  const perception::PatchGrid grid(cam.width(), cam.height(), s.patch_grid);
+  const int patches = grid.patch_count();
+  const std::vector<std::string> cached{"flow", "radon", "structure_tensor", "laws", "hog"};
+  const perception::FeatureExtractor probe(cached, s.features);
+
+  const int per_world = s.dataset.frames_per_world;
+  const int worlds = (frames + per_world - 1) / per_world;
+  DatasetManifest m;
+  m.frames = frames;
+  m.worlds = worlds;
+  m.width_px = cam.width();
+  m.height_px = cam.height();
+  m.patch_px = grid.patch_px();
+  m.labels = labels;
+  m.max_depth_m = s.labels.max_depth_m;
+  m.seed = seed;
+  m.frame_info.resize(static_cast<std::size_t>(frames));
+  cv::Mat label_rows(frames, patches, CV_32F), truth_rows(frames, patches, CV_32F);
+  std::vector<cv::Mat> group_rows;
+  for (const auto& slice : probe.layout()) {
+    group_rows.emplace_back(frames * patches, slice.dims, CV_32F);
+  }
+
+  say("rendering " + std::to_string(frames) + " frame pairs in " + std::to_string(worlds) +
+             " forests (" + labels + " labels) into " + folder.target().string());
+  std::mutex progress_mu;
+  {
+    core::Progress progress("render + features", static_cast<std::size_t>(frames), log.progress);
+    parallel_items(worlds, [&](int w) {
+      const std::uint64_t seed_w = core::hash_cell(seed, w, 0x7733);
+      const auto& densities = s.dataset.densities_per_m2;
+      const double density = densities[static_cast<std::size_t>(w) % densities.size()];
+      const std::string& illumination =
+          illuminations[(static_cast<std::size_t>(w) / densities.size()) % illuminations.size()];
+      world::WorldSpec spec;
+      spec.seed = seed_w;
+      // Flights stay in the strip; the forest reaches 40 m beyond it, so that the camera
+      // never looks out of the forest.
+      const world::Rect strip{0, -0.5 * s.dataset.world_width_m, s.dataset.world_length_m,
+                              0.5 * s.dataset.world_width_m};
+      constexpr double kForestMarginM = 40.0;
+      spec.extent = {strip.min_x - 10.0, strip.min_y - kForestMarginM, strip.max_x + kForestMarginM,
+                     strip.max_y + kForestMarginM};
+      spec.ground = s.ground;
+      spec.tree_shape = s.tree;
+      auto gen = s.generator;
+      gen.density_per_m2 = density;
+      spec.stems = world::ForestGenerator(gen, seed_w).stems_in(spec.extent);
+      const world::Forest forest = world::build_forest(spec);
+      auto ropts = s.render;
+      ropts.illumination = illumination;
+      const render::Renderer renderer(ropts);
+      const perception::FeatureExtractor extractor(cached, s.features);
+      core::Rng rng(seed_w ^ 0x5eed);
+      const int first = w * per_world;
+      const int n = std::min(per_world, frames - first);
+      const auto poses = sim::plan_training_flight(forest, strip, n, s.training_flight, rng);
+      for (int i = 0; i < n; ++i) {
+        const int f = first + i;
+        const render::Frame prev =
+            renderer.render(forest, cam, poses[i].T_world_body_prev * cam.T_body_camera());
+        const core::Pose T_world_camera = poses[i].T_world_body * cam.T_body_camera();
+        render::Frame cur;
+        cv::Mat label_depth;
+        if (labels == "stereo") {
+          const auto pair = renderer.render_stereo(forest, cam, T_world_camera);
+          cur = pair.left;
+          label_depth = stereo_depth(pair, cam, s.stereo);
+        } else {
+          cur = renderer.render(forest, cam, T_world_camera);
+          label_depth = cur.depth_m;
+        }
+        write_png(image_path(dir, f, "_prev"), prev.bgr);
+        write_png(image_path(dir, f, ""), cur.bgr);
+        write_png(image_path(dir, f, "_classes"), cur.classes);
+        const auto truth = perception::patch_depth_labels(cur.depth_m, grid, s.labels);
+        const auto lab = labels == "stereo"
+                             ? perception::patch_depth_labels(label_depth, grid, s.labels)
+                             : truth;
+        std::copy(truth.begin(), truth.end(), truth_rows.ptr<float>(f));
+        std::copy(lab.begin(), lab.end(), label_rows.ptr<float>(f));
+        const cv::Mat feats =
+            extractor.compute(perception::make_feature_frame(prev.bgr, cur.bgr), grid);
+        for (std::size_t g = 0; g < group_rows.size(); ++g) {
+          const auto& slice = extractor.layout()[g];
+          feats.colRange(slice.offset, slice.offset + slice.dims)
+              .copyTo(group_rows[g].rowRange(f * patches, (f + 1) * patches));
+        }
+        m.frame_info[static_cast<std::size_t>(f)] = {w, density, illumination, poses[i].speed_m_s};
+        std::lock_guard<std::mutex> lock(progress_mu);
+        progress.advance();
+      }
+    });
+  }
+
+  // The tree classifier learns wood (trunk and branch) from class masks of evenly spread
+  // frames; its features are then computed for every frame.
+  const int tree_frames = std::min(frames, s.dataset.tree_training_frames);
+  std::vector<cv::Mat> images, masks;
+  for (int k = 0; k < tree_frames; ++k) {
+    const int f = static_cast<int>(static_cast<long>(k) * frames / tree_frames);
+    images.push_back(core::read_color_image(image_path(dir, f, "").string()));
+    const cv::Mat classes =
+        cv::imread(image_path(dir, f, "_classes").string(), cv::IMREAD_UNCHANGED);
+    masks.push_back(classes <= static_cast<int>(render::PixelClass::kBranch));
+  }
+  say("training the tree classifier on " + std::to_string(tree_frames) + " frames");
+  auto tree = std::make_shared<const perception::TreePixelClassifier>(
+      perception::TreePixelClassifier::train(
+          images, masks, s.tree_classifier,
+          static_cast<std::uint64_t>(s.dataset.tree_training_seed)));
+  images.clear();
+  masks.clear();
+  const perception::TreeFeatures tree_group(tree);
+  cv::Mat tree_rows(frames * patches, tree_group.dims(), CV_32F);
+  {
+    core::Progress progress("tree features", static_cast<std::size_t>(frames), log.progress);
+    parallel_items(frames, [&](int f) {
+      const cv::Mat prev = core::read_color_image(image_path(dir, f, "_prev").string());
+      const cv::Mat cur = core::read_color_image(image_path(dir, f, "").string());
+      cv::Mat block;
+      tree_group.compute(perception::make_feature_frame(prev, cur), grid, block);
+      block.copyTo(tree_rows.rowRange(f * patches, (f + 1) * patches));
+      std::lock_guard<std::mutex> lock(progress_mu);
+      progress.advance();
+    });
+  }
+
+  for (std::size_t g = 0; g < group_rows.size(); ++g) {
+    core::write_float_matrix(feature_path(dir, cached[g]).string(), group_rows[g]);
+    m.groups.push_back({cached[g], 0, group_rows[g].cols});
+  }
+  core::write_float_matrix(feature_path(dir, "tree").string(), tree_rows);
+  m.groups.push_back({"tree", 0, tree_rows.cols});
+  core::write_float_matrix((dir / "labels.bin").string(), label_rows);
+  core::write_float_matrix((dir / "labels_groundtruth.bin").string(), truth_rows);
+  {
+    cv::FileStorage fs((dir / "tree_classifier.yml").string(), cv::FileStorage::WRITE);
+    tree->write(fs, "tree_classifier");
+  }
+  m.tree_fingerprint = tree_fingerprint(*tree);
+  write_manifest(dir / "manifest.json", m);
+  folder.commit();
+  const int labelled = cv::countNonZero(label_rows == label_rows);  // NaN != NaN
+  say("wrote " + folder.target().string() + ": " + std::to_string(frames) + " pairs, " +
+             std::to_string(labelled) + " of " + std::to_string(frames * patches) +
+             " patches labelled");
+  return folder.target();
+}
+
+}  // namespace thicket::experiment

@@ -1,0 +1,58 @@
+#include "thicket/experiment/episode_forest.h"
+
+#include <filesystem>
+#include <iomanip>
+#include <sstream>
+
+#include "thicket/core/errors.h"
+#include "thicket/experiment/episode.h"
+#include "thicket/experiment/world_loading.h"
+#include "thicket/world/point_cloud.h"
+
+namespace thicket::experiment {
+namespace fs = std::filesystem;
+
+EpisodeForest make_forest(const Settings& s, const EpisodeSpec& e) {
+  EpisodeForest f;
+  const bool hil = e.scenario == Scenario::kUavHardwareInTheLoop;
+  const std::string world_path = hil ? "" : e.world_path;
+  std::string stem_map = hil ? e.virtual_obstacles_path : e.stem_map_path;
+  if (hil && stem_map.empty()) {
+    throw core::InputError("--scenario uav-hardware-in-the-loop needs --virtual-obstacles FILE");
+  }
+  if (hil && fs::path(stem_map).extension() == ".ply") {
+    // A point cloud: every point a small obstacle (world/point_cloud.h).
+    const world::PointCloud cloud = world::read_ply_points(stem_map);
+    world::Forest points = world::point_obstacle_forest(cloud.points, s.point_obstacles,
+                                                        world::Ground(s.ground, e.seed));
+    if (points.trees().empty()) {
+      throw core::InputError("--virtual-obstacles " + stem_map +
+                             ": no point above the ground (world.point_obstacles.min_z_m)");
+    }
+    std::ostringstream os;
+    os << "virtual obstacles of point cloud " << stem_map << " (" << points.trees().size()
+       << " points)";
+    f.description = os.str();
+    f.source = std::make_unique<sim::FixedForestSource>(std::move(points),
+                                                        world::points_extent(cloud.points));
+    f.bounded = true;
+    return f;
+  }
+  if (!world_path.empty() || !stem_map.empty()) {
+    const world::WorldSpec spec = load_world(world_path, stem_map, s, e.seed);
+    f.source = std::make_unique<sim::FixedForestSource>(world::build_forest(spec),
+                                                        world::stems_extent(spec.stems));
+    f.bounded = true;
+    f.description = (hil ? "virtual obstacles of " : "") + spec.source;
+  } else {
+    f.source = std::make_unique<sim::StreamingForestSource>(
+        world::StreamingForest(s.streaming, s.generator, s.tree, s.ground, e.seed));
+    std::ostringstream os;
+    os << "generated, one tree per " << std::setprecision(3) << 1.0 / s.generator.density_per_m2
+       << " m^2";
+    f.description = os.str();
+  }
+  return f;
+}
+
+}  // namespace thicket::experiment

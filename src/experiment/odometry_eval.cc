@@ -1,0 +1,252 @@
+#include "thicket/experiment/odometry_eval.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <iomanip>
+#include <nlohmann/json.hpp>
+#include <opencv2/imgproc.hpp>
+#include <sstream>
+
+#include "thicket/core/errors.h"
+#include "thicket/core/image_io.h"
+#include "thicket/core/output.h"
+#include "thicket/odometry/flow_odometry.h"
+#include "thicket/odometry/track_metrics.h"
+#include "thicket/render/renderer.h"
+#include "thicket/sim/eval_paths.h"
+#include "thicket/sim/imu.h"
+#include "thicket/sim/sonar.h"
+#include "thicket/world/forest.h"
+
+namespace thicket::experiment {
+namespace fs = std::filesystem;
+
+namespace {
+
+// Top view of the true (red) and estimated (blue) tracks with a 1 m grid.
+cv::Mat draw_tracks(const std::vector<core::Vec3>& truth, const std::vector<core::Vec3>& est,
+                    const std::string& title) {
+  const int size = 800, margin = 50;
+  double x0 = 1e300, x1 = -1e300, y0 = 1e300, y1 = -1e300;
+  for (const auto* track : {&truth, &est}) {
+    for (const auto& p : *track) {
+      x0 = std::min(x0, p.x()), x1 = std::max(x1, p.x());
+      y0 = std::min(y0, p.y()), y1 = std::max(y1, p.y());
+    }
+  }
+  const double span = std::max({x1 - x0, y1 - y0, 1.0});
+  const double scale = (size - 2 * margin) / span;
+  const double cx = 0.5 * (x0 + x1), cy = 0.5 * (y0 + y1);
+  auto px = [&](const core::Vec3& p) {
+    return cv::Point(static_cast<int>(std::lround(0.5 * size + (p.x() - cx) * scale)),
+                     static_cast<int>(std::lround(0.5 * size - (p.y() - cy) * scale)));
+  };
+  cv::Mat img(size, size, CV_8UC3, cv::Scalar(255, 255, 255));
+  const double half = 0.5 * size / scale;
+  for (double g = std::floor(cx - half); g <= cx + half; g += 1.0) {
+    const int u = px({g, cy, 0}).x;
+    cv::line(img, {u, 0}, {u, size - 1}, cv::Scalar(225, 225, 225), 1);
+  }
+  for (double g = std::floor(cy - half); g <= cy + half; g += 1.0) {
+    const int v = px({cx, g, 0}).y;
+    cv::line(img, {0, v}, {size - 1, v}, cv::Scalar(225, 225, 225), 1);
+  }
+  auto polyline = [&](const std::vector<core::Vec3>& track, const cv::Scalar& colour) {
+    std::vector<cv::Point> pts;
+    pts.reserve(track.size());
+    for (const auto& p : track) pts.push_back(px(p));
+    cv::polylines(img, pts, false, colour, 2, cv::LINE_AA);
+  };
+  polyline(truth, cv::Scalar(40, 40, 220));
+  polyline(est, cv::Scalar(220, 90, 30));
+  if (!truth.empty()) cv::circle(img, px(truth.front()), 6, cv::Scalar(0, 0, 0), 2, cv::LINE_AA);
+  const auto font = cv::FONT_HERSHEY_SIMPLEX;
+  cv::putText(img, title, {12, 24}, font, 0.55, cv::Scalar(0, 0, 0), 1, cv::LINE_AA);
+  cv::putText(img, "red: truth   blue: flow odometry   grid: 1 m   o: start", {12, size - 14}, font,
+              0.5, cv::Scalar(60, 60, 60), 1, cv::LINE_AA);
+  return img;
+}
+
+double percentile(std::vector<double> v, double q) {
+  if (v.empty()) return 0;
+  const auto k = static_cast<std::size_t>(std::lround(q * static_cast<double>(v.size() - 1)));
+  std::nth_element(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(k), v.end());
+  return v[k];
+}
+
+}  // namespace
+
+nlohmann::json metrics_json(const OdometryEvalResult& r, const OdometryEvalArgs& a,
+                            std::uint64_t seed) {
+  nlohmann::json qj;
+  for (int q = 0; q < odometry::kQualityCount; ++q) {
+    qj[odometry::to_string(static_cast<odometry::Quality>(q))] =
+        r.quality_counts[static_cast<std::size_t>(q)];
+  }
+  const auto& m = r.metrics;
+  return {{"rpe_3s_pct", m.rpe_pct},
+          {"drift_pct", m.drift_pct},
+          {"velocity_rmse_mps", m.velocity_rmse_m_s},
+          {"updates_rejected_pct", r.updates_rejected_pct},
+          {"update_ms_p50", r.update_ms_p50},
+          {"update_ms_p95", r.update_ms_p95},
+          {"rpe_windows", m.rpe_windows},
+          {"path_length_m", m.path_length_m},
+          {"updates", r.updates},
+          {"quality_counts", qj},
+          {"max_body_rate_deg_s", r.max_body_rate_deg_s},
+          {"gyro_bias_left_deg_s", r.gyro_bias_left_deg_s},
+          {"path", a.path},
+          {"ground", a.ground},
+          {"gsd_m", a.ground == "procedural" ? 0.0 : a.gsd_m},
+          {"speed_m_s", a.speed_m_s},
+          {"seconds", a.seconds},
+          {"rate_hz", a.rate_hz},
+          {"derotation", r.derotation},
+          {"seed", seed}};
+}
+
+OdometryEvalResult evaluate_odometry(const Settings& s, const OdometryEvalArgs& a,
+                                     std::uint64_t seed, const fs::path& out_dir,
+                                     const std::function<void(const std::string&)>& say) {
+  // Every argument is checked before any work.
+  const sim::EvalPathKind kind = sim::parse_eval_path_kind(a.path);
+  if (!(a.rate_hz > 0) || a.rate_hz > 1000) {
+    throw core::InputError("--rate-hz " + std::to_string(a.rate_hz) + ": must be in (0, 1000]");
+  }
+  if (!(a.seconds > 0) || a.seconds > 3600) {
+    throw core::InputError("--seconds " + std::to_string(a.seconds) + ": must be in (0, 3600]");
+  }
+  if (!(a.gsd_m > 0)) {
+    throw core::InputError("--gsd-m " + std::to_string(a.gsd_m) + ": must be positive");
+  }
+  render::RenderOptions ropts = s.render;
+  if (a.ground != "procedural") {
+    if (!fs::is_regular_file(a.ground)) {
+      throw core::InputError("--ground " + a.ground + ": no such image file (or say procedural)");
+    }
+    ropts.ground_image = a.ground;
+    ropts.ground_image_gsd_m = a.gsd_m;
+  }
+  const sim::EvalPath path(kind, a.speed_m_s, s.odometry_eval);
+
+  const world::Forest forest({}, world::Ground(s.ground, seed));
+  const render::Renderer renderer(ropts);  // reads the ground image (throws naming it)
+  const core::PinholeCamera camera(s.down_camera);
+  odometry::FlowOdometryOptions fopts = s.odometry_flow;
+  if (a.no_derotation) fopts.derotate = false;
+  odometry::FlowOdometry odo(fopts, camera);
+  core::Rng rng(seed);
+  sim::Imu imu(s.imu, rng);
+  const sim::Sonar sonar(s.sonar);
+
+  // At rest before the start (on a stand, level, at the start position): the gyro bias is
+  // calibrated from these samples, as an autopilot does at boot.
+  const double calib_s = s.odometry_eval.gyro_calibration_s;
+  core::Vec3 gyro_bias_estimate = core::Vec3::Zero();
+  if (calib_s > 0) {
+    core::Pose T_rest = core::Pose::Identity();
+    T_rest.translation() = path.state(0).T_world_body.translation();
+    std::vector<core::ImuSample> at_rest;
+    for (long k = static_cast<long>(std::ceil(-calib_s * s.imu.rate_hz)); k < 0; ++k) {
+      at_rest.push_back(imu.measure(static_cast<double>(k) / s.imu.rate_hz, T_rest,
+                                    core::Vec3::Zero(), core::Vec3::Zero(), rng));
+    }
+    gyro_bias_estimate = odo.calibrate_gyro(at_rest);
+  }
+
+  const auto frames = static_cast<long>(std::floor(a.seconds * a.rate_hz)) + 1;
+  long k_imu = 0, k_sonar = 0;
+  std::vector<odometry::TrackPoint> track;
+  std::vector<double> update_ms;
+  std::array<long, odometry::kQualityCount> quality_counts{};
+  std::vector<int> qualities;
+  if (say) say("rendering " + std::to_string(frames) + " downward frames along the " + a.path +
+             " path (" + std::to_string(a.seconds) + " s at " + std::to_string(a.rate_hz) + " Hz)");
+  for (long i = 0; i < frames; ++i) {
+    const double t = static_cast<double>(i) / a.rate_hz;
+    for (double ts; (ts = static_cast<double>(k_imu) / s.imu.rate_hz) <= t + 1e-9; ++k_imu) {
+      odo.add_imu(imu.measure(path.state(ts), rng));
+    }
+    for (double ts; (ts = static_cast<double>(k_sonar) / s.sonar.rate_hz) <= t + 1e-9; ++k_sonar) {
+      odo.add_sonar(sonar.measure(path.state(ts).T_world_body, forest.ground(), rng, ts));
+    }
+    const sim::VehicleState truth = path.state(t);
+    const render::Frame frame =
+        renderer.render(forest, camera, truth.T_world_body * camera.T_body_camera());
+    const auto start = std::chrono::steady_clock::now();
+    const std::optional<odometry::FlowUpdate> u = odo.add_frame(t, frame.bgr);
+    const auto stop = std::chrono::steady_clock::now();
+    odometry::TrackPoint p;
+    p.t_s = t;
+    p.T_world_body = truth.T_world_body;
+    p.v_world_m_s = truth.v_world_m_s;
+    p.T_odom_body = odo.T_odom_body();
+    p.v_odom_m_s = odo.v_odom_m_s();
+    if (u) {
+      update_ms.push_back(std::chrono::duration<double, std::milli>(stop - start).count());
+      ++quality_counts[static_cast<std::size_t>(u->quality)];
+      qualities.push_back(static_cast<int>(u->quality));
+    } else {
+      qualities.push_back(-1);
+    }
+    track.push_back(p);
+  }
+
+  const odometry::TrackMetrics m = odometry::evaluate_track(track, 3.0);
+  // What is left of the gyro bias at the end (the calibration's error plus the bias walk).
+  const double gyro_bias_error =
+      core::rad_to_deg((gyro_bias_estimate - imu.gyro_bias_rad_s()).norm());
+  const long updates = static_cast<long>(update_ms.size());
+  const long rejected = updates - quality_counts[0];
+  OdometryEvalResult r;
+  r.metrics = m;
+  r.updates = updates;
+  r.updates_rejected_pct = updates > 0 ? 100.0 * static_cast<double>(rejected) / updates : 0.0;
+  r.update_ms_p50 = percentile(update_ms, 0.5);
+  r.update_ms_p95 = percentile(update_ms, 0.95);
+  r.quality_counts = quality_counts;
+  r.max_body_rate_deg_s = core::rad_to_deg(path.max_rate_rad_s(a.seconds));
+  r.gyro_bias_left_deg_s = gyro_bias_error;
+  r.derotation = fopts.derotate;
+  const nlohmann::json j = metrics_json(r, a, seed);
+
+  core::StagedOutput out(out_dir);
+  {
+    std::ofstream file(out.stage("metrics.json"));
+    file << std::setw(2) << j << "\n";
+    if (!file) throw core::InputError((out_dir / "metrics.json").string() + ": write failed");
+  }
+  const std::vector<core::Vec3> est = odometry::aligned_estimate(track);
+  {
+    std::ofstream file(out.stage("track.csv"));
+    file << "t_s,true_x_m,true_y_m,true_z_m,est_x_m,est_y_m,est_z_m,quality\n";
+    file << std::setprecision(6) << std::fixed;
+    for (std::size_t i = 0; i < track.size(); ++i) {
+      const core::Vec3 p = track[i].T_world_body.translation();
+      file << track[i].t_s << ',' << p.x() << ',' << p.y() << ',' << p.z() << ',' << est[i].x()
+           << ',' << est[i].y() << ',' << est[i].z() << ','
+           << (qualities[i] < 0 ? "start"
+                                : odometry::to_string(static_cast<odometry::Quality>(qualities[i])))
+           << '\n';
+    }
+    if (!file) throw core::InputError((out_dir / "track.csv").string() + ": write failed");
+  }
+  std::vector<core::Vec3> truth;
+  truth.reserve(track.size());
+  for (const auto& p : track) truth.push_back(p.T_world_body.translation());
+  std::ostringstream title;
+  title << a.path << " " << std::fixed << std::setprecision(1) << a.speed_m_s << " m/s, "
+        << a.seconds << " s at " << a.rate_hz << " Hz" << (fopts.derotate ? "" : ", no de-rotation")
+        << ": RPE(3 s) " << std::setprecision(2) << m.rpe_pct << " %, drift " << m.drift_pct
+        << " %";
+  core::write_image(out.stage("tracks.png").string(), draw_tracks(truth, est, title.str()));
+  out.commit();
+
+  return r;
+}
+
+}  // namespace thicket::experiment

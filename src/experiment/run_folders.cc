@@ -1,0 +1,121 @@
+#include "thicket/experiment/run_folders.h"
+
+#include <signal.h>
+
+#include <cerrno>
+#include <cstdlib>
+#include <fstream>
+#include <sstream>
+
+#include "thicket/core/errors.h"
+#include "thicket/core/output.h"
+
+namespace thicket::experiment {
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+namespace {
+
+std::string read_text(const fs::path& p) {
+  std::ifstream in(p);
+  return std::string((std::istreambuf_iterator<char>(in)), {});
+}
+
+constexpr const char* kSettingsHeader = "# The configuration this condition was flown with.\n";
+
+// Whether `dir` holds a staged file that was never renamed into place (".name.tmp-PID").
+bool holds_staged(const fs::path& dir) {
+  for (const auto& entry : fs::directory_iterator(dir)) {
+    const std::string name = entry.path().filename().string();
+    if (name[0] == '.' && name.find(".tmp-") != std::string::npos) return true;
+  }
+  return false;
+}
+
+}  // namespace
+
+// What a condition's runs were flown with; a folder flown otherwise is not resumed.
+json condition_record(const ResolvedCondition& r) {
+  json settings = json::array();
+  for (const auto& set : r.condition.settings) settings.push_back(set.assignment);
+  json record = spec_to_json(r.condition.spec);
+  record["name"] = r.condition.name;
+  record["settings"] = settings;
+  return record;
+}
+
+// Writes runs/<name>/condition.json and settings.yml, or checks them against an earlier start.
+void record_condition(const fs::path& dir, const ResolvedCondition& r) {
+  const json record = condition_record(r);
+  const fs::path record_path = dir / "condition.json", yaml_path = dir / "settings.yml";
+  if (fs::exists(record_path)) {
+    json before;
+    try {
+      before = json::parse(read_text(record_path));
+    } catch (const json::exception&) {
+    }
+    const std::string fix =
+        "; fly into another --out, or delete " + dir.string() + " to fly this condition again";
+    if (before != record) {
+      throw core::InputError(dir.string() + " was flown with another condition (" +
+                             record_path.string() + ": " + before.dump() + ")" + fix);
+    }
+    std::string yaml = read_text(yaml_path);
+    if (yaml.rfind(kSettingsHeader, 0) == 0) yaml.erase(0, std::string(kSettingsHeader).size());
+    if (yaml != r.settings_yaml) {
+      std::istringstream a(yaml), b(r.settings_yaml);
+      std::string la, lb;
+      while (std::getline(a, la) && std::getline(b, lb) && la == lb) {
+      }
+      throw core::InputError(dir.string() + " was flown with another configuration (" +
+                             yaml_path.string() + " has '" + la + "', now '" + lb + "')" + fix);
+    }
+    return;
+  }
+  core::StagedOutput out(dir);
+  std::ofstream(out.stage("condition.json")) << record.dump(2) << "\n";
+  std::ofstream(out.stage("settings.yml")) << kSettingsHeader << r.settings_yaml;
+  out.commit();
+}
+
+// A run folder without summary.json, or with files still staged (a kill while its files were
+// renamed into place), was not finished: remove it; and the temporary folders of episodes
+// whose process has died (a kill leaves them beside the run folders).
+void clear_unfinished(const fs::path& condition_dir, const fs::path& run_dir) {
+  if (fs::exists(run_dir) && (!fs::exists(run_dir / "summary.json") || holds_staged(run_dir))) {
+    fs::remove_all(run_dir);
+  }
+  std::string prefix = ".";
+  prefix += run_dir.filename().string();
+  prefix += ".tmp-";
+  for (const auto& entry : fs::directory_iterator(condition_dir)) {
+    const std::string name = entry.path().filename().string();
+    if (name.rfind(prefix, 0) != 0) continue;
+    const long pid = std::atol(name.c_str() + prefix.size());
+    if (pid > 0 && ::kill(static_cast<pid_t>(pid), 0) != 0 && errno == ESRCH) {
+      fs::remove_all(entry.path());
+    }
+  }
+}
+
+std::string run_dir_name(const std::string& condition, std::uint64_t seed) {
+  return "runs/" + condition + "/seed-" + std::to_string(seed);
+}
+
+std::vector<RunRecord> read_runs(const fs::path& out, const std::vector<ResolvedCondition>& conditions,
+                                 const std::vector<std::uint64_t>& seeds) {
+  std::vector<RunRecord> runs;
+  for (const auto& r : conditions) {
+    for (auto seed : seeds) {
+      RunRecord rec;
+      rec.condition = r.condition.name;
+      rec.seed = seed;
+      rec.dir = run_dir_name(r.condition.name, seed);
+      rec.summary = read_summary(out / rec.dir / "summary.json");
+      runs.push_back(std::move(rec));
+    }
+  }
+  return runs;
+}
+
+}  // namespace thicket::experiment

@@ -1,0 +1,78 @@
+// The tables of an experiment from hand-written summaries, against counts worked out by hand.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+
+#include "thicket/core/errors.h"
+#include "thicket/experiment/results.h"
+
+namespace thicket::experiment {
+namespace {
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+// The tables from hand-written summaries, against counts worked out by hand.
+TEST(ExperimentResults, PooledCountsAndIntervals) {
+  ExperimentPlan plan;
+  plan.name = "t";
+  plan.path = "t.yml";
+  plan.seeds = {1, 2};
+  ResolvedCondition c;
+  c.condition.name = "a";
+  c.condition.label = "A, multiple";
+  c.settings.flight.distance_m = 500;
+  plan.conditions = {c.condition};
+  const auto summary = [](double d, int ints, int le, int la, int se, int sa, int large) {
+    return json{{"distance_m", d},
+                {"interventions", ints},
+                {"trees_encountered", le + se},
+                {"trees_avoided_pct", 100.0 * (la + sa) / (le + se)},  // counts recovered
+                {"large_trees_encountered", le},
+                {"large_trees_avoided_pct", 100.0 * la / le},
+                {"small_trees_encountered", se},
+                {"small_trees_avoided", sa},
+                {"small_trees_avoided_pct", 100.0 * sa / se},
+                {"failures", {{"large_tree", large}, {"foliage", ints - large}}},
+                {"forest", "generated, density 0.03"},
+                {"realtime_factor", 6.0}};
+  };
+  std::vector<RunRecord> runs{
+      {"a", 1, "runs/a/seed-1", summary_from_json(summary(500, 3, 10, 9, 30, 28, 1), "1")},
+      {"a", 2, "runs/a/seed-2", summary_from_json(summary(500, 2, 20, 18, 40, 39, 2), "2")}};
+  const ExperimentTables t = make_tables(plan, {c}, runs);
+  const json& a = t.json["conditions"][0];
+  EXPECT_DOUBLE_EQ(a["total_distance_m"].get<double>(), 1000.0);
+  EXPECT_EQ(a["interventions"], 5);
+  // 1000 m / (5 + 1), Garwood for 5: [1.6235, 11.6683].
+  EXPECT_NEAR(a["mean_distance_between_interventions_m"]["estimate"].get<double>(), 1000.0 / 6,
+              1e-9);
+  EXPECT_NEAR(a["mean_distance_between_interventions_m"]["lower"].get<double>(), 85.70, 0.01);
+  EXPECT_NEAR(a["mean_distance_between_interventions_m"]["upper"].get<double>(), 615.96, 0.01);
+  // Large: 27 of 30 pooled (Wilson [74.4, 96.5] %); small 67 of 70; all 94 of 100.
+  EXPECT_EQ(a["large_trees_avoided"], 27);
+  EXPECT_EQ(a["large_trees_encountered"], 30);
+  EXPECT_NEAR(a["large_trees_avoided_pct"]["estimate"].get<double>(), 90.0, 1e-9);
+  EXPECT_NEAR(a["large_trees_avoided_pct"]["lower"].get<double>(), 74.38, 0.01);
+  EXPECT_NEAR(a["large_trees_avoided_pct"]["upper"].get<double>(), 96.54, 0.01);
+  EXPECT_EQ(a["small_trees_avoided"], 67);
+  EXPECT_EQ(a["trees_avoided"], 94);
+  EXPECT_EQ(a["trees_encountered"], 100);
+  EXPECT_EQ(a["failures"]["large_tree"], 3);
+  EXPECT_EQ(a["failures"]["foliage"], 2);
+  EXPECT_EQ(a["failures"]["narrow_fov"], 0);
+  EXPECT_NEAR(a["failures_pct"]["large_tree"].get<double>(), 60.0, 1e-9);
+  // Two runs with the same realtime factor: a zero-width t interval.
+  EXPECT_DOUBLE_EQ(a["timing"]["realtime_factor"]["lower"].get<double>(), 6.0);
+  // The CSV quotes a field holding a comma; the table shows the condition's label.
+  EXPECT_NE(t.csv.find("\"generated, density 0.03\""), std::string::npos) << t.csv;
+  EXPECT_NE(t.markdown.find("| A, multiple |"), std::string::npos) << t.markdown;
+  EXPECT_NE(t.markdown.find("90.0 % [74.4, 96.5] (27/30)"), std::string::npos) << t.markdown;
+  EXPECT_NE(t.markdown.find("167 m [86, 616] (5 interventions)"), std::string::npos) << t.markdown;
+  EXPECT_NE(t.markdown.find("2 m/s, 500 m per run"), std::string::npos) << t.markdown;
+}
+
+}  // namespace
+}  // namespace thicket::experiment
