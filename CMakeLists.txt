@@ -45,9 +45,10 @@ thicket_module(odometry DEPS thicket::core opencv_video)
 thicket_module(planning DEPS thicket::core PRIVATE_DEPS yaml-cpp)
 thicket_module(control DEPS thicket::core)
 find_package(nlohmann_json 3 REQUIRED)
+find_package(Boost 1.71 REQUIRED)  # Boost.Math distributions (header-only)
 thicket_module(experiment DEPS thicket::core thicket::world thicket::perception thicket::render
                thicket::sim thicket::planning thicket::control thicket::odometry
-               nlohmann_json::nlohmann_json PRIVATE_DEPS yaml-cpp)
+               nlohmann_json::nlohmann_json PRIVATE_DEPS yaml-cpp Boost::headers)
 # The plan's ${THICKET_DATA_DIR} default and the plotting script's folder.
 target_compile_definitions(thicket_experiment PRIVATE
                            THICKET_SCRIPTS_DIR="${CMAKE_SOURCE_DIR}/scripts"

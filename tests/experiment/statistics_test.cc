@@ -19,14 +19,11 @@ TEST(ExperimentStats, NormalQuantiles) {
   EXPECT_NEAR(normal_quantile(0.2), -normal_quantile(0.8), 1e-14);
 }
 
-TEST(ExperimentStats, SpecialFunctionsAgainstClosedForms) {
-  // P(1, x) = 1 - exp(-x); I_x(1, b) = 1 - (1 - x)^b; I_x(2, 3) at 0.4 is a polynomial.
+TEST(ExperimentStats, DistributionsAgainstClosedForms) {
+  // chi-square with 2 dof is exponential with mean 2: F(x) = 1 - exp(-x / 2).
   for (double x : {0.1, 1.0, 2.5, 10.0}) {
-    EXPECT_NEAR(regularized_gamma_p(1.0, x), 1 - std::exp(-x), 1e-14) << x;
+    EXPECT_NEAR(chi_square_cdf(x, 2.0), 1 - std::exp(-x / 2), 1e-14) << x;
   }
-  EXPECT_NEAR(regularized_gamma_p(2.5, 1.0), 0.150855, 1e-6);
-  EXPECT_NEAR(regularized_beta(0.3, 1.0, 4.0), 1 - std::pow(0.7, 4), 1e-14);
-  EXPECT_NEAR(regularized_beta(0.4, 2.0, 3.0), 0.5248, 1e-12);
   // t with 1 dof is Cauchy: F(t) = 1/2 + atan(t)/pi.
   EXPECT_NEAR(student_t_cdf(2.0, 1.0), 0.5 + std::atan(2.0) / M_PI, 1e-14);
   // chi-square with 2 dof is exponential with mean 2.

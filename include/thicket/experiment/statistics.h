@@ -1,13 +1,11 @@
 // Confidence intervals for the measures of Dey, Shankar, Zeng et al. (sec. "Experiments":
 // trees avoided, and the distance flown between interventions), pooled over the seeded runs
 // of one condition of `thicket experiment`.
-// - Means of per-run values: Student's t interval (exact t quantiles from the regularized
-//   incomplete beta function).
+// - Means of per-run values: Student's t interval (t quantiles from Boost.Math).
 // - Proportions (trees avoided, large, small, overall; counts pooled over runs): the Wilson
 //   score interval (Wilson 1927; Brown, Cai, DasGupta 2001).
 // - Events over a distance (interventions): the exact Poisson interval of Garwood (1936) on
-//   the count, from chi-square quantiles (regularized gamma function, Newton from the
-//   Wilson-Hilferty start).
+//   the count, from chi-square quantiles (Boost.Math).
 #pragma once
 
 #include <vector>
@@ -22,12 +20,8 @@ struct Interval {
   double upper = 0;
 };
 
-// Standard normal quantile (Acklam's rational start, one Halley step on erfc).
+// Standard normal quantile.
 double normal_quantile(double p);
-// Regularized lower incomplete gamma P(a, x) (series below a + 1, continued fraction above).
-double regularized_gamma_p(double a, double x);
-// Regularized incomplete beta I_x(a, b) (Lentz continued fraction).
-double regularized_beta(double x, double a, double b);
 // CDF and quantile of Student's t with `dof` > 0 degrees of freedom.
 double student_t_cdf(double t, double dof);
 double student_t_quantile(double p, double dof);
