@@ -9,8 +9,7 @@ void cmd_dataset_generate(const Settings& s, const Common& c, int frames,
   experiment::DatasetLog log;
   log.say = [&](const std::string& line) { say(c, line); };
   log.progress = !c.quiet;
-  experiment::generate_dataset(s, frames, labels, c.seed,
-                               c.out.empty() ? "dataset" : c.out, log);
+  experiment::generate_dataset(s, frames, labels, c.seed, c.out.empty() ? "dataset" : c.out, log);
 }
 
 }  // namespace thicket::app

@@ -3,8 +3,8 @@
 #include "commands.h"
 #include "thicket/core/image_io.h"
 #include "thicket/core/output.h"
-#include "thicket/render/overhead.h"
 #include "thicket/experiment/world_loading.h"
+#include "thicket/render/overhead.h"
 
 namespace thicket::app {
 namespace fs = std::filesystem;

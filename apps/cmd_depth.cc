@@ -7,46 +7,20 @@
 #include <sstream>
 
 #include "commands.h"
-#include "thicket/experiment/dataset.h"
-#include "thicket/experiment/selection_folder.h"
-#include "thicket/experiment/training_split.h"
 #include "thicket/core/errors.h"
 #include "thicket/core/image_io.h"
 #include "thicket/core/output.h"
 #include "thicket/core/progress.h"
+#include "thicket/experiment/depth_runs.h"
+#include "thicket/experiment/selection_folder.h"
 #include "thicket/perception/depth_metrics.h"
 #include "thicket/perception/depth_model.h"
 #include "thicket/perception/tree_features.h"
 
 namespace thicket::app {
 namespace fs = std::filesystem;
-using nlohmann::json;
-using perception::RowMatrixXf;
 
 namespace {
-
-bool has(const std::vector<std::string>& v, const std::string& x) {
-  return std::find(v.begin(), v.end(), x) != v.end();
-}
-
-json metrics_json(const perception::DepthMetrics& d) {
-  json j;
-  j["count"] = d.count;
-  j["rmse_m"] = d.rmse_m;
-  j["abs_rel"] = d.abs_rel;
-  j["log10"] = d.log10;
-  j["delta_1_25"] = d.delta_1_25;
-  j["near_miss_rate"] = std::isfinite(d.near_miss_rate) ? json(d.near_miss_rate) : json(nullptr);
-  j["near_count"] = d.near_count;
-  for (const auto& b : d.per_bin) {
-    j["per_bin"].push_back({{"min_m", b.min_m},
-                            {"max_m", b.max_m},
-                            {"count", b.count},
-                            {"rmse_m", b.rmse_m},
-                            {"mean_error_m", b.mean_error_m}});
-  }
-  return j;
-}
 
 std::string fmt(double v, int digits = 3) {
   std::ostringstream os;
@@ -57,126 +31,26 @@ std::string fmt(double v, int digits = 3) {
 }  // namespace
 
 void cmd_depth_train(const Settings& s, const Common& c, const std::string& data,
-                     const std::string& regressor, const std::string& groups_text) {
-  const auto names = perception::parse_feature_groups(groups_text);  // before any file is read
-  const experiment::DatasetManifest m = experiment::read_manifest(data);
-  auto opts = s.depth;
-  if (!regressor.empty()) {
-    if (regressor != "linear" && regressor != "cls") {
-      throw core::InputError("--regressor " + regressor + ": expected linear or cls");
-    }
-    opts.regressor.kind = regressor;
-  }
-  say(c, "loading " + std::to_string(m.frames) + " frames of " + data);
-  const cv::Mat x = experiment::load_features(data, m, names);
-  const cv::Mat y = experiment::load_labels(data, m, "labels.bin");
-  const experiment::Split split = experiment::split_rows(x, y, m.patches(), experiment::held_out_frames(m));
-  if (split.x_train.rows() == 0 || split.x_val.rows() == 0) {
-    throw core::InputError(data + ": too few labelled patches to train and hold out");
-  }
-  std::shared_ptr<const perception::TreePixelClassifier> tree;
-  if (has(names, "tree")) {
-    const std::string path = (fs::path(data) / "tree_classifier.yml").string();
-    cv::FileStorage fs(path, cv::FileStorage::READ);
-    if (!fs.isOpened()) throw core::InputError(path + ": cannot open");
-    tree = std::make_shared<const perception::TreePixelClassifier>(
-        perception::TreePixelClassifier::read(fs["tree_classifier"]));
-  }
-  say(c, "fitting " + opts.regressor.kind + " on " + std::to_string(split.x_train.rows()) +
-             " patches x " + std::to_string(x.cols) + " features, holding out " +
-             std::to_string(split.x_val.rows()));
-  perception::FitReport report;
-  const auto model = perception::DepthModel::train(
-      experiment::layout_of(m, names), split.x_train, split.y_train, split.x_val, split.y_val, opts, tree,
-      &report, [&](const perception::IterationLoss& it) {
-        say(c, "  iteration " + std::to_string(it.iteration) + ": train rmse " +
-                   fmt(it.train_rmse, 4) + ", held-out rmse " + fmt(it.validation_rmse, 4) + " (" +
-                   opts.target + ")");
-      });
+                     const std::string& regressor, const std::string& groups) {
   const fs::path out = c.out.empty() ? fs::path("model.yml") : fs::path(c.out);
-  core::StagedOutput staged(out.has_parent_path() ? out.parent_path() : fs::path("."));
-  model.save(staged.stage(out.filename().string()).string());
-  staged.commit();
-  const auto held = perception::depth_metrics(model.predict_rows(split.x_val), split.y_val);
-  say(c, "kept " + std::to_string(report.kept_iterations) + " iteration(s) (" + report.stop_reason +
-             "); held-out rmse " + fmt(held.rmse_m) + " m, abs rel " + fmt(held.abs_rel) +
-             "; fit " + fmt(report.total_s, 1) + " s");
+  const auto r = experiment::train_depth_model(s, data, regressor, groups, out,
+                                               [&](const std::string& l) { say(c, l); });
+  say(c, "kept " + std::to_string(r.report.kept_iterations) + " iteration(s) (" +
+             r.report.stop_reason + "); held-out rmse " + fmt(r.heldout.rmse_m) + " m, abs rel " +
+             fmt(r.heldout.abs_rel) + "; fit " + fmt(r.report.total_s, 1) + " s");
   say(c, "wrote " + out.string());
 }
 
-void cmd_depth_eval(const Settings& s, const Common& c, const std::string& model_path,
+void cmd_depth_eval(const Settings& s, const Common& c, const std::string& model,
                     const std::string& data) {
   (void)s;
-  const auto model = perception::DepthModel::load(model_path);
-  const experiment::DatasetManifest m = experiment::read_manifest(data);
-  const auto& l = model.layout();
-  if (m.width_px != l.width_px || m.height_px != l.height_px || m.patch_px != l.patch_px) {
-    throw core::InputError(data + ": frames are " + std::to_string(m.width_px) + "x" +
-                           std::to_string(m.height_px) + " with " + std::to_string(m.patch_px) +
-                           " px patches; " + model_path + " wants " + std::to_string(l.width_px) +
-                           "x" + std::to_string(l.height_px) + " with " +
-                           std::to_string(l.patch_px));
-  }
-  const auto names = l.names();
-  std::vector<cv::Mat> blocks;
-  for (const auto& g : l.groups) {
-    if (g.name == "tree" && experiment::tree_fingerprint(*model.tree_classifier()) != m.tree_fingerprint) {
-      // The set's tree features come from another classifier: compute the model's.
-      const perception::TreeFeatures group(model.tree_classifier());
-      const perception::PatchGrid grid(m.width_px, m.height_px, {m.patch_px});
-      cv::Mat rows(m.frames * m.patches(), group.dims(), CV_32F);
-      core::Progress progress("tree features (model's classifier)",
-                              static_cast<std::size_t>(m.frames), !c.quiet);
-      for (int f = 0; f < m.frames; ++f) {
-        const cv::Mat prev = core::read_color_image(experiment::image_path(data, f, "_prev").string());
-        const cv::Mat cur = core::read_color_image(experiment::image_path(data, f, "").string());
-        cv::Mat block;
-        group.compute(perception::make_feature_frame(prev, cur), grid, block);
-        block.copyTo(rows.rowRange(f * m.patches(), (f + 1) * m.patches()));
-        progress.advance();
-      }
-      blocks.push_back(rows);
-    } else {
-      blocks.push_back(experiment::load_features(data, m, {g.name}));
-    }
-    if (blocks.back().cols != g.dims) {
-      throw core::InputError(data + ": group " + g.name + " has " +
-                             std::to_string(blocks.back().cols) + " features, " + model_path +
-                             " was trained with " + std::to_string(g.dims));
-    }
-  }
-  cv::Mat x;
-  cv::hconcat(blocks, x);
-  const cv::Mat y = experiment::load_labels(data, m, "labels_groundtruth.bin");
-  const experiment::Split all = experiment::split_rows(x, y, m.patches(), std::vector<bool>(m.frames, false));
-  if (all.x_train.rows() == 0) throw core::InputError(data + ": no labelled patch");
-  const auto in = model.interpret_rows(all.x_train);
-  perception::DepthMetricOptions mo;
-  mo.max_depth_m = m.max_depth_m;
-  json j;
-  j["model"] = model_path;
-  j["data"] = data;
-  j["regressor"] = model.regressor().type();
-  j["groups"] = names;
-  j["patches"] = all.x_train.rows();
-  const std::pair<const char*, const Eigen::VectorXf*> interpretations[] = {
-      {"nominal", &in.nominal}, {"near", &in.near}, {"far", &in.far}};
-  for (const auto& [name, v] : interpretations) {
-    const auto d = perception::depth_metrics(*v, all.y_train, mo);
-    j[name] = metrics_json(d);
-    say(c, std::string(name) + ": rmse " + fmt(d.rmse_m) + " m, abs rel " + fmt(d.abs_rel) +
-               ", log10 " + fmt(d.log10) + ", delta<1.25 " + fmt(d.delta_1_25) +
-               ", near-miss rate " + fmt(d.near_miss_rate));
-  }
   const fs::path out = c.out.empty() ? fs::path("metrics.json") : fs::path(c.out);
-  core::StagedOutput staged(out.has_parent_path() ? out.parent_path() : fs::path("."));
-  {
-    std::ofstream file(staged.stage(out.filename().string()));
-    file << j.dump(2) << "\n";
-    file.close();
-    if (!file) throw core::InputError(out.string() + ": cannot write");
+  const auto r = experiment::evaluate_depth_model(model, data, out, !c.quiet);
+  for (const auto& [name, d] : r.interpretations) {
+    say(c, name + ": rmse " + fmt(d.rmse_m) + " m, abs rel " + fmt(d.abs_rel) + ", log10 " +
+               fmt(d.log10) + ", delta<1.25 " + fmt(d.delta_1_25) + ", near-miss rate " +
+               fmt(d.near_miss_rate));
   }
-  staged.commit();
   say(c, "wrote " + out.string());
 }
 

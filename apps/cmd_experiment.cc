@@ -79,15 +79,17 @@ void fly_all(const std::vector<Job>& jobs, int workers, SharedProgress& progress
     const long planned = std::lround(r.settings.flight.distance_m);
     long counted = 0;
     try {
-      const auto outcome = experiment::run_episode(r.settings, spec, job.dir, [&](double flown_m, double) {
-        progress.flown(flown_m, planned, counted);
-      });
+      const auto outcome = experiment::run_episode(
+          r.settings, spec, job.dir,
+          [&](double flown_m, double) { progress.flown(flown_m, planned, counted); });
       progress.flown(static_cast<double>(planned), planned, counted);
       progress.line(run_line(r.condition.name, job.seed, outcome.summary));
     } catch (const core::InputError& e) {
-      throw core::InputError(r.condition.name + " seed " + std::to_string(job.seed) + ": " + e.what());
+      throw core::InputError(r.condition.name + " seed " + std::to_string(job.seed) + ": " +
+                             e.what());
     } catch (const std::exception& e) {
-      throw std::runtime_error(r.condition.name + " seed " + std::to_string(job.seed) + ": " + e.what());
+      throw std::runtime_error(r.condition.name + " seed " + std::to_string(job.seed) + ": " +
+                               e.what());
     }
   });
 }

@@ -28,8 +28,7 @@ void cmd_fly(const Settings& s, const Common& c, const FlyArgs& a) {
   std::ostringstream head;
   head << "flying " << (e.scenario == Scenario::kNone ? "" : mode_name(e.scenario) + ": ")
        << mode_name(e.vehicle) << ", " << mode_name(e.perception)
-       << (e.perception == PerceptionMode::kMonocular ? " (" + mode_name(e.predictions) + ")"
-                                                      : "")
+       << (e.perception == PerceptionMode::kMonocular ? " (" + mode_name(e.predictions) + ")" : "")
        << ", pose " << mode_name(e.pose);
   say(c, head.str());
   std::unique_ptr<core::Progress> bar;  // metres flown

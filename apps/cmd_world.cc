@@ -5,8 +5,8 @@
 #include "thicket/core/errors.h"
 #include "thicket/core/image_io.h"
 #include "thicket/core/output.h"
-#include "thicket/render/overhead.h"
 #include "thicket/experiment/world_loading.h"
+#include "thicket/render/overhead.h"
 
 namespace thicket::app {
 namespace fs = std::filesystem;

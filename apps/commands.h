@@ -69,11 +69,11 @@ void cmd_library_build(const Settings& s, const Common& c);
 
 // The modes and paths of `thicket fly` as given (its numbers are configuration keys).
 struct FlyArgs {
-  std::string scenario;                       // --scenario ("": none)
-  std::string perception = "known-obstacles"; // --perception
-  std::string predictions;                    // --predictions ("": the perception's default)
-  std::string pose = "groundtruth";           // --pose
-  std::string vehicle = "quadrotor";          // --vehicle
+  std::string scenario;                        // --scenario ("": none)
+  std::string perception = "known-obstacles";  // --perception
+  std::string predictions;                     // --predictions ("": the perception's default)
+  std::string pose = "groundtruth";            // --pose
+  std::string vehicle = "quadrotor";           // --vehicle
   std::string world_path, stem_map_path, virtual_obstacles_path, model_path;
 };
 // A closed-loop episode (thicket/experiment/episode.h) into the folder c.out, seeded by

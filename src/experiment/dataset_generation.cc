@@ -8,7 +8,6 @@
 #include <opencv2/imgcodecs.hpp>
 #include <sstream>
 
-#include "thicket/experiment/dataset.h"
 #include "thicket/core/errors.h"
 #include "thicket/core/image_io.h"
 #include "thicket/core/matrix_io.h"
@@ -16,6 +15,7 @@
 #include "thicket/core/output.h"
 #include "thicket/core/parallel.h"
 #include "thicket/core/progress.h"
+#include "thicket/experiment/dataset.h"
 #include "thicket/perception/patch_labels.h"
 #include "thicket/perception/stereo.h"
 #include "thicket/perception/tree_features.h"
@@ -117,7 +117,7 @@ fs::path generate_dataset(const Settings& s, int frames, const std::string& labe
   }
 
   say("rendering " + std::to_string(frames) + " frame pairs in " + std::to_string(worlds) +
-             " forests (" + labels + " labels) into " + folder.target().string());
+      " forests (" + labels + " labels) into " + folder.target().string());
   std::mutex progress_mu;
   {
     core::Progress progress("render + features", static_cast<std::size_t>(frames), log.progress);
@@ -238,8 +238,7 @@ fs::path generate_dataset(const Settings& s, int frames, const std::string& labe
   folder.commit();
   const int labelled = cv::countNonZero(label_rows == label_rows);  // NaN != NaN
   say("wrote " + folder.target().string() + ": " + std::to_string(frames) + " pairs, " +
-             std::to_string(labelled) + " of " + std::to_string(frames * patches) +
-             " patches labelled");
+      std::to_string(labelled) + " of " + std::to_string(frames * patches) + " patches labelled");
   return folder.target();
 }
 

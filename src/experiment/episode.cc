@@ -8,9 +8,9 @@
 
 #include "thicket/core/errors.h"
 #include "thicket/core/output.h"
+#include "thicket/experiment/episode_forest.h"
 #include "thicket/experiment/episode_writers.h"
 #include "thicket/experiment/selection_folder.h"
-#include "thicket/experiment/episode_forest.h"
 #include "thicket/render/illumination.h"
 #include "thicket/sim/depth_perception.h"
 #include "thicket/world/point_cloud.h"
@@ -32,8 +32,8 @@ struct EpisodeSetup {
   EpisodeForest forest;
   std::unique_ptr<sim::Perception> eyes;
   std::shared_ptr<const perception::DepthPredictor> predictor;
-  std::unique_ptr<sim::PoseEstimator> pose;             // --pose flow
-  const sim::FlowPoseEstimator* flow_pose = nullptr;    // the estimator inside `pose`
+  std::unique_ptr<sim::PoseEstimator> pose;           // --pose flow
+  const sim::FlowPoseEstimator* flow_pose = nullptr;  // the estimator inside `pose`
   planning::TrajectoryLibrary library;
   sim::FlightStackOptions stack;
 };
@@ -103,14 +103,14 @@ EpisodeSetupPtr build_episode(const Settings& s, const EpisodeSpec& e) {
         1.0 / s.training_flight.camera_rate_hz);
   } else {
     b.eyes = std::make_unique<sim::RenderedDepth>(
-        e.perception == PerceptionMode::kStereoDepth ? "stereo" : "groundtruth", b.render,
-        b.camera, s.patch_grid, s.labels, s.stereo, projection);
+        e.perception == PerceptionMode::kStereoDepth ? "stereo" : "groundtruth", b.render, b.camera,
+        s.patch_grid, s.labels, s.stereo, projection);
   }
   if (e.pose == PoseSource::kFlow) {
     // Anchored where the flight starts; the loop resets it at every (re)start anyway.
     auto flow = std::make_unique<FlowPose>(std::make_unique<sim::FlowPoseEstimator>(
-        s.flow_pose, b.render, core::PinholeCamera(s.down_camera), s.imu, s.sonar,
-        s.odometry_flow, core::Pose::Identity(), e.seed ^ 0x9e3779b97f4a7c15ULL));
+        s.flow_pose, b.render, core::PinholeCamera(s.down_camera), s.imu, s.sonar, s.odometry_flow,
+        core::Pose::Identity(), e.seed ^ 0x9e3779b97f4a7c15ULL));
     b.flow_pose = &flow->estimator();
     b.pose = std::move(flow);
   }
@@ -217,9 +217,8 @@ EpisodeSummary summarize_episode(const EpisodeSetup& b, const EpisodeFlight& fli
   m.vehicle = mode_name(e.vehicle);
   m.forest = b.forest.description;
   m.illumination = b.render.illumination;
-  m.speed_m_s = e.vehicle == Vehicle::kRover
-                    ? std::min(b.flight.speed_m_s, b.s.rover.max_speed_m_s)
-                    : b.flight.speed_m_s;
+  m.speed_m_s = e.vehicle == Vehicle::kRover ? std::min(b.flight.speed_m_s, b.s.rover.max_speed_m_s)
+                                             : b.flight.speed_m_s;
   m.seed = e.seed;
   m.distance_m = result.distance_m;
   m.time_s = result.time_s;

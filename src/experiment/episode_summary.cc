@@ -95,7 +95,8 @@ class Reader {
   bool flag(const std::string& key) const {
     const auto it = j_.find(key);
     if (it == j_.end()) return false;
-    if (!it->is_boolean()) throw core::InputError(source_ + ": " + key + ": expected true or false");
+    if (!it->is_boolean())
+      throw core::InputError(source_ + ": " + key + ": expected true or false");
     return it->get<bool>();
   }
   bool has(const std::string& key) const { return j_.contains(key); }
@@ -147,7 +148,8 @@ EpisodeSummary summary_from_json(const json& j, const std::string& source) {
       const auto f = it->find(sim::failure_name(k));
       if (f == it->end()) continue;
       if (!f->is_number()) {
-        throw core::InputError(source + ": failures." + sim::failure_name(k) + ": expected a count");
+        throw core::InputError(source + ": failures." + sim::failure_name(k) +
+                               ": expected a count");
       }
       s.failures[k] = std::lround(f->get<double>());
     }

@@ -57,9 +57,8 @@ void write_events(const fs::path& path, const sim::FlightResult& r) {
   for (; i < r.interventions.size(); ++i) intervention(r.interventions[i]);
 }
 
-std::vector<std::string> write_episode(const fs::path& dir, const Settings& s,
-                                       const EpisodeSpec& e, EpisodeForest& forest,
-                                       const EpisodeFlight& flight,
+std::vector<std::string> write_episode(const fs::path& dir, const Settings& s, const EpisodeSpec& e,
+                                       EpisodeForest& forest, const EpisodeFlight& flight,
                                        const EpisodeSummary& summary) {
   std::vector<std::string> files;
   auto stage = [&](const std::string& name) {

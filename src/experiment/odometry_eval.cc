@@ -164,8 +164,9 @@ OdometryEvalResult evaluate_odometry(const Settings& s, const OdometryEvalArgs& 
   std::vector<double> update_ms;
   std::array<long, odometry::kQualityCount> quality_counts{};
   std::vector<int> qualities;
-  if (say) say("rendering " + std::to_string(frames) + " downward frames along the " + a.path +
-             " path (" + std::to_string(a.seconds) + " s at " + std::to_string(a.rate_hz) + " Hz)");
+  if (say)
+    say("rendering " + std::to_string(frames) + " downward frames along the " + a.path + " path (" +
+        std::to_string(a.seconds) + " s at " + std::to_string(a.rate_hz) + " Hz)");
   for (long i = 0; i < frames; ++i) {
     const double t = static_cast<double>(i) / a.rate_hz;
     for (double ts; (ts = static_cast<double>(k_imu) / s.imu.rate_hz) <= t + 1e-9; ++k_imu) {

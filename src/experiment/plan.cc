@@ -131,12 +131,10 @@ class PlanReader {
 
   // The condition fields of `map` over `c` (defaults first, then each condition).
   void condition_fields(const YAML::Node& map, ExperimentCondition& c, bool named) const {
-    std::vector<std::string> keys{"scenario",      "perception",
-                                  "predictions",   "pose",
-                                  "vehicle",       "world_path",
-                                  "stem_map_path", "virtual_obstacles_path",
-                                  "model_path",    "depth_examples",
-                                  "settings"};
+    std::vector<std::string> keys{
+        "scenario",   "perception",     "predictions",   "pose",
+        "vehicle",    "world_path",     "stem_map_path", "virtual_obstacles_path",
+        "model_path", "depth_examples", "settings"};
     if (named) keys.insert(keys.begin(), {"name", "label"});
     check_keys(map, named ? "a condition" : "defaults", keys);
     EpisodeSpec& s = c.spec;

@@ -150,8 +150,10 @@ ExperimentTables make_tables(const ExperimentPlan& plan,
     conditions.push_back(a);
   }
   for (const auto& r : runs) {
-    run_list.push_back(
-        {{"condition", r.condition}, {"seed", r.seed}, {"dir", r.dir}, {"summary", to_json(r.summary)}});
+    run_list.push_back({{"condition", r.condition},
+                        {"seed", r.seed},
+                        {"dir", r.dir},
+                        {"summary", to_json(r.summary)}});
   }
   t.json = {
       {"plan", {{"name", plan.name}, {"description", plan.description}, {"seeds", plan.seeds}}},

@@ -102,7 +102,8 @@ std::string run_dir_name(const std::string& condition, std::uint64_t seed) {
   return "runs/" + condition + "/seed-" + std::to_string(seed);
 }
 
-std::vector<RunRecord> read_runs(const fs::path& out, const std::vector<ResolvedCondition>& conditions,
+std::vector<RunRecord> read_runs(const fs::path& out,
+                                 const std::vector<ResolvedCondition>& conditions,
                                  const std::vector<std::uint64_t>& seeds) {
   std::vector<RunRecord> runs;
   for (const auto& r : conditions) {

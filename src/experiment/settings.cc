@@ -97,7 +97,7 @@ void describe(core::ConfigSchema& schema, Settings& s) {
 
 const std::vector<std::string>& config_sections() {
   static const std::vector<std::string> sections{"world",    "render",   "sim",     "perception",
-                                                   "odometry", "planning", "control", "experiment"};
+                                                 "odometry", "planning", "control", "experiment"};
   return sections;
 }
 

@@ -9,8 +9,8 @@
 #include <sstream>
 
 #include "cli_run.h"
-#include "thicket/experiment/settings.h"
 #include "thicket/core/image_io.h"
+#include "thicket/experiment/settings.h"
 #include "thicket/world/world_file.h"
 
 namespace thicket::app {

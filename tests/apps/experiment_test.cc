@@ -205,7 +205,8 @@ TEST(ExperimentCli, BadPlansExitTwoNamingTheKey) {
     write(plan, text);
     return cli::run("experiment --no-plots --plan " + plan.string() + " --out " + out.string());
   };
-  const std::string head = "name: bad\nsettings: {sim.flight.distance_m: 10}\nseeds: 1\nconditions:\n";
+  const std::string head =
+      "name: bad\nsettings: {sim.flight.distance_m: 10}\nseeds: 1\nconditions:\n";
   cli::Outcome r = run_plan(head + "  - name: a\n    densty_per_m2: 0.02\n");
   EXPECT_EQ(r.code, 2) << r.output;
   EXPECT_NE(r.output.find(plan.string() + ":6"), std::string::npos) << r.output;

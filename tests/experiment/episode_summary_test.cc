@@ -86,12 +86,9 @@ TEST(EpisodeSummary, OptionalPartsAndOldSummaries) {
   EXPECT_FALSE(j.contains("flow_pose_frames"));
   EXPECT_FALSE(j.contains("depth_groups"));
   // A summary with only the percentages: the avoided counts recovered from them.
-  const json old = {{"distance_m", 100.0},
-                    {"interventions", 1},
-                    {"trees_encountered", 20},
-                    {"trees_avoided_pct", 95.0},
-                    {"large_trees_encountered", 4},
-                    {"large_trees_avoided_pct", 75.0}};
+  const json old = {{"distance_m", 100.0},          {"interventions", 1},
+                    {"trees_encountered", 20},      {"trees_avoided_pct", 95.0},
+                    {"large_trees_encountered", 4}, {"large_trees_avoided_pct", 75.0}};
   const EpisodeSummary r = summary_from_json(old, "old");
   EXPECT_EQ(r.trees_avoided, 19);
   EXPECT_EQ(r.large_trees_avoided, 3);
@@ -103,9 +100,8 @@ TEST(EpisodeSummary, MalformedSummariesAreRefused) {
   EXPECT_THROW(summary_from_json({{"interventions", 1}}, "x"), core::InputError);  // no distance
   EXPECT_THROW(summary_from_json({{"distance_m", "far"}, {"interventions", 1}}, "x"),
                core::InputError);
-  EXPECT_THROW(
-      summary_from_json({{"distance_m", 1.0}, {"interventions", 1}, {"failures", 3}}, "x"),
-      core::InputError);
+  EXPECT_THROW(summary_from_json({{"distance_m", 1.0}, {"interventions", 1}, {"failures", 3}}, "x"),
+               core::InputError);
   EXPECT_THROW(read_summary("/no/such/summary.json"), core::InputError);
 }
 

@@ -1,4 +1,6 @@
 // Plan files: strict keys, seeds, defaults, paths and settings; the repository's plans load.
+#include "thicket/experiment/plan.h"
+
 #include <gtest/gtest.h>
 
 #include <filesystem>
@@ -6,7 +8,6 @@
 #include <nlohmann/json.hpp>
 
 #include "thicket/core/errors.h"
-#include "thicket/experiment/plan.h"
 
 namespace thicket::experiment {
 namespace {
@@ -147,7 +148,8 @@ TEST(ExperimentPlan, ThePlansOfTheRepositoryLoad) {
     std::vector<ResolvedCondition> resolved;
     ASSERT_NO_THROW(resolved = resolve_plan(p, Settings{}, {})) << path;
     for (const auto& r : resolved) {
-      const double per_condition_m = r.settings.flight.distance_m * static_cast<double>(p.seeds.size());
+      const double per_condition_m =
+          r.settings.flight.distance_m * static_cast<double>(p.seeds.size());
       if (name == "paper" || name == "longleaf") {
         EXPECT_GE(per_condition_m, 1000.0) << r.condition.name;
       }

@@ -1,4 +1,6 @@
 // The tables of an experiment from hand-written summaries, against counts worked out by hand.
+#include "thicket/experiment/results.h"
+
 #include <gtest/gtest.h>
 
 #include <filesystem>
@@ -6,7 +8,6 @@
 #include <nlohmann/json.hpp>
 
 #include "thicket/core/errors.h"
-#include "thicket/experiment/results.h"
 
 namespace thicket::experiment {
 namespace {

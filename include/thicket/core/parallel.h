@@ -33,8 +33,8 @@ void parallel_for(std::size_t n, int workers, const Body& body) {
       }
     }
   };
-  const std::size_t threads =
-      std::min<std::size_t>(static_cast<std::size_t>(std::max(workers, 1)), std::max<std::size_t>(n, 1));
+  const std::size_t threads = std::min<std::size_t>(static_cast<std::size_t>(std::max(workers, 1)),
+                                                    std::max<std::size_t>(n, 1));
   if (threads == 1) {
     work();
   } else {

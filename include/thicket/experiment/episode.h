@@ -72,8 +72,8 @@ EpisodeSetupPtr build_episode(const Settings& s, const EpisodeSpec& resolved);
 // What a flight gave: the loop's record and the pictures taken on the way.
 struct EpisodeFlight {
   sim::FlightResult result;
-  Snapshot snapshot;                  // one replan seen from above
-  std::vector<DepthExample> examples; // depth modes: frames along the flight
+  Snapshot snapshot;                   // one replan seen from above
+  std::vector<DepthExample> examples;  // depth modes: frames along the flight
 };
 
 // Flies a built episode (single-threaded unless OpenCV's thread count says otherwise).

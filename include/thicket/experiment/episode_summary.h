@@ -31,27 +31,27 @@ struct FailureCounts {
 
 // The downward-camera pose of --pose flow.
 struct FlowPoseSummary {
-  long frames = 0;              // downward frames rendered
-  double ok_share = 0.0;        // share of updates of quality ok
-  double error_mean_m = 0.0;    // mean horizontal error of the estimate along the trajectory
+  long frames = 0;            // downward frames rendered
+  double ok_share = 0.0;      // share of updates of quality ok
+  double error_mean_m = 0.0;  // mean horizontal error of the estimate along the trajectory
 };
 
 struct EpisodeSummary {
   // What was flown.
-  std::string scenario;     // "" or the scenario's name
-  std::string perception;   // the perception mode's name
-  std::string predictions;  // single | multiple
-  std::string pose;         // groundtruth | flow
-  std::string vehicle;      // quadrotor | rover
-  std::string forest;       // a description of the forest
-  std::string illumination; // render preset
-  double speed_m_s = 0.0;   // cruise speed (the rover's capped by sim.rover.max_speed_m_s)
+  std::string scenario;      // "" or the scenario's name
+  std::string perception;    // the perception mode's name
+  std::string predictions;   // single | multiple
+  std::string pose;          // groundtruth | flow
+  std::string vehicle;       // quadrotor | rover
+  std::string forest;        // a description of the forest
+  std::string illumination;  // render preset
+  double speed_m_s = 0.0;    // cruise speed (the rover's capped by sim.rover.max_speed_m_s)
   std::uint64_t seed = 0;
   // The flight.
   double distance_m = 0.0;  // flown
   double time_s = 0.0;      // simulated
   bool timed_out = false;
-  int crossings = 0;        // bounded forests: crossings started
+  int crossings = 0;  // bounded forests: crossings started
   long interventions = 0;
   double mean_distance_between_interventions_m = 0.0;
   // Trees encountered and avoided (sim/tree_encounters.h).
@@ -64,7 +64,7 @@ struct EpisodeSummary {
   double replan_ms_p50 = 0.0, replan_ms_p99 = 0.0;
   double perception_ms_p50 = 0.0, perception_ms_p99 = 0.0;
   double perception_rate_hz = 0.0, replan_rate_hz = 0.0;
-  double realtime_factor = 0.0;  // simulated time / wall time
+  double realtime_factor = 0.0;              // simulated time / wall time
   std::optional<FlowPoseSummary> flow_pose;  // --pose flow only
   std::optional<long> depth_groups;          // monocular only: feature groups of the model
 };

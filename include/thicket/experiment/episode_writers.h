@@ -20,7 +20,6 @@ void write_events(const std::filesystem::path& path, const sim::FlightResult& re
 // Every file of the episode into `dir` (an existing folder); returns their names in order.
 std::vector<std::string> write_episode(const std::filesystem::path& dir, const Settings& s,
                                        const EpisodeSpec& spec, EpisodeForest& forest,
-                                       const EpisodeFlight& flight,
-                                       const EpisodeSummary& summary);
+                                       const EpisodeFlight& flight, const EpisodeSummary& summary);
 
 }  // namespace thicket::experiment

@@ -35,9 +35,9 @@ struct OdometryEvalResult {
   double update_ms_p50 = 0.0;         // wall time of one update, median
   double update_ms_p95 = 0.0;         // and 95th percentile
   std::array<long, odometry::kQualityCount> quality_counts{};  // per odometry::Quality
-  double max_body_rate_deg_s = 0.0;   // of the path
-  double gyro_bias_left_deg_s = 0.0;  // gyro bias error at the end
-  bool derotation = true;             // whether the gyro de-rotated the flow
+  double max_body_rate_deg_s = 0.0;                            // of the path
+  double gyro_bias_left_deg_s = 0.0;                           // gyro bias error at the end
+  bool derotation = true;  // whether the gyro de-rotated the flow
 };
 
 // Runs the evaluation, seeded by `seed`, and writes into `out_dir` (atomically) metrics.json,

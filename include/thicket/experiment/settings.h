@@ -2,10 +2,10 @@
 // (`thicket config dump` lists them; config/*.yml holds the defaults, one file per module).
 #pragma once
 
-#include "thicket/experiment/dataset.h"
-#include "thicket/core/camera.h"
 #include "thicket/control/pure_pursuit.h"
+#include "thicket/core/camera.h"
 #include "thicket/core/config.h"
+#include "thicket/experiment/dataset.h"
 #include "thicket/odometry/flow_odometry.h"
 #include "thicket/perception/depth_model.h"
 #include "thicket/perception/feature_set.h"
@@ -55,8 +55,8 @@ struct Settings {
   perception::PatchLabelOptions labels;
   perception::DepthModelOptions depth;
   perception::StereoOptions stereo;
-  odometry::FlowOdometryOptions odometry_flow;    // odometry.flow.*
-  sim::EvalPathOptions odometry_eval;             // experiment.odometry_eval.*: its paths
+  odometry::FlowOdometryOptions odometry_flow;  // odometry.flow.*
+  sim::EvalPathOptions odometry_eval;           // experiment.odometry_eval.*: its paths
 
   planning::TrajectoryLibraryOptions library;  // planning.library
   planning::ProjectionOptions projection;      // planning.points

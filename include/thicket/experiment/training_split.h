@@ -10,8 +10,8 @@
 #include <vector>
 
 #include "thicket/experiment/dataset.h"
-#include "thicket/perception/feature_set.h"
 #include "thicket/perception/depth_model.h"
+#include "thicket/perception/feature_set.h"
 #include "thicket/perception/standardizer.h"
 
 namespace thicket::experiment {
