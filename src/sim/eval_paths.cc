@@ -41,10 +41,6 @@ void describe(core::ConfigSchema& s, const std::string& p, EvalPathOptions& o) {
         "walk: roll sway of the hand (pitch 0.7 of it)")
       .min(0)
       .max(30);
-  s.add(p + ".gyro_calibration_s", &o.gyro_calibration_s, "s",
-        "time at rest before the path over which the odometry calibrates the gyro bias (0: none)")
-      .min(0)
-      .max(60);
 }
 
 EvalPathKind parse_eval_path_kind(const std::string& name) {

@@ -32,7 +32,6 @@ struct EvalPathOptions {
   double sway_m = 0.04;                // walk: sideways sway amplitude
   double bob_m = 0.02;                 // walk: vertical bob amplitude
   double hand_tilt_deg = 3.0;          // walk: roll (and 0.7 of it pitch) of the hand
-  double gyro_calibration_s = 2.0;     // at rest before the path: the gyro bias is calibrated
 };
 
 void describe(core::ConfigSchema& schema, const std::string& prefix, EvalPathOptions& opts);

@@ -2,40 +2,31 @@
 // (`thicket config dump` lists them; config/*.yml holds the defaults, one file per module).
 #pragma once
 
-#include "dataset.h"
 #include "thicket/core/camera.h"
-#include "thicket/control/pure_pursuit.h"
 #include "thicket/core/config.h"
-#include "thicket/odometry/flow_odometry.h"
-#include "thicket/odometry/wheel_odometry.h"
+#include "thicket/experiment/dataset.h"
 #include "thicket/perception/depth_model.h"
 #include "thicket/perception/feature_set.h"
-#include "thicket/perception/patch_grid.h"
-#include "thicket/perception/patch_labels.h"
 #include "thicket/perception/stereo.h"
-#include "thicket/planning/fading_memory.h"
-#include "thicket/planning/planner.h"
-#include "thicket/planning/points.h"
 #include "thicket/planning/trajectory_library.h"
 #include "thicket/render/renderer.h"
-#include "thicket/sim/encoders.h"
 #include "thicket/sim/eval_paths.h"
 #include "thicket/sim/failure_analysis.h"
 #include "thicket/sim/flight_loop.h"
-#include "thicket/sim/sensor_rig.h"
 #include "thicket/sim/imu.h"
 #include "thicket/sim/quadrotor.h"
 #include "thicket/sim/rover.h"
+#include "thicket/sim/sensor_rig.h"
 #include "thicket/sim/sonar.h"
 #include "thicket/sim/training_flight.h"
 #include "thicket/world/generator.h"
 #include "thicket/world/ground.h"
 #include "thicket/world/point_cloud.h"
-#include "thicket/world/streaming_forest.h"
 #include "thicket/stack/flight_stack_options.h"
+#include "thicket/world/streaming_forest.h"
 #include "thicket/world/tree.h"
 
-namespace thicket::app {
+namespace thicket::experiment {
 
 struct Settings {
   world::ForestGeneratorOptions generator;
@@ -48,7 +39,6 @@ struct Settings {
   core::CameraOptions down_camera = default_down_camera();
   sim::ImuOptions imu;
   sim::SonarOptions sonar;
-  sim::EncoderOptions encoders;
   sim::QuadrotorOptions quadrotor;
   sim::RoverOptions rover;
   sim::TrainingFlightOptions training_flight;
@@ -57,8 +47,7 @@ struct Settings {
   perception::TreeClassifierOptions tree_classifier;
   perception::DepthModelOptions depth;
   perception::StereoOptions stereo;
-  odometry::WheelOdometryOptions odometry_wheel;  // odometry.wheel.*
-  sim::EvalPathOptions odometry_eval;             // odometry.eval.*: paths of odometry eval
+  sim::EvalPathOptions odometry_eval;  // experiment.odometry_eval.*: its paths
 
   planning::TrajectoryLibraryOptions library;  // planning.library
   // stack.* and the keys of its components: perception.patch_grid, perception.labels,
@@ -84,4 +73,4 @@ std::string dump_config(const core::ConfigSchema& schema, const std::string& sec
 // The modules whose keys make one file each in config/.
 const std::vector<std::string>& config_sections();
 
-}  // namespace thicket::app
+}  // namespace thicket::experiment

@@ -1,11 +1,11 @@
-#include "settings.h"
+#include "thicket/experiment/settings.h"
 
 #include <algorithm>
 #include <sstream>
 
 #include "thicket/core/errors.h"
 
-namespace thicket::app {
+namespace thicket::experiment {
 
 core::CameraOptions Settings::default_front_camera() {
   core::CameraOptions c;  // PlayStation Eye at QVGA, about 75 degrees horizontal
@@ -31,7 +31,6 @@ void describe(core::ConfigSchema& schema, Settings& s) {
   core::describe(schema, "render.down_camera", s.down_camera);
   sim::describe(schema, "sim.imu", s.imu);
   sim::describe(schema, "sim.sonar", s.sonar);
-  sim::describe(schema, "sim.encoders", s.encoders);
   sim::describe(schema, "sim.quadrotor", s.quadrotor);
   sim::describe(schema, "sim.rover", s.rover);
   sim::describe(schema, "sim.training_flight", s.training_flight);
@@ -40,10 +39,11 @@ void describe(core::ConfigSchema& schema, Settings& s) {
   perception::describe(schema, "perception.tree_classifier", s.tree_classifier);
   perception::describe(schema, "perception.depth", s.depth);
   perception::describe(schema, "perception.stereo", s.stereo);
-  odometry::describe(schema, "odometry.wheel", s.odometry_wheel);
-  sim::describe(schema, "odometry.eval", s.odometry_eval);
+  sim::describe(schema, "experiment.odometry_eval", s.odometry_eval);
   planning::describe(schema, "planning.library", s.library);
   stack::describe(schema, "stack", s.stack);
+  schema.check("control.pursuit.max_speed_m_s", "<= 10 (the flight loop's cruise speed)",
+               [&s] { return s.stack.pursuit.max_speed_m_s <= 10; });
   sim::describe(schema, "sim.flight", s.flight);
   sim::describe(schema, "sim.encounters", s.encounters);
   sim::describe(schema, "sim.known_obstacles", s.known_obstacles);
@@ -52,14 +52,15 @@ void describe(core::ConfigSchema& schema, Settings& s) {
 }
 
 const std::vector<std::string>& config_sections() {
-  static const std::vector<std::string> sections{"world",      "render",   "sim",     "perception",
-                                                   "odometry",   "planning", "control", "stack"};
+  static const std::vector<std::string> sections{
+      "world", "render", "sim", "perception", "odometry", "planning", "control", "stack",
+      "experiment"};
   return sections;
 }
 
-}  // namespace thicket::app
+}  // namespace thicket::experiment
 
-namespace thicket::app {
+namespace thicket::experiment {
 
 std::string dump_config(const core::ConfigSchema& schema, const std::string& section,
                         bool as_yaml) {
@@ -67,7 +68,7 @@ std::string dump_config(const core::ConfigSchema& schema, const std::string& sec
   if (!section.empty() && std::find(sections.begin(), sections.end(), section) == sections.end()) {
     throw core::InputError("--section " + section +
                            ": expected one of world, render, sim, perception, odometry, "
-                           "planning, control, stack");
+                           "planning, control, stack, experiment");
   }
   if (!as_yaml) {
     std::string all = schema.dump(), out;
@@ -90,4 +91,4 @@ std::string dump_config(const core::ConfigSchema& schema, const std::string& sec
   return os.str();
 }
 
-}  // namespace thicket::app
+}  // namespace thicket::experiment
