@@ -5,8 +5,10 @@
 #include <algorithm>
 #include <cmath>
 #include <sstream>
+#include <type_traits>
 
 #include "thicket/core/errors.h"
+#include "thicket/core/yaml_file.h"
 
 namespace thicket::core {
 namespace {
@@ -97,6 +99,7 @@ std::string ConfigSchema::Entry::value_string() const {
     std::string operator()(int* v) const { return std::to_string(*v); }
     std::string operator()(bool* v) const { return *v ? "true" : "false"; }
     std::string operator()(std::string* v) const { return *v; }
+    std::string operator()(const EnumTarget& t) const { return t.get(); }
     std::string operator()(std::vector<double>* v) const {
       std::string s = "[";
       for (std::size_t i = 0; i < v->size(); ++i) s += (i ? ", " : "") + format_number((*v)[i]);
@@ -124,13 +127,41 @@ std::string ConfigSchema::Entry::rule_string() const {
 void ConfigSchema::Entry::assign(const std::string& text, bool is_sequence,
                                  const std::vector<std::string>& items, const std::string& where) {
   // Keep the old value, so that a rejected assignment changes nothing.
+  // (An enum is set only to one of its names, and rules on it are its names: nothing to undo.)
+  if (auto* t = std::get_if<EnumTarget>(&target_)) {
+    if (is_sequence) {
+      throw ConfigError(key_ + " (" + where + "): expected a single value, got a list");
+    }
+    if (!t->set(text)) {
+      throw ConfigError(key_ + " = " + text + " (" + where + "): must be " + rule_string());
+    }
+    source_ = where;
+    return;
+  }
   using Value = std::variant<double, int, bool, std::string, std::vector<double>>;
-  const Value old = std::visit([](auto* p) { return Value(*p); }, target_);
+  const auto restore = [](auto& target, const Value& old) {
+    std::visit(
+        [&old](auto& p) {
+          if constexpr (std::is_pointer_v<std::decay_t<decltype(p)>>) {
+            *p = std::get<std::decay_t<decltype(*p)>>(old);
+          }
+        },
+        target);
+  };
+  const Value old = std::visit(
+      [](const auto& p) -> Value {
+        if constexpr (std::is_pointer_v<std::decay_t<decltype(p)>>) {
+          return Value(*p);
+        } else {
+          return Value(0.0);
+        }
+      },
+      target_);
   const std::string old_source = source_;
   try {
     assign_unchecked(text, is_sequence, items, where);
   } catch (...) {
-    std::visit([&old](auto* p) { *p = std::get<std::decay_t<decltype(*p)>>(old); }, target_);
+    restore(target_, old);
     source_ = old_source;
     throw;
   }
@@ -188,6 +219,12 @@ std::optional<std::string> ConfigSchema::Entry::broken_rule() const {
   }
   if (auto* s = std::get_if<std::string*>(&target_); s && !choices_.empty()) {
     if (std::find(choices_.begin(), choices_.end(), **s) == choices_.end()) return rule_string();
+  }
+  if (auto* t = std::get_if<EnumTarget>(&target_)) {
+    // A value outside the enum's names (e.g. static_cast from a bad integer).
+    if (std::find(choices_.begin(), choices_.end(), t->get()) == choices_.end()) {
+      return rule_string();
+    }
   }
   return std::nullopt;
 }
@@ -264,11 +301,11 @@ void ConfigSchema::load_node(const YAML::Node& root, const std::string& source) 
 void ConfigSchema::load_file(const std::string& path) {
   YAML::Node root;
   try {
-    root = YAML::LoadFile(path);
-  } catch (const YAML::BadFile&) {
-    throw ConfigError(path + ": cannot open the configuration file");
-  } catch (const YAML::Exception& e) {
-    throw ConfigError(path + ":" + std::to_string(e.mark.line + 1) + ": not valid YAML: " + e.msg);
+    root = load_yaml_file(path, "configuration file");
+  } catch (const ConfigError&) {
+    throw;
+  } catch (const InputError& e) {
+    throw ConfigError(e.what());
   }
   load_node(root, path);
 }
@@ -276,10 +313,11 @@ void ConfigSchema::load_file(const std::string& path) {
 void ConfigSchema::load_string(const std::string& yaml, const std::string& source) {
   YAML::Node root;
   try {
-    root = YAML::Load(yaml);
-  } catch (const YAML::Exception& e) {
-    throw ConfigError(source + ":" + std::to_string(e.mark.line + 1) +
-                      ": not valid YAML: " + e.msg);
+    root = load_yaml_string(yaml, source);
+  } catch (const ConfigError&) {
+    throw;
+  } catch (const InputError& e) {
+    throw ConfigError(e.what());
   }
   load_node(root, source);
 }
@@ -313,11 +351,15 @@ void ConfigSchema::set(const std::string& assignment, const std::string& source)
   }
 }
 
-void ConfigSchema::validate() const {
+void ConfigSchema::validate() const { validate(true); }
+
+void ConfigSchema::validate_values() const { validate(false); }
+
+void ConfigSchema::validate(bool name_sources) const {
   for (const auto& e : entries_) {
     if (auto broken = e.broken_rule()) {
-      throw ConfigError(e.key() + " = " + e.value_string() + " (" + e.source() + "): must be " +
-                        *broken);
+      const std::string where = name_sources ? " (" + e.source() + ")" : "";
+      throw ConfigError(e.key() + " = " + e.value_string() + where + ": must be " + *broken);
     }
   }
   for (const auto& c : checks_) {
@@ -326,7 +368,8 @@ void ConfigSchema::validate() const {
       for (const auto& e : entries_) {
         if (e.key() == c.key) source = e.source();
       }
-      throw ConfigError(c.key + " (" + source + "): " + c.rule);
+      const std::string where = name_sources ? " (" + source + ")" : "";
+      throw ConfigError(c.key + where + ": " + c.rule);
     }
   }
 }

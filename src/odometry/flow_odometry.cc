@@ -7,6 +7,7 @@
 
 #include "thicket/core/config.h"
 #include "thicket/core/errors.h"
+#include "thicket/core/statistics.h"
 
 namespace thicket::odometry {
 
@@ -172,18 +173,6 @@ std::optional<double> FlowOdometry::camera_height_m(core::Seconds t_s,
   return h;
 }
 
-namespace {
-
-double median_of(std::vector<double>& v) {
-  const auto mid = v.begin() + static_cast<std::ptrdiff_t>(v.size() / 2);
-  std::nth_element(v.begin(), mid, v.end());
-  double m = *mid;
-  if (v.size() % 2 == 0) m = 0.5 * (m + *std::max_element(v.begin(), mid));
-  return m;
-}
-
-}  // namespace
-
 std::optional<FlowUpdate> FlowOdometry::add_frame(core::Seconds t_s, const cv::Mat& image) {
   const auto& k = camera_.intrinsics();
   if (image.cols != k.width_px || image.rows != k.height_px) {
@@ -285,10 +274,9 @@ std::optional<FlowUpdate> FlowOdometry::add_frame(core::Seconds t_s, const cv::M
   if (!flow.empty()) {
     std::vector<double> fx(flow.size()), fy(flow.size()), r(flow.size());
     for (std::size_t i = 0; i < flow.size(); ++i) fx[i] = flow[i].x(), fy[i] = flow[i].y();
-    const Vec2 med(median_of(fx), median_of(fy));
+    const Vec2 med(core::median(std::move(fx)), core::median(std::move(fy)));
     for (std::size_t i = 0; i < flow.size(); ++i) r[i] = (flow[i] - med).norm();
-    std::vector<double> rs = r;
-    const double sigma = 1.4826 * median_of(rs);
+    const double sigma = 1.4826 * core::median(r);
     const double limit = std::max(opts_.outlier_mad_k * sigma, opts_.outlier_floor_px);
     Vec2 sum = Vec2::Zero();
     for (std::size_t i = 0; i < flow.size(); ++i) {

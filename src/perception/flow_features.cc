@@ -4,6 +4,8 @@
 #include <opencv2/imgproc.hpp>
 #include <vector>
 
+#include "thicket/core/statistics.h"
+
 namespace thicket::perception {
 
 void FlowFeatures::compute(const FeatureFrame& frame, const PatchGrid& grid, cv::Mat& out) const {
@@ -14,14 +16,13 @@ void FlowFeatures::compute(const FeatureFrame& frame, const PatchGrid& grid, cv:
   cv::magnitude(uv[0], uv[1], magnitude);
 
   // Median magnitude of the frame from a coarse sample (every 4th pixel each way).
-  std::vector<float> sample;
+  std::vector<double> sample;
   sample.reserve(static_cast<std::size_t>(magnitude.total() / 16 + 1));
   for (int y = 0; y < magnitude.rows; y += 4) {
     const float* row = magnitude.ptr<float>(y);
     for (int x = 0; x < magnitude.cols; x += 4) sample.push_back(row[x]);
   }
-  std::nth_element(sample.begin(), sample.begin() + sample.size() / 2, sample.end());
-  const float median = sample[sample.size() / 2];
+  const auto median = static_cast<float>(core::quantile(std::move(sample), 0.5));
   const float inv_median = 1.0f / std::max(median, 0.05f);
 
   cv::Mat per_patch(grid.patch_count(), region_dims(), CV_32F);

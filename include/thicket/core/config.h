@@ -11,6 +11,8 @@
 #include <variant>
 #include <vector>
 
+#include "thicket/core/enum_names.h"
+
 namespace YAML {
 class Node;
 }
@@ -22,7 +24,14 @@ std::string yaml_quoted(const std::string& s);
 
 class ConfigSchema {
  public:
-  using Target = std::variant<double*, int*, bool*, std::string*, std::vector<double>*>;
+  // An enum field, read and written through its names.
+  struct EnumTarget {
+    std::vector<std::string> names;
+    std::function<std::string()> get;
+    std::function<bool(const std::string&)> set;  // false for an unknown name
+  };
+  using Target =
+      std::variant<double*, int*, bool*, std::string*, std::vector<double>*, EnumTarget>;
 
   class Entry {
    public:
@@ -38,7 +47,10 @@ class ConfigSchema {
     const std::string& source() const { return source_; }
     std::string value_string() const;
     std::string rule_string() const;  // "> 0", "one of a|b", "" when free
-    bool is_string() const { return std::holds_alternative<std::string*>(target_); }
+    bool is_string() const {
+      return std::holds_alternative<std::string*>(target_) ||
+             std::holds_alternative<EnumTarget>(target_);
+    }
 
    private:
     friend class ConfigSchema;
@@ -60,6 +72,33 @@ class ConfigSchema {
 
   Entry& add(const std::string& key, Target target, std::string unit, std::string description);
 
+  // An enum field, read and written as one of `names` (YAML, --set, dump); a bad value is a
+  // ConfigError naming the key, where it was set and the choices.
+  template <class E>
+  Entry& add_enum(const std::string& key, E* field, EnumNames<E> names, std::string description) {
+    EnumTarget t;
+    for (const auto& n : names) t.names.push_back(n.first);
+    t.get = [field, names] {
+      for (const auto& [name, v] : names) {
+        if (v == *field) return name;
+      }
+      return std::string("?");
+    };
+    t.set = [field, names](const std::string& text) {
+      for (const auto& [name, v] : names) {
+        if (name == text) return *field = v, true;
+      }
+      return false;
+    };
+    std::vector<std::string> choices = t.names;
+    return add(key, std::move(t), "", std::move(description)).one_of(std::move(choices));
+  }
+  // As above, with the names the enum declares (`enum_names(E)` in its namespace).
+  template <class E>
+  Entry& add_enum(const std::string& key, E* field, std::string description) {
+    return add_enum(key, field, enum_names(E{}), std::move(description));
+  }
+
   // A rule across fields; `key` is the one named in the message.
   void check(std::string key, std::string rule, std::function<bool()> holds);
 
@@ -74,6 +113,8 @@ class ConfigSchema {
   void set(const std::string& assignment, const std::string& source = "--set");
   // Every rule; throws ConfigError for the first that is broken.
   void validate() const;
+  // As validate(), for values set in code: the message names no source.
+  void validate_values() const;
 
   // One line per key: key = value [unit] (rule) description.
   std::string dump() const;
@@ -92,6 +133,18 @@ class ConfigSchema {
     std::function<bool()> holds;
   };
   std::vector<Check> checks_;
+  void validate(bool name_sources) const;
 };
+
+// Checks options built in code against the rules their describe(schema, prefix, opts)
+// declares (bounds, choices, cross-field checks), so that they meet the same rules as a
+// YAML file: throws ConfigError "prefix.key = value: must be <rule>" for the first broken.
+template <class T>
+void validate(const T& opts, const std::string& prefix) {
+  T copy = opts;  // describe() binds mutable references
+  ConfigSchema schema;
+  describe(schema, prefix, copy);
+  schema.validate_values();
+}
 
 }  // namespace thicket::core

@@ -1,0 +1,60 @@
+#include "thicket/core/yaml_file.h"
+
+#include <fstream>
+#include <set>
+
+#include "thicket/core/errors.h"
+
+namespace thicket::core {
+namespace {
+
+std::string where_of(const std::string& source, const YAML::Mark& mark) {
+  if (mark.line < 0) return source;
+  return source + ":" + std::to_string(mark.line + 1);
+}
+
+void refuse_duplicate_keys(const YAML::Node& node, const std::string& source) {
+  if (node.IsMap()) {
+    std::set<std::string> seen;
+    for (auto it = node.begin(); it != node.end(); ++it) {
+      if (it->first.IsScalar() && !seen.insert(it->first.Scalar()).second) {
+        throw InputError(where_of(source, it->first.Mark()) + ": duplicate key '" +
+                         it->first.Scalar() + "'");
+      }
+      refuse_duplicate_keys(it->second, source);
+    }
+  } else if (node.IsSequence()) {
+    for (const auto& item : node) refuse_duplicate_keys(item, source);
+  }
+}
+
+YAML::Node parse(const std::string& text, const std::string& source) {
+  YAML::Node root;
+  try {
+    root = YAML::Load(text);
+  } catch (const YAML::Exception& e) {
+    throw InputError(where_of(source, e.mark) + ": not valid YAML: " + e.msg);
+  }
+  refuse_duplicate_keys(root, source);
+  return root;
+}
+
+}  // namespace
+
+std::string yaml_where(const std::string& source, const YAML::Node& node) {
+  return where_of(source, node.Mark());
+}
+
+YAML::Node load_yaml_file(const std::string& path, const std::string& what) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw InputError(path + ": cannot open the " + what);
+  std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  if (in.bad()) throw InputError(path + ": cannot read the " + what);
+  return parse(text, path);
+}
+
+YAML::Node load_yaml_string(const std::string& text, const std::string& source) {
+  return parse(text, source);
+}
+
+}  // namespace thicket::core
