@@ -95,7 +95,7 @@ void BM_Flow(benchmark::State& state, const std::string& method) {
   cv::setNumThreads(1);
   const auto [prev, next] = qvga_frames();
   perception::FlowOptions o;
-  o.method = method;
+  o.method = core::enum_from_name<perception::FlowMethod>(method, "method");
   for (auto _ : state) {
     cv::Mat f = perception::compute_flow(prev, next, o);
     benchmark::DoNotOptimize(f.data);

@@ -17,6 +17,12 @@ double wrap(double a) {
 
 }  // namespace
 
+const core::EnumNames<OnBlocked>& enum_names(OnBlocked) {
+  static const core::EnumNames<OnBlocked> names{{"hover", OnBlocked::kHover},
+                                                {"turn_in_place", OnBlocked::kTurnInPlace}};
+  return names;
+}
+
 void describe(core::ConfigSchema& s, const std::string& p, PurePursuitOptions& o) {
   s.add(p + ".lookahead_m", &o.lookahead_m, "m",
         "waypoint distance along the path ahead of the closest point (larger: smoother)")
@@ -31,15 +37,16 @@ void describe(core::ConfigSchema& s, const std::string& p, PurePursuitOptions& o
       .min(0);
   s.add(p + ".yaw_kp_1_s", &o.yaw_kp_1_s, "1/s", "yaw rate per rad of heading error").min(0);
   s.add(p + ".max_yaw_rate_rad_s", &o.max_yaw_rate_rad_s, "rad/s", "bound of the yaw rate").min(0);
-  s.add(p + ".on_blocked", &o.on_blocked, "",
-        "when every trajectory is in collision: hover (stop) or turn_in_place")
-      .one_of({"hover", "turn_in_place"});
+  s.add_enum(p + ".on_blocked", &o.on_blocked,
+             "when every trajectory is in collision: hover (stop) or turn_in_place");
   s.add(p + ".turn_in_place_rate_rad_s", &o.turn_in_place_rate_rad_s, "rad/s",
         "yaw rate of turn_in_place")
       .min(0);
 }
 
-PurePursuit::PurePursuit(const PurePursuitOptions& opts) : opts_(opts) {}
+PurePursuit::PurePursuit(const PurePursuitOptions& opts) : opts_(opts) {
+  core::validate(opts_, "control.pursuit");
+}
 
 void PurePursuit::set_path(std::vector<core::Vec3> path_local) {
   path_ = std::move(path_local);
@@ -91,7 +98,7 @@ core::Vec3 PurePursuit::point_at(double s_m) const {
 core::MotionCommand PurePursuit::command(const core::Pose& T_local_body, double t_s) {
   core::MotionCommand cmd;  // velocity mode, zero: hover
   if (blocked_) {
-    if (opts_.on_blocked == "turn_in_place") {
+    if (opts_.on_blocked == OnBlocked::kTurnInPlace) {
       cmd.yaw_rate_rad_s =
           turn_direction_ * std::min(opts_.turn_in_place_rate_rad_s, opts_.max_yaw_rate_rad_s);
     }

@@ -37,7 +37,9 @@ Eigen::Quaterniond quat_exp(const Vec3& w) {
 
 }  // namespace
 
-AttitudeFilter::AttitudeFilter(const AttitudeFilterOptions& opts) : opts_(opts) {}
+AttitudeFilter::AttitudeFilter(const AttitudeFilterOptions& opts) : opts_(opts) {
+  core::validate(opts_, "odometry.flow.attitude");
+}
 
 void AttitudeFilter::add(const core::ImuSample& sample) {
   const Vec3& a = sample.accel_m_s2;

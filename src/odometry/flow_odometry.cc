@@ -95,7 +95,7 @@ const char* to_string(Quality q) {
 }
 
 FlowOdometry::FlowOdometry(const FlowOdometryOptions& opts, const core::PinholeCamera& camera)
-    : opts_(opts), camera_(camera), attitude_(opts.attitude) {
+    : opts_(core::validated(opts, "odometry.flow")), camera_(camera), attitude_(opts.attitude) {
   const auto& k = camera_.intrinsics();
   // OpenCV pixel coordinates have pixel centres at integers; the camera model at + 0.5.
   const double cx = k.cx_px - 0.5, cy = k.cy_px - 0.5;

@@ -26,7 +26,9 @@ core::Pose WheelUpdate::T_odom_body() const {
   return core::pose_from_xyz_ypr({x_m, y_m, 0}, heading_rad, 0, 0);
 }
 
-WheelOdometry::WheelOdometry(const WheelOdometryOptions& opts) : opts_(opts) {}
+WheelOdometry::WheelOdometry(const WheelOdometryOptions& opts) : opts_(opts) {
+  core::validate(opts_, "odometry.wheel");
+}
 
 double WheelOdometry::distance_per_count_m() const {
   return 2 * core::kPi * opts_.wheel_radius_m / opts_.counts_per_rev;

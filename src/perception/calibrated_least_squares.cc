@@ -78,7 +78,9 @@ struct Split {
 
 }  // namespace
 
-CalibratedLeastSquares::CalibratedLeastSquares(const ClsOptions& opts) : opts_(opts) {}
+CalibratedLeastSquares::CalibratedLeastSquares(const ClsOptions& opts) : opts_(opts) {
+  core::validate(opts_, "perception.depth.regressor.cls");
+}
 
 double CalibratedLeastSquares::apply_link(const Stage& st, double yhat) {
   const double u = (yhat - st.link_center) / st.link_scale;

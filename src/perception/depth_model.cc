@@ -8,8 +8,14 @@
 
 namespace thicket::perception {
 
+const core::EnumNames<DepthTarget>& enum_names(DepthTarget) {
+  static const core::EnumNames<DepthTarget> names{{"log", DepthTarget::kLog},
+                                                  {"metres", DepthTarget::kMetres}};
+  return names;
+}
+
 void describe(core::ConfigSchema& s, const std::string& p, DepthModelOptions& o) {
-  s.add(p + ".target", &o.target, "", "what the regressor fits").one_of({"log", "metres"});
+  s.add_enum(p + ".target", &o.target, "what the regressor fits");
   s.add(p + ".min_depth_m", &o.min_depth_m, "m", "predictions are clamped to at least this")
       .min(0, true);
   s.add(p + ".max_depth_m", &o.max_depth_m, "m", "predictions are clamped to at most this").min(1);
@@ -30,8 +36,8 @@ std::vector<std::string> FeatureLayout::names() const {
 
 namespace {
 
-Eigen::VectorXf to_target(TargetVector depth_m, const std::string& target) {
-  if (target == "log") return depth_m.array().log().matrix();
+Eigen::VectorXf to_target(TargetVector depth_m, DepthTarget target) {
+  if (target == DepthTarget::kLog) return depth_m.array().log().matrix();
   return depth_m;
 }
 
@@ -49,6 +55,7 @@ DepthModel DepthModel::train(const FeatureLayout& layout, FeatureRows x_train,
                              TargetVector depth_val_m, const DepthModelOptions& opts,
                              std::shared_ptr<const TreePixelClassifier> tree_classifier,
                              FitReport* report, const IterationCallback& on_iteration) {
+  core::validate(opts, "perception.depth");
   if (x_train.cols() != layout.dims()) {
     throw core::InputError("depth model: " + std::to_string(x_train.cols()) +
                            " feature columns, the layout has " + std::to_string(layout.dims()));
@@ -74,7 +81,7 @@ DepthModel DepthModel::train(const FeatureLayout& layout, FeatureRows x_train,
 
 Eigen::VectorXf DepthModel::predict_rows(FeatureRows x) const {
   Eigen::VectorXf y = regressor_->predict(x);
-  if (target_ == "log") y = y.array().exp().matrix();
+  if (target_ == DepthTarget::kLog) y = y.array().exp().matrix();
   return y.array()
       .max(static_cast<float>(min_depth_m_))
       .min(static_cast<float>(max_depth_m_))
@@ -100,7 +107,7 @@ void DepthModel::save(const std::string& path) const {
        << "name" << g.name << "offset" << g.offset << "dims" << g.dims << "}";
   }
   fs << "]";
-  fs << "target" << target_ << "min_depth_m" << min_depth_m_ << "max_depth_m" << max_depth_m_;
+  fs << "target" << core::enum_name(target_) << "min_depth_m" << min_depth_m_ << "max_depth_m" << max_depth_m_;
   regressor_->write(fs, "regressor");
   lut_.write(fs, "lut");
   if (tree_) tree_->write(fs, "tree_classifier");
@@ -149,10 +156,8 @@ DepthModel DepthModel::load(const std::string& path) {
       offset += s.dims;
       m.layout_.groups.push_back(s);
     }
-    m.target_ = static_cast<std::string>(need(root, "target", path));
-    if (m.target_ != "log" && m.target_ != "metres") {
-      throw core::InputError(path + ": target '" + m.target_ + "': expected log or metres");
-    }
+    m.target_ = core::enum_from_name<DepthTarget>(
+        static_cast<std::string>(need(root, "target", path)), path + ": target");
     m.min_depth_m_ = static_cast<double>(need(root, "min_depth_m", path));
     m.max_depth_m_ = static_cast<double>(need(root, "max_depth_m", path));
     m.regressor_ = read_regressor(need(root, "regressor", path));

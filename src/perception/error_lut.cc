@@ -9,6 +9,12 @@
 
 namespace thicket::perception {
 
+const core::EnumNames<LutLookup>& enum_names(LutLookup) {
+  static const core::EnumNames<LutLookup> names{{"nearest", LutLookup::kNearest},
+                                                {"linear", LutLookup::kLinear}};
+  return names;
+}
+
 void describe(core::ConfigSchema& s, const std::string& p, ErrorLutOptions& o) {
   s.add(p + ".max_depth_m", &o.max_depth_m, "m",
         "last bin of the error look-up table (bins of 1 m from 0)")
@@ -17,9 +23,8 @@ void describe(core::ConfigSchema& s, const std::string& p, ErrorLutOptions& o) {
   s.add(p + ".min_samples", &o.min_samples, "",
         "samples a bin side needs, else it is filled from its neighbours")
       .min(1);
-  s.add(p + ".lookup", &o.lookup, "",
-        "nearest: the rounded bin (the paper); linear: interpolated between bins")
-      .one_of({"nearest", "linear"});
+  s.add_enum(p + ".lookup", &o.lookup,
+             "nearest: the rounded bin (the paper); linear: interpolated between bins");
 }
 
 namespace {
@@ -59,11 +64,7 @@ std::vector<double> fill(const std::vector<double>& sum, const std::vector<int>&
 ErrorLut ErrorLut::build(const Eigen::Ref<const Eigen::VectorXf>& predicted_m,
                          const Eigen::Ref<const Eigen::VectorXf>& true_m,
                          const ErrorLutOptions& opts) {
-  if (opts.max_depth_m < 1 || opts.min_samples < 1 ||
-      (opts.lookup != "nearest" && opts.lookup != "linear")) {
-    throw core::InputError(
-        "error lut: options need max_depth_m >= 1, min_samples >= 1, lookup nearest|linear");
-  }
+  core::validate(opts, "perception.depth.lut");
   if (predicted_m.size() != true_m.size() || predicted_m.size() == 0) {
     throw core::InputError("error lut: need as many true depths as predictions (got " +
                            std::to_string(predicted_m.size()) + " predictions and " +
@@ -107,7 +108,7 @@ int ErrorLut::bin_of(double predicted_m) const {
 }
 
 double ErrorLut::value(const std::vector<double>& side, double p) const {
-  if (lookup_ == "nearest") return side[static_cast<std::size_t>(bin_of(p))];
+  if (lookup_ == LutLookup::kNearest) return side[static_cast<std::size_t>(bin_of(p))];
   const double q = std::clamp(p, 0.0, static_cast<double>(max_depth_m()));
   const int b0 = std::min(static_cast<int>(std::floor(q)), max_depth_m());
   const int b1 = std::min(b0 + 1, max_depth_m());
@@ -157,7 +158,7 @@ void ErrorLut::write(cv::FileStorage& fs, const std::string& name) const {
   fs << "format_version" << kFormatVersion;
   fs << "max_depth_m" << max_depth_m();
   fs << "min_samples" << min_samples_;
-  fs << "lookup" << lookup_;
+  fs << "lookup" << core::enum_name(lookup_);
   detail::write_matrix(fs, "near_m", row_of(near_m_));
   detail::write_matrix(fs, "far_m", row_of(far_m_));
   const auto ints = [&](const std::string& key, const std::vector<int>& v) {
@@ -180,10 +181,8 @@ ErrorLut ErrorLut::read(const cv::FileNode& node) {
   ErrorLut lut;
   lut.min_samples_ = detail::read_int(node, "min_samples", what);
   if (lut.min_samples_ < 1) throw core::InputError(what + ": min_samples must be >= 1");
-  lut.lookup_ = detail::read_string(node, "lookup", what);
-  if (lut.lookup_ != "nearest" && lut.lookup_ != "linear") {
-    throw core::InputError(what + ": lookup must be nearest or linear, got '" + lut.lookup_ + "'");
-  }
+  lut.lookup_ = core::enum_from_name<LutLookup>(detail::read_string(node, "lookup", what),
+                                                what + ": lookup");
   const int bins = max_depth + 1;
   const auto doubles = [&](const std::string& key) {
     const Eigen::MatrixXd m = detail::read_matrix(node, key, what, 1, bins);

@@ -4,9 +4,14 @@
 #include <opencv2/imgproc.hpp>
 #include <vector>
 
+#include "thicket/core/config.h"
 #include "thicket/core/statistics.h"
 
 namespace thicket::perception {
+
+FlowFeatures::FlowFeatures(const FlowOptions& opts) : opts_(opts) {
+  core::validate(opts_, "perception.flow");
+}
 
 void FlowFeatures::compute(const FeatureFrame& frame, const PatchGrid& grid, cv::Mat& out) const {
   const cv::Mat flow = compute_flow(frame.prev_gray, frame.gray, opts_);

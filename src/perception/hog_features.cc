@@ -22,16 +22,7 @@ void describe(core::ConfigSchema& s, const std::string& p, HogOptions& o) {
 }
 
 HogFeatures::HogFeatures(const HogOptions& opts) : opts_(opts) {
-  if (opts_.bins < 2 || opts_.bins > 36) {
-    throw core::InputError("hog features: bins is " + std::to_string(opts_.bins) +
-                           ", expected 2 to 36");
-  }
-  if (opts_.cells_per_side != 1 && opts_.cells_per_side != 2) {
-    throw core::InputError("hog features: cells_per_side is " +
-                           std::to_string(opts_.cells_per_side) +
-                           ", expected 1 or 2 (a cell's side is at least half the patch)");
-  }
-  if (!(opts_.norm_floor > 0.0)) throw core::InputError("hog features: norm_floor must be > 0");
+  core::validate(opts_, "perception.hog");
 }
 
 void HogFeatures::compute(const FeatureFrame& frame, const PatchGrid& grid, cv::Mat& out) const {

@@ -9,14 +9,19 @@
 
 namespace thicket::perception {
 
+const core::EnumNames<LawsColour>& enum_names(LawsColour) {
+  static const core::EnumNames<LawsColour> names{{"bgr", LawsColour::kBgr},
+                                                 {"lab", LawsColour::kLab}};
+  return names;
+}
+
 void describe(core::ConfigSchema& s, const std::string& p, LawsOptions& o) {
   s.add(p + ".mean_window_px", &o.mean_window_px, "px",
         "side of the box window whose mean is removed before the masks (odd)")
       .min(1)
       .max(63);
   s.check(p + ".mean_window_px", "odd", [&o] { return o.mean_window_px % 2 == 1; });
-  s.add(p + ".colour", &o.colour, "", "colour space of the mean colour features")
-      .one_of({"bgr", "lab"});
+  s.add_enum(p + ".colour", &o.colour, "colour space of the mean colour features");
 }
 
 namespace {
@@ -56,13 +61,7 @@ const std::array<const char*, LawsFeatures::kMasks>& LawsFeatures::mask_names() 
 }
 
 LawsFeatures::LawsFeatures(const LawsOptions& opts) : opts_(opts) {
-  if (opts_.mean_window_px < 1 || opts_.mean_window_px % 2 == 0) {
-    throw core::InputError("laws features: mean_window_px is " +
-                           std::to_string(opts_.mean_window_px) + ", expected an odd number >= 1");
-  }
-  if (opts_.colour != "bgr" && opts_.colour != "lab") {
-    throw core::InputError("laws features: colour " + opts_.colour + ": expected bgr or lab");
-  }
+  core::validate(opts_, "perception.laws");
 }
 
 void LawsFeatures::compute(const FeatureFrame& frame, const PatchGrid& grid, cv::Mat& out) const {
@@ -95,7 +94,7 @@ void LawsFeatures::compute(const FeatureFrame& frame, const PatchGrid& grid, cv:
     cv::filter2D(along_x[kMaskVectors[m][1]], response[m], CV_32F, ky);
   }
   const cv::Mat* colour = &bgr;
-  if (opts_.colour == "lab") {
+  if (opts_.colour == LawsColour::kLab) {
     cv::cvtColor(bgr, lab, cv::COLOR_BGR2Lab);
     colour = &lab;
   }

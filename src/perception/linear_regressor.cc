@@ -15,7 +15,9 @@ void describe(core::ConfigSchema& s, const std::string& p, RidgeOptions& o) {
       .max(1e6);
 }
 
-LinearRegressor::LinearRegressor(const RidgeOptions& opts) : opts_(opts) {}
+LinearRegressor::LinearRegressor(const RidgeOptions& opts) : opts_(opts) {
+  core::validate(opts_, "perception.depth.regressor.linear");
+}
 
 FitReport LinearRegressor::do_fit(FeatureRows x, TargetVector y, FeatureRows x_val,
                                   TargetVector y_val, const IterationCallback& on_iteration) {

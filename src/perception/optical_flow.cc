@@ -7,8 +7,20 @@
 
 namespace thicket::perception {
 
+const core::EnumNames<FlowMethod>& enum_names(FlowMethod) {
+  static const core::EnumNames<FlowMethod> names{{"farneback", FlowMethod::kFarneback},
+                                                 {"dis", FlowMethod::kDis}};
+  return names;
+}
+
+const core::EnumNames<DisPreset>& enum_names(DisPreset) {
+  static const core::EnumNames<DisPreset> names{
+      {"ultrafast", DisPreset::kUltrafast}, {"fast", DisPreset::kFast}, {"medium", DisPreset::kMedium}};
+  return names;
+}
+
 void describe(core::ConfigSchema& s, const std::string& p, FlowOptions& o) {
-  s.add(p + ".method", &o.method, "", "dense flow backend").one_of({"farneback", "dis"});
+  s.add_enum(p + ".method", &o.method, "dense flow backend");
   s.add(p + ".pyr_scale", &o.pyr_scale, "", "Farneback: scale between pyramid levels")
       .min(0.1)
       .max(0.9);
@@ -22,11 +34,11 @@ void describe(core::ConfigSchema& s, const std::string& p, FlowOptions& o) {
   s.add(p + ".poly_sigma", &o.poly_sigma, "px", "Farneback: polynomial expansion sigma")
       .min(0.5)
       .max(3.0);
-  s.add(p + ".dis_preset", &o.dis_preset, "", "DIS: speed preset")
-      .one_of({"ultrafast", "fast", "medium"});
+  s.add_enum(p + ".dis_preset", &o.dis_preset, "DIS: speed preset");
 }
 
 cv::Mat compute_flow(const cv::Mat& prev_gray, const cv::Mat& next_gray, const FlowOptions& o) {
+  core::validate(o, "perception.flow");
   if (prev_gray.empty() || next_gray.empty()) throw core::InputError("flow: an image is empty");
   if (prev_gray.type() != CV_8UC1 || next_gray.type() != CV_8UC1) {
     throw core::InputError("flow: images must be 8-bit grey");
@@ -35,17 +47,15 @@ cv::Mat compute_flow(const cv::Mat& prev_gray, const cv::Mat& next_gray, const F
     throw core::InputError("flow: the two images differ in size");
   }
   cv::Mat flow;
-  if (o.method == "farneback") {
+  if (o.method == FlowMethod::kFarneback) {
     cv::calcOpticalFlowFarneback(prev_gray, next_gray, flow, o.pyr_scale, o.levels, o.window_px,
                                  o.iterations, o.poly_n, o.poly_sigma, 0);
-  } else if (o.method == "dis") {
-    const int preset = o.dis_preset == "ultrafast" ? cv::DISOpticalFlow::PRESET_ULTRAFAST
-                       : o.dis_preset == "fast"    ? cv::DISOpticalFlow::PRESET_FAST
-                                                   : cv::DISOpticalFlow::PRESET_MEDIUM;
+  } else {
+    const int preset = o.dis_preset == DisPreset::kUltrafast ? cv::DISOpticalFlow::PRESET_ULTRAFAST
+                       : o.dis_preset == DisPreset::kFast    ? cv::DISOpticalFlow::PRESET_FAST
+                                                             : cv::DISOpticalFlow::PRESET_MEDIUM;
     cv::Ptr<cv::DISOpticalFlow> dis = cv::DISOpticalFlow::create(preset);
     dis->calc(prev_gray, next_gray, flow);
-  } else {
-    throw core::InputError("flow: method " + o.method + ": expected farneback or dis");
   }
   return flow;
 }

@@ -15,6 +15,7 @@ void describe(core::ConfigSchema& s, const std::string& p, PatchGridOptions& o) 
 
 PatchGrid::PatchGrid(int width_px, int height_px, const PatchGridOptions& opts)
     : width_px_(width_px), height_px_(height_px), patch_px_(opts.patch_px) {
+  core::validate(opts, "perception.patch_grid");
   if (patch_px_ <= 0 || width_px <= 0 || height_px <= 0 || width_px % patch_px_ != 0 ||
       height_px % patch_px_ != 0) {
     throw core::InputError("patch grid: image " + std::to_string(width_px) + "x" +

@@ -12,23 +12,21 @@
 
 namespace thicket::perception {
 
+const core::EnumNames<RadonSource>& enum_names(RadonSource) {
+  static const core::EnumNames<RadonSource> names{{"gradient", RadonSource::kGradient},
+                                                  {"intensity", RadonSource::kIntensity}};
+  return names;
+}
+
 void describe(core::ConfigSchema& s, const std::string& p, RadonOptions& o) {
   s.add(p + ".angles", &o.angles, "", "projection angles, evenly spaced over 180 degrees")
       .min(1)
       .max(180);
-  s.add(p + ".source", &o.source, "", "projected map: Sobel gradient magnitude or grey intensity")
-      .one_of({"gradient", "intensity"});
+  s.add_enum(p + ".source", &o.source, "projected map: Sobel gradient magnitude or grey intensity");
 }
 
 RadonFeatures::RadonFeatures(const RadonOptions& opts) : opts_(opts) {
-  if (opts_.angles < 1 || opts_.angles > 180) {
-    throw core::InputError("radon features: angles is " + std::to_string(opts_.angles) +
-                           ", expected 1 to 180");
-  }
-  if (opts_.source != "gradient" && opts_.source != "intensity") {
-    throw core::InputError("radon features: source " + opts_.source +
-                           ": expected gradient or intensity");
-  }
+  core::validate(opts_, "perception.radon");
 }
 
 double RadonFeatures::angle_deg(int k) const {
@@ -77,7 +75,7 @@ void RadonFeatures::compute(const FeatureFrame& frame, const PatchGrid& grid, cv
   // fresh large allocations in the frame loop), and compute stays safe to call concurrently.
   thread_local cv::Mat gx, gy, map;
   thread_local std::vector<float> bx, by, local, column_hist, wide_hist;
-  if (opts_.source == "gradient") {
+  if (opts_.source == RadonSource::kGradient) {
     // Scale 1/8: the Sobel kernel's central difference and [1 2 1] smoothing, in grey/px.
     cv::Sobel(gray, gx, CV_32F, 1, 0, 3, 1.0 / 8.0);
     cv::Sobel(gray, gy, CV_32F, 0, 1, 3, 1.0 / 8.0);

@@ -17,15 +17,29 @@ namespace {
 
 constexpr float kInf = std::numeric_limits<float>::infinity();
 
-int sgbm_mode(const std::string& mode) {
-  if (mode == "sgbm") return cv::StereoSGBM::MODE_SGBM;
-  if (mode == "hh") return cv::StereoSGBM::MODE_HH;
-  if (mode == "3way") return cv::StereoSGBM::MODE_SGBM_3WAY;
-  if (mode == "hh4") return cv::StereoSGBM::MODE_HH4;
-  throw core::InputError("stereo: mode " + mode + ": expected sgbm, hh, 3way or hh4");
+int sgbm_mode(SgmMode mode) {
+  switch (mode) {
+    case SgmMode::kSgbm:
+      return cv::StereoSGBM::MODE_SGBM;
+    case SgmMode::kHh:
+      return cv::StereoSGBM::MODE_HH;
+    case SgmMode::k3Way:
+      return cv::StereoSGBM::MODE_SGBM_3WAY;
+    case SgmMode::kHh4:
+      return cv::StereoSGBM::MODE_HH4;
+  }
+  return cv::StereoSGBM::MODE_SGBM_3WAY;  // unreachable: options are validated first
 }
 
 }  // namespace
+
+const core::EnumNames<SgmMode>& enum_names(SgmMode) {
+  static const core::EnumNames<SgmMode> names{{"sgbm", SgmMode::kSgbm},
+                                              {"hh", SgmMode::kHh},
+                                              {"3way", SgmMode::k3Way},
+                                              {"hh4", SgmMode::kHh4}};
+  return names;
+}
 
 void describe(core::ConfigSchema& s, const std::string& p, StereoOptions& o) {
   s.add(p + ".num_disparities", &o.num_disparities, "px",
@@ -66,9 +80,8 @@ void describe(core::ConfigSchema& s, const std::string& p, StereoOptions& o) {
         "clip of the x-derivative prefilter (OpenCV raises lower values to 15)")
       .min(1)
       .max(63);
-  s.add(p + ".mode", &o.mode, "",
-        "SGM variant: sgbm (5 paths), hh (8 paths, full image), 3way, hh4")
-      .one_of({"sgbm", "hh", "3way", "hh4"});
+  s.add_enum(p + ".mode", &o.mode,
+             "SGM variant: sgbm (5 paths), hh (8 paths, full image), 3way, hh4");
   s.add(p + ".grey", &o.grey, "", "match grey images instead of colour");
   s.add(p + ".reject_range_ends", &o.reject_range_ends, "",
         "a best match at either end of the search range is unknown");
@@ -84,21 +97,12 @@ cv::Mat compute_disparity(const cv::Mat& left, const cv::Mat& right, const Stere
   if (left.type() != CV_8UC1 && left.type() != CV_8UC3) {
     throw core::InputError("stereo: images must be 8-bit grey or BGR");
   }
+  core::validate(o, "perception.stereo");
   const int ndisp = o.num_disparities > 0 ? o.num_disparities : 64;
-  if (ndisp % 16 != 0) {
-    throw core::InputError("stereo: num_disparities " + std::to_string(ndisp) +
-                           " is not a multiple of 16");
-  }
-  if (o.block_size_px < 1 || o.block_size_px % 2 == 0) {
-    throw core::InputError("stereo: block_size_px must be odd and positive");
-  }
   cv::Mat l = left, r = right;
   if (o.grey && left.channels() == 3) {
     cv::cvtColor(left, l, cv::COLOR_BGR2GRAY);
     cv::cvtColor(right, r, cv::COLOR_BGR2GRAY);
-  }
-  if (!(o.p1 >= 0) || !(o.p2 > o.p1)) {
-    throw core::InputError("stereo: penalties must satisfy 0 <= p1 < p2");
   }
   const double area = static_cast<double>(l.channels()) * o.block_size_px * o.block_size_px;
   const int p1 = static_cast<int>(std::lround(o.p1 * area));
@@ -233,18 +237,19 @@ int disparity_range(const StereoOptions& opts, const MiddleburyCalib* calib) {
 }
 
 cv::Mat disparity_to_depth(const cv::Mat& disparity_px, double f_px, double baseline_m,
-                           double doffs_px) {
+                           double doffs_px, NoMatch no_match) {
   if (disparity_px.type() != CV_32FC1) {
     throw core::InputError("disparity_to_depth: disparity must be CV_32FC1");
   }
   cv::Mat depth(disparity_px.size(), CV_32FC1);
   const double fb = f_px * baseline_m;
+  const float none = no_match == NoMatch::kNaN ? std::numeric_limits<float>::quiet_NaN() : kInf;
   for (int y = 0; y < disparity_px.rows; ++y) {
     const float* d = disparity_px.ptr<float>(y);
     float* z = depth.ptr<float>(y);
     for (int x = 0; x < disparity_px.cols; ++x) {
       const double sum = static_cast<double>(d[x]) + doffs_px;
-      z[x] = std::isfinite(d[x]) && sum > 0 ? static_cast<float>(fb / sum) : kInf;
+      z[x] = std::isfinite(d[x]) && sum > 0 ? static_cast<float>(fb / sum) : none;
     }
   }
   return depth;

@@ -24,17 +24,7 @@ void describe(core::ConfigSchema& s, const std::string& p, StructureTensorOption
 }
 
 StructureTensorFeatures::StructureTensorFeatures(const StructureTensorOptions& opts) : opts_(opts) {
-  if (opts_.window_px < 1 || opts_.window_px % 2 == 0) {
-    throw core::InputError("structure tensor features: window_px is " +
-                           std::to_string(opts_.window_px) + ", expected an odd number >= 1");
-  }
-  if (opts_.orientation_bins < 2 || opts_.orientation_bins > 36) {
-    throw core::InputError("structure tensor features: orientation_bins is " +
-                           std::to_string(opts_.orientation_bins) + ", expected 2 to 36");
-  }
-  if (!(opts_.min_trace >= 0.0)) {
-    throw core::InputError("structure tensor features: min_trace must be >= 0");
-  }
+  core::validate(opts_, "perception.structure_tensor");
 }
 
 void StructureTensorFeatures::compute(const FeatureFrame& frame, const PatchGrid& grid,

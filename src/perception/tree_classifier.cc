@@ -19,18 +19,7 @@ void check_colour_image(const cv::Mat& bgr, const std::string& what) {
 }
 
 void check_options(const TreeClassifierOptions& o) {
-  auto fail = [](const std::string& rule) {
-    throw core::InputError("tree classifier options: " + rule);
-  };
-  if (o.trees < 1) fail("trees must be >= 1");
-  if (o.max_depth < 1) fail("max_depth must be >= 1");
-  if (o.min_node_samples < 1) fail("min_node_samples must be >= 1");
-  if (o.active_features < 0 || o.active_features > TreePixelClassifier::kFeatureCount) {
-    fail("active_features must be in [0, " + std::to_string(TreePixelClassifier::kFeatureCount) +
-         "]");
-  }
-  if (o.samples_per_image < 2) fail("samples_per_image must be >= 2");
-  if (!(o.scale > 0.0 && o.scale <= 1.0)) fail("scale must be in (0, 1]");
+  core::validate(o, "perception.tree_classifier");
 }
 
 // Moves `k` of the indices, drawn uniformly without replacement, to the front.

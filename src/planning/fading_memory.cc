@@ -25,7 +25,9 @@ void describe(core::ConfigSchema& s, const std::string& p, FadingMemoryOptions& 
       .max(100);
 }
 
-FadingMemory::FadingMemory(const FadingMemoryOptions& opts) : opts_(opts) {}
+FadingMemory::FadingMemory(const FadingMemoryOptions& opts) : opts_(opts) {
+  core::validate(opts_, "planning.memory");
+}
 
 void FadingMemory::add(const std::vector<core::Vec3>& p_local, double t_s, double weight) {
   if (t_s > now_s_) {

@@ -10,6 +10,17 @@
 
 namespace thicket::planning {
 
+const core::EnumNames<Combine>& enum_names(Combine) {
+  static const core::EnumNames<Combine> names{{"mean", Combine::kMean}, {"max", Combine::kMax}};
+  return names;
+}
+
+const core::EnumNames<SpatialQuery>& enum_names(SpatialQuery) {
+  static const core::EnumNames<SpatialQuery> names{{"index", SpatialQuery::kIndex},
+                                                   {"brute_force", SpatialQuery::kBruteForce}};
+  return names;
+}
+
 void describe(core::ConfigSchema& s, const std::string& p, PlannerOptions& o) {
   s.add(p + ".vehicle_radius_m", &o.vehicle_radius_m, "m",
         "radius of the sphere swept along a trajectory for the collision term")
@@ -30,12 +41,10 @@ void describe(core::ConfigSchema& s, const std::string& p, PlannerOptions& o) {
       .min(0, true);
   s.add(p + ".only_collision_free", &o.only_collision_free, "",
         "choose among the trajectories out of collision only (else the lowest total of all)");
-  s.add(p + ".combine", &o.combine, "",
-        "collision term across interpretations: mean (paper) or max")
-      .one_of({"mean", "max"});
-  s.add(p + ".spatial_query", &o.spatial_query, "",
-        "memory radius queries: index (voxel grid) or brute_force (linear scan, for checks)")
-      .one_of({"index", "brute_force"});
+  s.add_enum(p + ".combine", &o.combine,
+             "collision term across interpretations: mean (paper) or max");
+  s.add_enum(p + ".spatial_query", &o.spatial_query,
+             "memory radius queries: index (voxel grid) or brute_force (linear scan, for checks)");
   s.add(p + ".replan_period_s", &o.replan_period_s, "s",
         "the caller replans this often (0.2 s: the paper's 5 Hz)")
       .min(0, true);
@@ -58,6 +67,7 @@ const char* to_string(PlanStatus s) {
 RecedingHorizonPlanner::RecedingHorizonPlanner(TrajectoryLibrary library,
                                                const PlannerOptions& opts)
     : library_(std::move(library)), opts_(opts) {
+  core::validate(opts_, "planning.planner");
   std::map<std::tuple<long long, long long, long long>, std::uint32_t> seen;
   sample_ids_.resize(library_.size());
   for (std::size_t i = 0; i < library_.size(); ++i) {
@@ -94,8 +104,8 @@ PlanResult RecedingHorizonPlanner::plan(const std::vector<const FadingMemory*>& 
     for (std::size_t u = 0; u < placed.size(); ++u)
       placed[u] = r.T_local_start * unique_samples_[u];
     std::vector<double> values(placed.size());
-    const bool brute = opts_.spatial_query == "brute_force";
-    const bool use_max = opts_.combine == "max";
+    const bool brute = opts_.spatial_query == SpatialQuery::kBruteForce;
+    const bool use_max = opts_.combine == Combine::kMax;
     const double radius = opts_.vehicle_radius_m;
     for (const FadingMemory* m : memories) {
       if (m->empty()) {

@@ -24,6 +24,7 @@ void describe(core::ConfigSchema& s, const std::string& p, ProjectionOptions& o)
 std::vector<core::Vec3> project_to_points(const cv::Mat& depth_m, const core::PinholeCamera& camera,
                                           const core::Pose& T_local_body,
                                           const ProjectionOptions& opts) {
+  core::validate(opts, "planning.points");
   if (depth_m.empty() || depth_m.type() != CV_32FC1) {
     throw core::InputError("project_to_points: the depth map must be a non-empty CV_32F image");
   }

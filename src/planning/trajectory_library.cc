@@ -131,13 +131,8 @@ void describe(core::ConfigSchema& s, const std::string& p, TrajectoryLibraryOpti
 }
 
 std::vector<Trajectory> roll_out_candidates(const TrajectoryLibraryOptions& o) {
+  core::validate(o, "planning.library");
   const long long count = o.candidate_count();
-  if (o.segments < 1 || o.turn_rate_values < 1 || count < 1 || count > 1000000 ||
-      !(o.length_m > 0) || !(o.speed_m_s > 0) || !(o.sample_step_m > 0)) {
-    throw core::InputError(
-        "planning.library: needs segments >= 1, turn_rate_values >= 1, length_m, speed_m_s and "
-        "sample_step_m > 0, and at most 1000000 candidates");
-  }
   const int climbs = o.three_d ? std::max(1, o.climb_rate_values) : 1;
   const long long per_climb = count / climbs;
   std::vector<Trajectory> out;
@@ -217,12 +212,7 @@ TrajectoryLibrary::TrajectoryLibrary(std::vector<Trajectory> trajectories,
     : trajectories_(std::move(trajectories)), dispersion_(std::move(dispersion)), opts_(opts) {}
 
 TrajectoryLibrary TrajectoryLibrary::build(const TrajectoryLibraryOptions& opts) {
-  if (opts.select < 1) throw core::InputError("planning.library.select must be at least 1");
-  if (opts.select > opts.candidate_count()) {
-    throw core::InputError("planning.library.select (" + std::to_string(opts.select) +
-                           ") must be <= candidates (" + std::to_string(opts.candidate_count()) +
-                           ")");
-  }
+  core::validate(opts, "planning.library");
   std::vector<Trajectory> candidates = roll_out_candidates(opts);
   DispersionSelection sel = select_max_dispersion(candidates, opts.select, opts.metric_samples);
   std::vector<Trajectory> kept;

@@ -60,7 +60,7 @@ GroundTexture make_ground(const RenderOptions& o, const Illumination& light) {
 }  // namespace
 
 Renderer::Renderer(const RenderOptions& opts)
-    : opts_(opts),
+    : opts_(core::validated(opts, "render")),
       light_(illumination_preset(opts.illumination)),
       ground_(make_ground(opts, light_)) {}
 

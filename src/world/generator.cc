@@ -49,6 +49,7 @@ void describe(core::ConfigSchema& s, const std::string& p, ForestGeneratorOption
 
 ForestGenerator::ForestGenerator(const ForestGeneratorOptions& opts, std::uint64_t seed)
     : opts_(opts), seed_(seed) {
+  core::validate(opts_, "world.generator");
   // Moments of the radius from a fixed sample: deterministic and independent of `seed`.
   core::Rng rng(12345);
   double sum_r = 0, sum_r2 = 0;

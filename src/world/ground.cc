@@ -17,6 +17,7 @@ void describe(core::ConfigSchema& s, const std::string& p, GroundOptions& o) {
 }
 
 Ground::Ground(const GroundOptions& opts, std::uint64_t seed) : opts_(opts), seed_(seed) {
+  core::validate(opts_, "world.ground");
   k_ = 2 * core::kPi / opts_.wavelength_m;
   phase_x_ = 2 * core::kPi * core::hash_to_unit(core::hash_cell(seed, 1, 0));
   phase_y_ = 2 * core::kPi * core::hash_to_unit(core::hash_cell(seed, 2, 0));

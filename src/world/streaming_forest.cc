@@ -17,7 +17,7 @@ StreamingForest::StreamingForest(const StreamingForestOptions& opts,
                                  const ForestGeneratorOptions& generator,
                                  const TreeShapeOptions& shape, const GroundOptions& ground,
                                  std::uint64_t seed)
-    : opts_(opts), generator_(generator, seed) {
+    : opts_(core::validated(opts, "world.streaming")), generator_(generator, seed) {
   spec_.seed = seed;
   spec_.source = "generator";
   spec_.ground = ground;

@@ -108,7 +108,7 @@ TEST(PurePursuit, TracksAnArcWithDefaultsAndLag) {
 
 TEST(PurePursuit, BlockedHoversOrTurnsInPlace) {
   PurePursuitOptions ho;
-  ho.on_blocked = "hover";
+  ho.on_blocked = OnBlocked::kHover;
   PurePursuit hover(ho);
   hover.set_path(straight_path(5));
   hover.set_blocked();
@@ -121,7 +121,7 @@ TEST(PurePursuit, BlockedHoversOrTurnsInPlace) {
   EXPECT_GT(hover.command(core::Pose::Identity(), 0.1).setpoint.x(), 1.0);
 
   PurePursuitOptions o;
-  o.on_blocked = "turn_in_place";
+  o.on_blocked = OnBlocked::kTurnInPlace;
   o.turn_in_place_rate_rad_s = 0.6;
   PurePursuit turn(o);
   turn.set_blocked(-1);

@@ -24,7 +24,7 @@ DepthModel synthetic_model(const std::string& kind) {
   for (Eigen::Index i = 0; i < x.size(); ++i) x.data()[i] = n(rng);
   Eigen::VectorXf y = (0.4f * x.col(0).array() - 0.3f * x.col(5).array() + 2.0f).exp().matrix();
   DepthModelOptions o;
-  o.regressor.kind = kind;
+  o.regressor.kind = core::enum_from_name<RegressorKind>(kind, "kind");
   return DepthModel::train(layout, x.topRows(2400), y.head(2400), x.bottomRows(600), y.tail(600), o,
                            nullptr);
 }

@@ -105,7 +105,7 @@ TEST(ErrorLut, EmptyBinRule) {
 TEST(ErrorLut, LinearLookupInterpolatesBetweenBinCentres) {
   const Profile p = scaled_profile();
   ErrorLutOptions o;
-  o.lookup = "linear";
+  o.lookup = LutLookup::kLinear;
   const ErrorLut lut = ErrorLut::build(vec(p.pred), vec(p.truth), o);
   EXPECT_NEAR(lut.near(3.25), 0.8 * 3.25, 1e-5);
   EXPECT_NEAR(lut.far(10.5), 1.25 * 10.5, 1e-5);
@@ -119,7 +119,7 @@ TEST(ErrorLut, NearNotAboveNominalNotAboveFar) {
     pred.push_back(u(rng));
     truth.push_back(std::max(0.0f, pred.back() * f(rng)));
   }
-  for (const std::string lookup : {"nearest", "linear"}) {
+  for (const LutLookup lookup : {LutLookup::kNearest, LutLookup::kLinear}) {
     ErrorLutOptions o;
     o.lookup = lookup;
     o.min_samples = 3;
@@ -146,7 +146,7 @@ TEST(ErrorLut, SaveAndLoad) {
   cv::FileStorage in(text, cv::FileStorage::READ | cv::FileStorage::MEMORY);
   const ErrorLut back = ErrorLut::read(in["lut"]);
   ASSERT_EQ(back.bin_count(), lut.bin_count());
-  EXPECT_EQ(back.lookup(), "nearest");
+  EXPECT_EQ(back.lookup(), LutLookup::kNearest);
   for (int b = 0; b < lut.bin_count(); ++b) {
     EXPECT_EQ(back.near_of_bin(b), lut.near_of_bin(b));
     EXPECT_EQ(back.far_of_bin(b), lut.far_of_bin(b));

@@ -65,7 +65,7 @@ TEST(FlowFeatures, DisBackendAgreesOnAShift) {
   const cv::Mat prev = big(cv::Rect(20, 20, 320, 240)).clone();
   const cv::Mat next = big(cv::Rect(17, 20, 320, 240)).clone();
   FlowOptions o;
-  o.method = "dis";
+  o.method = FlowMethod::kDis;
   const PatchGrid grid(320, 240);
   cv::Mat out;
   FlowFeatures(o).compute(make_feature_frame(prev, next), grid, out);
@@ -75,8 +75,14 @@ TEST(FlowFeatures, DisBackendAgreesOnAShift) {
 TEST(FlowBackend, UnknownMethodIsAnError) {
   const cv::Mat g(32, 32, CV_8UC1, cv::Scalar(4));
   FlowOptions o;
-  o.method = "magic";
-  EXPECT_THROW(compute_flow(g, g, o), core::InputError);
+  o.method = static_cast<FlowMethod>(7);  // not one of its names
+  try {
+    compute_flow(g, g, o);
+    FAIL() << "no error";
+  } catch (const core::ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("perception.flow.method"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("one of farneback|dis"), std::string::npos) << e.what();
+  }
   EXPECT_THROW(compute_flow(g, cv::Mat(16, 16, CV_8UC1)), core::InputError);
 }
 

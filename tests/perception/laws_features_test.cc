@@ -57,7 +57,7 @@ TEST(LawsFeatures, ConstantImageHasNoTextureAndItsColour) {
   const cv::Mat bgr(240, 320, CV_8UC3, cv::Scalar(10, 90, 200));
   for (const std::string space : {"bgr", "lab"}) {
     LawsOptions o;
-    o.colour = space;
+    o.colour = core::enum_from_name<LawsColour>(space, "colour");
     const LawsFeatures laws(o);
     cv::Mat f;
     laws.compute(frame_of(bgr), grid, f);
@@ -151,7 +151,7 @@ TEST(LawsFeatures, BadOptionsAndFramesAreErrors) {
   o.mean_window_px = 14;
   EXPECT_THROW(LawsFeatures{o}, core::InputError);
   o = {};
-  o.colour = "hsv";
+  o.colour = static_cast<LawsColour>(9);
   EXPECT_THROW(LawsFeatures{o}, core::InputError);
   const LawsFeatures laws;
   cv::Mat f;
@@ -167,7 +167,7 @@ TEST(LawsFeatures, OptionsLoadFromConfig) {
   schema.load_string("laws:\n  mean_window_px: 9\n  colour: lab\n", "test");
   schema.validate();
   EXPECT_EQ(o.mean_window_px, 9);
-  EXPECT_EQ(o.colour, "lab");
+  EXPECT_EQ(o.colour, LawsColour::kLab);
   EXPECT_NO_THROW(LawsFeatures{o});
   LawsOptions bad;
   core::ConfigSchema bad_schema;

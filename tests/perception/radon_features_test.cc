@@ -131,7 +131,7 @@ TEST(RadonFeatures, IntensityProjectionsMatchRowAndColumnMeans) {
   const PatchGrid grid(96, 64, {16});
   RadonOptions o;
   o.angles = 2;
-  o.source = "intensity";
+  o.source = RadonSource::kIntensity;
   const RadonFeatures radon(o);
   const cv::Mat g = textured_gray(96, 64, 3);
   cv::Mat f;
@@ -173,7 +173,7 @@ TEST(RadonFeatures, BadOptionsAndFramesAreErrors) {
   o.angles = 0;
   EXPECT_THROW(RadonFeatures{o}, core::InputError);
   o = {};
-  o.source = "edges";
+  o.source = static_cast<RadonSource>(5);
   EXPECT_THROW(RadonFeatures{o}, core::InputError);
   const RadonFeatures radon;
   cv::Mat f;
@@ -189,7 +189,7 @@ TEST(RadonFeatures, OptionsLoadFromConfig) {
   schema.load_string("radon:\n  angles: 12\n  source: intensity\n", "test");
   schema.validate();
   EXPECT_EQ(o.angles, 12);
-  EXPECT_EQ(o.source, "intensity");
+  EXPECT_EQ(o.source, RadonSource::kIntensity);
   EXPECT_NO_THROW(RadonFeatures{o});
   RadonOptions bad;
   core::ConfigSchema bad_schema;

@@ -287,7 +287,7 @@ TEST(Regressors, ConstantFeaturesPredictTheMean) {
   for (int i = 0; i < 200; ++i) y[i] = static_cast<float>(i % 10);  // mean 4.5
   for (const std::string kind : {"linear", "cls"}) {
     RegressorOptions o;
-    o.kind = kind;
+    o.kind = core::enum_from_name<RegressorKind>(kind, "kind");
     auto model = make_regressor(o);
     model->fit(x, y);
     const Eigen::VectorXf p = model->predict(RowMatrixXf::Constant(4, 3, 2.5f));
@@ -299,7 +299,7 @@ TEST(Regressors, SameDataGiveIdenticalModels) {
   const Problem p = make_problem(4000, 1000, 10, 0.1, 21, [](double s) { return std::exp(s); });
   for (const std::string kind : {"linear", "cls"}) {
     RegressorOptions o;
-    o.kind = kind;
+    o.kind = core::enum_from_name<RegressorKind>(kind, "kind");
     auto a = make_regressor(o), b = make_regressor(o);
     const FitReport ra = a->fit(p.x, p.y), rb = b->fit(p.x, p.y);
     ASSERT_EQ(ra.iterations.size(), rb.iterations.size()) << kind;
@@ -316,7 +316,7 @@ TEST(Regressors, SaveAndLoadGiveIdenticalPredictions) {
   const Problem p = make_problem(4000, 1000, 10, 0.1, 4, [](double s) { return std::exp(s); });
   for (const std::string kind : {"linear", "cls"}) {
     RegressorOptions o;
-    o.kind = kind;
+    o.kind = core::enum_from_name<RegressorKind>(kind, "kind");
     auto model = make_regressor(o);
     model->fit(p.x, p.y);
     const std::string text = to_yaml(*model);

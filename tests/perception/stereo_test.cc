@@ -140,6 +140,10 @@ TEST(DisparityToDepth, FollowsTheMiddleburyFormula) {
   EXPECT_TRUE(std::isinf(z.at<float>(0, 3)));  // d + doffs = 0
   EXPECT_TRUE(std::isinf(z.at<float>(0, 4)));  // behind the camera
   EXPECT_THROW(disparity_to_depth(cv::Mat(2, 2, CV_16S), f, b, doffs), core::InputError);
+  const cv::Mat unknown = disparity_to_depth(d, f, b, doffs, NoMatch::kNaN);
+  EXPECT_EQ(unknown.at<float>(0, 0), z.at<float>(0, 0));
+  EXPECT_EQ(unknown.at<float>(0, 1), z.at<float>(0, 1));
+  for (int x = 2; x < 5; ++x) EXPECT_TRUE(std::isnan(unknown.at<float>(0, x))) << x;
 }
 
 TEST(EvaluateDisparity, HandMadeExample) {
@@ -261,7 +265,7 @@ StereoMetrics run_middlebury(const fs::path& dir, const StereoOptions& base, boo
 // OpenCV's plain StereoSGBM with the parameters the data README gives for its references.
 StereoOptions reference_options() {
   StereoOptions o;
-  o.mode = "sgbm";
+  o.mode = SgmMode::kSgbm;
   o.uniqueness_pct = 10;
   o.pad_left = false;
   return o;
@@ -343,7 +347,7 @@ FlowErrorStats run_sintel(const fs::path& dir, const std::string& method) {
   const cv::Mat b = cv::imread((dir / "frame_0003.png").string(), cv::IMREAD_GRAYSCALE);
   const cv::Mat invalid = cv::imread((dir / "invalid_0002.png").string(), cv::IMREAD_GRAYSCALE);
   FlowOptions o;
-  o.method = method;
+  o.method = core::enum_from_name<FlowMethod>(method, "method");
   return end_point_error(compute_flow(a, b, o),
                          core::read_flo((dir / "flow_0002_0003.flo").string()), invalid);
 }

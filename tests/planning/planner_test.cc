@@ -105,7 +105,7 @@ TEST(Planner, ObstacleAheadMakesItTurn) {
 TEST(Planner, CollisionTermAveragesAcrossInterpretations) {
   PlannerOptions o;
   const RecedingHorizonPlanner mean_planner(library(), o);
-  o.combine = "max";
+  o.combine = Combine::kMax;
   const RecedingHorizonPlanner max_planner(library(), o);
   FadingMemory near, nominal, far;  // three interpretations of one tree
   near.add(trunk(2.5, 0.3), 0.0);
@@ -174,7 +174,7 @@ std::vector<FadingMemory> forest(std::uint64_t seed) {
 TEST(Planner, SeededRunIsRepeatableAndIndexAgreesWithBruteForce) {
   const RecedingHorizonPlanner planner(library());
   PlannerOptions brute_opts;
-  brute_opts.spatial_query = "brute_force";
+  brute_opts.spatial_query = SpatialQuery::kBruteForce;
   const RecedingHorizonPlanner brute(library(), brute_opts);
   int differs = 0;
   for (std::uint64_t seed = 1; seed <= 5; ++seed) {

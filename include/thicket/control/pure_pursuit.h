@@ -21,6 +21,7 @@
 #include <vector>
 
 #include "thicket/core/command.h"
+#include "thicket/core/enum_names.h"
 #include "thicket/core/geometry.h"
 
 namespace thicket::core {
@@ -28,6 +29,10 @@ class ConfigSchema;
 }
 
 namespace thicket::control {
+
+// What to command when every trajectory is in collision (names: hover, turn_in_place).
+enum class OnBlocked { kHover, kTurnInPlace };
+const core::EnumNames<OnBlocked>& enum_names(OnBlocked);
 
 struct PurePursuitOptions {
   double lookahead_m = 1.0;         // waypoint distance ahead of the closest point
@@ -37,8 +42,7 @@ struct PurePursuitOptions {
   double max_climb_rate_m_s = 1.0;  // bound of the vertical velocity set-point
   double yaw_kp_1_s = 2.0;          // yaw rate per rad of heading error
   double max_yaw_rate_rad_s = 1.5;  // bound of the commanded yaw rate
-  std::string on_blocked =
-      "turn_in_place";                    // all trajectories in collision: hover or turn_in_place
+  OnBlocked on_blocked = OnBlocked::kTurnInPlace;  // all in collision: hover or turn_in_place
   double turn_in_place_rate_rad_s = 0.8;  // yaw rate of turn_in_place
 };
 

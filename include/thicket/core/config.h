@@ -147,4 +147,11 @@ void validate(const T& opts, const std::string& prefix) {
   schema.validate_values();
 }
 
+// validate(), then `opts`: for member initialiser lists that build from the options.
+template <class T>
+const T& validated(const T& opts, const std::string& prefix) {
+  validate(opts, prefix);
+  return opts;
+}
+
 }  // namespace thicket::core

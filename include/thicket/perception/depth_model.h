@@ -3,7 +3,7 @@
 // squares) from features to depth, and the error look-up table that turns the nominal depth
 // map into a near and a far interpretation.
 // Target: the regressor fits log depth (errors at 2 m weigh as much as errors at 20 m in
-// relative terms, and the link of CLS handles the rest); target "metres" fits depth itself.
+// relative terms, and the link of CLS handles the rest); target metres fits depth itself.
 // Predictions are clamped to [min_depth_m, max_depth_m].
 #pragma once
 
@@ -21,9 +21,13 @@ class ConfigSchema;
 
 namespace thicket::perception {
 
+// What the regressor fits (names: log, metres; also the "target" text of a model file).
+enum class DepthTarget { kLog, kMetres };
+const core::EnumNames<DepthTarget>& enum_names(DepthTarget);
+
 struct DepthModelOptions {
-  std::string target = "log";  // what the regressor fits: log (of metres) or metres
-  double min_depth_m = 0.5;    // predictions are clamped to [min_depth_m, max_depth_m]
+  DepthTarget target = DepthTarget::kLog;  // what the regressor fits: log (of metres) or metres
+  double min_depth_m = 0.5;  // predictions are clamped to [min_depth_m, max_depth_m]
   double max_depth_m = 30.0;
   // Anytime prediction (sec. "Budgeted Feature Selection", feature_selection.h): time per frame
   // for the feature groups; a selection's longest prefix within it is computed. 0: all groups.
@@ -68,7 +72,7 @@ class DepthModel {
   const FeatureLayout& layout() const { return layout_; }
   const Regressor& regressor() const { return *regressor_; }
   const ErrorLut& lut() const { return lut_; }
-  const std::string& target() const { return target_; }
+  DepthTarget target() const { return target_; }
   std::shared_ptr<const TreePixelClassifier> tree_classifier() const { return tree_; }
 
   // Writes the model (OpenCV FileStorage YAML); the caller stages the path.
@@ -79,7 +83,7 @@ class DepthModel {
 
  private:
   FeatureLayout layout_;
-  std::string target_ = "log";
+  DepthTarget target_ = DepthTarget::kLog;
   double min_depth_m_ = 0.5, max_depth_m_ = 30.0;
   std::shared_ptr<Regressor> regressor_;
   ErrorLut lut_;

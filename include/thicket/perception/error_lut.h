@@ -16,7 +16,7 @@
 // bin of that side, the interpretation is the prediction itself (the table holds the bin
 // depth).
 //
-// Look-up: lookup = "nearest" uses the bin of the rounded prediction (the paper); "linear"
+// Look-up: lookup = nearest uses the bin of the rounded prediction (the paper); "linear"
 // interpolates between the two neighbouring bin centres. Either way the result is clamped so
 // that near(p) <= p <= far(p) always.
 #pragma once
@@ -26,16 +26,22 @@
 #include <string>
 #include <vector>
 
+#include "thicket/core/enum_names.h"
+
 namespace thicket::core {
 class ConfigSchema;
 }
 
 namespace thicket::perception {
 
+// Names: nearest, linear (also the text of the "lookup" key of a saved table).
+enum class LutLookup { kNearest, kLinear };
+const core::EnumNames<LutLookup>& enum_names(LutLookup);
+
 struct ErrorLutOptions {
-  int max_depth_m = 30;            // last bin: bins are 0, 1, ..., max_depth_m metres
-  int min_samples = 10;            // fewer samples on a side of a bin: the empty-bin rule fills it
-  std::string lookup = "nearest";  // nearest (rounded bin, the paper) or linear
+  int max_depth_m = 30;  // last bin: bins are 0, 1, ..., max_depth_m metres
+  int min_samples = 10;  // fewer samples on a side of a bin: the empty-bin rule fills it
+  LutLookup lookup = LutLookup::kNearest;  // nearest (rounded bin, the paper) or linear
 };
 
 void describe(core::ConfigSchema& schema, const std::string& prefix, ErrorLutOptions& opts);
@@ -62,7 +68,7 @@ class ErrorLut {
   bool empty() const { return near_m_.empty(); }
   int bin_count() const { return static_cast<int>(near_m_.size()); }
   int max_depth_m() const { return bin_count() - 1; }
-  const std::string& lookup() const { return lookup_; }
+  LutLookup lookup() const { return lookup_; }
   int min_samples() const { return min_samples_; }
   // The bin of a prediction: round to the nearest metre, clamped to 0 .. max_depth_m.
   int bin_of(double predicted_m) const;
@@ -96,7 +102,7 @@ class ErrorLut {
   std::vector<int> count_, near_count_, far_count_;
   bool near_any_ = false, far_any_ = false;  // some bin of the side has data
   int min_samples_ = 10;
-  std::string lookup_ = "nearest";
+  LutLookup lookup_ = LutLookup::kNearest;
 };
 
 }  // namespace thicket::perception

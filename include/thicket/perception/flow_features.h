@@ -12,7 +12,8 @@ namespace thicket::perception {
 
 class FlowFeatures : public FeatureGroup {
  public:
-  explicit FlowFeatures(const FlowOptions& opts = {}) : opts_(opts) {}
+  // Throws core::ConfigError for options that break their rules (keys perception.flow.*).
+  explicit FlowFeatures(const FlowOptions& opts = {});
   std::string name() const override { return "flow"; }
   int region_dims() const override { return 6; }
   void compute(const FeatureFrame& frame, const PatchGrid& grid, cv::Mat& out) const override;

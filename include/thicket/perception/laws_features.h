@@ -24,6 +24,7 @@
 #include <array>
 #include <string>
 
+#include "thicket/core/enum_names.h"
 #include "thicket/perception/feature_group.h"
 
 namespace thicket::core {
@@ -32,9 +33,13 @@ class ConfigSchema;
 
 namespace thicket::perception {
 
+// Colour space of the mean colour features; names: bgr, lab.
+enum class LawsColour { kBgr, kLab };
+const core::EnumNames<LawsColour>& enum_names(LawsColour);
+
 struct LawsOptions {
-  int mean_window_px = 15;     // side of the box window whose mean is removed before filtering
-  std::string colour = "bgr";  // mean colour space: bgr or lab
+  int mean_window_px = 15;             // side of the box window whose mean is removed first
+  LawsColour colour = LawsColour::kBgr;  // mean colour space: bgr or lab
 };
 
 void describe(core::ConfigSchema& schema, const std::string& prefix, LawsOptions& opts);
@@ -45,7 +50,7 @@ class LawsFeatures : public FeatureGroup {
   // Mask names in feature order ("L5E5", "E5L5", ...).
   static const std::array<const char*, kMasks>& mask_names();
 
-  // Throws core::InputError for an even or non-positive window or an unknown colour space.
+  // Throws core::ConfigError for options that break their rules (keys perception.laws.*).
   explicit LawsFeatures(const LawsOptions& opts = {});
 
   std::string name() const override { return "laws"; }

@@ -29,6 +29,7 @@
 
 #include <string>
 
+#include "thicket/core/enum_names.h"
 #include "thicket/perception/feature_group.h"
 
 namespace thicket::core {
@@ -37,16 +38,20 @@ class ConfigSchema;
 
 namespace thicket::perception {
 
+// The projected map; names: gradient (Sobel magnitude), intensity (grey).
+enum class RadonSource { kGradient, kIntensity };
+const core::EnumNames<RadonSource>& enum_names(RadonSource);
+
 struct RadonOptions {
-  int angles = 15;                  // projection angles, evenly spaced over [0, 180) degrees
-  std::string source = "gradient";  // projected map: gradient (Sobel magnitude) or intensity
+  int angles = 15;  // projection angles, evenly spaced over [0, 180) degrees
+  RadonSource source = RadonSource::kGradient;  // gradient (Sobel magnitude) or intensity
 };
 
 void describe(core::ConfigSchema& schema, const std::string& prefix, RadonOptions& opts);
 
 class RadonFeatures : public FeatureGroup {
  public:
-  // Throws core::InputError when angles < 1 or source is neither gradient nor intensity.
+  // Throws core::ConfigError for options that break their rules (keys perception.radon.*).
   explicit RadonFeatures(const RadonOptions& opts = {});
 
   std::string name() const override { return "radon"; }

@@ -5,6 +5,7 @@
 #include <memory>
 #include <string>
 
+#include "thicket/core/enum_names.h"
 #include "thicket/perception/calibrated_least_squares.h"
 #include "thicket/perception/linear_regressor.h"
 
@@ -14,16 +15,20 @@ class ConfigSchema;
 
 namespace thicket::perception {
 
+// Names: linear, cls (also the `type` text of a regressor's model map, Regressor::type()).
+enum class RegressorKind { kLinear, kCls };
+const core::EnumNames<RegressorKind>& enum_names(RegressorKind);
+
 struct RegressorOptions {
-  std::string kind = "cls";  // linear (ridge baseline) or cls (calibrated least squares)
-  RidgeOptions linear;       // options of the linear baseline
-  ClsOptions cls;            // options of calibrated least squares
+  RegressorKind kind = RegressorKind::kCls;  // linear (ridge baseline) or cls (calibrated LS)
+  RidgeOptions linear;                       // options of the linear baseline
+  ClsOptions cls;                            // options of calibrated least squares
 };
 
 // Registers prefix.kind, prefix.linear.* and prefix.cls.*.
 void describe(core::ConfigSchema& schema, const std::string& prefix, RegressorOptions& opts);
 
-// An unfitted regressor of opts.kind (core::InputError for an unknown kind).
+// An unfitted regressor of opts.kind.
 std::unique_ptr<Regressor> make_regressor(const RegressorOptions& opts);
 
 // The regressor stored in a model map (Regressor::write), of the type its `type` key names.

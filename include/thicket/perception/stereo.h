@@ -11,11 +11,17 @@
 #include <opencv2/core.hpp>
 #include <string>
 
+#include "thicket/core/enum_names.h"
+
 namespace thicket::core {
 class ConfigSchema;
 }
 
 namespace thicket::perception {
+
+// OpenCV's SGM variants; names: sgbm, hh, 3way, hh4.
+enum class SgmMode { kSgbm, kHh, k3Way, kHh4 };
+const core::EnumNames<SgmMode>& enum_names(SgmMode);
 
 // The defaults were chosen on Middlebury Motorcycle and Cones (docs/cli.md, `thicket stereo`):
 // 3-way SGM on colour, uniqueness 15 % and the left margin padded give 92.5 % density and
@@ -40,7 +46,7 @@ struct StereoOptions {
   int disp12_max_diff = 1;
   int pre_filter_cap = 15;  // clip of the x-derivative prefilter (OpenCV raises lower values to 15)
   // sgbm (5 paths in one pass), hh (8 paths, two passes), 3way (8 paths, faster), hh4 (4 paths).
-  std::string mode = "3way";
+  SgmMode mode = SgmMode::k3Way;
   bool grey = false;  // match grey images instead of colour
   // A best match at the lower or upper end of the search range is unknown: the true one may
   // lie outside the range (the Middlebury reference counts zero disparity as unknown, too).
@@ -78,10 +84,14 @@ MiddleburyCalib read_middlebury_calib(const std::string& path);
 // calibration's ndisp rounded up to a multiple of 16, else 64.
 int disparity_range(const StereoOptions& opts, const MiddleburyCalib* calib);
 
-// Depth Z = baseline_m * f_px / (d + doffs_px) in metres (CV_32FC1), +inf where the disparity
-// is not finite or d + doffs_px <= 0.
+// What a pixel without a match becomes: +inf (as far as can be: sky), or NaN (unknown, as
+// depth labels and the stereo depth of the flight loop want it).
+enum class NoMatch { kInfinity, kNaN };
+
+// Depth Z = baseline_m * f_px / (d + doffs_px) in metres (CV_32FC1); where the disparity is
+// not finite or d + doffs_px <= 0, +inf or NaN as `no_match` says.
 cv::Mat disparity_to_depth(const cv::Mat& disparity_px, double f_px, double baseline_m,
-                           double doffs_px);
+                           double doffs_px, NoMatch no_match = NoMatch::kInfinity);
 
 struct StereoMetrics {
   // Among pixels with finite ground truth and a finite estimate: the share (percent) whose

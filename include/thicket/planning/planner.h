@@ -19,6 +19,7 @@
 #include <string>
 #include <vector>
 
+#include "thicket/core/enum_names.h"
 #include "thicket/planning/fading_memory.h"
 #include "thicket/planning/trajectory_library.h"
 
@@ -27,6 +28,13 @@ class ConfigSchema;
 }
 
 namespace thicket::planning {
+
+// How the collision term combines interpretations (names: mean, max).
+enum class Combine { kMean, kMax };
+const core::EnumNames<Combine>& enum_names(Combine);
+// How memory radius queries run (names: index, brute_force).
+enum class SpatialQuery { kIndex, kBruteForce };
+const core::EnumNames<SpatialQuery>& enum_names(SpatialQuery);
 
 struct PlannerOptions {
   double vehicle_radius_m = 0.5;     // radius of the sphere swept along a trajectory
@@ -37,9 +45,10 @@ struct PlannerOptions {
   double goal_offset_weight = 0.5;
   double in_collision_score = 1.0;      // a collision term at least this is "in collision"
   bool only_collision_free = true;      // choose among trajectories out of collision only
-  std::string combine = "mean";         // across interpretations: mean (paper) or max
-  std::string spatial_query = "index";  // index (voxel grid) or brute_force (linear scan)
-  double replan_period_s = 0.2;         // the caller replans this often (5 Hz in the paper)
+  Combine combine = Combine::kMean;  // across interpretations: mean (paper) or max
+  // index (voxel grid) or brute_force (linear scan)
+  SpatialQuery spatial_query = SpatialQuery::kIndex;
+  double replan_period_s = 0.2;  // the caller replans this often (5 Hz in the paper)
 };
 
 void describe(core::ConfigSchema& schema, const std::string& prefix, PlannerOptions& opts);
