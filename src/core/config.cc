@@ -27,11 +27,6 @@ std::string format_number(double v) {
   return os.str();
 }
 
-std::string where_of(const std::string& source, const YAML::Mark& mark) {
-  if (mark.line < 0) return source;
-  return source + ":" + std::to_string(mark.line + 1);
-}
-
 double parse_number(const std::string& text, const std::string& key, const std::string& where) {
   std::size_t used = 0;
   double v = 0;
@@ -267,7 +262,7 @@ void ConfigSchema::load_node(const YAML::Node& root, const std::string& source) 
       }
       return;
     }
-    std::string where = where_of(source, node.Mark());
+    std::string where = yaml_where(source, node);
     if (prefix.empty()) throw ConfigError(where + ": expected a mapping of keys at the top");
     Entry* e = find(prefix);
     if (!e) {

@@ -13,6 +13,7 @@
 
 #include "thicket/core/config.h"
 #include "thicket/core/errors.h"
+#include "thicket/core/yaml_file.h"
 
 namespace thicket::planning {
 
@@ -75,10 +76,6 @@ double trapezoid_distance(const std::vector<core::Vec3>& a, const std::vector<co
     sum += (j == 0 || j + 1 == m) ? 0.5 * d : d;
   }
   return sum * length / static_cast<double>(m - 1);
-}
-
-std::string at(const std::string& path, const YAML::Node& n) {
-  return path + ":" + std::to_string(n.Mark().line + 1);
 }
 
 }  // namespace
@@ -262,15 +259,7 @@ void TrajectoryLibrary::write_yaml(const std::string& path) const {
 }
 
 TrajectoryLibrary TrajectoryLibrary::read_yaml(const std::string& path) {
-  YAML::Node root;
-  try {
-    root = YAML::LoadFile(path);
-  } catch (const YAML::BadFile&) {
-    throw core::InputError(path + ": cannot open the trajectory library");
-  } catch (const YAML::Exception& e) {
-    throw core::InputError(path + ":" + std::to_string(e.mark.line + 1) +
-                           ": not valid YAML: " + e.msg);
-  }
+  const YAML::Node root = core::load_yaml_file(path, "trajectory library");
   if (!root.IsMap()) throw core::InputError(path + ": not a trajectory library (a mapping)");
   TrajectoryLibraryOptions opts;
   std::vector<Trajectory> trajectories;
@@ -280,7 +269,7 @@ TrajectoryLibrary TrajectoryLibrary::read_yaml(const std::string& path) {
     for (auto it = root.begin(); it != root.end(); ++it) {
       const std::string key = it->first.as<std::string>();
       if (!known.count(key))
-        throw core::InputError(at(path, it->first) + ": unknown key '" + key + "'");
+        throw core::InputError(core::yaml_where(path, it->first) + ": unknown key '" + key + "'");
     }
     if (!root["format"] || root["format"].as<int>() != kFormatVersion) {
       throw core::InputError(path + ": format must be " + std::to_string(kFormatVersion));
@@ -299,7 +288,7 @@ TrajectoryLibrary TrajectoryLibrary::read_yaml(const std::string& path) {
     }
     for (const auto& node : list) {
       if (!node.IsMap() || !node["samples"] || !node["samples"].IsSequence()) {
-        throw core::InputError(at(path, node) + ": a trajectory needs a list of samples");
+        throw core::InputError(core::yaml_where(path, node) + ": a trajectory needs a list of samples");
       }
       Trajectory t;
       if (node["candidate"]) t.candidate = node["candidate"].as<int>();
@@ -309,7 +298,7 @@ TrajectoryLibrary TrajectoryLibrary::read_yaml(const std::string& path) {
       if (node["climb_rate_m_s"]) t.climb_rate_m_s = node["climb_rate_m_s"].as<double>();
       for (const auto& q : node["samples"]) {
         if (!q.IsSequence() || q.size() != 5) {
-          throw core::InputError(at(path, q) + ": a sample is [x_m, y_m, z_m, yaw_rad, s_m]");
+          throw core::InputError(core::yaml_where(path, q) + ": a sample is [x_m, y_m, z_m, yaw_rad, s_m]");
         }
         TrajectorySample sample;
         sample.p = {q[0].as<double>(), q[1].as<double>(), q[2].as<double>()};
@@ -317,16 +306,16 @@ TrajectoryLibrary TrajectoryLibrary::read_yaml(const std::string& path) {
         sample.s_m = q[4].as<double>();
         if (!sample.p.allFinite() || !std::isfinite(sample.yaw_rad) || !std::isfinite(sample.s_m) ||
             sample.p.norm() > 1e4) {
-          throw core::InputError(at(path, q) + ": sample values must be finite (within 1e4 m)");
+          throw core::InputError(core::yaml_where(path, q) + ": sample values must be finite (within 1e4 m)");
         }
         if (t.samples.empty() ? sample.s_m != 0 : !(sample.s_m > t.samples.back().s_m)) {
-          throw core::InputError(at(path, q) +
+          throw core::InputError(core::yaml_where(path, q) +
                                  ": s_m must start at 0 and increase along the samples");
         }
         t.samples.push_back(sample);
       }
       if (t.samples.size() < 2) {
-        throw core::InputError(at(path, node) + ": a trajectory needs at least two samples");
+        throw core::InputError(core::yaml_where(path, node) + ": a trajectory needs at least two samples");
       }
       trajectories.push_back(std::move(t));
     }

@@ -10,16 +10,13 @@
 
 #include "thicket/core/config.h"
 #include "thicket/core/errors.h"
+#include "thicket/core/yaml_file.h"
 
 namespace thicket::world {
 namespace {
 
 constexpr int kFormatVersion = 1;
 constexpr double kMaxCoordinateM = 1e7, kMaxDbhM = 10, kMaxHeightM = 200;
-
-std::string at(const std::string& path, const YAML::Node& n) {
-  return path + ":" + std::to_string(n.Mark().line + 1);
-}
 
 }  // namespace
 
@@ -69,15 +66,7 @@ void write_world_file(const std::string& path, const WorldSpec& spec) {
 }
 
 WorldSpec read_world_file(const std::string& path) {
-  YAML::Node root;
-  try {
-    root = YAML::LoadFile(path);
-  } catch (const YAML::BadFile&) {
-    throw core::InputError(path + ": cannot open the world file");
-  } catch (const YAML::Exception& e) {
-    throw core::InputError(path + ":" + std::to_string(e.mark.line + 1) +
-                           ": not valid YAML: " + e.msg);
-  }
+  const YAML::Node root = core::load_yaml_file(path, "world file");
   if (!root.IsMap()) throw core::InputError(path + ": not a world file (expected a mapping)");
   WorldSpec spec;
   core::ConfigSchema schema;
@@ -89,7 +78,7 @@ WorldSpec read_world_file(const std::string& path) {
     for (auto it = root.begin(); it != root.end(); ++it) {
       const std::string key = it->first.as<std::string>();
       if (!known.count(key))
-        throw core::InputError(at(path, it->first) + ": unknown key '" + key + "'");
+        throw core::InputError(core::yaml_where(path, it->first) + ": unknown key '" + key + "'");
     }
     if (!root["format"] || root["format"].as<int>() != kFormatVersion) {
       throw core::InputError(path + ": format must be " + std::to_string(kFormatVersion));
@@ -106,7 +95,7 @@ WorldSpec read_world_file(const std::string& path) {
     std::set<std::uint64_t> ids;
     for (const auto& s : stems) {
       if (!s.IsSequence() || s.size() != 5) {
-        throw core::InputError(at(path, s) + ": a stem is [id, x_m, y_m, dbh_m, height_m]");
+        throw core::InputError(core::yaml_where(path, s) + ": a stem is [id, x_m, y_m, dbh_m, height_m]");
       }
       Stem stem;
       stem.id = s[0].as<std::uint64_t>();
@@ -115,23 +104,23 @@ WorldSpec read_world_file(const std::string& path) {
       stem.height_m = s[4].as<double>();
       if (!(std::abs(stem.xy_m.x()) <= kMaxCoordinateM &&
             std::abs(stem.xy_m.y()) <= kMaxCoordinateM)) {
-        throw core::InputError(at(path, s) + ": x_m and y_m must be finite and within 1e7 m");
+        throw core::InputError(core::yaml_where(path, s) + ": x_m and y_m must be finite and within 1e7 m");
       }
       if (!(stem.dbh_m > 0 && stem.dbh_m <= kMaxDbhM)) {
-        throw core::InputError(at(path, s) + ": dbh_m must be positive and at most 10 m");
+        throw core::InputError(core::yaml_where(path, s) + ": dbh_m must be positive and at most 10 m");
       }
       if (!(stem.height_m >= 0 && stem.height_m <= kMaxHeightM)) {
-        throw core::InputError(at(path, s) + ": height_m must be in [0, 200] m");
+        throw core::InputError(core::yaml_where(path, s) + ": height_m must be in [0, 200] m");
       }
       if (!ids.insert(stem.id).second) {
-        throw core::InputError(at(path, s) + ": stem id " + std::to_string(stem.id) + " repeats");
+        throw core::InputError(core::yaml_where(path, s) + ": stem id " + std::to_string(stem.id) + " repeats");
       }
       spec.stems.push_back(stem);
     }
     if (root["extent_m"]) {
       auto e = root["extent_m"].as<std::vector<double>>();
       if (e.size() != 4)
-        throw core::InputError(at(path, root["extent_m"]) + ": extent_m has 4 values");
+        throw core::InputError(core::yaml_where(path, root["extent_m"]) + ": extent_m has 4 values");
       spec.extent = {e[0], e[1], e[2], e[3]};
     } else {
       spec.extent = stems_extent(spec.stems);

@@ -153,5 +153,105 @@ TEST_F(Fixture, DumpYamlReloadsToTheSameValues) {
   EXPECT_NE(yaml.find("# a radius [m] (> 0)"), std::string::npos) << yaml;
 }
 
+enum class Shape { kRound, kSquare };
+const EnumNames<Shape>& enum_names(Shape) {
+  static const EnumNames<Shape> names{{"round", Shape::kRound}, {"square", Shape::kSquare}};
+  return names;
+}
+
+struct EnumFixture : Fixture {
+  Shape shape = Shape::kRound;
+  void SetUp() override {
+    Fixture::SetUp();
+    s.add_enum("c.shape", &shape, "a shape");
+  }
+};
+
+TEST_F(EnumFixture, EnumsReadAndWriteTheirNames) {
+  s.load_file(write("enum.yml", "c:\n  shape: square\n"));
+  EXPECT_EQ(shape, Shape::kSquare);
+  s.set("c.shape=round");
+  EXPECT_EQ(shape, Shape::kRound);
+  EXPECT_NE(s.dump().find("c.shape = \"round\""), std::string::npos) << s.dump();
+  EXPECT_NE(s.dump().find("(one of round|square)"), std::string::npos) << s.dump();
+  shape = Shape::kSquare;
+  const std::string yaml = s.dump_yaml("c");
+  EXPECT_EQ(yaml.rfind("c:\n  shape: \"square\"  # a shape", 0), 0u) << yaml;
+  Shape back = Shape::kRound;
+  ConfigSchema t;
+  t.add_enum("c.shape", &back, "");
+  t.load_string(yaml, "dump");
+  EXPECT_EQ(back, Shape::kSquare);
+}
+
+TEST_F(EnumFixture, BadEnumNamesKeyWhereAndChoicesAndKeepsTheValue) {
+  const auto path = write("bad_enum.yml", "a:\n  count: 2\nc:\n  shape: oval\n");
+  EXPECT_NE(error_of([&] { s.load_file(path); })
+                .find("c.shape = oval (" + path + ":4): must be one of round|square"),
+            std::string::npos);
+  EXPECT_EQ(shape, Shape::kRound);
+  EXPECT_NE(error_of([&] { s.set("c.shape=[round]"); }).find("expected a single value"),
+            std::string::npos);
+  EXPECT_EQ(enum_name(Shape::kSquare), "square");
+  EXPECT_EQ(enum_from_name<Shape>("square", "--shape"), Shape::kSquare);
+  try {
+    enum_from_name<Shape>("oval", "--shape");
+    FAIL() << "no error";
+  } catch (const InputError& e) {
+    EXPECT_EQ(std::string(e.what()), "--shape: 'oval' is not one of round|square");
+  }
+}
+
+TEST_F(Fixture, DuplicateKeysAreRefusedWithTheirLine) {
+  const auto path = write("dup.yml", "a:\n  radius_m: 2\n  count: 3\n  radius_m: 4\n");
+  EXPECT_NE(error_of([&] { s.load_file(path); }).find(path + ":4: duplicate key 'radius_m'"),
+            std::string::npos);
+}
+
+// Options set in code, checked against the rules their describe() declares.
+struct Plain {
+  double radius_m = 1.0;
+  int count = 3;
+  double lo_m = 0, hi_m = 1;
+  Shape shape = Shape::kRound;
+};
+void describe(ConfigSchema& s, const std::string& p, Plain& o) {
+  s.add(p + ".radius_m", &o.radius_m, "m", "a radius").min(0, true);
+  s.add(p + ".count", &o.count, "", "a count").min(1).max(10);
+  s.add(p + ".lo_m", &o.lo_m, "m", "low end");
+  s.add(p + ".hi_m", &o.hi_m, "m", "high end");
+  s.check(p + ".hi_m", "must be >= lo_m", [&o] { return o.hi_m >= o.lo_m; });
+  s.add_enum(p + ".shape", &o.shape, "a shape");
+}
+
+std::string validate_error(const Plain& o) {
+  try {
+    validate(o, "x.plain");
+  } catch (const ConfigError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+TEST(Validate, OptionsBuiltInCodeMeetTheDescribedRules) {
+  EXPECT_EQ(validate_error(Plain{}), "");
+  Plain o;
+  o.radius_m = -1;
+  EXPECT_EQ(validate_error(o), "x.plain.radius_m = -1: must be > 0");
+  o = {};
+  o.count = 11;
+  EXPECT_EQ(validate_error(o), "x.plain.count = 11: must be >= 1, <= 10");
+  o = {};
+  o.lo_m = 2;
+  EXPECT_EQ(validate_error(o), "x.plain.hi_m: must be >= lo_m");
+  o = {};
+  o.shape = static_cast<Shape>(7);
+  EXPECT_EQ(validate_error(o), "x.plain.shape = ?: must be one of round|square");
+  o = {};
+  o.count = 0;
+  EXPECT_THROW(validated(o, "x.plain"), ConfigError);
+  EXPECT_EQ(validated(Plain{}, "x.plain").count, 3);
+}
+
 }  // namespace
 }  // namespace thicket::core

@@ -1,0 +1,46 @@
+#include "thicket/core/yaml_file.h"
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+
+#include "thicket/core/errors.h"
+
+namespace thicket::core {
+namespace {
+
+std::string error_of(const std::string& text) {
+  try {
+    load_yaml_string(text, "t.yml");
+  } catch (const InputError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+TEST(YamlFile, ReadsAFileAndNamesWhatCannotBeRead) {
+  const auto path = (std::filesystem::temp_directory_path() / "thicket_yaml_file_test.yml").string();
+  std::ofstream(path) << "a:\n  b: [1, 2]\n";
+  const YAML::Node root = load_yaml_file(path);
+  EXPECT_EQ(root["a"]["b"][1].as<int>(), 2);
+  EXPECT_EQ(yaml_where(path, root["a"]["b"]), path + ":2");
+  try {
+    load_yaml_file(path + ".absent", "world file");
+    FAIL() << "no error";
+  } catch (const InputError& e) {
+    EXPECT_EQ(std::string(e.what()), path + ".absent: cannot open the world file");
+  }
+}
+
+TEST(YamlFile, SyntaxErrorsAndDuplicateKeysNameTheLine) {
+  EXPECT_EQ(error_of("a: 1\nb: [\n").rfind("t.yml:", 0), 0u);
+  EXPECT_NE(error_of("a: 1\nb: [\n").find("not valid YAML"), std::string::npos);
+  EXPECT_EQ(error_of("a: 1\nb: 2\na: 3\n"), "t.yml:3: duplicate key 'a'");
+  EXPECT_EQ(error_of("list:\n  - {x: 1, y: 2}\n  - x: 1\n    x: 2\n"),
+            "t.yml:4: duplicate key 'x'");
+  EXPECT_EQ(error_of("a: {x: 1}\nb: {x: 1}\n"), "");  // the same key in two mappings is fine
+}
+
+}  // namespace
+}  // namespace thicket::core
