@@ -34,7 +34,7 @@ function(thicket_module name)
   target_link_libraries(thicket_${name} PUBLIC ${M_DEPS} PRIVATE thicket_warnings ${M_PRIVATE_DEPS})
 endfunction()
 
-thicket_module(core DEPS Eigen3::Eigen opencv_core opencv_imgproc opencv_imgcodecs
+thicket_module(core DEPS Eigen3::Eigen opencv_core opencv_imgproc opencv_imgcodecs opencv_video
                PRIVATE_DEPS yaml-cpp)
 thicket_module(world DEPS thicket::core PRIVATE_DEPS yaml-cpp)
 thicket_module(perception DEPS thicket::core opencv_video opencv_calib3d opencv_ml)

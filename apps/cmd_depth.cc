@@ -117,7 +117,7 @@ void cmd_depth_train(const Settings& s, const Common& c, const std::string& data
     if (regressor != "linear" && regressor != "cls") {
       throw core::InputError("--regressor " + regressor + ": expected linear or cls");
     }
-    opts.regressor.kind = regressor;
+    opts.regressor.kind = core::enum_from_name<perception::RegressorKind>(regressor, "--regressor");
   }
   say(c, "loading " + std::to_string(m.frames) + " frames of " + data);
   const cv::Mat x = load_features(data, m, names);
@@ -134,7 +134,7 @@ void cmd_depth_train(const Settings& s, const Common& c, const std::string& data
     tree = std::make_shared<const perception::TreePixelClassifier>(
         perception::TreePixelClassifier::read(fs["tree_classifier"]));
   }
-  say(c, "fitting " + opts.regressor.kind + " on " + std::to_string(split.x_train.rows()) +
+  say(c, "fitting " + core::enum_name(opts.regressor.kind) + " on " + std::to_string(split.x_train.rows()) +
              " patches x " + std::to_string(x.cols) + " features, holding out " +
              std::to_string(split.x_val.rows()));
   perception::FitReport report;
@@ -143,7 +143,7 @@ void cmd_depth_train(const Settings& s, const Common& c, const std::string& data
       &report, [&](const perception::IterationLoss& it) {
         say(c, "  iteration " + std::to_string(it.iteration) + ": train rmse " +
                    fmt(it.train_rmse, 4) + ", held-out rmse " + fmt(it.validation_rmse, 4) + " (" +
-                   opts.target + ")");
+                   core::enum_name(opts.target) + ")");
       });
   const fs::path out = c.out.empty() ? fs::path("model.yml") : fs::path(c.out);
   core::StagedOutput staged(out.has_parent_path() ? out.parent_path() : fs::path("."));

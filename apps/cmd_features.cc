@@ -318,9 +318,9 @@ void cmd_features_select(const Settings& s, const Common& c, const std::string& 
   }
   const auto& opts = s.depth;
   const Eigen::VectorXf target =
-      opts.target == "log" ? Eigen::VectorXf(split.y_train.array().log().matrix()) : split.y_train;
+      opts.target == perception::DepthTarget::kLog ? Eigen::VectorXf(split.y_train.array().log().matrix()) : split.y_train;
   say(c, "moments of " + std::to_string(split.x_train.rows()) + " patches x " +
-             std::to_string(layout.dims()) + " features (target " + opts.target + ")");
+             std::to_string(layout.dims()) + " features (target " + core::enum_name(opts.target) + ")");
   const perception::WhitenedGroups white(
       perception::group_moments(split.x_train, target, layout.groups));
   const auto steps = perception::greedy_sequence(white, cost_ms, method);
@@ -333,7 +333,7 @@ void cmd_features_select(const Settings& s, const Common& c, const std::string& 
   // No features: the training mean of the target, as the start of the curve.
   const double mean_target = target.cast<double>().mean();
   const float constant =
-      static_cast<float>(std::clamp(opts.target == "log" ? std::exp(mean_target) : mean_target,
+      static_cast<float>(std::clamp(opts.target == perception::DepthTarget::kLog ? std::exp(mean_target) : mean_target,
                                     opts.min_depth_m, opts.max_depth_m));
   const double constant_rmse =
       perception::depth_metrics(Eigen::VectorXf::Constant(split.y_val.size(), constant),
@@ -346,8 +346,8 @@ void cmd_features_select(const Settings& s, const Common& c, const std::string& 
   seq["method"] = to_string(method);
   seq["data"] = data;
   seq["costs"] = costs_file.string();
-  seq["regressor"] = opts.regressor.kind;
-  seq["target"] = opts.target;
+  seq["regressor"] = core::enum_name(opts.regressor.kind);
+  seq["target"] = core::enum_name(opts.target);
   seq["train_patches"] = split.x_train.rows();
   seq["heldout_patches"] = split.x_val.rows();
   seq["constant_heldout_rmse_m"] = constant_rmse;
@@ -357,7 +357,7 @@ void cmd_features_select(const Settings& s, const Common& c, const std::string& 
     std::vector<std::string> prefix_names;
     for (const auto& g : prefix) prefix_names.push_back(g.name);
     say(c, "prefix " + std::to_string(k + 1) + " (" + fmt(steps[k].cumulative_ms, 2) +
-               " ms): fitting " + opts.regressor.kind + " on " + steps[k].name +
+               " ms): fitting " + core::enum_name(opts.regressor.kind) + " on " + steps[k].name +
                (k ? " and the groups before it" : ""));
     const RowMatrixXf xt = columns(split.x_train, prefix), xv = columns(split.x_val, prefix);
     const bool needs_tree =
@@ -409,7 +409,7 @@ void cmd_features_select(const Settings& s, const Common& c, const std::string& 
   const std::string title =
       (method == perception::SelectionMethod::kForwardRegression ? std::string("FR")
                                                                  : std::string("OMP")) +
-      " feature sequence (" + opts.regressor.kind + ", " + std::to_string(split.x_val.rows()) +
+      " feature sequence (" + core::enum_name(opts.regressor.kind) + ", " + std::to_string(split.x_val.rows()) +
       " held-out patches)";
   core::write_image(staged.stage("sequence.png").string(),
                     plot_sequence(title, constant_rmse, steps, rmse));

@@ -39,7 +39,7 @@ void cmd_flow_eval(const Settings& s, const Common& c, const FlowEvalArgs& a) {
     if (a.method != "farneback" && a.method != "dis") {
       throw core::InputError("--method " + a.method + ": expected farneback or dis");
     }
-    opts.method = a.method;
+    opts.method = core::enum_from_name<perception::FlowMethod>(a.method, "--method");
   }
   const cv::Mat prev = read_grey(a.prev, "--prev");
   const cv::Mat next = read_grey(a.next, "--next");
@@ -71,7 +71,7 @@ void cmd_flow_eval(const Settings& s, const Common& c, const FlowEvalArgs& a) {
   const nlohmann::json j = {{"epe_px", e.epe_px},
                             {"time_ms", time_ms},
                             {"valid_px", e.valid_px},
-                            {"method", opts.method}};
+                            {"method", core::enum_name(opts.method)}};
   const fs::path path = c.out.empty() ? fs::path("metrics.json") : fs::path(c.out);
   core::StagedOutput out(path.has_parent_path() ? path.parent_path() : fs::path("."));
   {
@@ -81,7 +81,7 @@ void cmd_flow_eval(const Settings& s, const Common& c, const FlowEvalArgs& a) {
   }
   out.commit();
   std::ostringstream line;
-  line << opts.method << ": end-point error " << std::fixed << std::setprecision(3) << e.epe_px
+  line << core::enum_name(opts.method) << ": end-point error " << std::fixed << std::setprecision(3) << e.epe_px
        << " px over " << e.valid_px << " pixels, " << std::setprecision(1) << time_ms
        << " ms; wrote " << path.string();
   say(c, line.str());

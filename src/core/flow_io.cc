@@ -5,6 +5,7 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <opencv2/video/tracking.hpp>
 
 #include "thicket/core/errors.h"
 
@@ -16,9 +17,12 @@ constexpr std::int64_t kMaxSidePx = 100000;
 constexpr std::int64_t kMaxPixels = std::int64_t{1} << 28;
 
 static_assert(std::endian::native == std::endian::little,
-              ".flo is little-endian; this reader assumes a little-endian machine");
+              ".flo is little-endian; this reader (and OpenCV's) assumes a little-endian machine");
 
 }  // namespace
+
+// OpenCV reads and writes the format (cv::readOpticalFlow, cv::writeOpticalFlow) but says
+// nothing of why a file fails: the header and the size are checked here first.
 
 cv::Mat read_flo(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
@@ -52,12 +56,11 @@ cv::Mat read_flo(const std::string& path) {
     throw InputError(path + ": .flo file has " + std::to_string(file_bytes - want) +
                      " bytes after the " + std::to_string(w) + "x" + std::to_string(h) + " flow");
   }
-  cv::Mat flow(h, w, CV_32FC2);
-  for (int r = 0; r < h; ++r) {
-    if (!in.read(reinterpret_cast<char*>(flow.ptr<float>(r)),
-                 static_cast<std::streamsize>(w) * 8)) {
-      throw InputError(path + ": truncated .flo file (ends in row " + std::to_string(r) + ")");
-    }
+  in.close();
+  cv::Mat flow = cv::readOpticalFlow(path);
+  if (flow.type() != CV_32FC2 || flow.cols != w || flow.rows != h) {
+    throw InputError(path + ": truncated .flo file (OpenCV could not read its " +
+                     std::to_string(w) + "x" + std::to_string(h) + " flow)");
   }
   return flow;
 }
@@ -66,18 +69,13 @@ void write_flo(const std::string& path, const cv::Mat& flow) {
   if (flow.type() != CV_32FC2 || flow.empty()) {
     throw InputError(path + ": a .flo file holds a non-empty two-channel float flow");
   }
-  std::ofstream out(path, std::ios::binary);
-  if (!out) throw InputError(path + ": cannot write");
-  const float tag = kFloTag;
-  const std::int32_t w = flow.cols, h = flow.rows;
-  out.write(reinterpret_cast<const char*>(&tag), 4);
-  out.write(reinterpret_cast<const char*>(&w), 4);
-  out.write(reinterpret_cast<const char*>(&h), 4);
-  for (int r = 0; r < h; ++r) {
-    out.write(reinterpret_cast<const char*>(flow.ptr<float>(r)),
-              static_cast<std::streamsize>(w) * 8);
+  bool written = false;
+  try {
+    written = cv::writeOpticalFlow(path, flow);
+  } catch (const cv::Exception&) {
+    written = false;
   }
-  if (!out) throw InputError(path + ": write failed");
+  if (!written) throw InputError(path + ": cannot write");
 }
 
 }  // namespace thicket::core

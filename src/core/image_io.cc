@@ -11,18 +11,15 @@
 
 namespace thicket::core {
 
+// OpenCV's encoder writes what this file always wrote: "Pf\n<w> <h>\n-1\n", rows from the
+// bottom, little-endian.
 void write_pfm(const std::string& path, const cv::Mat& image) {
   CV_Assert(image.type() == CV_32FC1);
-  std::ofstream out(path, std::ios::binary);
-  if (!out) throw InputError(path + ": cannot write");
-  out << "Pf\n" << image.cols << " " << image.rows << "\n-1\n";
-  for (int r = image.rows - 1; r >= 0; --r) {
-    out.write(reinterpret_cast<const char*>(image.ptr<float>(r)),
-              static_cast<std::streamsize>(image.cols * sizeof(float)));
-  }
-  if (!out) throw InputError(path + ": write failed");
+  write_image(path, image, ".pfm");
 }
 
+// Not cv::imread: OpenCV divides the values by |scale| and gives no reason for a bad file;
+// this reader keeps the values as stored (Middlebury writes scale -1 or 1 anyway).
 cv::Mat read_pfm(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
   if (!in) throw InputError(path + ": cannot open");

@@ -5,6 +5,7 @@
 #include <vector>
 
 #include "thicket/core/config.h"
+#include "thicket/core/errors.h"
 #include "thicket/core/statistics.h"
 
 namespace thicket::perception {
@@ -14,6 +15,12 @@ FlowFeatures::FlowFeatures(const FlowOptions& opts) : opts_(opts) {
 }
 
 void FlowFeatures::compute(const FeatureFrame& frame, const PatchGrid& grid, cv::Mat& out) const {
+  if (frame.gray.cols != grid.width_px() || frame.gray.rows != grid.height_px()) {
+    throw core::InputError("flow features: the frame is " + std::to_string(frame.gray.cols) + "x" +
+                           std::to_string(frame.gray.rows) + ", the patch grid " +
+                           std::to_string(grid.width_px()) + "x" +
+                           std::to_string(grid.height_px()));
+  }
   const cv::Mat flow = compute_flow(frame.prev_gray, frame.gray, opts_);
   std::vector<cv::Mat> uv;
   cv::split(flow, uv);

@@ -128,7 +128,9 @@ void describe(core::ConfigSchema& s, const std::string& p, TrajectoryLibraryOpti
 }
 
 std::vector<Trajectory> roll_out_candidates(const TrajectoryLibraryOptions& o) {
-  core::validate(o, "planning.library");
+  TrajectoryLibraryOptions rules = o;
+  rules.select = 1;  // the roll-out keeps every candidate: select is build()'s
+  core::validate(rules, "planning.library");
   const long long count = o.candidate_count();
   const int climbs = o.three_d ? std::max(1, o.climb_rate_values) : 1;
   const long long per_climb = count / climbs;
@@ -259,7 +261,8 @@ void TrajectoryLibrary::write_yaml(const std::string& path) const {
 }
 
 TrajectoryLibrary TrajectoryLibrary::read_yaml(const std::string& path) {
-  const YAML::Node root = core::load_yaml_file(path, "trajectory library");
+  // Not const: a const node's [] of a missing key is an invalid node.
+  YAML::Node root = core::load_yaml_file(path, "trajectory library");
   if (!root.IsMap()) throw core::InputError(path + ": not a trajectory library (a mapping)");
   TrajectoryLibraryOptions opts;
   std::vector<Trajectory> trajectories;

@@ -37,19 +37,19 @@ void describe(core::ConfigSchema& s, const std::string& p, ForestGeneratorOption
           [&o] { return o.thin_dbh_max_m >= o.thin_dbh_min_m; });
   s.check(p + ".tile_m", "must be at least twice (dbh_max_m + min_gap_m)",
           [&o] { return o.tile_m >= 2 * (o.dbh_max_m + o.min_gap_m); });
-  s.check(p + ".density_per_m2", "is too high for the diameters and min_gap_m to fit", [&o] {
-    try {
-      ForestGenerator g(o, 0);
-      return std::isfinite(g.candidate_density_per_m2());
-    } catch (...) {
-      return false;
-    }
-  });
+  s.check(p + ".density_per_m2", "is too high for the diameters and min_gap_m to fit",
+          [&o] { return ForestGenerator::density_fits(o); });
+}
+
+bool ForestGenerator::density_fits(const ForestGeneratorOptions& opts) {
+  return std::isfinite(ForestGenerator(Unchecked{}, opts, 0).candidate_density_per_m2());
 }
 
 ForestGenerator::ForestGenerator(const ForestGeneratorOptions& opts, std::uint64_t seed)
+    : ForestGenerator(Unchecked{}, core::validated(opts, "world.generator"), seed) {}
+
+ForestGenerator::ForestGenerator(Unchecked, const ForestGeneratorOptions& opts, std::uint64_t seed)
     : opts_(opts), seed_(seed) {
-  core::validate(opts_, "world.generator");
   // Moments of the radius from a fixed sample: deterministic and independent of `seed`.
   core::Rng rng(12345);
   double sum_r = 0, sum_r2 = 0;

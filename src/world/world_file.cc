@@ -66,7 +66,8 @@ void write_world_file(const std::string& path, const WorldSpec& spec) {
 }
 
 WorldSpec read_world_file(const std::string& path) {
-  const YAML::Node root = core::load_yaml_file(path, "world file");
+  // Not const: a const node's [] of a missing key is an invalid node.
+  YAML::Node root = core::load_yaml_file(path, "world file");
   if (!root.IsMap()) throw core::InputError(path + ": not a world file (expected a mapping)");
   WorldSpec spec;
   core::ConfigSchema schema;

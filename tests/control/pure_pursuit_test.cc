@@ -7,6 +7,8 @@
 
 #include <cmath>
 
+#include "thicket/core/errors.h"
+
 namespace thicket::control {
 namespace {
 
@@ -152,6 +154,21 @@ TEST(PurePursuit, SetPointIsInTheYawAlignedFrame) {
   EXPECT_NEAR(c.setpoint.y(), -2.0, 1e-9);
   EXPECT_LT(c.yaw_rate_rad_s, 0);
   EXPECT_NEAR(pp.tracking().waypoint.x(), 1.0, 1e-9);
+}
+
+TEST(PurePursuit, DefaultsAreValidAndDirectlyBuiltOptionsMeetTheConfigRules) {
+  EXPECT_NO_THROW(PurePursuit{});
+  PurePursuitOptions o;
+  o.lookahead_m = 0;
+  try {
+    PurePursuit p(o);
+    FAIL() << "no error";
+  } catch (const core::ConfigError& e) {
+    EXPECT_EQ(std::string(e.what()), "control.pursuit.lookahead_m = 0: must be > 0");
+  }
+  o = {};
+  o.on_blocked = static_cast<OnBlocked>(3);
+  EXPECT_THROW(PurePursuit{o}, core::ConfigError);
 }
 
 }  // namespace

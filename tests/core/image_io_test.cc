@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 
@@ -26,6 +27,20 @@ TEST(Pfm, RoundTripKeepsValuesAndRowOrder) {
   EXPECT_TRUE(std::isinf(back.at<float>(0, 0)));
   EXPECT_EQ(back.at<float>(6, 4), 64.5f);
   EXPECT_EQ(back.at<float>(1, 2), 12.5f);
+}
+
+TEST(Pfm, WritesTheLittleEndianGreyHeaderAndBottomRowFirst) {
+  const cv::Mat img = (cv::Mat_<float>(2, 3) << 1, 2, 3, 4, 5, -6.5f);
+  const auto path = (fs::temp_directory_path() / "thicket_header.pfm").string();
+  write_pfm(path, img);
+  std::ifstream in(path, std::ios::binary);
+  const std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  const std::string header = "Pf\n3 2\n-1\n";
+  ASSERT_EQ(bytes.size(), header.size() + 6 * 4);
+  EXPECT_EQ(bytes.substr(0, header.size()), header);
+  float first = 0;
+  std::memcpy(&first, bytes.data() + header.size(), 4);
+  EXPECT_EQ(first, 4.0f);  // the bottom row comes first
 }
 
 TEST(Pfm, ReadsMiddleburyGroundTruth) {

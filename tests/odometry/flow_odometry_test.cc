@@ -384,5 +384,18 @@ TEST(FlowOdometry, GyroCalibrationAtRestRemovesTheBias) {
   EXPECT_NEAR((odo.T_odom_body().linear() - Mat3::Identity()).norm(), 0, 1e-9);
 }
 
+TEST(FlowOdometry, DefaultsAreValidAndDirectlyBuiltOptionsMeetTheConfigRules) {
+  const core::PinholeCamera cam(down_camera_options());
+  EXPECT_NO_THROW(FlowOdometry({}, cam));
+  FlowOdometryOptions o;
+  o.window_px = 14;
+  try {
+    FlowOdometry odo(o, cam);
+    FAIL() << "no error";
+  } catch (const core::ConfigError& e) {
+    EXPECT_EQ(std::string(e.what()), "odometry.flow.window_px: must be odd");
+  }
+}
+
 }  // namespace
 }  // namespace thicket::odometry

@@ -25,24 +25,17 @@ cv::Mat vertical_edge() {
   return g;
 }
 
-TEST(HogFeatures, ShapeFiniteAndDeterministic) {
+// Shape, finiteness and determinism: feature_group_contract_test.cc.
+TEST(HogFeatures, RegionDescriptorsHaveAtMostUnitNorm) {
   const PatchGrid grid(320, 240);
   const HogFeatures hog;
-  EXPECT_EQ(hog.name(), "hog");
-  EXPECT_EQ(hog.region_dims(), 36);
   cv::Mat g(240, 320, CV_8UC1);
   cv::RNG rng(4);
   rng.fill(g, cv::RNG::UNIFORM, 0, 256);
   cv::GaussianBlur(g, g, cv::Size(5, 5), 1.5);
-  const FeatureFrame frame = frame_of_gray(g);
-  cv::Mat a, b;
-  hog.compute(frame, grid, a);
-  hog.compute(frame, grid, b);
-  ASSERT_EQ(a.rows, grid.patch_count());
-  ASSERT_EQ(a.cols, hog.dims());
-  ASSERT_EQ(a.type(), CV_32F);
-  EXPECT_TRUE(cv::checkRange(a));
-  EXPECT_EQ(cv::norm(a, b, cv::NORM_INF), 0.0);
+  cv::Mat a;
+  hog.compute(frame_of_gray(g), grid, a);
+  ASSERT_EQ(a.cols, 3 * 36);
   for (int p = 0; p < a.rows; ++p) {
     for (int r = 0; r < kRegionCount; ++r) {
       EXPECT_LE(cv::norm(a.row(p).colRange(36 * r, 36 * (r + 1))), 1.0 + 1e-5);

@@ -36,22 +36,7 @@ cv::Mat random_colour(int w, int h, int seed) {
   return bgr;
 }
 
-TEST(LawsFeatures, ShapeFiniteAndDeterministic) {
-  const PatchGrid grid(320, 240);
-  const LawsFeatures laws;
-  EXPECT_EQ(laws.name(), "laws");
-  EXPECT_EQ(laws.region_dims(), 12);
-  const FeatureFrame frame = frame_of(random_colour(320, 240, 2));
-  cv::Mat a, b;
-  laws.compute(frame, grid, a);
-  laws.compute(frame, grid, b);
-  ASSERT_EQ(a.rows, grid.patch_count());
-  ASSERT_EQ(a.cols, laws.dims());
-  ASSERT_EQ(a.type(), CV_32F);
-  EXPECT_TRUE(cv::checkRange(a));
-  EXPECT_EQ(cv::norm(a, b, cv::NORM_INF), 0.0);
-}
-
+// Shape, finiteness and determinism: feature_group_contract_test.cc.
 TEST(LawsFeatures, ConstantImageHasNoTextureAndItsColour) {
   const PatchGrid grid(320, 240);
   const cv::Mat bgr(240, 320, CV_8UC3, cv::Scalar(10, 90, 200));

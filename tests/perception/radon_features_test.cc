@@ -40,21 +40,13 @@ int strongest_angle(const cv::Mat& f, int p, int r, int angles) {
   return best;
 }
 
-TEST(RadonFeatures, ShapeFiniteAndDeterministic) {
+// Shape, finiteness and determinism: feature_group_contract_test.cc.
+TEST(RadonFeatures, LargestFirstAtEveryAngle) {
   const PatchGrid grid(320, 240);
   const RadonFeatures radon;
-  EXPECT_EQ(radon.name(), "radon");
-  EXPECT_EQ(radon.region_dims(), 30);
-  const FeatureFrame frame = frame_of_gray(textured_gray(320, 240, 7));
-  cv::Mat a, b;
-  radon.compute(frame, grid, a);
-  radon.compute(frame, grid, b);
-  ASSERT_EQ(a.rows, grid.patch_count());
-  ASSERT_EQ(a.cols, radon.dims());
-  ASSERT_EQ(a.type(), CV_32F);
-  EXPECT_TRUE(cv::checkRange(a));
-  EXPECT_EQ(cv::norm(a, b, cv::NORM_INF), 0.0);
-  // Largest first at every angle.
+  cv::Mat a;
+  radon.compute(frame_of_gray(textured_gray(320, 240, 7)), grid, a);
+  ASSERT_EQ(a.cols, 3 * 30);
   for (int p = 0; p < a.rows; ++p) {
     for (int j = 0; j < a.cols; j += 2) EXPECT_GE(a.at<float>(p, j), a.at<float>(p, j + 1));
   }

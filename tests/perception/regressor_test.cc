@@ -398,7 +398,7 @@ TEST(Regressors, OptionsAreConfigurable) {
   schema.set("perception.regressor.cls.link_degree=2");
   schema.set("perception.regressor.linear.lambda=0.5");
   schema.validate();
-  EXPECT_EQ(o.kind, "linear");
+  EXPECT_EQ(o.kind, RegressorKind::kLinear);
   EXPECT_EQ(o.cls.link_degree, 2);
   EXPECT_DOUBLE_EQ(o.linear.lambda, 0.5);
   EXPECT_THROW(schema.set("perception.regressor.kind=forest"), core::ConfigError);

@@ -25,24 +25,17 @@ cv::Mat stripes(int w, int h, int dx, int dy) {
   return g;
 }
 
-TEST(StructureTensorFeatures, ShapeFiniteAndDeterministic) {
+// Shape, finiteness and determinism: feature_group_contract_test.cc.
+TEST(StructureTensorFeatures, HistogramSplitsTheMeanCoherenceAndEigenvaluesAreOrdered) {
   const PatchGrid grid(320, 240);
   const StructureTensorFeatures st;
-  EXPECT_EQ(st.name(), "structure_tensor");
-  EXPECT_EQ(st.region_dims(), 11);
   cv::Mat g(240, 320, CV_8UC1);
   cv::RNG rng(11);
   rng.fill(g, cv::RNG::UNIFORM, 0, 256);
   cv::GaussianBlur(g, g, cv::Size(5, 5), 1.2);
-  const FeatureFrame frame = frame_of_gray(g);
-  cv::Mat a, b;
-  st.compute(frame, grid, a);
-  st.compute(frame, grid, b);
-  ASSERT_EQ(a.rows, grid.patch_count());
-  ASSERT_EQ(a.cols, st.dims());
-  ASSERT_EQ(a.type(), CV_32F);
-  EXPECT_TRUE(cv::checkRange(a));
-  EXPECT_EQ(cv::norm(a, b, cv::NORM_INF), 0.0);
+  cv::Mat a;
+  st.compute(frame_of_gray(g), grid, a);
+  ASSERT_EQ(a.cols, 3 * 11);
   for (int p = 0; p < a.rows; ++p) {
     for (int r = 0; r < kRegionCount; ++r) {
       const float* v = a.ptr<float>(p) + r * 11;

@@ -6,7 +6,12 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <functional>
 #include <random>
+
+#include "thicket/core/config.h"
+#include "thicket/core/errors.h"
+#include "thicket/planning/points.h"
 
 namespace thicket::planning {
 namespace {
@@ -193,6 +198,32 @@ TEST(Planner, SeededRunIsRepeatableAndIndexAgreesWithBruteForce) {
     differs += ra.best != 0;
   }
   EXPECT_GT(differs, 0);  // the forests do make it leave the straight path
+}
+
+TEST(PlanningOptions, DefaultsAreValidAndDirectlyBuiltOptionsMeetTheConfigRules) {
+  EXPECT_NO_THROW(core::validate(PlannerOptions{}, "planning.planner"));
+  EXPECT_NO_THROW(core::validate(FadingMemoryOptions{}, "planning.memory"));
+  EXPECT_NO_THROW(core::validate(ProjectionOptions{}, "planning.points"));
+  EXPECT_NO_THROW(core::validate(TrajectoryLibraryOptions{}, "planning.library"));
+  const auto message = [](const std::function<void()>& f) {
+    try {
+      f();
+    } catch (const core::ConfigError& e) {
+      return std::string(e.what());
+    }
+    return std::string("no error");
+  };
+  PlannerOptions p;
+  p.vehicle_radius_m = -1;
+  EXPECT_EQ(message([&] { const RecedingHorizonPlanner planner(library(), p); }),
+            "planning.planner.vehicle_radius_m = -1: must be > 0, <= 10");
+  FadingMemoryOptions m;
+  m.tau_s = 0;
+  EXPECT_EQ(message([&] { const FadingMemory memory(m); }).rfind("planning.memory.tau_s = 0: must be", 0), 0u);
+  TrajectoryLibraryOptions l;
+  l.select = 2402;  // of 7^4 = 2401 candidates
+  EXPECT_EQ(message([&] { TrajectoryLibrary::build(l); }),
+            "planning.library.select: must be <= candidates (turn_rate_values^segments)");
 }
 
 }  // namespace

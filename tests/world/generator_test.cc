@@ -4,6 +4,9 @@
 
 #include <map>
 
+#include "thicket/core/errors.h"
+#include "thicket/world/ground.h"
+
 namespace thicket::world {
 namespace {
 
@@ -64,6 +67,24 @@ TEST(Generator, SameSeedSameForestOtherSeedOther) {
   }
   ASSERT_FALSE(c.empty());
   EXPECT_NE(a[0].xy_m, c[0].xy_m);
+}
+
+TEST(WorldOptions, DefaultsAreValidAndDirectlyBuiltOptionsMeetTheConfigRules) {
+  EXPECT_NO_THROW(ForestGenerator({}, 1));
+  EXPECT_NO_THROW(Ground({}, 1));
+  GroundOptions g;
+  g.undulation_m = 1.0;
+  g.wavelength_m = 10.0;  // slopes too steep
+  try {
+    Ground ground(g, 1);
+    FAIL() << "no error";
+  } catch (const core::ConfigError& e) {
+    EXPECT_EQ(std::string(e.what()),
+              "world.ground.undulation_m: must be at most wavelength_m / 20 (gentle slopes)");
+  }
+  ForestGeneratorOptions f;
+  f.density_per_m2 = -1;
+  EXPECT_THROW(ForestGenerator(f, 1), core::ConfigError);
 }
 
 }  // namespace

@@ -38,7 +38,10 @@ struct Rect {
 
 class ForestGenerator {
  public:
+  // Throws core::ConfigError for options that break their rules (keys world.generator.*).
   ForestGenerator(const ForestGeneratorOptions& opts, std::uint64_t seed);
+  // Whether the candidates' intensity is finite: the density fits the diameters and gap.
+  static bool density_fits(const ForestGeneratorOptions& opts);
 
   // Every stem whose base lies in `area`; the same stems, with the same ids, whatever
   // rectangle they are asked through.
@@ -52,6 +55,8 @@ class ForestGenerator {
     Stem stem;
     double mark;
   };
+  struct Unchecked {};
+  ForestGenerator(Unchecked, const ForestGeneratorOptions& opts, std::uint64_t seed);
   std::vector<Candidate> candidates(long ti, long tj) const;
   double sample_dbh(core::Rng& rng) const;
 
