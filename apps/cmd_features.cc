@@ -317,10 +317,12 @@ void cmd_features_select(const Settings& s, const Common& c, const std::string& 
     throw core::InputError(data + ": too few labelled patches to train and hold out");
   }
   const auto& opts = s.depth;
-  const Eigen::VectorXf target =
-      opts.target == perception::DepthTarget::kLog ? Eigen::VectorXf(split.y_train.array().log().matrix()) : split.y_train;
+  const Eigen::VectorXf target = opts.target == perception::DepthTarget::kLog
+                                     ? Eigen::VectorXf(split.y_train.array().log().matrix())
+                                     : split.y_train;
   say(c, "moments of " + std::to_string(split.x_train.rows()) + " patches x " +
-             std::to_string(layout.dims()) + " features (target " + core::enum_name(opts.target) + ")");
+             std::to_string(layout.dims()) + " features (target " + core::enum_name(opts.target) +
+             ")");
   const perception::WhitenedGroups white(
       perception::group_moments(split.x_train, target, layout.groups));
   const auto steps = perception::greedy_sequence(white, cost_ms, method);
@@ -332,9 +334,9 @@ void cmd_features_select(const Settings& s, const Common& c, const std::string& 
   core::StagedOutput staged(c.out);
   // No features: the training mean of the target, as the start of the curve.
   const double mean_target = target.cast<double>().mean();
-  const float constant =
-      static_cast<float>(std::clamp(opts.target == perception::DepthTarget::kLog ? std::exp(mean_target) : mean_target,
-                                    opts.min_depth_m, opts.max_depth_m));
+  const float constant = static_cast<float>(
+      std::clamp(opts.target == perception::DepthTarget::kLog ? std::exp(mean_target) : mean_target,
+                 opts.min_depth_m, opts.max_depth_m));
   const double constant_rmse =
       perception::depth_metrics(Eigen::VectorXf::Constant(split.y_val.size(), constant),
                                 split.y_val)
@@ -409,8 +411,8 @@ void cmd_features_select(const Settings& s, const Common& c, const std::string& 
   const std::string title =
       (method == perception::SelectionMethod::kForwardRegression ? std::string("FR")
                                                                  : std::string("OMP")) +
-      " feature sequence (" + core::enum_name(opts.regressor.kind) + ", " + std::to_string(split.x_val.rows()) +
-      " held-out patches)";
+      " feature sequence (" + core::enum_name(opts.regressor.kind) + ", " +
+      std::to_string(split.x_val.rows()) + " held-out patches)";
   core::write_image(staged.stage("sequence.png").string(),
                     plot_sequence(title, constant_rmse, steps, rmse));
   staged.commit();

@@ -81,8 +81,8 @@ void cmd_flow_eval(const Settings& s, const Common& c, const FlowEvalArgs& a) {
   }
   out.commit();
   std::ostringstream line;
-  line << core::enum_name(opts.method) << ": end-point error " << std::fixed << std::setprecision(3) << e.epe_px
-       << " px over " << e.valid_px << " pixels, " << std::setprecision(1) << time_ms
+  line << core::enum_name(opts.method) << ": end-point error " << std::fixed << std::setprecision(3)
+       << e.epe_px << " px over " << e.valid_px << " pixels, " << std::setprecision(1) << time_ms
        << " ms; wrote " << path.string();
   say(c, line.str());
 }

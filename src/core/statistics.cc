@@ -7,8 +7,8 @@ namespace thicket::core {
 
 double quantile(std::vector<double> values, double q) {
   if (values.empty()) return 0.0;
-  const auto k =
-      static_cast<std::size_t>(std::clamp(q, 0.0, 1.0) * static_cast<double>(values.size() - 1) + 0.5);
+  const auto k = static_cast<std::size_t>(
+      std::clamp(q, 0.0, 1.0) * static_cast<double>(values.size() - 1) + 0.5);
   std::nth_element(values.begin(), values.begin() + static_cast<std::ptrdiff_t>(k), values.end());
   return values[k];
 }

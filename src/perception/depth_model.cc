@@ -107,7 +107,8 @@ void DepthModel::save(const std::string& path) const {
        << "name" << g.name << "offset" << g.offset << "dims" << g.dims << "}";
   }
   fs << "]";
-  fs << "target" << core::enum_name(target_) << "min_depth_m" << min_depth_m_ << "max_depth_m" << max_depth_m_;
+  fs << "target" << core::enum_name(target_) << "min_depth_m" << min_depth_m_ << "max_depth_m"
+     << max_depth_m_;
   regressor_->write(fs, "regressor");
   lut_.write(fs, "lut");
   if (tree_) tree_->write(fs, "tree_classifier");

@@ -181,8 +181,8 @@ ErrorLut ErrorLut::read(const cv::FileNode& node) {
   ErrorLut lut;
   lut.min_samples_ = detail::read_int(node, "min_samples", what);
   if (lut.min_samples_ < 1) throw core::InputError(what + ": min_samples must be >= 1");
-  lut.lookup_ = core::enum_from_name<LutLookup>(detail::read_string(node, "lookup", what),
-                                                what + ": lookup");
+  lut.lookup_ =
+      core::enum_from_name<LutLookup>(detail::read_string(node, "lookup", what), what + ": lookup");
   const int bins = max_depth + 1;
   const auto doubles = [&](const std::string& key) {
     const Eigen::MatrixXd m = detail::read_matrix(node, key, what, 1, bins);

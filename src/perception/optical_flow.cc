@@ -14,8 +14,9 @@ const core::EnumNames<FlowMethod>& enum_names(FlowMethod) {
 }
 
 const core::EnumNames<DisPreset>& enum_names(DisPreset) {
-  static const core::EnumNames<DisPreset> names{
-      {"ultrafast", DisPreset::kUltrafast}, {"fast", DisPreset::kFast}, {"medium", DisPreset::kMedium}};
+  static const core::EnumNames<DisPreset> names{{"ultrafast", DisPreset::kUltrafast},
+                                                {"fast", DisPreset::kFast},
+                                                {"medium", DisPreset::kMedium}};
   return names;
 }
 

@@ -35,8 +35,8 @@ std::unique_ptr<Regressor> read_regressor(const cv::FileNode& node) {
   const std::string t = regressor_type(node);
   std::unique_ptr<Regressor> r;
   const auto& names = enum_names(RegressorKind{});
-  const auto named = std::find_if(names.begin(), names.end(),
-                                  [&t](const auto& n) { return n.first == t; });
+  const auto named =
+      std::find_if(names.begin(), names.end(), [&t](const auto& n) { return n.first == t; });
   if (named == names.end()) {
     throw core::InputError("regressor: unknown type '" + t + "' in the model (" +
                            core::joined_names(names) + ")");

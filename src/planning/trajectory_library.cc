@@ -291,7 +291,8 @@ TrajectoryLibrary TrajectoryLibrary::read_yaml(const std::string& path) {
     }
     for (const auto& node : list) {
       if (!node.IsMap() || !node["samples"] || !node["samples"].IsSequence()) {
-        throw core::InputError(core::yaml_where(path, node) + ": a trajectory needs a list of samples");
+        throw core::InputError(core::yaml_where(path, node) +
+                               ": a trajectory needs a list of samples");
       }
       Trajectory t;
       if (node["candidate"]) t.candidate = node["candidate"].as<int>();
@@ -301,7 +302,8 @@ TrajectoryLibrary TrajectoryLibrary::read_yaml(const std::string& path) {
       if (node["climb_rate_m_s"]) t.climb_rate_m_s = node["climb_rate_m_s"].as<double>();
       for (const auto& q : node["samples"]) {
         if (!q.IsSequence() || q.size() != 5) {
-          throw core::InputError(core::yaml_where(path, q) + ": a sample is [x_m, y_m, z_m, yaw_rad, s_m]");
+          throw core::InputError(core::yaml_where(path, q) +
+                                 ": a sample is [x_m, y_m, z_m, yaw_rad, s_m]");
         }
         TrajectorySample sample;
         sample.p = {q[0].as<double>(), q[1].as<double>(), q[2].as<double>()};
@@ -309,7 +311,8 @@ TrajectoryLibrary TrajectoryLibrary::read_yaml(const std::string& path) {
         sample.s_m = q[4].as<double>();
         if (!sample.p.allFinite() || !std::isfinite(sample.yaw_rad) || !std::isfinite(sample.s_m) ||
             sample.p.norm() > 1e4) {
-          throw core::InputError(core::yaml_where(path, q) + ": sample values must be finite (within 1e4 m)");
+          throw core::InputError(core::yaml_where(path, q) +
+                                 ": sample values must be finite (within 1e4 m)");
         }
         if (t.samples.empty() ? sample.s_m != 0 : !(sample.s_m > t.samples.back().s_m)) {
           throw core::InputError(core::yaml_where(path, q) +
@@ -318,7 +321,8 @@ TrajectoryLibrary TrajectoryLibrary::read_yaml(const std::string& path) {
         t.samples.push_back(sample);
       }
       if (t.samples.size() < 2) {
-        throw core::InputError(core::yaml_where(path, node) + ": a trajectory needs at least two samples");
+        throw core::InputError(core::yaml_where(path, node) +
+                               ": a trajectory needs at least two samples");
       }
       trajectories.push_back(std::move(t));
     }

@@ -96,7 +96,8 @@ WorldSpec read_world_file(const std::string& path) {
     std::set<std::uint64_t> ids;
     for (const auto& s : stems) {
       if (!s.IsSequence() || s.size() != 5) {
-        throw core::InputError(core::yaml_where(path, s) + ": a stem is [id, x_m, y_m, dbh_m, height_m]");
+        throw core::InputError(core::yaml_where(path, s) +
+                               ": a stem is [id, x_m, y_m, dbh_m, height_m]");
       }
       Stem stem;
       stem.id = s[0].as<std::uint64_t>();
@@ -105,23 +106,27 @@ WorldSpec read_world_file(const std::string& path) {
       stem.height_m = s[4].as<double>();
       if (!(std::abs(stem.xy_m.x()) <= kMaxCoordinateM &&
             std::abs(stem.xy_m.y()) <= kMaxCoordinateM)) {
-        throw core::InputError(core::yaml_where(path, s) + ": x_m and y_m must be finite and within 1e7 m");
+        throw core::InputError(core::yaml_where(path, s) +
+                               ": x_m and y_m must be finite and within 1e7 m");
       }
       if (!(stem.dbh_m > 0 && stem.dbh_m <= kMaxDbhM)) {
-        throw core::InputError(core::yaml_where(path, s) + ": dbh_m must be positive and at most 10 m");
+        throw core::InputError(core::yaml_where(path, s) +
+                               ": dbh_m must be positive and at most 10 m");
       }
       if (!(stem.height_m >= 0 && stem.height_m <= kMaxHeightM)) {
         throw core::InputError(core::yaml_where(path, s) + ": height_m must be in [0, 200] m");
       }
       if (!ids.insert(stem.id).second) {
-        throw core::InputError(core::yaml_where(path, s) + ": stem id " + std::to_string(stem.id) + " repeats");
+        throw core::InputError(core::yaml_where(path, s) + ": stem id " + std::to_string(stem.id) +
+                               " repeats");
       }
       spec.stems.push_back(stem);
     }
     if (root["extent_m"]) {
       auto e = root["extent_m"].as<std::vector<double>>();
       if (e.size() != 4)
-        throw core::InputError(core::yaml_where(path, root["extent_m"]) + ": extent_m has 4 values");
+        throw core::InputError(core::yaml_where(path, root["extent_m"]) +
+                               ": extent_m has 4 values");
       spec.extent = {e[0], e[1], e[2], e[3]};
     } else {
       spec.extent = stems_extent(spec.stems);

@@ -186,8 +186,9 @@ TEST_F(EnumFixture, EnumsReadAndWriteTheirNames) {
 
 TEST_F(EnumFixture, BadEnumNamesKeyWhereAndChoicesAndKeepsTheValue) {
   const auto path = write("bad_enum.yml", "a:\n  count: 2\nc:\n  shape: oval\n");
-  EXPECT_NE(error_of([&] { s.load_file(path); })
-                .find("c.shape = oval (" + path + ":4): must be one of round|square"),
+  EXPECT_NE(error_of([&] {
+              s.load_file(path);
+            }).find("c.shape = oval (" + path + ":4): must be one of round|square"),
             std::string::npos);
   EXPECT_EQ(shape, Shape::kRound);
   EXPECT_NE(error_of([&] { s.set("c.shape=[round]"); }).find("expected a single value"),

@@ -17,9 +17,9 @@ TEST(Statistics, QuantileIsNearestRankRoundingHalvesUp) {
   EXPECT_DOUBLE_EQ(quantile(v, 0.0), 0);
   EXPECT_DOUBLE_EQ(quantile(v, 1.0), 40);
   EXPECT_DOUBLE_EQ(quantile(v, 0.5), 20);
-  EXPECT_DOUBLE_EQ(quantile(v, 0.3), 10);   // rank 1.2 -> 1
-  EXPECT_DOUBLE_EQ(quantile(v, 0.375), 20);  // rank 1.5 -> 2
-  EXPECT_DOUBLE_EQ(quantile(v, 2.0), 40);    // clamped
+  EXPECT_DOUBLE_EQ(quantile(v, 0.3), 10);            // rank 1.2 -> 1
+  EXPECT_DOUBLE_EQ(quantile(v, 0.375), 20);          // rank 1.5 -> 2
+  EXPECT_DOUBLE_EQ(quantile(v, 2.0), 40);            // clamped
   EXPECT_DOUBLE_EQ(quantile({1, 2, 3, 4}, 0.5), 3);  // upper middle
   EXPECT_DOUBLE_EQ(quantile({}, 0.5), 0);
 }

@@ -20,7 +20,8 @@ std::string error_of(const std::string& text) {
 }
 
 TEST(YamlFile, ReadsAFileAndNamesWhatCannotBeRead) {
-  const auto path = (std::filesystem::temp_directory_path() / "thicket_yaml_file_test.yml").string();
+  const auto path =
+      (std::filesystem::temp_directory_path() / "thicket_yaml_file_test.yml").string();
   std::ofstream(path) << "a:\n  b: [1, 2]\n";
   const YAML::Node root = load_yaml_file(path);
   EXPECT_EQ(root["a"]["b"][1].as<int>(), 2);

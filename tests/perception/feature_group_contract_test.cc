@@ -7,6 +7,7 @@
 #include <opencv2/imgproc.hpp>
 #include <string>
 
+#include "thicket/core/config.h"
 #include "thicket/core/errors.h"
 #include "thicket/perception/flow_features.h"
 #include "thicket/perception/hog_features.h"
@@ -106,10 +107,8 @@ TYPED_TEST(FeatureGroupContract, ShapeFiniteAndDeterministic) {
 TYPED_TEST(FeatureGroupContract, FrameOfAnotherSizeIsAnInputError) {
   const typename TypeParam::Group group;
   cv::Mat out;
-  EXPECT_THROW(group.compute(textured_frame(320, 240), PatchGrid(160, 120), out),
-               core::InputError);
-  EXPECT_THROW(group.compute(textured_frame(160, 128), PatchGrid(320, 240), out),
-               core::InputError);
+  EXPECT_THROW(group.compute(textured_frame(320, 240), PatchGrid(160, 120), out), core::InputError);
+  EXPECT_THROW(group.compute(textured_frame(160, 128), PatchGrid(320, 240), out), core::InputError);
 }
 
 TYPED_TEST(FeatureGroupContract, DefaultOptionsAreValidAndABrokenRuleNamesItsKey) {
@@ -123,6 +122,30 @@ TYPED_TEST(FeatureGroupContract, DefaultOptionsAreValidAndABrokenRuleNamesItsKey
   } catch (const core::ConfigError& e) {
     EXPECT_EQ(std::string(e.what()), TypeParam::kInvalidMessage);
   }
+}
+
+TYPED_TEST(FeatureGroupContract, TheConfigPathRefusesWhatTheConstructorRefuses) {
+  using Options = typename TypeParam::Options;
+  Options bad;
+  TypeParam::make_invalid(bad);
+  core::ConfigSchema bad_dump;
+  describe(bad_dump, "group", bad);
+  Options loaded;
+  core::ConfigSchema schema;
+  describe(schema, "group", loaded);
+  EXPECT_THROW(
+      {
+        schema.load_string(bad_dump.dump_yaml(), "dump");
+        schema.validate();
+      },
+      core::ConfigError);
+  Options good, reloaded;
+  core::ConfigSchema good_dump, fresh;
+  describe(good_dump, "group", good);
+  describe(fresh, "group", reloaded);
+  fresh.load_string(good_dump.dump_yaml(), "dump");
+  EXPECT_NO_THROW(fresh.validate());
+  EXPECT_NO_THROW(typename TypeParam::Group{reloaded});
 }
 
 }  // namespace

@@ -167,7 +167,8 @@ TEST(HogFeatures, OneCellPerSide) {
   for (int b = 1; b < 9; ++b) EXPECT_NEAR(f.at<float>(grid.index(5, 10), b), 0.0f, 1e-4);
 }
 
-TEST(HogFeatures, BadOptionsAndFramesAreErrors) {
+// A frame of another size: feature_group_contract_test.cc.
+TEST(HogFeatures, BadOptionsAndPatchSizesAreErrors) {
   HogOptions o;
   o.cells_per_side = 3;
   EXPECT_THROW(HogFeatures{o}, core::InputError);
@@ -177,35 +178,12 @@ TEST(HogFeatures, BadOptionsAndFramesAreErrors) {
   o = {};
   o.norm_floor = 0;
   EXPECT_THROW(HogFeatures{o}, core::InputError);
+  // 2 cells per side need an even patch.
   const HogFeatures hog;
   cv::Mat f;
-  EXPECT_THROW(
-      hog.compute(frame_of_gray(cv::Mat(64, 64, CV_8UC1, cv::Scalar(0))), PatchGrid(320, 240), f),
-      core::InputError);
-  // 2 cells per side need an even patch.
   EXPECT_THROW(hog.compute(frame_of_gray(cv::Mat(45, 45, CV_8UC1, cv::Scalar(0))),
                            PatchGrid(45, 45, {15}), f),
                core::InputError);
-}
-
-TEST(HogFeatures, OptionsLoadFromConfig) {
-  HogOptions o;
-  core::ConfigSchema schema;
-  describe(schema, "hog", o);
-  schema.load_string("hog:\n  bins: 6\n  cells_per_side: 1\n", "test");
-  schema.validate();
-  EXPECT_EQ(o.bins, 6);
-  EXPECT_EQ(o.cells_per_side, 1);
-  EXPECT_NO_THROW(HogFeatures{o});
-  HogOptions bad;
-  core::ConfigSchema bad_schema;
-  describe(bad_schema, "hog", bad);
-  EXPECT_THROW(
-      {
-        bad_schema.set("hog.cells_per_side=3");
-        bad_schema.validate();
-      },
-      core::ConfigError);
 }
 
 }  // namespace

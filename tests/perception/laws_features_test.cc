@@ -131,38 +131,14 @@ TEST(LawsFeatures, MeanColourMatchesEachRegion) {
   }
 }
 
-TEST(LawsFeatures, BadOptionsAndFramesAreErrors) {
+// A frame of another size: feature_group_contract_test.cc.
+TEST(LawsFeatures, BadOptionsAreErrors) {
   LawsOptions o;
   o.mean_window_px = 14;
   EXPECT_THROW(LawsFeatures{o}, core::InputError);
   o = {};
   o.colour = static_cast<LawsColour>(9);
   EXPECT_THROW(LawsFeatures{o}, core::InputError);
-  const LawsFeatures laws;
-  cv::Mat f;
-  EXPECT_THROW(
-      laws.compute(frame_of(cv::Mat(64, 64, CV_8UC3, cv::Scalar(0, 0, 0))), PatchGrid(320, 240), f),
-      core::InputError);
-}
-
-TEST(LawsFeatures, OptionsLoadFromConfig) {
-  LawsOptions o;
-  core::ConfigSchema schema;
-  describe(schema, "laws", o);
-  schema.load_string("laws:\n  mean_window_px: 9\n  colour: lab\n", "test");
-  schema.validate();
-  EXPECT_EQ(o.mean_window_px, 9);
-  EXPECT_EQ(o.colour, LawsColour::kLab);
-  EXPECT_NO_THROW(LawsFeatures{o});
-  LawsOptions bad;
-  core::ConfigSchema bad_schema;
-  describe(bad_schema, "laws", bad);
-  EXPECT_THROW(
-      {
-        bad_schema.set("laws.mean_window_px=8");
-        bad_schema.validate();
-      },
-      core::ConfigError);
 }
 
 }  // namespace

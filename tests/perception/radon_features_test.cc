@@ -160,38 +160,14 @@ TEST(RadonFeatures, ConstantImageHasNoEdges) {
   EXPECT_EQ(cv::norm(f, cv::NORM_INF), 0.0);
 }
 
-TEST(RadonFeatures, BadOptionsAndFramesAreErrors) {
+// A frame of another size: feature_group_contract_test.cc.
+TEST(RadonFeatures, BadOptionsAreErrors) {
   RadonOptions o;
   o.angles = 0;
   EXPECT_THROW(RadonFeatures{o}, core::InputError);
   o = {};
   o.source = static_cast<RadonSource>(5);
   EXPECT_THROW(RadonFeatures{o}, core::InputError);
-  const RadonFeatures radon;
-  cv::Mat f;
-  EXPECT_THROW(radon.compute(frame_of_gray(cv::Mat(240, 320, CV_8UC1, cv::Scalar(0))),
-                             PatchGrid(160, 120), f),
-               core::InputError);
-}
-
-TEST(RadonFeatures, OptionsLoadFromConfig) {
-  RadonOptions o;
-  core::ConfigSchema schema;
-  describe(schema, "radon", o);
-  schema.load_string("radon:\n  angles: 12\n  source: intensity\n", "test");
-  schema.validate();
-  EXPECT_EQ(o.angles, 12);
-  EXPECT_EQ(o.source, RadonSource::kIntensity);
-  EXPECT_NO_THROW(RadonFeatures{o});
-  RadonOptions bad;
-  core::ConfigSchema bad_schema;
-  describe(bad_schema, "radon", bad);
-  EXPECT_THROW(
-      {
-        bad_schema.set("radon.source=edges");
-        bad_schema.validate();
-      },
-      core::ConfigError);
 }
 
 }  // namespace

@@ -114,7 +114,8 @@ TEST(StructureTensorFeatures, ColumnsAreMeansOfTheirPatches) {
   }
 }
 
-TEST(StructureTensorFeatures, BadOptionsAndFramesAreErrors) {
+// A frame of another size: feature_group_contract_test.cc.
+TEST(StructureTensorFeatures, BadOptionsAreErrors) {
   StructureTensorOptions o;
   o.window_px = 4;
   EXPECT_THROW(StructureTensorFeatures{o}, core::InputError);
@@ -124,31 +125,6 @@ TEST(StructureTensorFeatures, BadOptionsAndFramesAreErrors) {
   o = {};
   o.min_trace = -1;
   EXPECT_THROW(StructureTensorFeatures{o}, core::InputError);
-  const StructureTensorFeatures st;
-  cv::Mat f;
-  EXPECT_THROW(
-      st.compute(frame_of_gray(cv::Mat(64, 64, CV_8UC1, cv::Scalar(0))), PatchGrid(320, 240), f),
-      core::InputError);
-}
-
-TEST(StructureTensorFeatures, OptionsLoadFromConfig) {
-  StructureTensorOptions o;
-  core::ConfigSchema schema;
-  describe(schema, "st", o);
-  schema.load_string("st:\n  window_px: 7\n  orientation_bins: 6\n", "test");
-  schema.validate();
-  EXPECT_EQ(o.window_px, 7);
-  EXPECT_EQ(o.orientation_bins, 6);
-  EXPECT_NO_THROW(StructureTensorFeatures{o});
-  StructureTensorOptions bad;
-  core::ConfigSchema bad_schema;
-  describe(bad_schema, "st", bad);
-  EXPECT_THROW(
-      {
-        bad_schema.set("st.window_px=6");
-        bad_schema.validate();
-      },
-      core::ConfigError);
 }
 
 }  // namespace

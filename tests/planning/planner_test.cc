@@ -219,7 +219,9 @@ TEST(PlanningOptions, DefaultsAreValidAndDirectlyBuiltOptionsMeetTheConfigRules)
             "planning.planner.vehicle_radius_m = -1: must be > 0, <= 10");
   FadingMemoryOptions m;
   m.tau_s = 0;
-  EXPECT_EQ(message([&] { const FadingMemory memory(m); }).rfind("planning.memory.tau_s = 0: must be", 0), 0u);
+  EXPECT_EQ(
+      message([&] { const FadingMemory memory(m); }).rfind("planning.memory.tau_s = 0: must be", 0),
+      0u);
   TrajectoryLibraryOptions l;
   l.select = 2402;  // of 7^4 = 2401 candidates
   EXPECT_EQ(message([&] { TrajectoryLibrary::build(l); }),

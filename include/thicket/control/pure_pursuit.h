@@ -35,15 +35,15 @@ enum class OnBlocked { kHover, kTurnInPlace };
 const core::EnumNames<OnBlocked>& enum_names(OnBlocked);
 
 struct PurePursuitOptions {
-  double lookahead_m = 1.0;         // waypoint distance ahead of the closest point
-  double kp_1_s = 2.5;              // proportional gain on the waypoint error
-  double kd_s = 0.1;                // derivative gain on the waypoint error
-  double max_speed_m_s = 2.0;       // bound of the horizontal velocity set-point
-  double max_climb_rate_m_s = 1.0;  // bound of the vertical velocity set-point
-  double yaw_kp_1_s = 2.0;          // yaw rate per rad of heading error
-  double max_yaw_rate_rad_s = 1.5;  // bound of the commanded yaw rate
+  double lookahead_m = 1.0;                        // waypoint distance ahead of the closest point
+  double kp_1_s = 2.5;                             // proportional gain on the waypoint error
+  double kd_s = 0.1;                               // derivative gain on the waypoint error
+  double max_speed_m_s = 2.0;                      // bound of the horizontal velocity set-point
+  double max_climb_rate_m_s = 1.0;                 // bound of the vertical velocity set-point
+  double yaw_kp_1_s = 2.0;                         // yaw rate per rad of heading error
+  double max_yaw_rate_rad_s = 1.5;                 // bound of the commanded yaw rate
   OnBlocked on_blocked = OnBlocked::kTurnInPlace;  // all in collision: hover or turn_in_place
-  double turn_in_place_rate_rad_s = 0.8;  // yaw rate of turn_in_place
+  double turn_in_place_rate_rad_s = 0.8;           // yaw rate of turn_in_place
 };
 
 void describe(core::ConfigSchema& schema, const std::string& prefix, PurePursuitOptions& opts);

@@ -30,8 +30,7 @@ class ConfigSchema {
     std::function<std::string()> get;
     std::function<bool(const std::string&)> set;  // false for an unknown name
   };
-  using Target =
-      std::variant<double*, int*, bool*, std::string*, std::vector<double>*, EnumTarget>;
+  using Target = std::variant<double*, int*, bool*, std::string*, std::vector<double>*, EnumTarget>;
 
   class Entry {
    public:

@@ -27,7 +27,7 @@ const core::EnumNames<DepthTarget>& enum_names(DepthTarget);
 
 struct DepthModelOptions {
   DepthTarget target = DepthTarget::kLog;  // what the regressor fits: log (of metres) or metres
-  double min_depth_m = 0.5;  // predictions are clamped to [min_depth_m, max_depth_m]
+  double min_depth_m = 0.5;                // predictions are clamped to [min_depth_m, max_depth_m]
   double max_depth_m = 30.0;
   // Anytime prediction (sec. "Budgeted Feature Selection", feature_selection.h): time per frame
   // for the feature groups; a selection's longest prefix within it is computed. 0: all groups.

@@ -38,7 +38,7 @@ enum class LawsColour { kBgr, kLab };
 const core::EnumNames<LawsColour>& enum_names(LawsColour);
 
 struct LawsOptions {
-  int mean_window_px = 15;             // side of the box window whose mean is removed first
+  int mean_window_px = 15;               // side of the box window whose mean is removed first
   LawsColour colour = LawsColour::kBgr;  // mean colour space: bgr or lab
 };
 

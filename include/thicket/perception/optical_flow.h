@@ -25,12 +25,12 @@ const core::EnumNames<DisPreset>& enum_names(DisPreset);
 struct FlowOptions {
   FlowMethod method = FlowMethod::kFarneback;  // farneback or dis
   // Farneback parameters (OpenCV calcOpticalFlowFarneback).
-  double pyr_scale = 0.5;   // image scale between pyramid levels
-  int levels = 3;           // pyramid levels
-  int window_px = 15;       // averaging window
-  int iterations = 3;       // iterations per level
-  int poly_n = 5;           // pixel neighbourhood of the polynomial expansion
-  double poly_sigma = 1.2;  // Gaussian sigma of the polynomial expansion
+  double pyr_scale = 0.5;                     // image scale between pyramid levels
+  int levels = 3;                             // pyramid levels
+  int window_px = 15;                         // averaging window
+  int iterations = 3;                         // iterations per level
+  int poly_n = 5;                             // pixel neighbourhood of the polynomial expansion
+  double poly_sigma = 1.2;                    // Gaussian sigma of the polynomial expansion
   DisPreset dis_preset = DisPreset::kMedium;  // DIS: ultrafast, fast or medium
 };
 

@@ -43,8 +43,8 @@ struct PlannerOptions {
   // cost per m of end point off the goal line; at 0.2 the planner, replanning every 0.2 s,
   // kept picking S-curves that head away and turn back only at their end (end heading alone)
   double goal_offset_weight = 0.5;
-  double in_collision_score = 1.0;      // a collision term at least this is "in collision"
-  bool only_collision_free = true;      // choose among trajectories out of collision only
+  double in_collision_score = 1.0;   // a collision term at least this is "in collision"
+  bool only_collision_free = true;   // choose among trajectories out of collision only
   Combine combine = Combine::kMean;  // across interpretations: mean (paper) or max
   // index (voxel grid) or brute_force (linear scan)
   SpatialQuery spatial_query = SpatialQuery::kIndex;
