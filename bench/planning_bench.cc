@@ -65,7 +65,7 @@ std::vector<planning::FadingMemory> memories(int points_per_memory) {
 
 void replan(benchmark::State& state, const std::string& query) {
   planning::PlannerOptions o;
-  o.spatial_query = query;
+  o.spatial_query = core::enum_from_name<planning::SpatialQuery>(query, "query");
   const planning::RecedingHorizonPlanner planner(library(), o);
   const std::vector<planning::FadingMemory> m = memories(static_cast<int>(state.range(0)));
   const std::vector<const planning::FadingMemory*> ptrs{&m[0], &m[1], &m[2]};
