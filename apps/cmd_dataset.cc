@@ -86,7 +86,7 @@ void cmd_dataset_generate(const Settings& s, const Common& c, int frames,
   for (const double density : s.dataset.densities_per_m2) {
     auto gen = s.generator;
     gen.density_per_m2 = density;
-    if (!std::isfinite(world::ForestGenerator(gen, 0).candidate_density_per_m2())) {
+    if (!world::ForestGenerator::density_fits(gen)) {
       throw core::InputError("sim.dataset.densities_per_m2: " + std::to_string(density) +
                              " trees per m^2 is too high for the diameters and min_gap_m of "
                              "world.generator to fit");
