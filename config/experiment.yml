@@ -13,4 +13,3 @@ experiment:
     sway_m: 0.04  # walk: sideways sway amplitude [m] (>= 0)
     bob_m: 0.02  # walk: vertical bob amplitude [m] (>= 0)
     hand_tilt_deg: 3  # walk: roll sway of the hand (pitch 0.7 of it) [deg] (>= 0, <= 30)
-    gyro_calibration_s: 2  # time at rest before the path over which the odometry calibrates the gyro bias (0: none) [s] (>= 0, <= 60)

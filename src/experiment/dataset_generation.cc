@@ -55,11 +55,8 @@ void write_png(const fs::path& path, const cv::Mat& image) {
 cv::Mat stereo_depth(const render::StereoFrame& pair, const core::PinholeCamera& cam,
                      const perception::StereoOptions& opts) {
   const cv::Mat disparity = perception::compute_disparity(pair.left.bgr, pair.right.bgr, opts);
-  cv::Mat depth =
-      perception::disparity_to_depth(disparity, cam.intrinsics().fx_px, pair.baseline_m, 0.0);
-  depth.setTo(std::numeric_limits<float>::quiet_NaN(),
-              depth == std::numeric_limits<float>::infinity());
-  return depth;
+  return perception::disparity_to_depth(disparity, cam.intrinsics().fx_px, pair.baseline_m, 0.0,
+                                        perception::NoMatch::kNaN);
 }
 
 }  // namespace
@@ -80,7 +77,7 @@ fs::path generate_dataset(const Settings& s, int frames, const std::string& labe
   for (const double density : s.dataset.densities_per_m2) {
     auto gen = s.generator;
     gen.density_per_m2 = density;
-    if (!std::isfinite(world::ForestGenerator(gen, 0).candidate_density_per_m2())) {
+    if (!world::ForestGenerator::density_fits(gen)) {
       throw core::InputError("sim.dataset.densities_per_m2: " + std::to_string(density) +
                              " trees per m^2 is too high for the diameters and min_gap_m of "
                              "world.generator to fit");

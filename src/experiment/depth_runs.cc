@@ -8,6 +8,7 @@
 #include <opencv2/imgproc.hpp>
 #include <sstream>
 
+#include "thicket/core/enum_names.h"
 #include "thicket/core/errors.h"
 #include "thicket/core/image_io.h"
 #include "thicket/core/output.h"
@@ -71,7 +72,7 @@ DepthTraining train_depth_model(const Settings& s, const std::string& data,
     if (regressor != "linear" && regressor != "cls") {
       throw core::InputError("--regressor " + regressor + ": expected linear or cls");
     }
-    opts.regressor.kind = regressor;
+    opts.regressor.kind = core::enum_from_name<perception::RegressorKind>(regressor, "--regressor");
   }
   say("loading " + std::to_string(m.frames) + " frames of " + data);
   const cv::Mat x = load_features(data, m, names);
@@ -88,7 +89,7 @@ DepthTraining train_depth_model(const Settings& s, const std::string& data,
     tree = std::make_shared<const perception::TreePixelClassifier>(
         perception::TreePixelClassifier::read(fs["tree_classifier"]));
   }
-  say("fitting " + opts.regressor.kind + " on " + std::to_string(split.x_train.rows()) +
+  say("fitting " + core::enum_name(opts.regressor.kind) + " on " + std::to_string(split.x_train.rows()) +
       " patches x " + std::to_string(x.cols) + " features, holding out " +
       std::to_string(split.x_val.rows()));
   perception::FitReport report;
@@ -97,7 +98,7 @@ DepthTraining train_depth_model(const Settings& s, const std::string& data,
       &report, [&](const perception::IterationLoss& it) {
         say("  iteration " + std::to_string(it.iteration) + ": train rmse " +
             fmt(it.train_rmse, 4) + ", held-out rmse " + fmt(it.validation_rmse, 4) + " (" +
-            opts.target + ")");
+            core::enum_name(opts.target) + ")");
       });
   core::StagedOutput staged(out.has_parent_path() ? out.parent_path() : fs::path("."));
   model.save(staged.stage(out.filename().string()).string());

@@ -12,7 +12,9 @@
 #include <opencv2/imgproc.hpp>
 #include <sstream>
 
+#include "thicket/core/enum_names.h"
 #include "thicket/core/errors.h"
+#include "thicket/core/statistics.h"
 #include "thicket/core/image_io.h"
 #include "thicket/core/opencv_threads.h"
 #include "thicket/core/output.h"
@@ -43,12 +45,6 @@ std::shared_ptr<const perception::TreePixelClassifier> read_tree(const fs::path&
   if (!f.isOpened()) throw core::InputError(path + ": cannot open");
   return std::make_shared<const perception::TreePixelClassifier>(
       perception::TreePixelClassifier::read(f["tree_classifier"]));
-}
-
-double median(std::vector<double> v) {
-  std::sort(v.begin(), v.end());
-  const std::size_t n = v.size();
-  return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
 }
 
 // CPU time of the calling thread (ms): with OpenCV on one thread it is a group's cost, and
@@ -193,7 +189,7 @@ FeatureTimes time_feature_groups(const Settings& s, const std::string& data, int
   times.repeats = repeats;
   double total = 0.0;
   for (std::size_t k = 0; k < groups.size(); ++k) {
-    const double med = median(ms[k]);
+    const double med = core::median(ms[k]);
     const auto [lo, hi] = std::minmax_element(ms[k].begin(), ms[k].end());
     total += med;
     j["groups"].push_back({{"name", m.groups[k].name},
@@ -201,10 +197,10 @@ FeatureTimes time_feature_groups(const Settings& s, const std::string& data, int
                            {"median_ms", med},
                            {"min_ms", *lo},
                            {"max_ms", *hi},
-                           {"wall_median_ms", median(wall_ms[k])},
+                           {"wall_median_ms", core::median(wall_ms[k])},
                            {"samples", ms[k].size()}});
     times.groups.push_back(
-        {m.groups[k].name, m.groups[k].dims, med, *lo, *hi, median(wall_ms[k]), ms[k].size()});
+        {m.groups[k].name, m.groups[k].dims, med, *lo, *hi, core::median(wall_ms[k]), ms[k].size()});
   }
   times.total_ms = total;
   j["total_ms"] = total;
@@ -245,9 +241,9 @@ FeatureSelection select_feature_groups(const Settings& s, const std::string& dat
   }
   const auto& opts = s.depth;
   const Eigen::VectorXf target =
-      opts.target == "log" ? Eigen::VectorXf(split.y_train.array().log().matrix()) : split.y_train;
+      opts.target == perception::DepthTarget::kLog ? Eigen::VectorXf(split.y_train.array().log().matrix()) : split.y_train;
   say("moments of " + std::to_string(split.x_train.rows()) + " patches x " +
-      std::to_string(layout.dims()) + " features (target " + opts.target + ")");
+      std::to_string(layout.dims()) + " features (target " + core::enum_name(opts.target) + ")");
   const perception::WhitenedGroups white(
       perception::group_moments(split.x_train, target, layout.groups));
   const auto steps = perception::greedy_sequence(white, cost_ms, method);
@@ -260,7 +256,7 @@ FeatureSelection select_feature_groups(const Settings& s, const std::string& dat
   // No features: the training mean of the target, as the start of the curve.
   const double mean_target = target.cast<double>().mean();
   const float constant =
-      static_cast<float>(std::clamp(opts.target == "log" ? std::exp(mean_target) : mean_target,
+      static_cast<float>(std::clamp(opts.target == perception::DepthTarget::kLog ? std::exp(mean_target) : mean_target,
                                     opts.min_depth_m, opts.max_depth_m));
   const double constant_rmse =
       perception::depth_metrics(Eigen::VectorXf::Constant(split.y_val.size(), constant),
@@ -273,8 +269,8 @@ FeatureSelection select_feature_groups(const Settings& s, const std::string& dat
   seq["method"] = to_string(method);
   seq["data"] = data;
   seq["costs"] = costs_file.string();
-  seq["regressor"] = opts.regressor.kind;
-  seq["target"] = opts.target;
+  seq["regressor"] = core::enum_name(opts.regressor.kind);
+  seq["target"] = core::enum_name(opts.target);
   seq["train_patches"] = split.x_train.rows();
   seq["heldout_patches"] = split.x_val.rows();
   seq["constant_heldout_rmse_m"] = constant_rmse;
@@ -284,7 +280,7 @@ FeatureSelection select_feature_groups(const Settings& s, const std::string& dat
     std::vector<std::string> prefix_names;
     for (const auto& g : prefix) prefix_names.push_back(g.name);
     say("prefix " + std::to_string(k + 1) + " (" + fmt(steps[k].cumulative_ms, 2) +
-        " ms): fitting " + opts.regressor.kind + " on " + steps[k].name +
+        " ms): fitting " + core::enum_name(opts.regressor.kind) + " on " + steps[k].name +
         (k ? " and the groups before it" : ""));
     const RowMatrixXf xt = columns(split.x_train, prefix), xv = columns(split.x_val, prefix);
     const bool needs_tree =
@@ -336,7 +332,7 @@ FeatureSelection select_feature_groups(const Settings& s, const std::string& dat
   const std::string title =
       (method == perception::SelectionMethod::kForwardRegression ? std::string("FR")
                                                                  : std::string("OMP")) +
-      " feature sequence (" + opts.regressor.kind + ", " + std::to_string(split.x_val.rows()) +
+      " feature sequence (" + core::enum_name(opts.regressor.kind) + ", " + std::to_string(split.x_val.rows()) +
       " held-out patches)";
   core::write_image(staged.stage("sequence.png").string(),
                     plot_sequence(title, constant_rmse, steps, rmse));

@@ -13,6 +13,7 @@
 #include "thicket/core/errors.h"
 #include "thicket/core/image_io.h"
 #include "thicket/core/output.h"
+#include "thicket/core/statistics.h"
 #include "thicket/odometry/flow_odometry.h"
 #include "thicket/odometry/track_metrics.h"
 #include "thicket/render/renderer.h"
@@ -67,13 +68,6 @@ cv::Mat draw_tracks(const std::vector<core::Vec3>& truth, const std::vector<core
   cv::putText(img, "red: truth   blue: flow odometry   grid: 1 m   o: start", {12, size - 14}, font,
               0.5, cv::Scalar(60, 60, 60), 1, cv::LINE_AA);
   return img;
-}
-
-double percentile(std::vector<double> v, double q) {
-  if (v.empty()) return 0;
-  const auto k = static_cast<std::size_t>(std::lround(q * static_cast<double>(v.size() - 1)));
-  std::nth_element(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(k), v.end());
-  return v[k];
 }
 
 }  // namespace
@@ -214,8 +208,8 @@ OdometryEvalResult evaluate_odometry(const Settings& s, const OdometryEvalArgs& 
   r.metrics = m;
   r.updates = updates;
   r.updates_rejected_pct = updates > 0 ? 100.0 * static_cast<double>(rejected) / updates : 0.0;
-  r.update_ms_p50 = percentile(update_ms, 0.5);
-  r.update_ms_p95 = percentile(update_ms, 0.95);
+  r.update_ms_p50 = core::quantile(update_ms, 0.5);
+  r.update_ms_p95 = core::quantile(update_ms, 0.95);
   r.quality_counts = quality_counts;
   r.max_body_rate_deg_s = core::rad_to_deg(path.max_rate_rad_s(a.seconds));
   r.gyro_bias_left_deg_s = gyro_bias_error;

@@ -10,6 +10,7 @@
 
 #include "thicket/core/config.h"
 #include "thicket/core/errors.h"
+#include "thicket/core/yaml_file.h"
 
 #ifndef THICKET_DATA_DIR
 #define THICKET_DATA_DIR "../shared/data"
@@ -200,14 +201,7 @@ std::string data_dir() {
 }
 
 ExperimentPlan load_plan(const std::string& path) {
-  YAML::Node root;
-  try {
-    root = YAML::LoadFile(path);
-  } catch (const YAML::BadFile&) {
-    throw InputError(path + ": cannot open the plan file");
-  } catch (const YAML::Exception& e) {
-    throw InputError(path + ":" + std::to_string(e.mark.line + 1) + ": not valid YAML: " + e.msg);
-  }
+  const YAML::Node root = core::load_yaml_file(path, "plan file");
   const PlanReader r(path);
   try {
     r.check_keys(root, "the plan",

@@ -1,7 +1,6 @@
 #include "thicket/sim/depth_perception.h"
 
 #include <Eigen/Geometry>
-#include <limits>
 
 #include "thicket/core/errors.h"
 
@@ -48,11 +47,9 @@ void RenderedDepth::capture(const world::Forest& forest, const VehicleState& tru
   } else {
     const auto pair = renderer_.render_stereo(forest, camera_, T_world_camera);
     const cv::Mat disparity = perception::compute_disparity(pair.left.bgr, pair.right.bgr, stereo_);
-    f.depth_m =
-        perception::disparity_to_depth(disparity, camera_.intrinsics().fx_px, pair.baseline_m, 0.0);
     // No match is unknown, not sky.
-    f.depth_m.setTo(std::numeric_limits<float>::quiet_NaN(),
-                    f.depth_m == std::numeric_limits<float>::infinity());
+    f.depth_m = perception::disparity_to_depth(disparity, camera_.intrinsics().fx_px,
+                                               pair.baseline_m, 0.0, perception::NoMatch::kNaN);
   }
   stack.add_depth(f);
 }

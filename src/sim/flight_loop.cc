@@ -7,6 +7,7 @@
 
 #include "thicket/core/config.h"
 #include "thicket/core/errors.h"
+#include "thicket/core/statistics.h"
 
 namespace thicket::sim {
 
@@ -39,24 +40,13 @@ double FlightResult::mean_distance_between_interventions_m() const {
   return distance_m / static_cast<double>(interventions.size() + 1);
 }
 
-namespace {
-
-double quantile(std::vector<double> ms, double q) {
-  if (ms.empty()) return 0.0;
-  const auto k = static_cast<std::size_t>(std::clamp(q, 0.0, 1.0) * (ms.size() - 1) + 0.5);
-  std::nth_element(ms.begin(), ms.begin() + k, ms.end());
-  return ms[k];
-}
-
-}  // namespace
-
 double FlightResult::replan_ms_quantile(double q) const {
   std::vector<double> ms;
   for (const auto& r : replans) ms.push_back(r.ms);
-  return quantile(std::move(ms), q);
+  return core::quantile(std::move(ms), q);
 }
 
-double FlightResult::perception_ms_quantile(double q) const { return quantile(perception_ms, q); }
+double FlightResult::perception_ms_quantile(double q) const { return core::quantile(perception_ms, q); }
 
 void describe(core::ConfigSchema& s, const std::string& p, KnownObstaclesOptions& o) {
   s.add(p + ".max_range_m", &o.max_range_m, "m", "obstacles farther than this are not seen")

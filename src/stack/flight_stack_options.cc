@@ -73,11 +73,6 @@ void describe(core::ConfigSchema& s, const std::string& p, FlightStackOptions& o
   odometry::describe(s, "odometry.flow", o.odometry);
 }
 
-void validate(const FlightStackOptions& opts) {
-  FlightStackOptions copy = opts;
-  core::ConfigSchema schema;
-  describe(schema, "stack", copy);
-  schema.validate();
-}
+void validate(const FlightStackOptions& opts) { core::validate(opts, "stack"); }
 
 }  // namespace thicket::stack

@@ -7,6 +7,8 @@
 
 #include <cmath>
 
+#include "thicket/core/errors.h"
+
 namespace thicket::control {
 namespace {
 
@@ -108,7 +110,7 @@ TEST(PurePursuit, TracksAnArcWithDefaultsAndLag) {
 
 TEST(PurePursuit, BlockedHoversOrTurnsInPlace) {
   PurePursuitOptions ho;
-  ho.on_blocked = "hover";
+  ho.on_blocked = OnBlocked::kHover;
   PurePursuit hover(ho);
   hover.set_path(straight_path(5));
   hover.set_blocked();
@@ -121,7 +123,7 @@ TEST(PurePursuit, BlockedHoversOrTurnsInPlace) {
   EXPECT_GT(hover.command(core::Pose::Identity(), 0.1).setpoint.x(), 1.0);
 
   PurePursuitOptions o;
-  o.on_blocked = "turn_in_place";
+  o.on_blocked = OnBlocked::kTurnInPlace;
   o.turn_in_place_rate_rad_s = 0.6;
   PurePursuit turn(o);
   turn.set_blocked(-1);
@@ -152,6 +154,21 @@ TEST(PurePursuit, SetPointIsInTheYawAlignedFrame) {
   EXPECT_NEAR(c.setpoint.y(), -2.0, 1e-9);
   EXPECT_LT(c.yaw_rate_rad_s, 0);
   EXPECT_NEAR(pp.tracking().waypoint.x(), 1.0, 1e-9);
+}
+
+TEST(PurePursuit, DefaultsAreValidAndDirectlyBuiltOptionsMeetTheConfigRules) {
+  EXPECT_NO_THROW(PurePursuit{});
+  PurePursuitOptions o;
+  o.lookahead_m = 0;
+  try {
+    PurePursuit p(o);
+    FAIL() << "no error";
+  } catch (const core::ConfigError& e) {
+    EXPECT_EQ(std::string(e.what()), "control.pursuit.lookahead_m = 0: must be > 0");
+  }
+  o = {};
+  o.on_blocked = static_cast<OnBlocked>(3);
+  EXPECT_THROW(PurePursuit{o}, core::ConfigError);
 }
 
 }  // namespace

@@ -36,28 +36,13 @@ cv::Mat random_colour(int w, int h, int seed) {
   return bgr;
 }
 
-TEST(LawsFeatures, ShapeFiniteAndDeterministic) {
-  const PatchGrid grid(320, 240);
-  const LawsFeatures laws;
-  EXPECT_EQ(laws.name(), "laws");
-  EXPECT_EQ(laws.region_dims(), 12);
-  const FeatureFrame frame = frame_of(random_colour(320, 240, 2));
-  cv::Mat a, b;
-  laws.compute(frame, grid, a);
-  laws.compute(frame, grid, b);
-  ASSERT_EQ(a.rows, grid.patch_count());
-  ASSERT_EQ(a.cols, laws.dims());
-  ASSERT_EQ(a.type(), CV_32F);
-  EXPECT_TRUE(cv::checkRange(a));
-  EXPECT_EQ(cv::norm(a, b, cv::NORM_INF), 0.0);
-}
-
+// Shape, finiteness and determinism: feature_group_contract_test.cc.
 TEST(LawsFeatures, ConstantImageHasNoTextureAndItsColour) {
   const PatchGrid grid(320, 240);
   const cv::Mat bgr(240, 320, CV_8UC3, cv::Scalar(10, 90, 200));
   for (const std::string space : {"bgr", "lab"}) {
     LawsOptions o;
-    o.colour = space;
+    o.colour = core::enum_from_name<LawsColour>(space, "colour");
     const LawsFeatures laws(o);
     cv::Mat f;
     laws.compute(frame_of(bgr), grid, f);
@@ -146,38 +131,14 @@ TEST(LawsFeatures, MeanColourMatchesEachRegion) {
   }
 }
 
-TEST(LawsFeatures, BadOptionsAndFramesAreErrors) {
+// A frame of another size: feature_group_contract_test.cc.
+TEST(LawsFeatures, BadOptionsAreErrors) {
   LawsOptions o;
   o.mean_window_px = 14;
   EXPECT_THROW(LawsFeatures{o}, core::InputError);
   o = {};
-  o.colour = "hsv";
+  o.colour = static_cast<LawsColour>(9);
   EXPECT_THROW(LawsFeatures{o}, core::InputError);
-  const LawsFeatures laws;
-  cv::Mat f;
-  EXPECT_THROW(
-      laws.compute(frame_of(cv::Mat(64, 64, CV_8UC3, cv::Scalar(0, 0, 0))), PatchGrid(320, 240), f),
-      core::InputError);
-}
-
-TEST(LawsFeatures, OptionsLoadFromConfig) {
-  LawsOptions o;
-  core::ConfigSchema schema;
-  describe(schema, "laws", o);
-  schema.load_string("laws:\n  mean_window_px: 9\n  colour: lab\n", "test");
-  schema.validate();
-  EXPECT_EQ(o.mean_window_px, 9);
-  EXPECT_EQ(o.colour, "lab");
-  EXPECT_NO_THROW(LawsFeatures{o});
-  LawsOptions bad;
-  core::ConfigSchema bad_schema;
-  describe(bad_schema, "laws", bad);
-  EXPECT_THROW(
-      {
-        bad_schema.set("laws.mean_window_px=8");
-        bad_schema.validate();
-      },
-      core::ConfigError);
 }
 
 }  // namespace

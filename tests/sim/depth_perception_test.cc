@@ -3,27 +3,14 @@
 #include <gtest/gtest.h>
 
 #include "thicket/world/world_file.h"
+#include "vehicle_setup.h"
 
 namespace thicket::sim {
 namespace {
 
-core::PinholeCamera front_camera() {
-  core::CameraOptions c;
-  c.mount_xyz_m = {0.1, 0, 0};
-  return core::PinholeCamera(c);
-}
-
-core::PinholeCamera down_camera() {
-  core::CameraOptions c;
-  c.mount_xyz_m = {0.0, 0.0, -0.05};
-  c.mount_pitch_deg = 90.0;
-  return core::PinholeCamera(c);
-}
-
-const planning::TrajectoryLibrary& library() {
-  static const auto lib = planning::TrajectoryLibrary::build({});
-  return lib;
-}
+using test::down_camera;
+using test::front_camera;
+using test::library;
 
 stack::FlightStackOptions depth_stack() {
   stack::FlightStackOptions o;

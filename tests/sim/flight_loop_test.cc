@@ -3,9 +3,14 @@
 #include <gtest/gtest.h>
 
 #include "thicket/world/world_file.h"
+#include "vehicle_setup.h"
 
 namespace thicket::sim {
 namespace {
+
+using test::down_camera;
+using test::front_camera;
+using test::library;
 
 FixedForestSource dense_plot(std::uint64_t seed) {
   world::WorldSpec spec;
@@ -13,24 +18,6 @@ FixedForestSource dense_plot(std::uint64_t seed) {
   spec.extent = {0, -20, 60, 20};
   spec.stems = world::ForestGenerator(world::ForestGeneratorOptions{}, seed).stems_in(spec.extent);
   return FixedForestSource(world::build_forest(spec), spec.extent);
-}
-
-core::PinholeCamera front_camera() {
-  core::CameraOptions c;
-  c.mount_xyz_m = {0.1, 0, 0};
-  return core::PinholeCamera(c);
-}
-
-core::PinholeCamera down_camera() {
-  core::CameraOptions c;
-  c.mount_xyz_m = {0.0, 0.0, -0.05};
-  c.mount_pitch_deg = 90.0;
-  return core::PinholeCamera(c);
-}
-
-const planning::TrajectoryLibrary& library() {
-  static const auto lib = planning::TrajectoryLibrary::build({});
-  return lib;
 }
 
 stack::FlightStackOptions points_stack() {

@@ -1,7 +1,6 @@
-// The rig's IMU, sonar and downward frames into the flight stack's flow odometry, on flights over procedural ground (no trees), as `thicket odometry
-// eval` renders it: the line path (level, 1.5 m up, with the autopilot's wobble) stepped at the
-// control rate.
-#include "thicket/sim/flight_loop.h"
+// The rig's IMU, sonar and downward frames into the flight stack's flow odometry, on flights
+// over procedural ground (no trees), as `thicket odometry eval` renders it: the line path
+// (level, 1.5 m up, with the autopilot's wobble) stepped at the control rate.
 #include "thicket/sim/sensor_rig.h"
 
 #include <gtest/gtest.h>
@@ -11,9 +10,14 @@
 #include "thicket/core/config.h"
 #include "thicket/core/errors.h"
 #include "thicket/sim/eval_paths.h"
+#include "thicket/sim/flight_loop.h"
+#include "vehicle_setup.h"
 
 namespace thicket::sim {
 namespace {
+
+using test::down_camera;
+using test::library;
 
 using core::Vec3;
 
@@ -22,18 +26,6 @@ constexpr double kControlHz = 50.0;
 const world::Forest& ground_only() {
   static const world::Forest f({}, world::Ground(world::GroundOptions{}, 3));
   return f;
-}
-
-core::PinholeCamera down_camera() {
-  core::CameraOptions c;  // the default downward camera
-  c.mount_xyz_m = {0.0, 0.0, -0.05};
-  c.mount_pitch_deg = 90.0;
-  return core::PinholeCamera(c);
-}
-
-const planning::TrajectoryLibrary& library() {
-  static const auto lib = planning::TrajectoryLibrary::build({});
-  return lib;
 }
 
 // The rig and a flight stack estimating its pose from it (flow odometry), as in the loop.

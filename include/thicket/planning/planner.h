@@ -19,6 +19,7 @@
 #include <string>
 #include <vector>
 
+#include "thicket/core/enum_names.h"
 #include "thicket/planning/fading_memory.h"
 #include "thicket/planning/trajectory_library.h"
 
@@ -28,6 +29,13 @@ class ConfigSchema;
 
 namespace thicket::planning {
 
+// How the collision term combines interpretations (names: mean, max).
+enum class Combine { kMean, kMax };
+const core::EnumNames<Combine>& enum_names(Combine);
+// How memory radius queries run (names: index, brute_force).
+enum class SpatialQuery { kIndex, kBruteForce };
+const core::EnumNames<SpatialQuery>& enum_names(SpatialQuery);
+
 struct PlannerOptions {
   double vehicle_radius_m = 0.5;     // radius of the sphere swept along a trajectory
   double collision_step_m = 0.25;    // arc-length spacing of the swept-sphere samples
@@ -35,11 +43,12 @@ struct PlannerOptions {
   // cost per m of end point off the goal line; at 0.2 the planner, replanning every 0.2 s,
   // kept picking S-curves that head away and turn back only at their end (end heading alone)
   double goal_offset_weight = 0.5;
-  double in_collision_score = 1.0;      // a collision term at least this is "in collision"
-  bool only_collision_free = true;      // choose among trajectories out of collision only
-  std::string combine = "mean";         // across interpretations: mean (paper) or max
-  std::string spatial_query = "index";  // index (voxel grid) or brute_force (linear scan)
-  double replan_period_s = 0.2;         // the caller replans this often (5 Hz in the paper)
+  double in_collision_score = 1.0;   // a collision term at least this is "in collision"
+  bool only_collision_free = true;   // choose among trajectories out of collision only
+  Combine combine = Combine::kMean;  // across interpretations: mean (paper) or max
+  // index (voxel grid) or brute_force (linear scan)
+  SpatialQuery spatial_query = SpatialQuery::kIndex;
+  double replan_period_s = 0.2;  // the caller replans this often (5 Hz in the paper)
 };
 
 void describe(core::ConfigSchema& schema, const std::string& prefix, PlannerOptions& opts);
