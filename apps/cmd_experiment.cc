@@ -61,12 +61,13 @@ struct Job {
 std::string run_line(const std::string& name, std::uint64_t seed,
                      const experiment::EpisodeSummary& m) {
   char buf[200];
-  std::snprintf(buf, sizeof buf,
-                "  %s seed %llu: %.0f m, %d interventions, %.1f %% of %d trees avoided, "
-                "realtime x%.1f",
-                name.c_str(), static_cast<unsigned long long>(seed), m.distance_m,
-                static_cast<int>(m.interventions), m.trees_avoided_pct,
-                static_cast<int>(m.trees_encountered), m.realtime_factor);
+  std::snprintf(
+      buf, sizeof buf,
+      "  %s seed %llu: %.0f m toward the goal, %d interventions, %.1f %% of %d trees avoided, "
+      "realtime x%.1f",
+      name.c_str(), static_cast<unsigned long long>(seed), m.progress_m,
+      static_cast<int>(m.interventions), m.trees_avoided_pct, static_cast<int>(m.trees_encountered),
+      m.realtime_factor);
   return buf;
 }
 

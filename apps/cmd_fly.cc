@@ -40,8 +40,10 @@ void cmd_fly(const Settings& s, const Common& c, const FlyArgs& a) {
   bar.reset();
   const EpisodeSummary& m = outcome.summary;
   std::ostringstream line;
-  line << std::fixed << std::setprecision(1) << m.distance_m << " m, " << m.interventions
-       << " interventions (mean " << m.mean_distance_between_interventions_m << " m between), "
+  line << std::fixed << std::setprecision(1) << m.progress_m << " m toward the goal (path "
+       << m.path_m << " m, " << m.heading_away_s << " s heading away), " << m.interventions
+       << " interventions (" << std::setprecision(2) << m.interventions_per_km << " per km, mean "
+       << std::setprecision(1) << m.mean_distance_between_interventions_m << " m between), "
        << m.trees_encountered << " trees encountered, " << std::setprecision(2)
        << m.trees_avoided_pct << " % avoided (" << m.large_trees_avoided_pct << " % large, "
        << m.small_trees_avoided_pct << " % small); replan p50 " << std::setprecision(3)

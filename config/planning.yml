@@ -27,6 +27,7 @@ planning:
     vehicle_radius_m: 0.5  # radius of the sphere swept along a trajectory for the collision term [m] (> 0, <= 10)
     collision_step_m: 0.25  # arc-length spacing of the swept-sphere samples [m] (>= 0.01, <= 10)
     goal_heading_weight: 1  # cost per rad between the end heading and the goal direction [1/rad] (>= 0)
+    turn_side_weight: 0.5  # cost per rad turned against the side the caller committed to (hysteresis of turns) [1/rad] (>= 0)
     goal_offset_weight: 0.5  # cost per m of the end point off the goal line [1/m] (>= 0)
     in_collision_score: 1  # a trajectory whose collision term reaches this is in collision (> 0)
     only_collision_free: true  # choose among the trajectories out of collision only (else the lowest total of all)

@@ -60,7 +60,8 @@ sim:
     tree_training_frames: 150  # frames whose class masks train the tree classifier (>= 1)
     tree_training_seed: 5  # seed of the tree classifier's pixel sampling
   flight:
-    distance_m: 1000  # the flight ends when this far has been flown [m] (> 0)
+    distance_m: 1000  # the flight ends when its progress along the goal direction reaches this [m] (> 0, <= 1e+07)
+    lost_after_s: 30  # no new progress toward the goal for this long: lost, the pilot brings it back (an intervention of class lost) [s] (>= 1, <= 3600)
     control_rate_hz: 50  # flight stack and vehicle step rate [Hz] (>= 5, <= 1000)
     airframe_radius_m: 0.3  # a sphere this big touching a tree is a collision [m] (>= 0.05)
     reset_back_m: 3  # after a collision with nothing clear ahead, back along the path this far [m] (>= 0.5)

@@ -12,3 +12,9 @@ stack:
     slow_after_s: 0.6  # perception or an ok pose older than this: the command slows down [s] (> 0, <= 60)
     hold_after_s: 2  # perception or an ok pose older than this: the command holds (hover, no yaw) [s] (> 0, <= 600)
     slow_factor: 0.5  # horizontal command scale while slowing (>= 0, <= 1)
+  homing:
+    commit_above_deg: 100  # heading error from the goal above this: the turn side is kept (the shorter way) [deg] (>= 0, <= 180)
+    release_below_deg: 30  # ... until the heading error is back under this [deg] (>= 0, <= 180)
+    dead_end_after_s: 3  # every trajectory in collision this long: a dead end, back off along the path flown [s] (>= 0.2, <= 600)
+    back_off_m: 2  # how far to back off [m] (>= 0.1, <= 50)
+    back_off_speed_m_s: 0.5  # backing-off speed (no turning) [m/s] (> 0, <= 5)

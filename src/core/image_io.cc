@@ -38,9 +38,9 @@ cv::Mat read_pfm(const std::string& path) {
   in.seekg(data_start);
   const unsigned long long need = 4ull * static_cast<unsigned>(w) * static_cast<unsigned>(h);
   if (data_bytes < 0 || static_cast<unsigned long long>(data_bytes) < need) {
-    throw InputError(path + ": truncated PFM data (" + std::to_string(w) + "x" +
-                     std::to_string(h) + " floats need " + std::to_string(need) +
-                     " bytes, the file has " + std::to_string(data_bytes) + ")");
+    throw InputError(path + ": truncated PFM data (" + std::to_string(w) + "x" + std::to_string(h) +
+                     " floats need " + std::to_string(need) + " bytes, the file has " +
+                     std::to_string(data_bytes) + ")");
   }
   cv::Mat image(h, w, CV_32FC1);
   std::vector<char> row(static_cast<std::size_t>(w) * 4);

@@ -166,9 +166,9 @@ fs::path generate_dataset(const Settings& s, int frames, const std::string& labe
         write_png(image_path(dir, f, ""), cur.bgr);
         write_png(image_path(dir, f, "_classes"), cur.classes);
         const auto truth = perception::patch_depth_labels(cur.depth_m, grid, s.stack.depth_labels);
-        const auto lab = labels == "stereo"
-                             ? perception::patch_depth_labels(label_depth, grid, s.stack.depth_labels)
-                             : truth;
+        const auto lab = labels == "stereo" ? perception::patch_depth_labels(label_depth, grid,
+                                                                             s.stack.depth_labels)
+                                            : truth;
         std::copy(truth.begin(), truth.end(), truth_rows.ptr<float>(f));
         std::copy(lab.begin(), lab.end(), label_rows.ptr<float>(f));
         const cv::Mat feats =

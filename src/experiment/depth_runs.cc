@@ -89,9 +89,9 @@ DepthTraining train_depth_model(const Settings& s, const std::string& data,
     tree = std::make_shared<const perception::TreePixelClassifier>(
         perception::TreePixelClassifier::read(fs["tree_classifier"]));
   }
-  say("fitting " + core::enum_name(opts.regressor.kind) + " on " + std::to_string(split.x_train.rows()) +
-      " patches x " + std::to_string(x.cols) + " features, holding out " +
-      std::to_string(split.x_val.rows()));
+  say("fitting " + core::enum_name(opts.regressor.kind) + " on " +
+      std::to_string(split.x_train.rows()) + " patches x " + std::to_string(x.cols) +
+      " features, holding out " + std::to_string(split.x_val.rows()));
   perception::FitReport report;
   const auto model = perception::DepthModel::train(
       layout_of(m, names), split.x_train, split.y_train, split.x_val, split.y_val, opts, tree,

@@ -82,8 +82,8 @@ EpisodeSetupPtr build_episode(const Settings& s, const EpisodeSpec& e) {
     // What is less than 0.1 m above the ground is not an obstacle.
     so.projection.min_height_m = std::max(so.projection.min_height_m, 0.1 - s.rover.body_height_m);
   }
-  so.pose = e.pose == PoseSource::kFlow ? stack::PoseSource::kFlowOdometry
-                                        : stack::PoseSource::kExternal;
+  so.pose =
+      e.pose == PoseSource::kFlow ? stack::PoseSource::kFlowOdometry : stack::PoseSource::kExternal;
   so.multiple_predictions = e.predictions == Predictions::kMultiple;
   if (e.perception == PerceptionMode::kKnownObstacles) {
     so.perception = stack::PerceptionMode::kPoints;
@@ -102,9 +102,9 @@ EpisodeSetupPtr build_episode(const Settings& s, const EpisodeSpec& e) {
   }
   const core::PinholeCamera down_camera(s.down_camera);
   // IMU and sonar always (the altitude is held on the sonar); the downward camera for flow.
-  b.rig = std::make_unique<sim::SensorRig>(s.sensor_rig, b.render, down_camera, s.imu, s.sonar,
-                                           e.pose == PoseSource::kFlow,
-                                           e.seed ^ 0x9e3779b97f4a7c15ULL);
+  b.rig =
+      std::make_unique<sim::SensorRig>(s.sensor_rig, b.render, down_camera, s.imu, s.sonar,
+                                       e.pose == PoseSource::kFlow, e.seed ^ 0x9e3779b97f4a7c15ULL);
   b.library = planning::TrajectoryLibrary::build(s.library);
   b.stack = std::make_unique<stack::FlightStack>(so, b.library, down_camera, b.predictor);
   b.vehicle.kind = rover ? sim::VehicleKind::kRover : sim::VehicleKind::kQuadrotor;
@@ -145,7 +145,7 @@ EpisodeFlight fly_episode(EpisodeSetup& b, const EpisodeProgress& progress) {
     return std::string(sim::failure_name(kind));
   };
   hooks.on_replan = [&](const sim::ReplanView& v) {
-    if (!snap.taken && v.distance_m >= std::min(50.0, 0.25 * flight.distance_m) &&
+    if (!snap.taken && v.progress_m >= std::min(50.0, 0.25 * flight.distance_m) &&
         v.plan.best >= 0 && !v.stack.memories()[0].empty()) {
       snap.taken = true;
       snap.T_world_body = v.T_world_body;
@@ -159,16 +159,15 @@ EpisodeFlight fly_episode(EpisodeSetup& b, const EpisodeProgress& progress) {
       for (const auto& m : v.stack.memories()[0].points()) snap.points.push_back(m.p_local);
     }
     if (v.perceived && static_cast<int>(examples.size()) < n_examples &&
-        v.distance_m >= next_example_m) {
+        v.progress_m >= next_example_m) {
       next_example_m += flight.distance_m / n_examples;
       DepthExample ex;
-      ex.distance_m = v.distance_m;
+      ex.distance_m = v.progress_m;
       const core::Pose T_world_camera = last_truth.T_world_body * camera.T_body_camera();
       const world::Forest& f =
           b.forest.source->around(last_truth.T_world_body.translation().head<2>());
       const auto frame = truth_renderer->render(f, camera, T_world_camera);
-      const auto labels =
-          perception::patch_depth_labels(frame.depth_m, grid, s.stack.depth_labels);
+      const auto labels = perception::patch_depth_labels(frame.depth_m, grid, s.stack.depth_labels);
       ex.truth_m = cv::Mat(grid.rows(), grid.cols(), CV_32F);
       std::copy(labels.begin(), labels.end(), ex.truth_m.ptr<float>());
       ex.image_bgr = frame.bgr;
@@ -180,15 +179,15 @@ EpisodeFlight fly_episode(EpisodeSetup& b, const EpisodeProgress& progress) {
       }
       examples.push_back(std::move(ex));
     }
-    if (progress && v.distance_m >= next_progress_m) {
-      progress(v.distance_m, flight.distance_m);
-      next_progress_m = v.distance_m + 10.0;
+    if (progress && v.progress_m >= next_progress_m) {
+      progress(v.progress_m, flight.distance_m);
+      next_progress_m = v.progress_m + 10.0;
     }
   };
 
   out.result = sim::fly(*b.forest.source, *b.eyes, *b.rig, *b.stack, flight, b.vehicle,
                         s.encounters, b.spec.seed, hooks);
-  if (progress) progress(out.result.distance_m, flight.distance_m);
+  if (progress) progress(out.result.progress_m, flight.distance_m);
   return out;
 }
 
@@ -206,7 +205,11 @@ EpisodeSummary summarize_episode(const EpisodeSetup& b, const EpisodeFlight& fli
   m.illumination = b.render.illumination;
   m.speed_m_s = b.stack_options.pursuit.max_speed_m_s;
   m.seed = e.seed;
-  m.distance_m = result.distance_m;
+  m.progress_m = result.progress_m;
+  m.path_m = result.path_m;
+  m.heading_away_s = result.heading_away_s;
+  m.longest_heading_away_s = result.longest_heading_away_s;
+  m.interventions_per_km = result.interventions_per_km();
   m.time_s = result.time_s;
   m.timed_out = result.timed_out;
   m.crossings = result.crossings;

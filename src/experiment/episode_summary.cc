@@ -35,7 +35,11 @@ json to_json(const EpisodeSummary& s) {
   j["illumination"] = s.illumination;
   j["speed_m_s"] = s.speed_m_s;
   j["seed"] = s.seed;
-  j["distance_m"] = s.distance_m;
+  j["progress_m"] = s.progress_m;
+  j["path_m"] = s.path_m;
+  j["heading_away_s"] = s.heading_away_s;
+  j["longest_heading_away_s"] = s.longest_heading_away_s;
+  j["interventions_per_km"] = s.interventions_per_km;
   j["time_s"] = s.time_s;
   j["timed_out"] = s.timed_out;
   j["crossings"] = s.crossings;
@@ -121,7 +125,11 @@ EpisodeSummary summary_from_json(const json& j, const std::string& source) {
   s.illumination = r.text("illumination");
   s.speed_m_s = r.number("speed_m_s");
   s.seed = static_cast<std::uint64_t>(r.whole("seed"));
-  s.distance_m = r.number("distance_m", true);
+  s.progress_m = r.number("progress_m", true);
+  s.path_m = r.number("path_m");
+  s.heading_away_s = r.number("heading_away_s");
+  s.longest_heading_away_s = r.number("longest_heading_away_s");
+  s.interventions_per_km = r.number("interventions_per_km");
   s.time_s = r.number("time_s");
   s.timed_out = r.flag("timed_out");
   s.crossings = static_cast<int>(r.whole("crossings"));

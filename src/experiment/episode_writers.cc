@@ -40,12 +40,12 @@ void write_trajectory(const fs::path& path, const sim::FlightResult& result) {
 
 void write_events(const fs::path& path, const sim::FlightResult& r) {
   std::ofstream csv(path);
-  csv << "t_s,event,detail,x_m,y_m,distance_m\n";
+  csv << "t_s,event,detail,x_m,y_m,progress_m\n";
   std::size_t i = 0;
   auto intervention = [&](const sim::Intervention& iv) {
     csv << iv.t_s << ",intervention," << world::kind_name(iv.kind) << " of tree " << iv.stem_id
         << (iv.failure.empty() ? "" : " (" + iv.failure + ")") << "," << iv.p_world.x() << ","
-        << iv.p_world.y() << "," << iv.distance_m << "\n";
+        << iv.p_world.y() << "," << iv.progress_m << "\n";
   };
   for (const auto& rp : r.replans) {
     while (i < r.interventions.size() && r.interventions[i].t_s <= rp.t_s) {

@@ -14,11 +14,11 @@
 
 #include "thicket/core/enum_names.h"
 #include "thicket/core/errors.h"
-#include "thicket/core/statistics.h"
 #include "thicket/core/image_io.h"
 #include "thicket/core/opencv_threads.h"
 #include "thicket/core/output.h"
 #include "thicket/core/progress.h"
+#include "thicket/core/statistics.h"
 #include "thicket/experiment/dataset.h"
 #include "thicket/experiment/selection_folder.h"
 #include "thicket/experiment/training_split.h"
@@ -199,8 +199,8 @@ FeatureTimes time_feature_groups(const Settings& s, const std::string& data, int
                            {"max_ms", *hi},
                            {"wall_median_ms", core::median(wall_ms[k])},
                            {"samples", ms[k].size()}});
-    times.groups.push_back(
-        {m.groups[k].name, m.groups[k].dims, med, *lo, *hi, core::median(wall_ms[k]), ms[k].size()});
+    times.groups.push_back({m.groups[k].name, m.groups[k].dims, med, *lo, *hi,
+                            core::median(wall_ms[k]), ms[k].size()});
   }
   times.total_ms = total;
   j["total_ms"] = total;
@@ -240,8 +240,9 @@ FeatureSelection select_feature_groups(const Settings& s, const std::string& dat
     throw core::InputError(data + ": too few labelled patches to train and hold out");
   }
   const auto& opts = s.depth;
-  const Eigen::VectorXf target =
-      opts.target == perception::DepthTarget::kLog ? Eigen::VectorXf(split.y_train.array().log().matrix()) : split.y_train;
+  const Eigen::VectorXf target = opts.target == perception::DepthTarget::kLog
+                                     ? Eigen::VectorXf(split.y_train.array().log().matrix())
+                                     : split.y_train;
   say("moments of " + std::to_string(split.x_train.rows()) + " patches x " +
       std::to_string(layout.dims()) + " features (target " + core::enum_name(opts.target) + ")");
   const perception::WhitenedGroups white(
@@ -255,9 +256,9 @@ FeatureSelection select_feature_groups(const Settings& s, const std::string& dat
   core::StagedOutput staged(out_dir);
   // No features: the training mean of the target, as the start of the curve.
   const double mean_target = target.cast<double>().mean();
-  const float constant =
-      static_cast<float>(std::clamp(opts.target == perception::DepthTarget::kLog ? std::exp(mean_target) : mean_target,
-                                    opts.min_depth_m, opts.max_depth_m));
+  const float constant = static_cast<float>(
+      std::clamp(opts.target == perception::DepthTarget::kLog ? std::exp(mean_target) : mean_target,
+                 opts.min_depth_m, opts.max_depth_m));
   const double constant_rmse =
       perception::depth_metrics(Eigen::VectorXf::Constant(split.y_val.size(), constant),
                                 split.y_val)
@@ -332,8 +333,8 @@ FeatureSelection select_feature_groups(const Settings& s, const std::string& dat
   const std::string title =
       (method == perception::SelectionMethod::kForwardRegression ? std::string("FR")
                                                                  : std::string("OMP")) +
-      " feature sequence (" + core::enum_name(opts.regressor.kind) + ", " + std::to_string(split.x_val.rows()) +
-      " held-out patches)";
+      " feature sequence (" + core::enum_name(opts.regressor.kind) + ", " +
+      std::to_string(split.x_val.rows()) + " held-out patches)";
   core::write_image(staged.stage("sequence.png").string(),
                     plot_sequence(title, constant_rmse, steps, rmse));
   staged.commit();

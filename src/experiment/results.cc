@@ -70,7 +70,7 @@ json interval_json(double estimate, double lower, double upper) {
 
 json aggregate_condition(const ResolvedCondition& rc, const std::vector<RunRecord>& runs) {
   const ExperimentCondition& c = rc.condition;
-  double distance = 0;
+  double distance = 0, path = 0, away_s = 0, longest_away_s = 0;
   long interventions = 0;
   std::vector<double> per_run_distance, per_run_avoided, realtime, replan_p50, replan_p99;
   std::map<std::string, std::pair<long, long>> trees;  // class -> (avoided, encountered)
@@ -79,8 +79,11 @@ json aggregate_condition(const ResolvedCondition& rc, const std::vector<RunRecor
   for (const auto& r : runs) {
     const EpisodeSummary& m = r.summary;
     seeds.push_back(r.seed);
-    distance += m.distance_m;
-    per_run_distance.push_back(m.distance_m);
+    distance += m.progress_m;
+    path += m.path_m;
+    away_s += m.heading_away_s;
+    longest_away_s = std::max(longest_away_s, m.longest_heading_away_s);
+    per_run_distance.push_back(m.progress_m);
     interventions += m.interventions;
     trees["trees"].first += m.trees_avoided;
     trees["trees"].second += m.trees_encountered;
@@ -102,11 +105,23 @@ json aggregate_condition(const ResolvedCondition& rc, const std::vector<RunRecor
   a["distance_m"] = rc.settings.flight.distance_m;
   a["runs"] = runs.size();
   a["seeds"] = seeds;
-  a["total_distance_m"] = distance;
+  a["total_distance_m"] = distance;  // progress along the goal direction
+  a["total_path_m"] = path;
+  a["progress_share_pct"] = path > 0 ? 100.0 * distance / path : 0.0;
+  a["heading_away_s"] = away_s;
+  a["longest_heading_away_s"] = longest_away_s;
   a["distance_per_run_m"] = interval_of(mean_interval(per_run_distance, kConfidence));
   a["interventions"] = interventions;
   a["mean_distance_between_interventions_m"] =
       interval_of(distance_between_events(distance, interventions, kConfidence));
+  {
+    Interval per_km = poisson_interval(interventions, kConfidence);
+    const double km = distance / 1000.0;
+    per_km.estimate = km > 0 ? per_km.estimate / km : 0.0;
+    per_km.lower = km > 0 ? per_km.lower / km : 0.0;
+    per_km.upper = km > 0 ? per_km.upper / km : 0.0;
+    a["interventions_per_km"] = interval_of(per_km);
+  }
   for (const auto& [cls, counts] : trees) {
     a[cls + "_encountered"] = counts.second;
     a[cls + "_avoided"] = counts.first;
@@ -162,9 +177,11 @@ ExperimentTables make_tables(const ExperimentPlan& plan,
       {"runs", run_list}};
 
   // results.csv: the preferred keys first, then the rest of every summary's keys, sorted.
-  static const std::vector<std::string> preferred{"distance_m",
+  static const std::vector<std::string> preferred{"progress_m",
+                                                  "path_m",
                                                   "time_s",
                                                   "interventions",
+                                                  "interventions_per_km",
                                                   "mean_distance_between_interventions_m",
                                                   "trees_encountered",
                                                   "trees_avoided",
@@ -241,9 +258,21 @@ ExperimentTables make_tables(const ExperimentPlan& plan,
     for (const auto& a : conditions) md << " " << cell(a) << " |";
     md << "\n";
   };
-  row("Total distance", [](const json& a) {
+  row("Progress toward the goal", [](const json& a) {
     return fmt("%.0f m", a["total_distance_m"].get<double>()) + " (" +
            std::to_string(a["runs"].get<int>()) + (a["runs"].get<int>() == 1 ? " run)" : " runs)");
+  });
+  row("Path flown (progress share)", [](const json& a) {
+    return fmt("%.0f m", a["total_path_m"].get<double>()) +
+           fmt(" (%.1f %%)", a["progress_share_pct"].get<double>());
+  });
+  row("Heading away from the goal (longest stretch)", [](const json& a) {
+    return fmt("%.1f s", a["heading_away_s"].get<double>()) +
+           fmt(" (%.1f s)", a["longest_heading_away_s"].get<double>());
+  });
+  row("**Interventions per km**", [](const json& a) {
+    return with_interval(a["interventions_per_km"], "%.2f", "") + " (" +
+           std::to_string(a["interventions"].get<long>()) + ")";
   });
   const auto trees_cell = [](const std::string& cls) {
     return [cls](const json& a) {
@@ -264,7 +293,8 @@ ExperimentTables make_tables(const ExperimentPlan& plan,
   static const std::map<std::string, std::string> titles{{"large_tree", "Failures: large tree"},
                                                          {"thin_tree", "Failures: thin tree"},
                                                          {"foliage", "Failures: foliage, branch"},
-                                                         {"narrow_fov", "Failures: narrow FOV"}};
+                                                         {"narrow_fov", "Failures: narrow FOV"},
+                                                         {"lost", "Failures: lost (no progress)"}};
   for (const auto k : kFailureKinds) {
     const std::string type = sim::failure_name(k);
     row(titles.at(type), [type](const json& a) {
@@ -285,8 +315,8 @@ ExperimentTables make_tables(const ExperimentPlan& plan,
       md << ", " << mode_name(s.predictions) << " predictions";
     }
     md << ", pose " << mode_name(s.pose) << ", " << mode_name(s.vehicle) << ", "
-       << fmt("%g m/s", set.stack.pursuit.max_speed_m_s) << ", " << fmt("%g m", set.flight.distance_m)
-       << " per run, ";
+       << fmt("%g m/s", set.stack.pursuit.max_speed_m_s) << ", "
+       << fmt("%g m", set.flight.distance_m) << " per run, ";
     if (!s.stem_map_path.empty()) {
       md << "stem map " << s.stem_map_path;
     } else if (!s.world_path.empty()) {

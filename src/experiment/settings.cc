@@ -52,9 +52,9 @@ void describe(core::ConfigSchema& schema, Settings& s) {
 }
 
 const std::vector<std::string>& config_sections() {
-  static const std::vector<std::string> sections{
-      "world", "render", "sim", "perception", "odometry", "planning", "control", "stack",
-      "experiment"};
+  static const std::vector<std::string> sections{"world",      "render",   "sim",
+                                                 "perception", "odometry", "planning",
+                                                 "control",    "stack",    "experiment"};
   return sections;
 }
 

@@ -33,6 +33,9 @@ void describe(core::ConfigSchema& s, const std::string& p, PlannerOptions& o) {
   s.add(p + ".goal_heading_weight", &o.goal_heading_weight, "1/rad",
         "cost per rad between the end heading and the goal direction")
       .min(0);
+  s.add(p + ".turn_side_weight", &o.turn_side_weight, "1/rad",
+        "cost per rad turned against the side the caller committed to (hysteresis of turns)")
+      .min(0);
   s.add(p + ".goal_offset_weight", &o.goal_offset_weight, "1/m",
         "cost per m of the end point off the goal line")
       .min(0);
@@ -141,7 +144,8 @@ PlanResult RecedingHorizonPlanner::plan(const std::vector<const FadingMemory*>& 
     s.goal_heading =
         opts_.goal_heading_weight * std::abs(wrap_angle(start_yaw + end.yaw_rad - goal_yaw));
     s.goal_offset = opts_.goal_offset_weight * std::abs(dir.x() * e.y() - dir.y() * e.x());
-    s.total = s.collision + s.goal_heading + s.goal_offset;
+    const double against_rad = std::max(0.0, -static_cast<double>(goal.turn_side) * end.yaw_rad);
+    s.total = s.collision + s.goal_heading + s.goal_offset + opts_.turn_side_weight * against_rad;
     s.in_collision = s.collision >= opts_.in_collision_score;
   }
 

@@ -20,6 +20,8 @@ const char* failure_name(FailureKind kind) {
       return "foliage";
     case FailureKind::kNarrowFov:
       return "narrow_fov";
+    case FailureKind::kLost:
+      return "lost";
   }
   return "unknown";
 }

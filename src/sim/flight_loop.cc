@@ -8,12 +8,20 @@
 #include "thicket/core/config.h"
 #include "thicket/core/errors.h"
 #include "thicket/core/statistics.h"
+#include "thicket/sim/failure_analysis.h"
 
 namespace thicket::sim {
 
 void describe(core::ConfigSchema& s, const std::string& p, FlightOptions& o) {
-  s.add(p + ".distance_m", &o.distance_m, "m", "the flight ends when this far has been flown")
-      .min(0, true);
+  s.add(p + ".distance_m", &o.distance_m, "m",
+        "the flight ends when its progress along the goal direction reaches this")
+      .min(0, true)
+      .max(1e7);
+  s.add(p + ".lost_after_s", &o.lost_after_s, "s",
+        "no new progress toward the goal for this long: lost, the pilot brings it back "
+        "(an intervention of class lost)")
+      .min(1)
+      .max(3600);
   s.add(p + ".control_rate_hz", &o.control_rate_hz, "Hz", "flight stack and vehicle step rate")
       .min(5)
       .max(1000);
@@ -37,7 +45,11 @@ void describe(core::ConfigSchema& s, const std::string& p, FlightOptions& o) {
 }
 
 double FlightResult::mean_distance_between_interventions_m() const {
-  return distance_m / static_cast<double>(interventions.size() + 1);
+  return progress_m / static_cast<double>(interventions.size() + 1);
+}
+
+double FlightResult::interventions_per_km() const {
+  return progress_m > 0 ? 1000.0 * static_cast<double>(interventions.size()) / progress_m : 0.0;
 }
 
 double FlightResult::replan_ms_quantile(double q) const {
@@ -46,7 +58,9 @@ double FlightResult::replan_ms_quantile(double q) const {
   return core::quantile(std::move(ms), q);
 }
 
-double FlightResult::perception_ms_quantile(double q) const { return core::quantile(perception_ms, q); }
+double FlightResult::perception_ms_quantile(double q) const {
+  return core::quantile(perception_ms, q);
+}
 
 void describe(core::ConfigSchema& s, const std::string& p, KnownObstaclesOptions& o) {
   s.add(p + ".max_range_m", &o.max_range_m, "m", "obstacles farther than this are not seen")
@@ -83,7 +97,7 @@ namespace {
 
 struct PathPoint {
   core::Vec3 p;
-  double distance_m;
+  double path_m;
 };
 
 core::Pose level_pose(const core::Vec3& p, double yaw_rad) {
@@ -121,9 +135,9 @@ class Vehicle {
 }  // namespace
 
 FlightResult fly(ForestSource& forest, FrontSensor& front, SensorRig& rig,
-                 stack::FlightStack& stack, const FlightOptions& o, const VehicleOptions& vehicle_opts,
-                 const EncounterOptions& encounter_opts, std::uint64_t seed,
-                 const FlightHooks& hooks) {
+                 stack::FlightStack& stack, const FlightOptions& o,
+                 const VehicleOptions& vehicle_opts, const EncounterOptions& encounter_opts,
+                 std::uint64_t seed, const FlightHooks& hooks) {
   const auto wall0 = std::chrono::steady_clock::now();
   core::Rng rng(seed);
   std::uniform_real_distribution<double> unit(0.0, 1.0);
@@ -178,7 +192,12 @@ FlightResult fly(ForestSource& forest, FrontSensor& front, SensorRig& rig,
   double t = 0;
   const double t_max = o.timeout_factor * o.distance_m / speed_m_s;
 
-  for (long k = 0; result.distance_m < o.distance_m; ++k) {
+  // Progress: along the goal direction from the crossing's start; the farthest point reached
+  // (where a lost vehicle is brought back to) and when.
+  const core::Vec2 goal_xy = goal.direction_local.head<2>().normalized();
+  double crossing_progress_m = 0, best_progress_m = 0, t_best_s = 0, away_s = 0;
+  core::Vec3 best_p = start;
+  for (long k = 0; result.progress_m < o.distance_m; ++k) {
     if (t > t_max) {
       result.timed_out = true;
       break;
@@ -207,19 +226,35 @@ FlightResult fly(ForestSource& forest, FrontSensor& front, SensorRig& rig,
       result.replans.push_back(
           {t, out.status.plan, out.status.best, out.status.replan_ms, out.status.memory_points});
       if (hooks.on_replan) {
-        hooks.on_replan({t, result.distance_m, T, stack.last_plan(), stack, out.status.perceived});
+        hooks.on_replan({t, result.progress_m, T, stack.last_plan(), stack, out.status.perceived});
       }
     }
     vehicle.step(out.command, dt, rng);
     t += dt;
 
     const core::Vec3 q = vehicle.state().T_world_body.translation();
-    result.distance_m += (q - p).head<2>().norm();
-    if ((q - path.back().p).head<2>().norm() >= 0.1) path.push_back({q, result.distance_m});
+    result.path_m += (q - p).head<2>().norm();
+    const double dp = (q - p).head<2>().dot(goal_xy);
+    result.progress_m += dp;
+    crossing_progress_m += dp;
+    if (crossing_progress_m > best_progress_m + 0.5) {
+      best_progress_m = crossing_progress_m;
+      best_p = q;
+      t_best_s = t;
+    }
+    const core::Vec3 heading = vehicle.state().T_world_body.linear().col(0);
+    if (heading.head<2>().dot(goal_xy) < 0) {
+      away_s += dt;
+      result.heading_away_s += dt;
+      result.longest_heading_away_s = std::max(result.longest_heading_away_s, away_s);
+    } else {
+      away_s = 0;
+    }
+    if ((q - path.back().p).head<2>().norm() >= 0.1) path.push_back({q, result.path_m});
     const world::Forest& fq = forest.around(q.head<2>());
     encounters.observe(fq, q);
     if (const auto contact = fq.sphere_collision(q, o.airframe_radius_m)) {
-      Intervention iv{t, result.distance_m, q, contact->obstacle_id, contact->kind, ""};
+      Intervention iv{t, result.progress_m, false, q, contact->obstacle_id, contact->kind, ""};
       if (hooks.on_intervention) iv.failure = hooks.on_intervention(fq, *contact, q, t);
       result.interventions.push_back(iv);
       encounters.hit(fq, contact->obstacle_id);
@@ -239,7 +274,7 @@ FlightResult fly(ForestSource& forest, FrontSensor& front, SensorRig& rig,
         back = *past;
       } else {  // nothing clear ahead: back along the path, reset_back_m behind
         for (auto it = path.rbegin(); it != path.rend(); ++it) {
-          if (result.distance_m - it->distance_m < o.reset_back_m) continue;
+          if (result.path_m - it->path_m < o.reset_back_m) continue;
           if (clear(it->p)) {
             back = it->p;
             break;
@@ -248,7 +283,30 @@ FlightResult fly(ForestSource& forest, FrontSensor& front, SensorRig& rig,
       }
       back.z() = height_at(back.head<2>());
       restart_at(back, 0.0);
-      path.push_back({back, result.distance_m});
+      path.push_back({back, result.path_m});
+      t_best_s = t;
+      away_s = 0;
+      continue;
+    }
+    if (t - t_best_s > o.lost_after_s) {
+      // Lost: the pilot brings it back to where it was farthest along, facing the goal.
+      Intervention iv{t,
+                      result.progress_m,
+                      true,
+                      q,
+                      0,
+                      world::ObstacleKind::kTrunk,
+                      failure_name(FailureKind::kLost)};
+      result.interventions.push_back(iv);
+      core::Vec3 back = best_p;
+      back.z() = height_at(back.head<2>());
+      // Progress counts from there on again (what was lost since is given back).
+      result.progress_m -= crossing_progress_m - best_progress_m;
+      crossing_progress_m = best_progress_m;
+      restart_at(back, 0.0);
+      path.push_back({back, result.path_m});
+      t_best_s = t;
+      away_s = 0;
       continue;
     }
     if (forest.bounded() && q.x() > forest.bounds().max_x + o.crossing_margin_m) {
@@ -256,7 +314,10 @@ FlightResult fly(ForestSource& forest, FrontSensor& front, SensorRig& rig,
       goal.origin_local = start;
       stack.set_goal(goal);
       restart_at(start, speed_m_s);
-      path = {{start, result.distance_m}};
+      path = {{start, result.path_m}};
+      crossing_progress_m = best_progress_m = 0;
+      best_p = start;
+      t_best_s = t;
     }
   }
   result.time_s = t;

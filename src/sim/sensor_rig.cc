@@ -54,8 +54,8 @@ SensorRig::SensorRig(const SensorRigOptions& opts, const render::RenderOptions& 
 std::vector<core::ImuSample> SensorRig::at_rest(const core::Pose& T_world_body) {
   std::vector<core::ImuSample> samples;
   if (!(opts_.gyro_calibration_s > 0)) return samples;
-  const core::Pose T_rest = core::pose_from_xyz_ypr(T_world_body.translation(),
-                                                    yaw_of(T_world_body.linear()), 0.0, 0.0);
+  const core::Pose T_rest =
+      core::pose_from_xyz_ypr(T_world_body.translation(), yaw_of(T_world_body.linear()), 0.0, 0.0);
   const double rate = imu_.options().rate_hz;
   for (long k = static_cast<long>(std::ceil(-opts_.gyro_calibration_s * rate)); k < 0; ++k) {
     samples.push_back(imu_.measure(static_cast<double>(k) / rate, T_rest, core::Vec3::Zero(),

@@ -44,8 +44,7 @@ const char* to_string(SafeAction a) {
   return "?";
 }
 
-FlightStack::FlightStack(const FlightStackOptions& opts,
-                         const planning::TrajectoryLibrary& library,
+FlightStack::FlightStack(const FlightStackOptions& opts, const planning::TrajectoryLibrary& library,
                          const core::PinholeCamera& down_camera,
                          std::shared_ptr<const perception::DepthPredictor> predictor)
     : opts_(opts),
@@ -80,6 +79,12 @@ void FlightStack::calibrate_gyro(const std::vector<core::ImuSample>& at_rest) {
 }
 
 void FlightStack::reset(const core::Pose& T_world_body) {
+  trail_.clear();
+  back_off_to_.reset();
+  turning_home_ = false;
+  blocked_ = false;
+  blocked_side_ = 0;
+  turn_side_ = 0;
   if (log_) record(ResetMessage{T_world_body});
   start_odometry(T_world_body);
   external_.reset();
@@ -198,8 +203,8 @@ void FlightStack::add_depth(const core::DepthFrame& frame) {
   depth_.nominal = cv::Mat(grid.rows(), grid.cols(), CV_32F);
   std::copy(labels.begin(), labels.end(), depth_.nominal.ptr<float>());
   const core::PinholeCamera camera = camera_of(frame.intrinsics, frame.T_body_camera);
-  add_world_points({planning::project_to_points(depth_.nominal, camera,
-                                                T_world_body(frame.t_s), opts_.projection)},
+  add_world_points({planning::project_to_points(depth_.nominal, camera, T_world_body(frame.t_s),
+                                                opts_.projection)},
                    frame.t_s, ms_since(tic));
 }
 
@@ -223,23 +228,13 @@ StackOutput FlightStack::step(core::Seconds t_s) {
   StackStatus& st = out.status;
   st.t_s = t_s;
   const core::Pose T = T_world_body(t_s);
+  // The trail of estimated positions (for backing off).
+  if (trail_.empty() || (T.translation() - trail_.back()).head<2>().norm() >= 0.1) {
+    trail_.push_back(T.translation());
+    if (trail_.size() > 400) trail_.erase(trail_.begin(), trail_.begin() + 100);
+  }
   if (!have_replanned_ || t_s >= t_replan_s_ + opts_.planner.replan_period_s - kTimeEps) {
-    std::vector<const planning::FadingMemory*> ptrs;
-    for (auto& m : memories_) {
-      m.update(t_s);
-      ptrs.push_back(&m);
-    }
-    const auto tic = std::chrono::steady_clock::now();
-    plan_ = planner_.plan(ptrs, T, goal_);
-    replan_ms_ = ms_since(tic);
-    if (plan_.ok()) {
-      pursuit_.set_path(plan_.path_local);
-    } else {
-      // Blocked: turn toward the goal line's side, so that the turn also heads home.
-      pursuit_.set_blocked(T.translation().y() > goal_.origin_local.y() ? -1 : 1);
-    }
-    have_replanned_ = true;
-    t_replan_s_ = t_s;
+    replan(T, t_s);
     st.replanned = true;
   }
   st.plan = plan_.status;
@@ -253,9 +248,104 @@ StackOutput FlightStack::step(core::Seconds t_s) {
   if (last_update_) st.odometry_quality = last_update_->quality;
   st.odometry_ok_share = odometry_ok_share();
   st.memory_points = memories_[0].size();
-  out.command = altitude_and_safety(pursuit_.command(T, t_s), t_s, st);
+  st.turn_side = turn_side_;
+  st.backing_off = back_off_to_.has_value();
+  st.turning_home = turning_home_ && !back_off_to_;
+  core::MotionCommand cmd;
+  if (back_off_to_) {
+    cmd = back_off_command(T, t_s);
+  } else if (turning_home_) {
+    cmd.yaw_rate_rad_s = turn_side_ * opts_.pursuit.max_yaw_rate_rad_s;
+  } else {
+    cmd = pursuit_.command(T, t_s);
+  }
+  out.command = altitude_and_safety(cmd, t_s, st);
   if (log_) log_->commands.push_back(out.command);
   return out;
+}
+
+void FlightStack::replan(const core::Pose& T, core::Seconds t_s) {
+  const auto& h = opts_.homing;
+  // Heading error toward the goal direction; a side once committed is kept until it is small.
+  const core::Vec3 x = T.linear().col(0);
+  const double yaw = std::atan2(x.y(), x.x());
+  const double goal_yaw = std::atan2(goal_.direction_local.y(), goal_.direction_local.x());
+  const double error = std::remainder(goal_yaw - yaw, 2.0 * core::kPi);
+  const double abs_deg = std::abs(error) * 180.0 / core::kPi;
+  if (turn_side_ == 0 && abs_deg > h.commit_above_deg) turn_side_ = error >= 0 ? 1 : -1;
+  if (turn_side_ != 0 && abs_deg < h.release_below_deg) turn_side_ = 0;
+  planning::Goal goal = goal_;
+  goal.turn_side = turn_side_;
+  // Facing away from the goal: turn in place toward it (the committed side), do not fly on.
+  turning_home_ = turn_side_ != 0 && abs_deg > h.commit_above_deg;
+
+  std::vector<const planning::FadingMemory*> ptrs;
+  for (auto& m : memories_) {
+    m.update(t_s);
+    ptrs.push_back(&m);
+  }
+  const auto tic = std::chrono::steady_clock::now();
+  plan_ = planner_.plan(ptrs, T, goal);
+  replan_ms_ = ms_since(tic);
+  have_replanned_ = true;
+  t_replan_s_ = t_s;
+  if (back_off_to_) {  // backing off: no new path until there
+    if (t_s < back_off_until_s_ && (T.translation() - *back_off_to_).head<2>().norm() > 0.2) {
+      return;
+    }
+    back_off_to_.reset();
+    blocked_ = false;
+  }
+  if (plan_.ok()) {
+    pursuit_.set_path(plan_.path_local);
+    blocked_ = false;
+    blocked_side_ = 0;
+    return;
+  }
+  // Blocked: turn in place, toward the goal heading by the shorter way (the committed side if
+  // any; the goal line's side when facing the goal), the same way until unblocked.
+  if (!blocked_) {
+    blocked_ = true;
+    t_blocked_s_ = t_s;
+  }
+  if (blocked_side_ == 0) {
+    if (turn_side_ != 0) {
+      blocked_side_ = turn_side_;
+    } else if (abs_deg > 30.0) {
+      blocked_side_ = error >= 0 ? 1 : -1;
+    } else {
+      blocked_side_ = T.translation().y() > goal_.origin_local.y() ? -1 : 1;
+    }
+  }
+  pursuit_.set_blocked(blocked_side_);
+  if (t_s - t_blocked_s_ >= h.dead_end_after_s && trail_.size() >= 2) {
+    // A dead end: back off along the trail, then look the other way.
+    double walked = 0;
+    std::size_t i = trail_.size() - 1;
+    while (i > 0 && walked < h.back_off_m) {
+      walked += (trail_[i] - trail_[i - 1]).head<2>().norm();
+      --i;
+    }
+    back_off_to_ = trail_[i];
+    back_off_until_s_ = t_s + 2.0 * h.back_off_m / h.back_off_speed_m_s;
+    trail_.resize(i + 1);
+    blocked_side_ = -blocked_side_;
+    t_blocked_s_ = t_s;
+  }
+}
+
+core::MotionCommand FlightStack::back_off_command(const core::Pose& T, core::Seconds) {
+  core::MotionCommand cmd;
+  cmd.mode = core::MotionCommand::Mode::kVelocity;
+  const core::Vec3 x = T.linear().col(0);
+  const double yaw = std::atan2(x.y(), x.x());
+  core::Vec3 d = *back_off_to_ - T.translation();
+  d.z() = 0;
+  if (d.norm() > 1e-6) d *= opts_.homing.back_off_speed_m_s / std::max(d.norm(), 0.5);
+  // Into the yaw-aligned body frame.
+  cmd.setpoint = core::rotation_from_ypr(yaw, 0, 0).transpose() * d;
+  cmd.yaw_rate_rad_s = 0;
+  return cmd;
 }
 
 core::MotionCommand FlightStack::altitude_and_safety(core::MotionCommand cmd, core::Seconds t_s,

@@ -37,8 +37,7 @@ void describe_own(core::ConfigSchema& s, const std::string& p, FlightStackOption
         "height above the ground held, on the sonar height")
       .min(0.3)
       .max(50);
-  s.add(p + ".altitude.gain_1_s", &o.altitude.gain_1_s, "1/s",
-        "climb rate per m of height error")
+  s.add(p + ".altitude.gain_1_s", &o.altitude.gain_1_s, "1/s", "climb rate per m of height error")
       .min(0)
       .max(20);
   s.add(p + ".altitude.max_rate_m_s", &o.altitude.max_rate_m_s, "m/s", "bound of the climb rate")
@@ -56,6 +55,27 @@ void describe_own(core::ConfigSchema& s, const std::string& p, FlightStackOption
         "horizontal command scale while slowing")
       .min(0)
       .max(1);
+  s.add(p + ".homing.commit_above_deg", &o.homing.commit_above_deg, "deg",
+        "heading error from the goal above this: the turn side is kept (the shorter way)")
+      .min(0)
+      .max(180);
+  s.add(p + ".homing.release_below_deg", &o.homing.release_below_deg, "deg",
+        "... until the heading error is back under this")
+      .min(0)
+      .max(180);
+  s.check(p + ".homing.release_below_deg", "must be <= " + p + ".homing.commit_above_deg",
+          [&o] { return o.homing.release_below_deg <= o.homing.commit_above_deg; });
+  s.add(p + ".homing.dead_end_after_s", &o.homing.dead_end_after_s, "s",
+        "every trajectory in collision this long: a dead end, back off along the path flown")
+      .min(0.2)
+      .max(600);
+  s.add(p + ".homing.back_off_m", &o.homing.back_off_m, "m", "how far to back off")
+      .min(0.1)
+      .max(50);
+  s.add(p + ".homing.back_off_speed_m_s", &o.homing.back_off_speed_m_s, "m/s",
+        "backing-off speed (no turning)")
+      .min(0, true)
+      .max(5);
   s.check(p + ".safety.hold_after_s", "must be >= " + p + ".safety.slow_after_s",
           [&o] { return o.safety.hold_after_s >= o.safety.slow_after_s; });
 }

@@ -108,9 +108,10 @@ TEST(ExperimentCli, SmokePlanEndToEnd) {
   // One row per run, the summary's keys as columns.
   const std::string csv = read(out / "results.csv");
   EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), 5);
-  EXPECT_EQ(csv.rfind("condition,seed,distance_m,", 0), 0u) << csv.substr(0, 200);
-  for (const std::string col : {"interventions", "trees_avoided_pct", "failures.large_tree",
-                                "failures.narrow_fov", "realtime_factor"}) {
+  EXPECT_EQ(csv.rfind("condition,seed,progress_m,path_m,", 0), 0u) << csv.substr(0, 200);
+  for (const std::string col :
+       {"interventions", "trees_avoided_pct", "failures.large_tree", "failures.narrow_fov",
+        "failures.lost", "interventions_per_km", "realtime_factor"}) {
     EXPECT_NE(csv.find("," + col), std::string::npos) << col;
   }
   const json j = results(out);
@@ -123,15 +124,19 @@ TEST(ExperimentCli, SmokePlanEndToEnd) {
     EXPECT_LE(m["lower"].get<double>(), m["estimate"].get<double>());
     const auto& t = c["trees_avoided_pct"];
     EXPECT_LE(t["lower"].get<double>(), t["upper"].get<double>());
-    EXPECT_EQ(c["failures"].size(), 4u);
+    EXPECT_EQ(c["failures"].size(), 5u);
+    const auto& per_km = c["interventions_per_km"];
+    EXPECT_LE(per_km["lower"].get<double>(), per_km["estimate"].get<double>());
+    EXPECT_LE(c["total_distance_m"].get<double>(), c["total_path_m"].get<double>() + 1e-6);
   }
   // The high-clutter condition meets more trees than the low one over the same distance.
   EXPECT_GT(j["conditions"][0]["trees_encountered"].get<int>(),
             j["conditions"][1]["trees_encountered"].get<int>());
   const std::string table = read(out / "table.md");
-  for (const std::string row : {"High clutter", "Low clutter", "Total distance",
-                                "Large trees avoided", "Small trees avoided", "Overall accuracy",
-                                "Mean distance between interventions", "Failures: narrow FOV"}) {
+  for (const std::string row :
+       {"High clutter", "Low clutter", "Progress toward the goal", "Path flown",
+        "Interventions per km", "Large trees avoided", "Small trees avoided", "Overall accuracy",
+        "Mean distance between interventions", "Failures: narrow FOV"}) {
     EXPECT_NE(table.find(row), std::string::npos) << row;
   }
   // Plots, unless this machine lacks matplotlib (then a warning, exit 0 as checked above).

@@ -37,12 +37,13 @@ TEST(FlyCli, KnownObstaclesThroughAGeneratedForest) {
   }
   const auto j = summary(out);
   for (const std::string key :
-       {"distance_m", "interventions", "mean_distance_between_interventions_m", "trees_encountered",
+       {"progress_m", "path_m", "heading_away_s", "longest_heading_away_s", "interventions_per_km",
+        "interventions", "mean_distance_between_interventions_m", "trees_encountered",
         "trees_avoided_pct", "large_trees_avoided_pct", "small_trees_avoided_pct", "replan_ms_p50",
         "replan_ms_p99"}) {
     EXPECT_TRUE(j.contains(key)) << key;
   }
-  EXPECT_GE(j["distance_m"].get<double>(), 150.0);
+  EXPECT_GE(j["progress_m"].get<double>(), 150.0);
   EXPECT_FALSE(j["timed_out"].get<bool>());
   EXPECT_GT(j["trees_encountered"].get<int>(), 5);
   EXPECT_GE(j["trees_avoided_pct"].get<double>(), 95.0);

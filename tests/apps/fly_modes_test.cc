@@ -47,19 +47,20 @@ void expect_documented(const json& j, double distance_m, const std::string& what
   SCOPED_TRACE(what);
   ASSERT_TRUE(j.is_object());
   for (const std::string key :
-       {"distance_m", "interventions", "mean_distance_between_interventions_m", "trees_encountered",
+       {"progress_m", "path_m", "heading_away_s", "longest_heading_away_s", "interventions_per_km",
+        "interventions", "mean_distance_between_interventions_m", "trees_encountered",
         "trees_avoided_pct", "large_trees_avoided_pct", "small_trees_avoided_pct", "replan_ms_p50",
         "replan_ms_p99", "realtime_factor", "failures"}) {
     ASSERT_TRUE(j.contains(key)) << key;
   }
   int failures = 0;
-  for (const std::string key : {"large_tree", "thin_tree", "foliage", "narrow_fov"}) {
+  for (const std::string key : {"large_tree", "thin_tree", "foliage", "narrow_fov", "lost"}) {
     ASSERT_TRUE(j["failures"].contains(key)) << key;
     failures += j["failures"][key].get<int>();
   }
   const int interventions = j["interventions"].get<int>();
   EXPECT_EQ(failures, interventions);  // every intervention has one class
-  const double flown = j["distance_m"].get<double>();
+  const double flown = j["progress_m"].get<double>();
   EXPECT_FALSE(j["timed_out"].get<bool>());
   EXPECT_GE(flown, distance_m);
   EXPECT_LT(flown, distance_m + 5);
@@ -102,7 +103,12 @@ TEST(FlyModes, KnownObstaclesFlowPoseAndRover) {
   const json other = fly("known_seed6", "--perception known-obstacles", 30, 6);
   EXPECT_NE(without_wall_times(known).dump(), without_wall_times(other).dump());
   // Fast through a dense forest: interventions, each with its class.
-  const json dense = fly("dense", "--perception known-obstacles --density 0.15 --speed 5", 30);
+  // (Progress is the distance: at 5 m/s among one tree per 6.7 m^2 it needs more than the
+  // default six times distance / speed of flight time.)
+  const json dense = fly(
+      "dense",
+      "--perception known-obstacles --density 0.15 --speed 5 --set sim.flight.timeout_factor=30",
+      30);
   expect_documented(dense, 30, "dense");
   EXPECT_GT(dense["interventions"].get<int>(), 0);
 

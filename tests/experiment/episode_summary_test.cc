@@ -22,7 +22,11 @@ EpisodeSummary example() {
   s.illumination = "winter";
   s.speed_m_s = 2.5;
   s.seed = 7;
-  s.distance_m = 123.25;
+  s.progress_m = 123.25;
+  s.path_m = 140.5;
+  s.heading_away_s = 2.5;
+  s.longest_heading_away_s = 1.25;
+  s.interventions_per_km = 24.34;
   s.time_s = 61.5;
   s.timed_out = true;
   s.crossings = 2;
@@ -58,6 +62,9 @@ TEST(EpisodeSummary, RoundTripThroughJson) {
   EXPECT_EQ(to_json(r), j);
   EXPECT_EQ(r.seed, 7u);
   EXPECT_TRUE(r.timed_out);
+  EXPECT_DOUBLE_EQ(r.progress_m, 123.25);
+  EXPECT_DOUBLE_EQ(r.path_m, 140.5);
+  EXPECT_DOUBLE_EQ(r.longest_heading_away_s, 1.25);
   EXPECT_EQ(r.failures[sim::FailureKind::kThinTree], 2);
   EXPECT_EQ(r.failures.total(), 3);
   ASSERT_TRUE(r.flow_pose.has_value());
@@ -86,7 +93,7 @@ TEST(EpisodeSummary, OptionalPartsAndOldSummaries) {
   EXPECT_FALSE(j.contains("flow_pose_frames"));
   EXPECT_FALSE(j.contains("depth_groups"));
   // A summary with only the percentages: the avoided counts recovered from them.
-  const json old = {{"distance_m", 100.0},          {"interventions", 1},
+  const json old = {{"progress_m", 100.0},          {"interventions", 1},
                     {"trees_encountered", 20},      {"trees_avoided_pct", 95.0},
                     {"large_trees_encountered", 4}, {"large_trees_avoided_pct", 75.0}};
   const EpisodeSummary r = summary_from_json(old, "old");
@@ -98,9 +105,9 @@ TEST(EpisodeSummary, OptionalPartsAndOldSummaries) {
 TEST(EpisodeSummary, MalformedSummariesAreRefused) {
   EXPECT_THROW(summary_from_json(json::array(), "x"), core::InputError);
   EXPECT_THROW(summary_from_json({{"interventions", 1}}, "x"), core::InputError);  // no distance
-  EXPECT_THROW(summary_from_json({{"distance_m", "far"}, {"interventions", 1}}, "x"),
+  EXPECT_THROW(summary_from_json({{"progress_m", "far"}, {"interventions", 1}}, "x"),
                core::InputError);
-  EXPECT_THROW(summary_from_json({{"distance_m", 1.0}, {"interventions", 1}, {"failures", 3}}, "x"),
+  EXPECT_THROW(summary_from_json({{"progress_m", 1.0}, {"interventions", 1}, {"failures", 3}}, "x"),
                core::InputError);
   EXPECT_THROW(read_summary("/no/such/summary.json"), core::InputError);
 }

@@ -109,7 +109,8 @@ TEST(ExperimentPlan, ResolvingChecksEveryConditionFirst) {
   auto resolved = resolve_plan(load_plan(plan.string()), base, {"sim.flight.distance_m=40"});
   ASSERT_EQ(resolved.size(), 2u);
   EXPECT_DOUBLE_EQ(resolved[0].settings.stack.pursuit.max_speed_m_s, 3.0);
-  EXPECT_DOUBLE_EQ(resolved[1].settings.stack.pursuit.max_speed_m_s, base.stack.pursuit.max_speed_m_s);
+  EXPECT_DOUBLE_EQ(resolved[1].settings.stack.pursuit.max_speed_m_s,
+                   base.stack.pursuit.max_speed_m_s);
   EXPECT_DOUBLE_EQ(resolved[1].settings.generator.density_per_m2, 0.01);
   EXPECT_DOUBLE_EQ(resolved[0].settings.flight.distance_m, 40.0);  // the command line wins
   EXPECT_EQ(resolved[0].condition.spec.predictions, Predictions::kSingle);
@@ -154,7 +155,8 @@ TEST(ExperimentPlan, ThePlansOfTheRepositoryLoad) {
         EXPECT_GE(per_condition_m, 1000.0) << r.condition.name;
       }
       if (name != "speed") {
-        EXPECT_DOUBLE_EQ(r.settings.stack.pursuit.max_speed_m_s, 2.0) << name << " " << r.condition.name;
+        EXPECT_DOUBLE_EQ(r.settings.stack.pursuit.max_speed_m_s, 2.0)
+            << name << " " << r.condition.name;
       }
     }
   }

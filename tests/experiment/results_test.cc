@@ -27,7 +27,7 @@ TEST(ExperimentResults, PooledCountsAndIntervals) {
   c.settings.flight.distance_m = 500;
   plan.conditions = {c.condition};
   const auto summary = [](double d, int ints, int le, int la, int se, int sa, int large) {
-    return json{{"distance_m", d},
+    return json{{"progress_m", d},
                 {"interventions", ints},
                 {"trees_encountered", le + se},
                 {"trees_avoided_pct", 100.0 * (la + sa) / (le + se)},  // counts recovered

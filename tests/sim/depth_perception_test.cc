@@ -71,7 +71,7 @@ TEST(DepthPerception, GroundTruthDepthFliesThroughADensePlot) {
   stack::FlightStack stack(depth_stack(), library(), down_camera());
   SensorRig rig({}, {}, down_camera(), {}, {}, false, 9);
   const auto r = fly(forest, eyes, rig, stack, o, {}, {}, 2);
-  EXPECT_GE(r.distance_m, 80.0);
+  EXPECT_GE(r.progress_m, 80.0);
   EXPECT_GT(r.encounters.encountered, 5);
   EXPECT_GE(r.encounters.avoided_pct(), 85.0);
 }

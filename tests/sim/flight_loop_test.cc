@@ -58,7 +58,7 @@ TEST(FlightLoop, KnownObstaclesAreAvoidedAndTheRunIsRepeatable) {
   const auto a = fly_points(forest_a, eyes_a, o, 3);
   const auto b = fly_points(forest_b, eyes_b, o, 3);
   EXPECT_FALSE(a.timed_out);
-  EXPECT_GE(a.distance_m, 150.0);
+  EXPECT_GE(a.progress_m, 150.0);
   EXPECT_GE(a.crossings, 2);  // a 60 m plot: it has to cross more than once
   EXPECT_GT(a.encounters.encountered, 10);
   EXPECT_GE(a.encounters.avoided_pct(), 90.0);
@@ -74,12 +74,12 @@ TEST(FlightLoop, BlindFlightCollidesIsPutBackAndFliesOn) {
   auto forest = dense_plot(7);
   Blind blind;
   const auto r = fly_points(forest, blind, o, 1);
-  EXPECT_GE(r.distance_m, 120.0);
+  EXPECT_GE(r.progress_m, 120.0);
   EXPECT_GT(r.interventions.size(), 0u);
   EXPECT_LT(r.encounters.avoided_pct(), 100.0);
   for (const auto& i : r.interventions) EXPECT_GT(i.t_s, 0.0);
   EXPECT_NEAR(r.mean_distance_between_interventions_m(),
-              r.distance_m / (r.interventions.size() + 1), 1e-9);
+              r.progress_m / (r.interventions.size() + 1), 1e-9);
 }
 
 TEST(FlightLoop, HeightIsHeldOnTheSonar) {
@@ -192,7 +192,7 @@ TEST(FlightLoop, TheRoverDrivesOnTheGroundAndAvoidsKnownTrees) {
   so.pursuit.max_speed_m_s = rover.rover.max_speed_m_s;
   const auto r = fly_points(forest, eyes, o, 3, {}, so, rover);
   EXPECT_FALSE(r.timed_out);
-  EXPECT_GE(r.distance_m, 60.0);
+  EXPECT_GE(r.progress_m, 60.0);
   // At most its own top speed, and on the ground (not at the flight height).
   EXPECT_GE(r.time_s, 60.0 / rover.rover.max_speed_m_s);
   for (const auto& s : r.trajectory) {

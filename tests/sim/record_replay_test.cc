@@ -40,7 +40,7 @@ void expect_replay_matches(stack::PerceptionMode mode, FrontSensor& eyes, double
   FlightOptions o;
   o.distance_m = distance_m;
   const FlightResult r = fly(forest, eyes, rig, flown, o, {}, {}, 5);
-  ASSERT_GE(r.distance_m, distance_m);
+  ASSERT_GE(r.progress_m, distance_m);
   ASSERT_GT(log.commands.size(), 200u);
 
   stack::FlightStack fresh(so, library, down);

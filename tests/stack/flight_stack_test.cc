@@ -46,9 +46,10 @@ std::vector<Vec3> wall(double wall_x_m, double y0, double y1) {
 // yaw-aligned frame, the yaw rate integrated), points given in the body frame from a
 // world-frame set at 5 Hz. Returns the poses at each 50 Hz step.
 std::vector<core::Pose> fly_kinematic(FlightStack& stack, const std::vector<Vec3>& p_world,
-                                      double seconds, std::vector<StackOutput>* outputs = nullptr) {
-  core::Pose T = core::pose_from_xyz_ypr({0, 0, 0}, 0, 0, 0);
-  double yaw = 0;
+                                      double seconds, std::vector<StackOutput>* outputs = nullptr,
+                                      double start_yaw_rad = 0.0, double start_x_m = 0.0) {
+  double yaw = start_yaw_rad;
+  core::Pose T = core::pose_from_xyz_ypr({start_x_m, 0, 0}, yaw, 0, 0);
   std::vector<core::Pose> poses;
   stack.reset(T);
   const double dt = 0.02;
@@ -104,6 +105,94 @@ TEST(FlightStack, ATurnFollowsFreeSpace) {
     }
   }
   EXPECT_TRUE(passed);
+}
+
+double heading_error_deg(const core::Pose& T) {
+  const Vec3 x = T.linear().col(0);
+  return std::abs(std::atan2(x.y(), x.x())) * 180.0 / core::kPi;
+}
+
+TEST(FlightStack, FacingAwayFromTheGoalItTurnsHomeWithin5sWithoutFlipping) {
+  for (const double start_deg : {180.0, 179.0, -179.0, 150.0}) {
+    SCOPED_TRACE(start_deg);
+    FlightStack stack(points_options(), library(), down_camera());
+    std::vector<StackOutput> out;
+    const auto poses = fly_kinematic(stack, {}, 8.0, &out, core::deg_to_rad(start_deg));
+    // Within 5 s (250 steps) it faces the goal, and never heads away again.
+    std::size_t facing = poses.size();
+    for (std::size_t i = 0; i < poses.size(); ++i) {
+      if (heading_error_deg(poses[i]) < 30.0) {
+        facing = i;
+        break;
+      }
+    }
+    EXPECT_LE(facing, 250u);
+    for (std::size_t i = facing; i < poses.size(); ++i)
+      EXPECT_LT(heading_error_deg(poses[i]), 90.0);
+    // One way round: the yaw rate commands never change sign while turning home.
+    int sign = 0, flips = 0;
+    for (std::size_t i = 0; i < facing; ++i) {
+      const double w = out[i].command.yaw_rate_rad_s;
+      if (std::abs(w) < 0.05) continue;
+      const int s = w > 0 ? 1 : -1;
+      if (sign != 0 && s != sign) ++flips;
+      sign = s;
+    }
+    EXPECT_EQ(flips, 0);
+  }
+}
+
+TEST(FlightStack, InFrontOfAWallItFindsTheGapToTheSide) {
+  // A wall across the way 3 m ahead, from y = -25 to 25, open only for y in [8, 11].
+  FlightStack stack(points_options(), library(), down_camera());
+  std::vector<Vec3> p = wall(3.0, -25, 8.0);
+  const auto right = wall(3.0, 11.0, 25);
+  p.insert(p.end(), right.begin(), right.end());
+  std::vector<StackOutput> out;
+  const auto poses = fly_kinematic(stack, p, 30.0, &out);
+  bool blocked = false;
+  for (const auto& o : out)
+    blocked = blocked || o.status.plan == planning::PlanStatus::kAllInCollision;
+  EXPECT_TRUE(blocked);  // the wall blocked it at first
+  bool through = false;
+  for (const auto& T : poses) {
+    const Vec3 q = T.translation();
+    EXPECT_FALSE(std::abs(q.x() - 3.0) < 0.3 && (q.y() < 8.3 || q.y() > 10.7)) << q.transpose();
+    if (q.x() > 4.0) through = true;
+  }
+  EXPECT_TRUE(through);
+}
+
+TEST(FlightStack, InADeadEndItBacksOffAlongItsPath) {
+  // A pocket open only behind: walls ahead (x = 2.5) and on both sides (y = +-1.2); the
+  // vehicle flies in from x = -6.
+  FlightStack stack(points_options(), library(), down_camera());
+  std::vector<Vec3> p = wall(2.5, -1.2, 1.2);
+  for (double x = -5.0; x <= 2.5; x += 0.1) {
+    for (double z = -1.5; z <= 1.5; z += 0.25) {
+      p.emplace_back(x, 1.2, z);
+      p.emplace_back(x, -1.2, z);
+    }
+  }
+  std::vector<StackOutput> out;
+  const auto poses = fly_kinematic(stack, p, 12.0, &out, 0.0, -6.0);
+  std::size_t first = out.size();
+  for (std::size_t i = 0; i < out.size(); ++i) {
+    if (out[i].status.backing_off) {
+      first = i;
+      break;
+    }
+  }
+  ASSERT_LT(first, out.size());
+  EXPECT_GE(static_cast<double>(first) * 0.02, stack.options().homing.dead_end_after_s);
+  // While backing off it moves back (toward -x) without turning.
+  double x_min = poses[first].translation().x();
+  for (std::size_t i = first; i < out.size() && out[i].status.backing_off; ++i) {
+    EXPECT_DOUBLE_EQ(out[i].command.yaw_rate_rad_s, 0.0);
+    x_min = std::min(x_min, poses[i].translation().x());
+  }
+  EXPECT_LT(x_min, poses[first].translation().x() - 1.5);
+  for (const auto& T : poses) EXPECT_LT(T.translation().x(), 2.5 - 0.3);
 }
 
 TEST(FlightStack, DroppedFramesAgeTheMemoryAndTheCommandSlowsThenHolds) {

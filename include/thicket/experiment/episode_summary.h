@@ -15,9 +15,9 @@
 namespace thicket::experiment {
 
 // The failure classes of sim::FailureKind, in the paper's order.
-inline constexpr std::array<sim::FailureKind, 4> kFailureKinds{
+inline constexpr std::array<sim::FailureKind, 5> kFailureKinds{
     sim::FailureKind::kLargeTree, sim::FailureKind::kThinTree, sim::FailureKind::kFoliage,
-    sim::FailureKind::kNarrowFov};
+    sim::FailureKind::kNarrowFov, sim::FailureKind::kLost};
 
 // Interventions per failure class (summary.json `failures`, keyed by sim::failure_name).
 struct FailureCounts {
@@ -48,12 +48,16 @@ struct EpisodeSummary {
   double speed_m_s = 0.0;    // cruise speed (the rover's capped by sim.rover.max_speed_m_s)
   std::uint64_t seed = 0;
   // The flight.
-  double distance_m = 0.0;  // flown
-  double time_s = 0.0;      // simulated
+  double progress_m = 0.0;      // made good along the goal direction, over crossings: the distance
+  double path_m = 0.0;          // path length flown, whichever way it pointed
+  double heading_away_s = 0.0;  // time more than 90 degrees off the goal heading
+  double longest_heading_away_s = 0.0;  // the longest such stretch
+  double time_s = 0.0;                  // simulated
   bool timed_out = false;
   int crossings = 0;  // bounded forests: crossings started
   long interventions = 0;
-  double mean_distance_between_interventions_m = 0.0;
+  double mean_distance_between_interventions_m = 0.0;  // of progress
+  double interventions_per_km = 0.0;                   // per km of progress
   // Trees encountered and avoided (sim/tree_encounters.h).
   long trees_encountered = 0, trees_avoided = 0;
   long large_trees_encountered = 0, large_trees_avoided = 0;
@@ -72,7 +76,7 @@ struct EpisodeSummary {
 // summary.json's object (keys sorted, as nlohmann::json writes them).
 nlohmann::json to_json(const EpisodeSummary& s);
 
-// The summary of summary.json's object; `source` names it in errors. distance_m and
+// The summary of summary.json's object; `source` names it in errors. progress_m and
 // interventions are required, everything else defaults to 0 (trees avoided recovered from the
 // percentage when only that is there). core::InputError for a missing or mistyped key.
 EpisodeSummary summary_from_json(const nlohmann::json& j, const std::string& source);

@@ -19,10 +19,10 @@
 #include "thicket/sim/sensor_rig.h"
 #include "thicket/sim/sonar.h"
 #include "thicket/sim/training_flight.h"
+#include "thicket/stack/flight_stack_options.h"
 #include "thicket/world/generator.h"
 #include "thicket/world/ground.h"
 #include "thicket/world/point_cloud.h"
-#include "thicket/stack/flight_stack_options.h"
 #include "thicket/world/streaming_forest.h"
 #include "thicket/world/tree.h"
 

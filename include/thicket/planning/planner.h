@@ -9,7 +9,9 @@
 //   goal heading = goal_heading_weight * |angle between the end heading and the goal
 //                 direction| (rad, in the xy plane);
 //   goal offset  = goal_offset_weight * lateral distance (m, in the xy plane) of the end
-//                 point from the goal line.
+//                 point from the goal line;
+//   turn side    = turn_side_weight * the heading change (rad) against Goal::turn_side, when the
+//                 caller has committed to a side (hysteresis; 0 otherwise).
 // A trajectory is in collision when its collision term is at least in_collision_score. The
 // lowest total wins, among the trajectories out of collision when only_collision_free is set
 // (obstacles first, as the paper tunes its weights to ensure), among all otherwise. Expected
@@ -44,6 +46,7 @@ struct PlannerOptions {
   // kept picking S-curves that head away and turn back only at their end (end heading alone)
   double goal_offset_weight = 0.5;
   double in_collision_score = 1.0;   // a collision term at least this is "in collision"
+  double turn_side_weight = 0.5;     // cost per rad turned against Goal::turn_side
   bool only_collision_free = true;   // choose among trajectories out of collision only
   Combine combine = Combine::kMean;  // across interpretations: mean (paper) or max
   // index (voxel grid) or brute_force (linear scan)
@@ -58,6 +61,10 @@ void describe(core::ConfigSchema& schema, const std::string& prefix, PlannerOpti
 struct Goal {
   core::Vec3 origin_local = core::Vec3::Zero();
   core::Vec3 direction_local = core::Vec3::UnitX();
+  // A turn side the caller has committed to (+1 left, -1 right, 0 none): trajectories turning
+  // the other way cost turn_side_weight per rad more, so that near ties (e.g. facing away from
+  // the goal, a full left and a full right turn) do not flip from one replan to the next.
+  int turn_side = 0;
 };
 
 enum class PlanStatus {

@@ -23,9 +23,11 @@ class ConfigSchema;
 
 namespace thicket::sim {
 
-enum class FailureKind { kLargeTree = 0, kThinTree = 1, kFoliage = 2, kNarrowFov = 3 };
-inline constexpr int kFailureKindCount = 4;
-// "large_tree", "thin_tree", "foliage", "narrow_fov".
+// kLost is not a collision: the vehicle made no progress toward the goal for
+// sim.flight.lost_after_s and the pilot brought it back (sim/flight_loop.h).
+enum class FailureKind { kLargeTree = 0, kThinTree = 1, kFoliage = 2, kNarrowFov = 3, kLost = 4 };
+inline constexpr int kFailureKindCount = 5;
+// "large_tree", "thin_tree", "foliage", "narrow_fov", "lost".
 const char* failure_name(FailureKind kind);
 
 struct FailureOptions {

@@ -2,12 +2,12 @@
 // "Validation of Modules" and "Experiments"): the simulator renders the sensors from the
 // vehicle's true state, hands them to stack::FlightStack (the control cycle, which sees only
 // sensor messages) and steps the vehicle with the stack's command toward the goal direction
-// (+x). The simulator judges: collisions, interventions, encounters and metrics. A collision is an intervention (the paper's: the pilot overrides the commands): it is
-// recorded, and the pilot carries the vehicle past the obstacle along the goal direction to
-// the first point clear of every tree (or, when none is within pass_max_m, back along its
-// path), where it starts again at rest with empty memories; the carried distance is not
-// flown. In a bounded forest (a stem map or a world
-// file) the flight starts at the west edge and, when it leaves the far edge, starts another
+// (+x). The simulator judges: collisions, interventions, encounters and metrics. A collision is an
+// intervention (the paper's: the pilot overrides the commands): it is recorded, and the pilot
+// carries the vehicle past the obstacle along the goal direction to the first point clear of every
+// tree (or, when none is within pass_max_m, back along its path), where it starts again at rest
+// with empty memories; the carried distance is not flown. In a bounded forest (a stem map or a
+// world file) the flight starts at the west edge and, when it leaves the far edge, starts another
 // crossing at a new lateral offset until the distance is flown.
 #pragma once
 
@@ -32,14 +32,15 @@ class ConfigSchema;
 namespace thicket::sim {
 
 struct FlightOptions {
-  double distance_m = 1000.0;       // the flight ends when this far has been flown
-  double control_rate_hz = 50.0;    // stack steps and vehicle steps
-  double airframe_radius_m = 0.3;   // a sphere this big touching a tree is a collision
-  double reset_back_m = 3.0;        // fallback: back along the path this far (see below)
-  double pass_max_m = 15.0;         // the pilot carries the vehicle at most this far past
-  double pass_clearance_m = 0.5;    // ... to where the airframe clears every tree by this
-  double timeout_factor = 6.0;      // give up after distance / speed times this
-  double crossing_margin_m = 3.0;   // bounded forests: start and leave this far outside
+  double distance_m = 1000.0;      // the flight ends when its progress reaches this
+  double lost_after_s = 30.0;      // no new progress for this long: lost (an intervention)
+  double control_rate_hz = 50.0;   // stack steps and vehicle steps
+  double airframe_radius_m = 0.3;  // a sphere this big touching a tree is a collision
+  double reset_back_m = 3.0;       // fallback: back along the path this far (see below)
+  double pass_max_m = 15.0;        // the pilot carries the vehicle at most this far past
+  double pass_clearance_m = 0.5;   // ... to where the airframe clears every tree by this
+  double timeout_factor = 6.0;     // give up after distance / speed times this
+  double crossing_margin_m = 3.0;  // bounded forests: start and leave this far outside
 };
 
 void describe(core::ConfigSchema& schema, const std::string& prefix, FlightOptions& opts);
@@ -130,7 +131,8 @@ using InterventionCallback =
 
 struct Intervention {
   double t_s = 0;
-  double distance_m = 0;  // flown when it happened
+  double progress_m = 0;  // made good when it happened
+  bool lost = false;      // no progress for lost_after_s, not a collision
   core::Vec3 p_world = core::Vec3::Zero();
   std::uint64_t stem_id = 0;
   world::ObstacleKind kind = world::ObstacleKind::kTrunk;
@@ -152,7 +154,10 @@ struct PoseSample {
 };
 
 struct FlightResult {
-  double distance_m = 0;
+  double progress_m = 0;      // made good along the goal direction (+x), added up over crossings
+  double path_m = 0;          // path length flown
+  double heading_away_s = 0;  // time more than 90 degrees off the goal heading
+  double longest_heading_away_s = 0;  // the longest such stretch
   double time_s = 0;
   double wall_s = 0;
   bool timed_out = false;
@@ -163,7 +168,9 @@ struct FlightResult {
   std::vector<ReplanEvent> replans;
   std::vector<double> perception_ms;  // wall time of each perception frame
   double odometry_ok_share = 0;       // the stack's share of ok odometry updates at the end
+  // Both per progress: progress / (interventions + 1) and interventions per km of progress.
   double mean_distance_between_interventions_m() const;
+  double interventions_per_km() const;
   double replan_ms_quantile(double q) const;
   double perception_ms_quantile(double q) const;
 };
@@ -180,7 +187,7 @@ struct VehicleOptions {
 // Called at every replan with the state of the flight, for pictures and progress.
 struct ReplanView {
   double t_s;
-  double distance_m;
+  double progress_m;
   const core::Pose& T_world_body;
   const planning::PlanResult& plan;
   const stack::FlightStack& stack;  // its memories, depth maps and odometry
@@ -213,9 +220,8 @@ struct FlightHooks {
 // vehicle; the cruise speed is the stack's control.pursuit.max_speed_m_s (the rover is bounded
 // by its own max_speed_m_s too), the flight height its stack.altitude.height_m.
 FlightResult fly(ForestSource& forest, FrontSensor& front, SensorRig& rig,
-                 stack::FlightStack& stack,
-                 const FlightOptions& opts, const VehicleOptions& vehicle,
-                 const EncounterOptions& encounters, std::uint64_t seed,
-                 const FlightHooks& hooks = {});
+                 stack::FlightStack& stack, const FlightOptions& opts,
+                 const VehicleOptions& vehicle, const EncounterOptions& encounters,
+                 std::uint64_t seed, const FlightHooks& hooks = {});
 
 }  // namespace thicket::sim

@@ -69,8 +69,7 @@ class SensorRig {
   void step(const world::Forest& forest, const VehicleState& truth, double t_s, SensorSink& sink);
   // As step, with the truth as a function: every sensor time in (previous t, t_s] (in
   // [t_s, t_s] on the first call) is sampled from truth_at.
-  void advance(const world::Forest& forest, const TruthAt& truth_at, double t_s,
-               SensorSink& sink);
+  void advance(const world::Forest& forest, const TruthAt& truth_at, double t_s, SensorSink& sink);
   // The vehicle was moved (e.g. after a collision): the schedules start again at the next step.
   void restart();
 

@@ -43,17 +43,20 @@ struct StackStatus {
   core::Seconds t_s = 0;
   bool replanned = false;  // the planner ran at this step
   planning::PlanStatus plan = planning::PlanStatus::kNoTrajectories;  // the last plan's
-  int best = -1;                       // its trajectory (index into the library)
-  double replan_ms = 0;                // its wall time
-  bool perceived = false;              // a frame became points since the previous step
-  double perception_ms = 0;            // wall time of the last frame's perception
-  double perception_age_s = 1e9;       // since the capture of the last perceived frame
-  double pose_age_s = 1e9;             // since the last ok odometry update / pose reading
+  int best = -1;                  // its trajectory (index into the library)
+  double replan_ms = 0;           // its wall time
+  bool perceived = false;         // a frame became points since the previous step
+  double perception_ms = 0;       // wall time of the last frame's perception
+  double perception_age_s = 1e9;  // since the capture of the last perceived frame
+  double pose_age_s = 1e9;        // since the last ok odometry update / pose reading
   std::optional<odometry::Quality> odometry_quality;  // of the last downward frame
-  double odometry_ok_share = 0;        // of all odometry updates since the start
-  std::size_t memory_points = 0;       // in the first (nominal) memory
-  std::optional<double> height_m;      // sonar height above the ground, as held
+  double odometry_ok_share = 0;                       // of all odometry updates since the start
+  std::size_t memory_points = 0;                      // in the first (nominal) memory
+  std::optional<double> height_m;                     // sonar height above the ground, as held
   SafeAction action = SafeAction::kNone;
+  int turn_side = 0;          // committed turn side (+1 left, -1 right, 0 none)
+  bool backing_off = false;   // in a dead end: backing off along the path flown
+  bool turning_home = false;  // facing away from the goal: turning in place toward it
 };
 
 struct StackOutput {
@@ -125,6 +128,8 @@ class FlightStack {
   void start_odometry(const core::Pose& T_world_body);
   core::MotionCommand altitude_and_safety(core::MotionCommand cmd, core::Seconds t_s,
                                           StackStatus& status) const;
+  void replan(const core::Pose& T, core::Seconds t_s);
+  core::MotionCommand back_off_command(const core::Pose& T, core::Seconds t_s);
 
   const FlightStackOptions opts_;
   const planning::RecedingHorizonPlanner planner_;
@@ -149,7 +154,7 @@ class FlightStack {
 
   // Perception.
   std::optional<core::CameraFrame> prev_front_;
-  core::Seconds t_perceived_s_ = -1e9;   // capture time of the last perceived frame
+  core::Seconds t_perceived_s_ = -1e9;  // capture time of the last perceived frame
   bool have_perceived_ = false;
   bool perceived_since_step_ = false;
   double perception_ms_ = 0;
@@ -161,6 +166,16 @@ class FlightStack {
   bool have_replanned_ = false;
   double replan_ms_ = 0;
   core::Seconds t_s_ = 0;  // latest time seen
+
+  // Homing.
+  int turn_side_ = 0;  // committed side (hysteresis), 0: none
+  bool turning_home_ = false;
+  int blocked_side_ = 0;           // side of the turn in place while blocked, kept until unblocked
+  core::Seconds t_blocked_s_ = 0;  // since when every trajectory is in collision
+  bool blocked_ = false;
+  std::vector<core::Vec3> trail_;  // estimated positions, 0.1 m apart, newest last
+  std::optional<core::Vec3> back_off_to_;
+  core::Seconds back_off_until_s_ = 0;
   MessageLog* log_ = nullptr;
 };
 

@@ -35,34 +35,47 @@ const char* to_string(PoseSource p);
 // The altitude hold: a climb rate toward height_m above the ground, from the sonar height
 // the odometry filters (range times the cosine of the tilt).
 struct AltitudeOptions {
-  bool enabled = true;         // false: no vertical command (a ground vehicle)
-  double height_m = 1.5;       // height above the ground to hold
-  double gain_1_s = 1.5;       // climb rate per m of height error
-  double max_rate_m_s = 1.0;   // bound of the climb rate
+  bool enabled = true;        // false: no vertical command (a ground vehicle)
+  double height_m = 1.5;      // height above the ground to hold
+  double gain_1_s = 1.5;      // climb rate per m of height error
+  double max_rate_m_s = 1.0;  // bound of the climb rate
 };
 
 // What the stack does when its inputs go stale or bad, as an autopilot's failsafe does.
 struct SafetyOptions {
-  double slow_after_s = 0.6;   // perception or ok odometry older than this: slow down
-  double hold_after_s = 2.0;   // ... older than this: hold (hover, no yaw)
-  double slow_factor = 0.5;    // horizontal command scale when slowing
+  double slow_after_s = 0.6;  // perception or ok odometry older than this: slow down
+  double hold_after_s = 2.0;  // ... older than this: hold (hover, no yaw)
+  double slow_factor = 0.5;   // horizontal command scale when slowing
+};
+
+// Heading home, as a pilot would: a turn side kept once chosen, blocked turns toward the goal
+// heading by the shorter way, and a way out of dead ends.
+struct HomingOptions {
+  // Heading error above this: turn in place the shorter way (at control.pursuit's
+  // max_yaw_rate_rad_s), and keep that side...
+  double commit_above_deg = 100.0;
+  double release_below_deg = 30.0;  // ... until the error is back under this
+  double dead_end_after_s = 3.0;    // blocked (all in collision) this long: back off
+  double back_off_m = 2.0;          // along the path just flown, this far
+  double back_off_speed_m_s = 0.5;  // at this speed, without turning
 };
 
 struct FlightStackOptions {
   PerceptionMode perception = PerceptionMode::kPoints;
   bool multiple_predictions = true;  // monocular: nominal, near and far (else nominal only)
   PoseSource pose = PoseSource::kExternal;
-  double perception_rate_hz = 5.0;   // front frames (or depth, points) used per second
-  double max_pair_gap_s = 0.1;       // monocular: the frame before must be at most this older
-  perception::PatchGridOptions depth_grid;      // depth images: patches (as the predictor's)
-  perception::PatchLabelOptions depth_labels;   // ... and a patch's depth from its pixels
-  planning::ProjectionOptions projection;       // planning.points
-  planning::FadingMemoryOptions memory;         // planning.memory
-  planning::PlannerOptions planner;             // planning.planner
-  control::PurePursuitOptions pursuit;          // control.pursuit
-  odometry::FlowOdometryOptions odometry;       // odometry.flow
-  AltitudeOptions altitude;                     // stack.altitude
-  SafetyOptions safety;                         // stack.safety
+  double perception_rate_hz = 5.0;  // front frames (or depth, points) used per second
+  double max_pair_gap_s = 0.1;      // monocular: the frame before must be at most this older
+  perception::PatchGridOptions depth_grid;     // depth images: patches (as the predictor's)
+  perception::PatchLabelOptions depth_labels;  // ... and a patch's depth from its pixels
+  planning::ProjectionOptions projection;      // planning.points
+  planning::FadingMemoryOptions memory;        // planning.memory
+  planning::PlannerOptions planner;            // planning.planner
+  control::PurePursuitOptions pursuit;         // control.pursuit
+  odometry::FlowOdometryOptions odometry;      // odometry.flow
+  AltitudeOptions altitude;                    // stack.altitude
+  SafetyOptions safety;                        // stack.safety
+  HomingOptions homing;                        // stack.homing
 };
 
 // Binds the stack's own keys under `prefix` (stack.*) and its components' under theirs

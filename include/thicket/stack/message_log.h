@@ -39,7 +39,7 @@ using StackMessage =
                  GyroCalibrationMessage, StepMessage>;
 
 struct MessageLog {
-  std::vector<StackMessage> messages;      // images are deep copies
+  std::vector<StackMessage> messages;         // images are deep copies
   std::vector<core::MotionCommand> commands;  // one per StepMessage, as returned
 };
 
