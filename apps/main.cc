@@ -44,11 +44,17 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   auto* import = world_cmd->add_subcommand("import", "Import a stem map (CSV) into a world file");
   import->add_option("--stem-map", stem_map, "Stem map CSV (x_m,y_m,dbh_m[,height_m])")->required();
+  bool strict_stems = false;  // --strict: world.stem_map.strict
+  const std::string strict_help =
+      "Refuse stems of the stem map within world.stem_map.merge_within_m of each other\n"
+      "instead of merging them into one tree (world.stem_map.strict)";
+  import->add_flag("--strict", strict_stems, strict_help);
 
   app::WorldArgs wargs;
   auto add_world_args = [&](CLI::App* cmd) {
     cmd->add_option("--world", wargs.world_path, "World file (from world generate/import)");
     cmd->add_option("--stem-map", wargs.stem_map_path, "Stem map CSV, in place of --world");
+    cmd->add_flag("--strict", strict_stems, strict_help);
   };
   double px_per_m = 0;
   auto* show = world_cmd->add_subcommand("show", "Draw a top view of a forest to a PNG");
@@ -173,6 +179,7 @@ int main(int argc, char** argv) {
       "a PLY point cloud (x, y, z in metres)");
   fly_cmd->add_option("--world", fly_args.world_path, "World file (else generated)");
   fly_cmd->add_option("--stem-map", fly_args.stem_map_path, "Stem map CSV (else generated)");
+  fly_cmd->add_flag("--strict", strict_stems, strict_help);
   fly_cmd->add_option("--density", density,
                       "Trees per m^2 of the generated forest (world.generator.density_per_m2)");
   fly_cmd->add_option("--speed", speed, "Cruise speed m/s (control.pursuit.max_speed_m_s)");
@@ -317,6 +324,7 @@ int main(int argc, char** argv) {
     shorthand(distance, "sim.flight.distance_m", "--distance");
     shorthand(fly_budget_ms, "perception.depth.budget_ms", "--budget-ms");
     shorthand(illumination, "render.illumination", "--illumination");
+    if (strict_stems) schema.set("world.stem_map.strict=true", "--strict");
     if (library_build->parsed()) app::apply_library_args(schema, settings, largs);
     schema.validate();
 

@@ -38,3 +38,6 @@ world:
     column_m: 0.5  # points in one ground-plane column of this side are one obstacle [m] (> 0, <= 10)
     min_z_m: 0.05  # points lower than this above the ground are dropped [m]
     cell_m: 0.5  # cell of the forest's spatial index [m] (>= 0.05, <= 10)
+  stem_map:
+    merge_within_m: 0.1  # stems this close are one multi-stem tree, basal areas added (0: same position only) [m] (>= 0, <= 2)
+    strict: false  # refuse stems within merge_within_m of each other (file and line) instead of merging

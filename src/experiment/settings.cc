@@ -26,6 +26,7 @@ void describe(core::ConfigSchema& schema, Settings& s) {
   world::describe(schema, "world.ground", s.ground);
   world::describe(schema, "world.streaming", s.streaming);
   world::describe(schema, "world.point_obstacles", s.point_obstacles);
+  world::describe(schema, "world.stem_map", s.stem_map);
   render::describe(schema, "render", s.render);
   core::describe(schema, "render.front_camera", s.front_camera);
   core::describe(schema, "render.down_camera", s.down_camera);

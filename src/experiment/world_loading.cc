@@ -1,9 +1,26 @@
 #include "thicket/experiment/world_loading.h"
 
+#include <iostream>
+#include <mutex>
+#include <set>
+
 #include "thicket/core/errors.h"
 #include "thicket/world/stem_map.h"
 
 namespace thicket::experiment {
+namespace {
+
+// Each warning once per process: an experiment loads one stem map for every episode.
+void warn_once(const std::vector<std::string>& warnings) {
+  static std::mutex mutex;
+  static std::set<std::string> said;
+  const std::lock_guard lock(mutex);
+  for (const auto& w : warnings) {
+    if (said.insert(w).second) std::cerr << "thicket: warning: " << w << "\n";
+  }
+}
+
+}  // namespace
 
 world::WorldSpec load_world(const std::string& world_path, const std::string& stem_map_path,
                             const Settings& s, std::uint64_t seed) {
@@ -16,7 +33,9 @@ world::WorldSpec load_world(const std::string& world_path, const std::string& st
   spec.source = "stem map " + stem_map_path;
   spec.ground = s.ground;
   spec.tree_shape = s.tree;
-  spec.stems = world::read_stem_map(stem_map_path);
+  world::StemMap map = world::read_stem_map(stem_map_path, s.stem_map);
+  warn_once(map.warnings);
+  spec.stems = std::move(map.stems);
   spec.extent = world::stems_extent(spec.stems);
   return spec;
 }

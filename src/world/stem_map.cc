@@ -1,10 +1,12 @@
 #include "thicket/world/stem_map.h"
 
+#include <algorithm>
 #include <cmath>
 #include <fstream>
 #include <map>
 #include <sstream>
 
+#include "thicket/core/config.h"
 #include "thicket/core/errors.h"
 
 namespace thicket::world {
@@ -24,19 +26,39 @@ std::vector<std::string> split(const std::string& line) {
   return out;
 }
 
-constexpr double kSamePositionM = 0.01;  // trees closer than this stand at one position
+constexpr double kSlackM = 1e-9;          // "within 0.1 m" holds for positions written 0.1 apart
+constexpr std::size_t kGroupsNamed = 20;  // merged groups a warning lists by their lines
+
+std::size_t root(std::vector<std::size_t>& parent, std::size_t i) {
+  while (parent[i] != i) i = parent[i] = parent[parent[i]];
+  return i;
+}
 
 }  // namespace
 
-std::vector<Stem> parse_stem_map(const std::string& text, const std::string& source) {
+void describe(core::ConfigSchema& s, const std::string& p, StemMapOptions& o) {
+  s.add(p + ".merge_within_m", &o.merge_within_m, "m",
+        "stems this close are one multi-stem tree, basal areas added (0: same position only)")
+      .min(0)
+      .max(2);
+  s.add(p + ".strict", &o.strict, "",
+        "refuse stems within merge_within_m of each other (file and line) instead of merging");
+}
+
+StemMap parse_stem_map(const std::string& text, const std::string& source,
+                       const StemMapOptions& opts) {
+  core::validate(opts, "world.stem_map");
+  const double within_m = opts.merge_within_m + kSlackM;
+  const double cell_m = std::max(opts.merge_within_m, 1e-3);
   std::istringstream in(text);
   std::string line;
   int line_no = 0;
   std::vector<std::string> header;
   int col_x = -1, col_y = -1, col_dbh = -1, col_h = -1;
   std::vector<Stem> stems;
-  std::map<std::pair<long, long>, std::vector<std::pair<std::size_t, int>>>
-      seen;  // cell -> (stem, line)
+  std::vector<int> lines;           // of each stem
+  std::vector<std::size_t> parent;  // union-find over stems within merge_within_m
+  std::map<std::pair<long, long>, std::vector<std::size_t>> seen;  // grid cell -> stems
   auto fail = [&](const std::string& what) {
     throw core::InputError(source + ":" + std::to_string(line_no) + ": " + what);
   };
@@ -89,35 +111,89 @@ std::vector<Stem> parse_stem_map(const std::string& text, const std::string& sou
       s.height_m = number(col_h, "height_m");
       if (s.height_m <= 0) fail("height_m must be positive");
     }
-    const long cx = static_cast<long>(std::floor(s.xy_m.x() / kSamePositionM));
-    const long cy = static_cast<long>(std::floor(s.xy_m.y() / kSamePositionM));
+    const long cx = static_cast<long>(std::floor(s.xy_m.x() / cell_m));
+    const long cy = static_cast<long>(std::floor(s.xy_m.y() / cell_m));
+    const std::size_t self = stems.size();
+    parent.push_back(self);
     for (long a = cx - 1; a <= cx + 1; ++a) {
       for (long b = cy - 1; b <= cy + 1; ++b) {
         auto it = seen.find({a, b});
         if (it == seen.end()) continue;
-        for (auto [idx, other_line] : it->second) {
-          if ((stems[idx].xy_m - s.xy_m).norm() < kSamePositionM) {
-            fail("two trees at one position (" + fields[static_cast<std::size_t>(col_x)] + ", " +
-                 fields[static_cast<std::size_t>(col_y)] + "): also on line " +
-                 std::to_string(other_line));
+        for (std::size_t other : it->second) {
+          if ((stems[other].xy_m - s.xy_m).norm() > within_m) continue;
+          if (opts.strict) {
+            std::ostringstream os;
+            os << "two trees at one position (" << fields[static_cast<std::size_t>(col_x)] << ", "
+               << fields[static_cast<std::size_t>(col_y)] << "): also on line " << lines[other]
+               << " (strict: stems within " << opts.merge_within_m << " m are refused, not merged)";
+            fail(os.str());
           }
+          parent[root(parent, self)] = root(parent, other);
         }
       }
     }
-    seen[{cx, cy}].push_back({stems.size(), line_no});
-    s.id = stems.size() + 1;
+    seen[{cx, cy}].push_back(self);
     stems.push_back(s);
+    lines.push_back(line_no);
   }
   if (header.empty()) throw core::InputError(source + ": no header line (x_m,y_m,dbh_m)");
-  return stems;
+
+  // Groups in the order of their first line; each becomes one tree.
+  std::vector<std::vector<std::size_t>> groups;
+  std::vector<std::size_t> group_of(stems.size(), stems.size());
+  for (std::size_t i = 0; i < stems.size(); ++i) {
+    std::size_t& g = group_of[root(parent, i)];
+    if (g == stems.size()) {
+      g = groups.size();
+      groups.emplace_back();
+    }
+    groups[g].push_back(i);
+  }
+  StemMap out;
+  std::size_t merged_stems = 0, merged_trees = 0;
+  std::ostringstream named;
+  for (const auto& group : groups) {
+    Stem tree = stems[group.front()];
+    if (group.size() > 1) {
+      double basal = 0;  // sum of d^2, proportional to the basal area
+      Vec2 weighted = Vec2::Zero();
+      for (std::size_t i : group) {
+        const double w = stems[i].dbh_m * stems[i].dbh_m;
+        basal += w;
+        weighted += w * stems[i].xy_m;
+        tree.height_m = std::max(tree.height_m, stems[i].height_m);
+      }
+      tree.xy_m = weighted / basal;
+      tree.dbh_m = std::sqrt(basal);
+      merged_stems += group.size();
+      if (merged_trees < kGroupsNamed) {
+        named << (merged_trees == 0 ? "" : ", ");
+        for (std::size_t k = 0; k < group.size(); ++k) {
+          named << (k == 0 ? "" : "+") << lines[group[k]];
+        }
+      }
+      ++merged_trees;
+    }
+    tree.id = out.stems.size() + 1;
+    out.stems.push_back(tree);
+  }
+  if (merged_trees > 0) {
+    std::ostringstream w;
+    w << source << ": merged " << merged_stems << " stems into " << merged_trees
+      << (merged_trees == 1 ? " tree" : " trees") << " (within " << opts.merge_within_m
+      << " m, world.stem_map.merge_within_m): lines " << named.str();
+    if (merged_trees > kGroupsNamed) w << " and " << merged_trees - kGroupsNamed << " more";
+    out.warnings.push_back(w.str());
+  }
+  return out;
 }
 
-std::vector<Stem> read_stem_map(const std::string& path) {
+StemMap read_stem_map(const std::string& path, const StemMapOptions& opts) {
   std::ifstream in(path);
   if (!in) throw core::InputError(path + ": cannot open the stem map");
   std::stringstream ss;
   ss << in.rdbuf();
-  return parse_stem_map(ss.str(), path);
+  return parse_stem_map(ss.str(), path, opts);
 }
 
 }  // namespace thicket::world

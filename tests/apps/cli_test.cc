@@ -212,7 +212,53 @@ TEST(Cli, ImportsTheLongleafPlot) {
   const Outcome r =
       run("world import --stem-map " + csv.string() + " --out " + (dir / "longleaf.yml").string());
   ASSERT_EQ(r.code, 0) << r.output;
+  EXPECT_EQ(r.output.find("warning"), std::string::npos) << r.output;
   EXPECT_EQ(world::read_world_file((dir / "longleaf.yml").string()).stems.size(), 584u);
+}
+
+TEST(Cli, StemMapsWithMultiStemTreesLoadWithAWarningOrRefuseWhenStrict) {
+  const fs::path dir = scratch("stems");
+  fs::create_directories(dir);
+  // Lines 3+4 one position, lines 5+6 0.05 m apart: 5 stems, 3 trees.
+  const std::string csv = write(dir / "plot.csv",
+                                "x_m,y_m,dbh_m\n5,0,0.3\n15.28,44.26,0.3\n15.28,44.26,0.4\n"
+                                "8,2,0.2\n8.05,2,0.2\n");
+  const std::string warning = "thicket: warning: " + csv +
+                              ": merged 4 stems into 2 trees (within 0.1 m, "
+                              "world.stem_map.merge_within_m): lines 3+4, 5+6";
+  Outcome r = run("--quiet world import --stem-map " + csv + " --out " + (dir / "w.yml").string());
+  ASSERT_EQ(r.code, 0) << r.output;
+  EXPECT_NE(r.output.find(warning), std::string::npos) << r.output;
+  const auto spec = world::read_world_file((dir / "w.yml").string());
+  ASSERT_EQ(spec.stems.size(), 3u);
+  EXPECT_NEAR(spec.stems[1].dbh_m, 0.5, 1e-6);
+
+  r = run("world show --stem-map " + csv + " --out " + (dir / "map.png").string());
+  ASSERT_EQ(r.code, 0) << r.output;
+  EXPECT_NE(r.output.find(warning), std::string::npos) << r.output;
+
+  for (const std::string strict : {"world import --strict",
+                                   "--set world.stem_map.strict=true "
+                                   "world import"}) {
+    r = run(strict + " --stem-map " + csv + " --out " + (dir / "strict.yml").string());
+    EXPECT_EQ(r.code, 2) << strict;
+    EXPECT_NE(r.output.find(csv + ":4: two trees at one position (15.28, 44.26): also on line 3"),
+              std::string::npos)
+        << r.output;
+    EXPECT_FALSE(fs::exists(dir / "strict.yml"));
+  }
+  r = run("--set world.stem_map.merge_within_m=0.01 world import --strict --stem-map " + csv +
+          " --out " + (dir / "w2.yml").string());
+  EXPECT_EQ(r.code, 2);  // lines 3 and 4 still coincide
+  r = run("world show --strict --stem-map " + csv + " --out " + (dir / "strict.png").string());
+  EXPECT_EQ(r.code, 2) << r.output;
+
+  r = run("--quiet fly --stem-map " + csv + " --distance 5 --out " + (dir / "fly").string());
+  ASSERT_EQ(r.code, 0) << r.output;
+  EXPECT_NE(r.output.find(warning), std::string::npos) << r.output;
+  r = run("--quiet fly --strict --stem-map " + csv + " --out " + (dir / "fly2").string());
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.output.find(csv + ":4: two trees at one position"), std::string::npos) << r.output;
 }
 
 }  // namespace

@@ -19,10 +19,11 @@
 #include "thicket/sim/sensor_rig.h"
 #include "thicket/sim/sonar.h"
 #include "thicket/sim/training_flight.h"
+#include "thicket/stack/flight_stack_options.h"
 #include "thicket/world/generator.h"
 #include "thicket/world/ground.h"
 #include "thicket/world/point_cloud.h"
-#include "thicket/stack/flight_stack_options.h"
+#include "thicket/world/stem_map.h"
 #include "thicket/world/streaming_forest.h"
 #include "thicket/world/tree.h"
 
@@ -34,6 +35,7 @@ struct Settings {
   world::GroundOptions ground;
   world::StreamingForestOptions streaming;
   world::PointObstacleOptions point_obstacles;  // world.point_obstacles: PLY virtual obstacles
+  world::StemMapOptions stem_map;  // world.stem_map: multi-stem trees of a measured plot
   render::RenderOptions render;
   core::CameraOptions front_camera = default_front_camera();
   core::CameraOptions down_camera = default_down_camera();

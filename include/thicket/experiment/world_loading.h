@@ -9,7 +9,9 @@
 namespace thicket::experiment {
 
 // Exactly one of world_path and stem_map_path must be given; throws core::InputError
-// otherwise or when the file is bad. A stem map takes ground and tree shapes from `s`.
+// otherwise or when the file is bad. A stem map takes ground and tree shapes from `s`, and
+// its merging of multi-stem trees from s.stem_map; what it merged is printed to stderr as
+// "thicket: warning: ...", once per process for each warning.
 world::WorldSpec load_world(const std::string& world_path, const std::string& stem_map_path,
                             const Settings& s, std::uint64_t seed);
 
