@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <functional>
 #include <optional>
 
 #include "thicket/core/config.h"
@@ -132,6 +133,77 @@ class Vehicle {
   std::optional<Rover> rover_;
 };
 
+// Progress along the goal direction, heading-away time, and the farthest point of the current
+// crossing (where a lost vehicle is brought back to) with when it was reached.
+class ProgressJudge {
+ public:
+  ProgressJudge(const core::Vec3& goal_direction, FlightResult& result)
+      : goal_xy_(goal_direction.head<2>().normalized()), result_(result) {}
+  void restart_crossing(const core::Vec3& start, double t_s) {
+    crossing_m_ = best_m_ = 0;
+    best_p_ = start;
+    t_best_s_ = t_s;
+  }
+  // The vehicle was put back by the pilot: progress is judged afresh from now.
+  void put_back(double t_s) {
+    t_best_s_ = t_s;
+    away_s_ = 0;
+  }
+  void observe(const core::Vec3& p, const core::Vec3& q, const core::Vec3& heading, double t_s,
+               double dt_s) {
+    result_.path_m += (q - p).head<2>().norm();
+    const double dp = (q - p).head<2>().dot(goal_xy_);
+    result_.progress_m += dp;
+    crossing_m_ += dp;
+    if (crossing_m_ > best_m_ + 0.5) {
+      best_m_ = crossing_m_;
+      best_p_ = q;
+      t_best_s_ = t_s;
+    }
+    if (heading.head<2>().dot(goal_xy_) < 0) {
+      away_s_ += dt_s;
+      result_.heading_away_s += dt_s;
+      result_.longest_heading_away_s = std::max(result_.longest_heading_away_s, away_s_);
+    } else {
+      away_s_ = 0;
+    }
+  }
+  bool lost(double t_s, double lost_after_s) const { return t_s - t_best_s_ > lost_after_s; }
+  // Back to the farthest point: the progress lost since is given back with the position.
+  core::Vec3 bring_back() {
+    result_.progress_m -= crossing_m_ - best_m_;
+    crossing_m_ = best_m_;
+    return best_p_;
+  }
+
+ private:
+  const core::Vec2 goal_xy_;
+  FlightResult& result_;
+  double crossing_m_ = 0, best_m_ = 0, t_best_s_ = 0, away_s_ = 0;
+  core::Vec3 best_p_ = core::Vec3::Zero();
+};
+
+// After a collision at q, the pilot carries the vehicle past the obstacle along the goal
+// direction to the first clear point (within pass_max_m), else back along its path.
+// Points ahead are tested at height_at(xy).
+core::Vec3 carried_past(ForestSource& forest, const FlightOptions& o, const core::Vec3& q,
+                        const core::Vec3& goal_direction, const std::vector<PathPoint>& path,
+                        double path_m, const std::function<double(const core::Vec2&)>& height_at) {
+  const double clear_m = o.airframe_radius_m + o.pass_clearance_m;
+  auto clear = [&](const core::Vec3& c) {
+    return forest.around(c.head<2>()).nearest(c, 3.0).distance_m > clear_m;
+  };
+  for (double a = 0.25; a <= o.pass_max_m; a += 0.25) {
+    core::Vec3 c = q + a * goal_direction;
+    c.z() = height_at(c.head<2>());
+    if (clear(c)) return c;
+  }
+  for (auto it = path.rbegin(); it != path.rend(); ++it) {  // reset_back_m behind
+    if (path_m - it->path_m >= o.reset_back_m && clear(it->p)) return it->p;
+  }
+  return path.front().p;
+}
+
 }  // namespace
 
 FlightResult fly(ForestSource& forest, FrontSensor& front, SensorRig& rig,
@@ -152,7 +224,7 @@ FlightResult fly(ForestSource& forest, FrontSensor& front, SensorRig& rig,
 
   // One ground for the whole flight (a streaming forest's windows share it).
   const world::Ground ground = forest.around({0.0, 0.0}).ground();
-  auto height_at = [&](const core::Vec2& xy) {
+  const std::function<double(const core::Vec2&)> height_at = [&](const core::Vec2& xy) {
     return ground.height(xy.x(), xy.y()) + so.altitude.height_m;
   };
   // A crossing's start: west of a bounded forest at a random lateral offset, else the origin.
@@ -192,11 +264,8 @@ FlightResult fly(ForestSource& forest, FrontSensor& front, SensorRig& rig,
   double t = 0;
   const double t_max = o.timeout_factor * o.distance_m / speed_m_s;
 
-  // Progress: along the goal direction from the crossing's start; the farthest point reached
-  // (where a lost vehicle is brought back to) and when.
-  const core::Vec2 goal_xy = goal.direction_local.head<2>().normalized();
-  double crossing_progress_m = 0, best_progress_m = 0, t_best_s = 0, away_s = 0;
-  core::Vec3 best_p = start;
+  ProgressJudge progress(goal.direction_local, result);
+  progress.restart_crossing(start, t);
   for (long k = 0; result.progress_m < o.distance_m; ++k) {
     if (t > t_max) {
       result.timed_out = true;
@@ -233,23 +302,7 @@ FlightResult fly(ForestSource& forest, FrontSensor& front, SensorRig& rig,
     t += dt;
 
     const core::Vec3 q = vehicle.state().T_world_body.translation();
-    result.path_m += (q - p).head<2>().norm();
-    const double dp = (q - p).head<2>().dot(goal_xy);
-    result.progress_m += dp;
-    crossing_progress_m += dp;
-    if (crossing_progress_m > best_progress_m + 0.5) {
-      best_progress_m = crossing_progress_m;
-      best_p = q;
-      t_best_s = t;
-    }
-    const core::Vec3 heading = vehicle.state().T_world_body.linear().col(0);
-    if (heading.head<2>().dot(goal_xy) < 0) {
-      away_s += dt;
-      result.heading_away_s += dt;
-      result.longest_heading_away_s = std::max(result.longest_heading_away_s, away_s);
-    } else {
-      away_s = 0;
-    }
+    progress.observe(p, q, vehicle.state().T_world_body.linear().col(0), t, dt);
     if ((q - path.back().p).head<2>().norm() >= 0.1) path.push_back({q, result.path_m});
     const world::Forest& fq = forest.around(q.head<2>());
     encounters.observe(fq, q);
@@ -258,37 +311,15 @@ FlightResult fly(ForestSource& forest, FrontSensor& front, SensorRig& rig,
       if (hooks.on_intervention) iv.failure = hooks.on_intervention(fq, *contact, q, t);
       result.interventions.push_back(iv);
       encounters.hit(fq, contact->obstacle_id);
-      // The pilot carries it past the obstacle along the goal direction, to a clear point.
-      const double clear_m = o.airframe_radius_m + o.pass_clearance_m;
-      auto clear = [&](const core::Vec3& c) {
-        return forest.around(c.head<2>()).nearest(c, 3.0).distance_m > clear_m;
-      };
-      std::optional<core::Vec3> past;
-      for (double a = 0.25; a <= o.pass_max_m && !past; a += 0.25) {
-        core::Vec3 c = q + a * goal.direction_local;
-        c.z() = height_at(c.head<2>());
-        if (clear(c)) past = c;
-      }
-      core::Vec3 back = path.front().p;
-      if (past) {
-        back = *past;
-      } else {  // nothing clear ahead: back along the path, reset_back_m behind
-        for (auto it = path.rbegin(); it != path.rend(); ++it) {
-          if (result.path_m - it->path_m < o.reset_back_m) continue;
-          if (clear(it->p)) {
-            back = it->p;
-            break;
-          }
-        }
-      }
+      core::Vec3 back =
+          carried_past(forest, o, q, goal.direction_local, path, result.path_m, height_at);
       back.z() = height_at(back.head<2>());
       restart_at(back, 0.0);
       path.push_back({back, result.path_m});
-      t_best_s = t;
-      away_s = 0;
+      progress.put_back(t);
       continue;
     }
-    if (t - t_best_s > o.lost_after_s) {
+    if (progress.lost(t, o.lost_after_s)) {
       // Lost: the pilot brings it back to where it was farthest along, facing the goal.
       Intervention iv{t,
                       result.progress_m,
@@ -298,15 +329,11 @@ FlightResult fly(ForestSource& forest, FrontSensor& front, SensorRig& rig,
                       world::ObstacleKind::kTrunk,
                       failure_name(FailureKind::kLost)};
       result.interventions.push_back(iv);
-      core::Vec3 back = best_p;
+      core::Vec3 back = progress.bring_back();
       back.z() = height_at(back.head<2>());
-      // Progress counts from there on again (what was lost since is given back).
-      result.progress_m -= crossing_progress_m - best_progress_m;
-      crossing_progress_m = best_progress_m;
       restart_at(back, 0.0);
       path.push_back({back, result.path_m});
-      t_best_s = t;
-      away_s = 0;
+      progress.put_back(t);
       continue;
     }
     if (forest.bounded() && q.x() > forest.bounds().max_x + o.crossing_margin_m) {
@@ -315,9 +342,7 @@ FlightResult fly(ForestSource& forest, FrontSensor& front, SensorRig& rig,
       stack.set_goal(goal);
       restart_at(start, speed_m_s);
       path = {{start, result.path_m}};
-      crossing_progress_m = best_progress_m = 0;
-      best_p = start;
-      t_best_s = t;
+      progress.restart_crossing(start, t);
     }
   }
   result.time_s = t;
