@@ -12,13 +12,6 @@ using test::down_camera;
 using test::front_camera;
 using test::library;
 
-stack::FlightStackOptions depth_stack() {
-  stack::FlightStackOptions o;
-  o.perception = stack::PerceptionMode::kDepthImage;
-  o.pose = stack::PoseSource::kExternal;
-  return o;
-}
-
 TEST(DepthPerception, GroundTruthPointsLieOnTheTreeAhead) {
   world::WorldSpec spec;
   spec.seed = 4;
@@ -29,7 +22,8 @@ TEST(DepthPerception, GroundTruthPointsLieOnTheTreeAhead) {
   RenderedDepth eyes(DepthSource::kGroundTruth, {}, front_camera(), {});
   VehicleState s;
   s.T_world_body = core::pose_from_xyz_ypr({0, 0, 1.5}, 0, 0, 0);
-  stack::FlightStack stack(depth_stack(), library(), down_camera());
+  stack::FlightStack stack(test::stack_on_given_pose(stack::PerceptionMode::kDepthImage), library(),
+                           down_camera());
   stack.reset(s.T_world_body);
   eyes.capture(forest, s, 0.0, stack);
   ASSERT_EQ(stack.memories().size(), 1u);
@@ -68,7 +62,8 @@ TEST(DepthPerception, GroundTruthDepthFliesThroughADensePlot) {
   RenderedDepth eyes(DepthSource::kGroundTruth, {}, front_camera(), {});
   FlightOptions o;
   o.distance_m = 80;
-  stack::FlightStack stack(depth_stack(), library(), down_camera());
+  stack::FlightStack stack(test::stack_on_given_pose(stack::PerceptionMode::kDepthImage), library(),
+                           down_camera());
   SensorRig rig({}, {}, down_camera(), {}, {}, false, 9);
   const auto r = fly(forest, eyes, rig, stack, o, {}, {}, 2);
   EXPECT_GE(r.progress_m, 80.0);

@@ -11,6 +11,7 @@ namespace {
 using test::down_camera;
 using test::front_camera;
 using test::library;
+using test::points_stack;
 
 FixedForestSource dense_plot(std::uint64_t seed) {
   world::WorldSpec spec;
@@ -18,13 +19,6 @@ FixedForestSource dense_plot(std::uint64_t seed) {
   spec.extent = {0, -20, 60, 20};
   spec.stems = world::ForestGenerator(world::ForestGeneratorOptions{}, seed).stems_in(spec.extent);
   return FixedForestSource(world::build_forest(spec), spec.extent);
-}
-
-stack::FlightStackOptions points_stack() {
-  stack::FlightStackOptions o;
-  o.perception = stack::PerceptionMode::kPoints;
-  o.pose = stack::PoseSource::kExternal;
-  return o;
 }
 
 // A stack, its IMU and sonar (no downward camera), flown through `forest`.

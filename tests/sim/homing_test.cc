@@ -12,13 +12,7 @@ namespace {
 using test::down_camera;
 using test::front_camera;
 using test::library;
-
-stack::FlightStackOptions points_stack() {
-  stack::FlightStackOptions o;
-  o.perception = stack::PerceptionMode::kPoints;
-  o.pose = stack::PoseSource::kExternal;
-  return o;
-}
+using test::points_stack;
 
 FlightResult fly_known(ForestSource& forest, const FlightOptions& o, std::uint64_t seed) {
   stack::FlightStack stack(points_stack(), library(), down_camera());

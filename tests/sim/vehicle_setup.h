@@ -4,6 +4,7 @@
 
 #include "thicket/core/camera.h"
 #include "thicket/planning/trajectory_library.h"
+#include "thicket/stack/flight_stack_options.h"
 
 namespace thicket::sim::test {
 
@@ -23,6 +24,18 @@ inline core::PinholeCamera down_camera() {
 inline const planning::TrajectoryLibrary& library() {
   static const auto lib = planning::TrajectoryLibrary::build({});
   return lib;
+}
+
+// A stack of the given perception mode on the pose it is given (the truth, in the loop).
+inline stack::FlightStackOptions stack_on_given_pose(stack::PerceptionMode perception) {
+  stack::FlightStackOptions o;
+  o.perception = perception;
+  o.pose = stack::PoseSource::kExternal;
+  return o;
+}
+
+inline stack::FlightStackOptions points_stack() {
+  return stack_on_given_pose(stack::PerceptionMode::kPoints);
 }
 
 }  // namespace thicket::sim::test
