@@ -21,15 +21,11 @@ namespace fs = std::filesystem;
 using nlohmann::json;
 
 using cli::Outcome;
+using cli::read_json;
 using cli::run;
 
 fs::path scratch(const std::string& name) {
   return cli::scratch_in("thicket_features_cli_test", name);
-}
-
-json read_json(const fs::path& p) {
-  std::ifstream in(p);
-  return json::parse(in);
 }
 
 // One tiny data set (two forests of six frames) per test: ctest runs the tests of this file

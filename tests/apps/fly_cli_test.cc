@@ -19,10 +19,7 @@ using cli::run;
 
 fs::path scratch(const std::string& name) { return cli::scratch_in("thicket_fly_cli_test", name); }
 
-nlohmann::json summary(const fs::path& dir) {
-  std::ifstream in(dir / "summary.json");
-  return nlohmann::json::parse(in);
-}
+nlohmann::json summary(const fs::path& dir) { return cli::read_json(dir / "summary.json"); }
 
 TEST(FlyCli, KnownObstaclesThroughAGeneratedForest) {
   const fs::path out = scratch("known"), again = scratch("again");

@@ -24,10 +24,7 @@ const std::string kSuite = "thicket_fly_modes_test";
 
 fs::path scratch(const std::string& name) { return cli::scratch_in(kSuite, name); }
 
-json summary(const fs::path& dir) {
-  std::ifstream in(dir / "summary.json");
-  return json::parse(in);
-}
+json summary(const fs::path& dir) { return cli::read_json(dir / "summary.json"); }
 
 // Flies `args` with seed and distance and returns the summary; fails the test on a non-zero exit.
 json fly(const std::string& name, const std::string& args, double distance_m, int seed = 5) {

@@ -18,16 +18,11 @@ namespace {
 namespace fs = std::filesystem;
 
 using cli::Outcome;
+using cli::read_json;
 using cli::run;
 
 fs::path scratch(const std::string& name) {
   return cli::scratch_in("thicket_odometry_cli_test", name);
-}
-
-nlohmann::json read_json(const fs::path& p) {
-  std::ifstream in(p);
-  EXPECT_TRUE(in) << p;
-  return nlohmann::json::parse(in);
 }
 
 TEST(OdometryCli, HelpNamesEveryOptionAndMetric) {

@@ -22,16 +22,11 @@ namespace {
 namespace fs = std::filesystem;
 
 using cli::Outcome;
+using cli::read_json;
 using cli::run;
 
 fs::path scratch(const std::string& name) {
   return cli::scratch_dir_in("thicket_stereo_flow_cli_test", name);
-}
-
-nlohmann::json read_json(const fs::path& p) {
-  std::ifstream in(p);
-  EXPECT_TRUE(in) << p;
-  return nlohmann::json::parse(in);
 }
 
 // A blurred random texture and its view from the right: every pixel `shift_px` to the left.
