@@ -144,40 +144,4 @@ FailureKind classify_failure(const world::Forest& forest, const core::PinholeCam
   return dbh_m >= opts.large_dbh_m ? FailureKind::kLargeTree : FailureKind::kThinTree;
 }
 
-void FailureCounts::add(FailureKind kind) {
-  switch (kind) {
-    case FailureKind::kLargeTree:
-      ++large_tree;
-      break;
-    case FailureKind::kThinTree:
-      ++thin_tree;
-      break;
-    case FailureKind::kFoliage:
-      ++foliage;
-      break;
-    case FailureKind::kNarrowFov:
-      ++narrow_fov;
-      break;
-  }
-}
-
-int FailureCounts::count(FailureKind kind) const {
-  switch (kind) {
-    case FailureKind::kLargeTree:
-      return large_tree;
-    case FailureKind::kThinTree:
-      return thin_tree;
-    case FailureKind::kFoliage:
-      return foliage;
-    case FailureKind::kNarrowFov:
-      return narrow_fov;
-  }
-  return 0;
-}
-
-double FailureCounts::pct(FailureKind kind) const {
-  const int n = total();
-  return n > 0 ? 100.0 * count(kind) / n : 0.0;
-}
-
 }  // namespace thicket::sim

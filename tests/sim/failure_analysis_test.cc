@@ -252,23 +252,12 @@ TEST(FailureAnalysis, ViewHistoryKeepsItsWindow) {
   EXPECT_TRUE(h.views().empty());
 }
 
-TEST(FailureAnalysis, CountsNamesAndOptions) {
-  FailureCounts c;
-  EXPECT_EQ(c.total(), 0);
-  EXPECT_EQ(c.pct(FailureKind::kFoliage), 0.0);
-  c.add(FailureKind::kLargeTree);
-  c.add(FailureKind::kLargeTree);
-  c.add(FailureKind::kFoliage);
-  c.add(FailureKind::kNarrowFov);
-  EXPECT_EQ(c.large_tree, 2);
-  EXPECT_EQ(c.thin_tree, 0);
-  EXPECT_EQ(c.count(FailureKind::kNarrowFov), 1);
-  EXPECT_EQ(c.total(), 4);
-  EXPECT_DOUBLE_EQ(c.pct(FailureKind::kLargeTree), 50.0);
+TEST(FailureAnalysis, NamesAndOptions) {
   EXPECT_STREQ(failure_name(FailureKind::kLargeTree), "large_tree");
   EXPECT_STREQ(failure_name(FailureKind::kThinTree), "thin_tree");
   EXPECT_STREQ(failure_name(FailureKind::kFoliage), "foliage");
   EXPECT_STREQ(failure_name(FailureKind::kNarrowFov), "narrow_fov");
+  EXPECT_STREQ(failure_name(FailureKind::kLost), "lost");
 
   FailureOptions o;
   core::ConfigSchema s;

@@ -79,13 +79,4 @@ FailureKind classify_failure(const world::Forest& forest, const core::PinholeCam
                              const core::Vec3& p_world, double t_s, const FailureOptions& opts,
                              const world::RayFilter& occluders = {});
 
-struct FailureCounts {
-  int large_tree = 0, thin_tree = 0, foliage = 0, narrow_fov = 0;
-  void add(FailureKind kind);
-  int count(FailureKind kind) const;
-  int total() const { return large_tree + thin_tree + foliage + narrow_fov; }
-  // Share of all failures, in percent (0 when there were none).
-  double pct(FailureKind kind) const;
-};
-
 }  // namespace thicket::sim
