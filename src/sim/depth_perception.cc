@@ -17,19 +17,6 @@ core::Pose pose_before(const VehicleState& state, double dt_s) {
   return T;
 }
 
-namespace {
-
-core::CameraFrame frame_of(const core::PinholeCamera& camera, double t_s, cv::Mat image) {
-  core::CameraFrame f;
-  f.t_s = t_s;
-  f.image = std::move(image);
-  f.intrinsics = camera.intrinsics();
-  f.T_body_camera = camera.T_body_camera();
-  return f;
-}
-
-}  // namespace
-
 RenderedDepth::RenderedDepth(DepthSource source, const render::RenderOptions& render,
                              const core::PinholeCamera& camera,
                              const perception::StereoOptions& stereo)
@@ -63,11 +50,11 @@ FrontCamera::FrontCamera(const render::RenderOptions& render, const core::Pinhol
 void FrontCamera::capture(const world::Forest& forest, const VehicleState& truth, double t_s,
                           stack::FlightStack& stack) {
   const core::Pose T_body_camera = camera_.T_body_camera();
-  stack.add_front_frame(frame_of(
+  stack.add_front_frame(core::camera_frame(
       camera_, t_s - prev_dt_s_,
       renderer_.render(forest, camera_, pose_before(truth, prev_dt_s_) * T_body_camera).bgr));
   last_image_ = renderer_.render(forest, camera_, truth.T_world_body * T_body_camera).bgr;
-  stack.add_front_frame(frame_of(camera_, t_s, last_image_));
+  stack.add_front_frame(core::camera_frame(camera_, t_s, last_image_));
 }
 
 }  // namespace thicket::sim

@@ -285,7 +285,6 @@ FlightResult fly(ForestSource& forest, FrontSensor& front, SensorRig& rig,
       if (hooks.on_perceive) hooks.on_perceive(truth, t);
     }
     const stack::StackOutput out = stack.step(t);
-    result.odometry_ok_share = out.status.odometry_ok_share;
     const core::Pose T = stack.T_world_body(t);  // what the flight stack believes
     if (result.trajectory.empty() || t - result.trajectory.back().t_s >= 0.1 - 1e-9) {
       result.trajectory.push_back({t, truth.T_world_body, T});

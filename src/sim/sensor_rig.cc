@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "thicket/core/config.h"
+#include "thicket/planning/trajectory.h"
 
 namespace thicket::sim {
 
@@ -18,8 +19,6 @@ void describe(core::ConfigSchema& s, const std::string& p, SensorRigOptions& o) 
 }
 
 namespace {
-
-double yaw_of(const core::Mat3& R) { return std::atan2(R(1, 0), R(0, 0)); }
 
 // The state between a (at t0) and b (at t1) at t.
 VehicleState interpolate(const VehicleState& a, double t0, const VehicleState& b, double t1,
@@ -55,7 +54,7 @@ std::vector<core::ImuSample> SensorRig::at_rest(const core::Pose& T_world_body) 
   std::vector<core::ImuSample> samples;
   if (!(opts_.gyro_calibration_s > 0)) return samples;
   const core::Pose T_rest =
-      core::pose_from_xyz_ypr(T_world_body.translation(), yaw_of(T_world_body.linear()), 0.0, 0.0);
+      core::pose_from_xyz_ypr(T_world_body.translation(), planning::yaw_of(T_world_body), 0.0, 0.0);
   const double rate = imu_.options().rate_hz;
   for (long k = static_cast<long>(std::ceil(-opts_.gyro_calibration_s * rate)); k < 0; ++k) {
     samples.push_back(imu_.measure(static_cast<double>(k) / rate, T_rest, core::Vec3::Zero(),
@@ -120,12 +119,8 @@ void SensorRig::advance(const world::Forest& forest, const TruthAt& truth_at, do
          ++k_camera_) {
       sensors_until(tc);
       const core::Pose T_world_camera = state(tc).T_world_body * camera_.T_body_camera();
-      core::CameraFrame frame;
-      frame.t_s = tc;
-      frame.image = renderer_.render(forest, camera_, T_world_camera).bgr;
-      frame.intrinsics = camera_.intrinsics();
-      frame.T_body_camera = camera_.T_body_camera();
-      sink.add_down_frame(frame);
+      sink.add_down_frame(
+          core::camera_frame(camera_, tc, renderer_.render(forest, camera_, T_world_camera).bgr));
       ++frames_;
     }
   }

@@ -7,14 +7,13 @@
 #include "thicket/core/errors.h"
 #include "thicket/perception/patch_labels.h"
 #include "thicket/planning/points.h"
+#include "thicket/planning/trajectory.h"
 
 namespace thicket::stack {
 
 namespace {
 
 constexpr double kTimeEps = 1e-6;
-
-double yaw_of(const core::Mat3& R) { return std::atan2(R(1, 0), R(0, 0)); }
 
 double ms_since(std::chrono::steady_clock::time_point tic) {
   return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - tic).count();
@@ -24,10 +23,6 @@ core::CameraFrame deep_copy(const core::CameraFrame& f) {
   core::CameraFrame c = f;
   c.image = f.image.clone();
   return c;
-}
-
-core::PinholeCamera camera_of(const core::PinholeIntrinsics& k, const core::Pose& T_body_camera) {
-  return core::PinholeCamera(k, T_body_camera);
 }
 
 }  // namespace
@@ -66,7 +61,7 @@ void FlightStack::start_odometry(const core::Pose& T_world_body) {
   odo_.emplace(opts_.odometry, down_camera_);
   if (!at_rest_.empty()) odo_->calibrate_gyro(at_rest_);
   T_world_odom_ =
-      core::pose_from_xyz_ypr(T_world_body.translation(), yaw_of(T_world_body.linear()), 0.0, 0.0);
+      core::pose_from_xyz_ypr(T_world_body.translation(), planning::yaw_of(T_world_body), 0.0, 0.0);
   T_reset_ = T_world_body;
   has_frame_ = false;
 }
@@ -79,13 +74,13 @@ void FlightStack::calibrate_gyro(const std::vector<core::ImuSample>& at_rest) {
 }
 
 void FlightStack::reset(const core::Pose& T_world_body) {
+  if (log_) record(ResetMessage{T_world_body});
   trail_.clear();
   back_off_to_.reset();
   turning_home_ = false;
   blocked_ = false;
   blocked_side_ = 0;
   turn_side_ = 0;
-  if (log_) record(ResetMessage{T_world_body});
   start_odometry(T_world_body);
   external_.reset();
   for (auto& m : memories_) m.clear();
@@ -173,7 +168,7 @@ void FlightStack::add_front_frame(const core::CameraFrame& frame) {
       frame.t_s - prev_front_->t_s <= opts_.max_pair_gap_s + kTimeEps) {
     const auto tic = std::chrono::steady_clock::now();
     depth_ = predictor_->predict(prev_front_->image, frame.image);
-    const core::PinholeCamera camera = camera_of(frame.intrinsics, frame.T_body_camera);
+    const core::PinholeCamera camera = core::PinholeCamera(frame.intrinsics, frame.T_body_camera);
     const core::Pose T = T_world_body(frame.t_s);
     std::vector<std::vector<core::Vec3>> points;
     points.push_back(planning::project_to_points(depth_.nominal, camera, T, opts_.projection));
@@ -202,7 +197,7 @@ void FlightStack::add_depth(const core::DepthFrame& frame) {
   depth_ = {};
   depth_.nominal = cv::Mat(grid.rows(), grid.cols(), CV_32F);
   std::copy(labels.begin(), labels.end(), depth_.nominal.ptr<float>());
-  const core::PinholeCamera camera = camera_of(frame.intrinsics, frame.T_body_camera);
+  const core::PinholeCamera camera = core::PinholeCamera(frame.intrinsics, frame.T_body_camera);
   add_world_points({planning::project_to_points(depth_.nominal, camera, T_world_body(frame.t_s),
                                                 opts_.projection)},
                    frame.t_s, ms_since(tic));
@@ -267,8 +262,7 @@ StackOutput FlightStack::step(core::Seconds t_s) {
 void FlightStack::replan(const core::Pose& T, core::Seconds t_s) {
   const auto& h = opts_.homing;
   // Heading error toward the goal direction; a side once committed is kept until it is small.
-  const core::Vec3 x = T.linear().col(0);
-  const double yaw = std::atan2(x.y(), x.x());
+  const double yaw = planning::yaw_of(T);
   const double goal_yaw = std::atan2(goal_.direction_local.y(), goal_.direction_local.x());
   const double error = std::remainder(goal_yaw - yaw, 2.0 * core::kPi);
   const double abs_deg = std::abs(error) * 180.0 / core::kPi;
@@ -337,13 +331,11 @@ void FlightStack::replan(const core::Pose& T, core::Seconds t_s) {
 core::MotionCommand FlightStack::back_off_command(const core::Pose& T, core::Seconds) {
   core::MotionCommand cmd;
   cmd.mode = core::MotionCommand::Mode::kVelocity;
-  const core::Vec3 x = T.linear().col(0);
-  const double yaw = std::atan2(x.y(), x.x());
   core::Vec3 d = *back_off_to_ - T.translation();
   d.z() = 0;
   if (d.norm() > 1e-6) d *= opts_.homing.back_off_speed_m_s / std::max(d.norm(), 0.5);
   // Into the yaw-aligned body frame.
-  cmd.setpoint = core::rotation_from_ypr(yaw, 0, 0).transpose() * d;
+  cmd.setpoint = core::rotation_from_ypr(planning::yaw_of(T), 0, 0).transpose() * d;
   cmd.yaw_rate_rad_s = 0;
   return cmd;
 }

@@ -4,6 +4,7 @@
 #include <array>
 #include <cstdint>
 #include <opencv2/core/mat.hpp>
+#include <utility>
 #include <vector>
 
 #include "thicket/core/camera.h"
@@ -39,6 +40,11 @@ struct CameraFrame {
   PinholeIntrinsics intrinsics;
   Pose T_body_camera = Pose::Identity();
 };
+
+// `image` taken by `camera` at t_s.
+inline CameraFrame camera_frame(const PinholeCamera& camera, Seconds t_s, cv::Mat image) {
+  return {t_s, std::move(image), camera.intrinsics(), camera.T_body_camera()};
+}
 
 // A depth image (stereo, lidar or any depth sensor): z along the optical axis in metres,
 // CV_32F, per pixel of `intrinsics`; NaN where nothing was measured, +inf for nothing in range.

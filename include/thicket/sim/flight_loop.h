@@ -167,7 +167,6 @@ struct FlightResult {
   std::vector<PoseSample> trajectory;  // at 10 Hz
   std::vector<ReplanEvent> replans;
   std::vector<double> perception_ms;  // wall time of each perception frame
-  double odometry_ok_share = 0;       // the stack's share of ok odometry updates at the end
   // Both per progress: progress / (interventions + 1) and interventions per km of progress.
   double mean_distance_between_interventions_m() const;
   double interventions_per_km() const;
