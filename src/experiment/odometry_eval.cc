@@ -27,8 +27,22 @@ namespace fs = std::filesystem;
 namespace {
 
 // Top view of the true (red) and estimated (blue) tracks with a 1 m grid.
+// The estimate's colour by the quality of the update that ended at each point.
+cv::Scalar quality_colour(int quality) {
+  switch (static_cast<odometry::Quality>(quality)) {
+    case odometry::Quality::kOk:
+      return cv::Scalar(220, 90, 30);  // blue
+    case odometry::Quality::kWholeImage:
+      return cv::Scalar(30, 150, 240);  // orange
+    case odometry::Quality::kInertial:
+      return cv::Scalar(180, 60, 160);  // purple
+    default:
+      return cv::Scalar(150, 150, 150);  // grey: decaying
+  }
+}
+
 cv::Mat draw_tracks(const std::vector<core::Vec3>& truth, const std::vector<core::Vec3>& est,
-                    const std::string& title) {
+                    const std::vector<int>& qualities, const std::string& title) {
   const int size = 800, margin = 50;
   double x0 = 1e300, x1 = -1e300, y0 = 1e300, y1 = -1e300;
   for (const auto* track : {&truth, &est}) {
@@ -61,12 +75,17 @@ cv::Mat draw_tracks(const std::vector<core::Vec3>& truth, const std::vector<core
     cv::polylines(img, pts, false, colour, 2, cv::LINE_AA);
   };
   polyline(truth, cv::Scalar(40, 40, 220));
-  polyline(est, cv::Scalar(220, 90, 30));
+  for (std::size_t i = 1; i < est.size(); ++i) {
+    cv::line(img, px(est[i - 1]), px(est[i]), quality_colour(qualities[i] < 0 ? 0 : qualities[i]),
+             2, cv::LINE_AA);
+  }
   if (!truth.empty()) cv::circle(img, px(truth.front()), 6, cv::Scalar(0, 0, 0), 2, cv::LINE_AA);
   const auto font = cv::FONT_HERSHEY_SIMPLEX;
   cv::putText(img, title, {12, 24}, font, 0.55, cv::Scalar(0, 0, 0), 1, cv::LINE_AA);
-  cv::putText(img, "red: truth   blue: flow odometry   grid: 1 m   o: start", {12, size - 14}, font,
-              0.5, cv::Scalar(60, 60, 60), 1, cv::LINE_AA);
+  cv::putText(img,
+              "red: truth   flow odometry: blue features, orange whole image, purple IMU, grey "
+              "decaying   grid: 1 m   o: start",
+              {12, size - 14}, font, 0.4, cv::Scalar(60, 60, 60), 1, cv::LINE_AA);
   return img;
 }
 
@@ -84,6 +103,11 @@ nlohmann::json metrics_json(const OdometryEvalResult& r, const OdometryEvalArgs&
           {"drift_pct", m.drift_pct},
           {"velocity_rmse_mps", m.velocity_rmse_m_s},
           {"updates_rejected_pct", r.updates_rejected_pct},
+          {"features_ok_pct", r.features_ok_pct},
+          {"measured_pct", r.measured_pct},
+          {"whole_image_pct", r.whole_image_pct},
+          {"whole_image_ms_p50", r.whole_image_ms_p50},
+          {"longest_unmeasured_s", r.longest_unmeasured_s},
           {"update_ms_p50", r.update_ms_p50},
           {"update_ms_p95", r.update_ms_p95},
           {"rpe_windows", m.rpe_windows},
@@ -172,6 +196,8 @@ OdometryEvalResult evaluate_odometry(const Settings& s, const OdometryEvalArgs& 
   std::vector<double> update_ms;
   std::array<long, odometry::kQualityCount> quality_counts{};
   std::vector<int> qualities;
+  std::vector<double> whole_image_ms;
+  double longest_unmeasured_s = 0;
   if (say)
     say("rendering " + std::to_string(frames) + " downward frames along the " + a.path + " path (" +
         std::to_string(a.seconds) + " s at " + std::to_string(a.rate_hz) + " Hz)");
@@ -191,6 +217,8 @@ OdometryEvalResult evaluate_odometry(const Settings& s, const OdometryEvalArgs& 
     if (const auto& u = sink.last) {
       update_ms.push_back(sink.last_ms);
       ++quality_counts[static_cast<std::size_t>(u->quality)];
+      if (u->whole_image_ms > 0) whole_image_ms.push_back(u->whole_image_ms);
+      longest_unmeasured_s = std::max(longest_unmeasured_s, u->since_measured_s);
       qualities.push_back(static_cast<int>(u->quality));
     } else {
       qualities.push_back(-1);
@@ -203,7 +231,9 @@ OdometryEvalResult evaluate_odometry(const Settings& s, const OdometryEvalArgs& 
   const double gyro_bias_error =
       core::rad_to_deg((gyro_bias_estimate - rig.imu().gyro_bias_rad_s()).norm());
   const long updates = static_cast<long>(update_ms.size());
-  const long rejected = updates - quality_counts[0];
+  const long rejected =
+      updates - quality_counts[static_cast<std::size_t>(odometry::Quality::kOk)] -
+      quality_counts[static_cast<std::size_t>(odometry::Quality::kWholeImage)];
   OdometryEvalResult r;
   r.metrics = m;
   r.updates = updates;
@@ -211,6 +241,12 @@ OdometryEvalResult evaluate_odometry(const Settings& s, const OdometryEvalArgs& 
   r.update_ms_p50 = core::quantile(update_ms, 0.5);
   r.update_ms_p95 = core::quantile(update_ms, 0.95);
   r.quality_counts = quality_counts;
+  auto pct = [&](double n) { return updates > 0 ? 100.0 * n / static_cast<double>(updates) : 0.0; };
+  r.features_ok_pct = pct(static_cast<double>(quality_counts[0]));
+  r.measured_pct = pct(static_cast<double>(updates - rejected));
+  r.whole_image_pct = pct(static_cast<double>(whole_image_ms.size()));
+  r.whole_image_ms_p50 = core::quantile(whole_image_ms, 0.5);
+  r.longest_unmeasured_s = longest_unmeasured_s;
   r.max_body_rate_deg_s = core::rad_to_deg(path.max_rate_rad_s(a.seconds));
   r.gyro_bias_left_deg_s = gyro_bias_error;
   r.derotation = fopts.derotate;
@@ -245,7 +281,7 @@ OdometryEvalResult evaluate_odometry(const Settings& s, const OdometryEvalArgs& 
         << a.seconds << " s at " << a.rate_hz << " Hz" << (fopts.derotate ? "" : ", no de-rotation")
         << ": RPE(3 s) " << std::setprecision(2) << m.rpe_pct << " %, drift " << m.drift_pct
         << " %";
-  core::write_image(out.stage("tracks.png").string(), draw_tracks(truth, est, title.str()));
+  core::write_image(out.stage("tracks.png").string(), draw_tracks(truth, est, qualities, title.str()));
   out.commit();
 
   return r;

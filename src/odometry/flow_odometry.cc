@@ -1,6 +1,7 @@
 #include "thicket/odometry/flow_odometry.h"
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <opencv2/imgproc.hpp>
 #include <opencv2/video/tracking.hpp>
@@ -8,6 +9,7 @@
 #include "thicket/core/config.h"
 #include "thicket/core/errors.h"
 #include "thicket/core/statistics.h"
+#include "thicket/odometry/whole_image_flow.h"
 
 namespace thicket::odometry {
 
@@ -16,11 +18,21 @@ using core::Vec2;
 using core::Vec3;
 
 void describe(core::ConfigSchema& s, const std::string& p, FlowOdometryOptions& o) {
-  s.add(p + ".grid_cols", &o.grid_cols, "", "grid points across the image centre").min(1).max(64);
-  s.add(p + ".grid_rows", &o.grid_rows, "", "grid points down the image centre").min(1).max(64);
-  s.add(p + ".grid_spacing_px", &o.grid_spacing_px, "px", "distance between grid points")
-      .min(1)
+  s.add(p + ".grid_cols", &o.grid_cols, "", "feature cells across the image centre").min(1).max(64);
+  s.add(p + ".grid_rows", &o.grid_rows, "", "feature cells down the image centre").min(1).max(64);
+  s.add(p + ".grid_spacing_px", &o.grid_spacing_px, "px",
+        "side of a feature cell (distance between cell centres)")
+      .min(2)
       .max(256);
+  s.add(p + ".quality_level", &o.quality_level, "",
+        "a cell whose strongest corner response (Shi-Tomasi minimum eigenvalue) is below this "
+        "share of the frame's strongest is not tracked ...")
+      .min(0)
+      .max(1);
+  s.add(p + ".min_features", &o.min_features, "",
+        "... unless fewer cells pass: then the strongest this many are")
+      .min(1)
+      .max(4096);
   s.add(p + ".window_px", &o.window_px, "px", "side of the Lucas-Kanade window (odd)")
       .min(3)
       .max(99);
@@ -36,13 +48,12 @@ void describe(core::ConfigSchema& s, const std::string& p, FlowOdometryOptions& 
       .max(100);
   s.add(p + ".epsilon_px", &o.epsilon_px, "px", "Lucas-Kanade stops below this step").min(0, true);
   s.add(p + ".min_eigenvalue", &o.min_eigenvalue, "",
-        "OpenCV minEigThreshold: windows with a smaller normalised gradient eigenvalue are "
-        "not tracked")
+        "OpenCV minEigThreshold, the noise floor: windows with a smaller normalised gradient "
+        "eigenvalue are not tracked")
       .min(0);
-  s.add(p + ".min_tracked_fraction", &o.min_tracked_fraction, "",
-        "fewer grid points tracked than this share: low_texture")
-      .min(0)
-      .max(1);
+  s.add(p + ".min_tracked", &o.min_tracked, "", "fewer features tracked than this: low_texture")
+      .min(1)
+      .max(4096);
   s.add(p + ".outlier_mad_k", &o.outlier_mad_k, "",
         "a flow vector farther from the median than k robust sigmas (1.4826 MAD) is an outlier")
       .min(0, true);
@@ -56,7 +67,32 @@ void describe(core::ConfigSchema& s, const std::string& p, FlowOdometryOptions& 
   s.add(p + ".max_flow_std_px", &o.max_flow_std_px, "px",
         "standard deviation of the inlier flow above this: high_variance, no update")
       .min(0, true);
-  s.add(p + ".decay", &o.decay, "", "velocity factor per update without a measurement")
+  s.add(p + ".whole_image", &o.whole_image, "",
+        "align the whole image (enhanced correlation) when the features fail");
+  s.add(p + ".whole_image_min_correlation", &o.whole_image_min_correlation, "",
+        "whole-image alignment reaching a lower correlation: no measurement")
+      .min(0)
+      .max(1);
+  s.add(p + ".whole_image_min_contrast", &o.whole_image_min_contrast, "grey levels",
+        "grey standard deviation of the frame below this: no whole-image alignment")
+      .min(0);
+  s.add(p + ".whole_image_max_iterations", &o.whole_image_max_iterations, "",
+        "enhanced-correlation iterations")
+      .min(1)
+      .max(1000);
+  s.add(p + ".velocity_gain", &o.velocity_gain, "",
+        "share of a measured velocity's difference from the IMU prediction taken (1: the "
+        "measurement alone)")
+      .min(0, true)
+      .max(1);
+  s.add(p + ".accel_bias_tau_s", &o.accel_bias_tau_s, "s",
+        "time constant of the accelerometer bias estimate")
+      .min(0, true);
+  s.add(p + ".max_inertial_s", &o.max_inertial_s, "s",
+        "the IMU carries the velocity this long without a measurement (0: never)")
+      .min(0)
+      .max(60);
+  s.add(p + ".decay", &o.decay, "", "velocity factor per update beyond max_inertial_s")
       .min(0)
       .max(1);
   s.add(p + ".derotate", &o.derotate, "", "take the rotation measured by the gyro out of the flow");
@@ -90,9 +126,15 @@ const char* to_string(Quality q) {
       return "high_variance";
     case Quality::kNoRange:
       return "no_range";
+    case Quality::kWholeImage:
+      return "whole_image";
+    case Quality::kInertial:
+      return "inertial";
   }
   return "?";
 }
+
+bool measured(Quality q) { return q == Quality::kOk || q == Quality::kWholeImage; }
 
 FlowOdometry::FlowOdometry(const FlowOdometryOptions& opts, const core::PinholeCamera& camera)
     : opts_(core::validated(opts, "odometry.flow")), camera_(camera), attitude_(opts.attitude) {
@@ -122,6 +164,21 @@ FlowOdometry::FlowOdometry(const FlowOdometryOptions& opts, const core::PinholeC
   const int x1 = std::min(k.width_px, static_cast<int>(std::ceil(cx + half_w)) + margin + 1);
   const int y1 = std::min(k.height_px, static_cast<int>(std::ceil(cy + half_h)) + margin + 1);
   roi_ = cv::Rect(x0, y0, x1 - x0, y1 - y0);
+  // Cells around the grid points, on the level features are chosen on (the second above the
+  // image, or the highest there is), kept inside the image by the window.
+  const int scale = 1 << std::min(opts_.pyramid_levels, 2);
+  const int level_w = (roi_.width + scale - 1) / scale, level_h = (roi_.height + scale - 1) / scale;
+  const cv::Rect inside(cv::Point(half_win / scale, half_win / scale),
+                        cv::Point(level_w - half_win / scale, level_h - half_win / scale));
+  const int half_cell = std::max(1, opts_.grid_spacing_px / (2 * scale));
+  for (const auto& g : grid_) {
+    const int gx = static_cast<int>(std::lround((g.x - roi_.x) / scale));
+    const int gy = static_cast<int>(std::lround((g.y - roi_.y) / scale));
+    cv::Rect cell(gx - half_cell, gy - half_cell, 2 * half_cell, 2 * half_cell);
+    cell &= inside;
+    if (cell.empty()) cell = cv::Rect(gx, gy, 1, 1);
+    cells_.push_back(cell);
+  }
 }
 
 core::Vec3 FlowOdometry::calibrate_gyro(const std::vector<core::ImuSample>& at_rest) {
@@ -133,7 +190,58 @@ core::Vec3 FlowOdometry::calibrate_gyro(const std::vector<core::ImuSample>& at_r
   return bias;
 }
 
-void FlowOdometry::add_imu(const core::ImuSample& sample) { attitude_.add(sample); }
+void FlowOdometry::add_imu(const core::ImuSample& sample) {
+  attitude_.add(sample);
+  const double dt = sample.t_s - imu_t_s_;
+  if (has_imu_ && dt > 0 && dt < 0.1 && sample.accel_m_s2.allFinite()) {
+    // Specific force turned into the odometry frame, gravity taken off.
+    const Vec3 a = attitude_.R_odom_body(sample.t_s) * (sample.accel_m_s2 - accel_bias_m_s2_) -
+                   Vec3(0, 0, opts_.attitude.gravity_m_s2);
+    dv_since_frame_m_s_ += a * dt;
+  }
+  has_imu_ = true;
+  imu_t_s_ = sample.t_s;
+}
+
+std::vector<cv::Point2f> FlowOdometry::features() const {
+  std::vector<cv::Point2f> out;
+  out.reserve(prev_features_.size());
+  const cv::Point2f tl(static_cast<float>(roi_.x), static_cast<float>(roi_.y));
+  for (const auto& p : prev_features_) out.push_back(p + tl);
+  return out;
+}
+
+void FlowOdometry::choose_features() {
+  // Shi-Tomasi response on a level of the pyramid: a sixteenth of the pixels at level 2.
+  const int level = std::min(opts_.pyramid_levels, 2);
+  const int scale = 1 << level;
+  const int block = std::max(3, (opts_.window_px / scale) | 1);
+  cv::cornerMinEigenVal(pyramid_[2 * static_cast<std::size_t>(level)], response_, block, 3);
+  best_.clear();
+  float strongest = 0;
+  for (const auto& cell : cells_) {
+    float v = 0;
+    cv::Point loc(cell.x, cell.y);
+    for (int y = cell.y; y < cell.y + cell.height; ++y) {
+      const float* row = response_.ptr<float>(y);
+      for (int x = cell.x; x < cell.x + cell.width; ++x) {
+        if (row[x] > v) v = row[x], loc = cv::Point(x, y);
+      }
+    }
+    if (!(v > 0)) continue;  // flat: nothing to track
+    strongest = std::max(strongest, v);
+    best_.emplace_back(v, cv::Point2f(static_cast<float>(loc.x * scale),
+                                      static_cast<float>(loc.y * scale)));
+  }
+  std::stable_sort(best_.begin(), best_.end(),
+                   [](const auto& a, const auto& b) { return a.first > b.first; });
+  const double threshold = opts_.quality_level * strongest;
+  prev_features_.clear();
+  for (std::size_t i = 0; i < best_.size(); ++i) {
+    if (best_[i].first < threshold && static_cast<int>(i) >= opts_.min_features) break;
+    prev_features_.push_back(best_[i].second);
+  }
+}
 
 void FlowOdometry::add_sonar(const core::SonarReading& r) {
   if (!r.valid || !std::isfinite(r.range_m) || r.range_m < opts_.min_range_m ||
@@ -185,17 +293,18 @@ std::optional<FlowUpdate> FlowOdometry::add_frame(core::Seconds t_s, const cv::M
                            std::to_string(image.rows) + " but the downward camera is " +
                            std::to_string(k.width_px) + "x" + std::to_string(k.height_px));
   }
-  if (image.type() == CV_8UC3) {
-    cv::cvtColor(image(roi_), grey_, cv::COLOR_BGR2GRAY);
-  } else if (image.type() == CV_8UC1) {
-    image(roi_).copyTo(grey_);
-  } else {
+  if (image.type() != CV_8UC3 && image.type() != CV_8UC1) {
     throw core::InputError("odometry: frames must be 8-bit grey or BGR");
   }
   if (has_prev_ && !(t_s > prev_t_s_)) {
     throw core::InputError("odometry: frame time " + std::to_string(t_s) +
                            " s is not after the previous frame's " + std::to_string(prev_t_s_) +
                            " s");
+  }
+  if (image.type() == CV_8UC3) {
+    cv::cvtColor(image(roi_), grey_, cv::COLOR_BGR2GRAY);
+  } else {
+    image(roi_).copyTo(grey_);
   }
   const cv::Size win(opts_.window_px, opts_.window_px);
   cv::buildOpticalFlowPyramid(grey_, pyramid_, win, opts_.pyramid_levels, true);
@@ -205,8 +314,11 @@ std::optional<FlowUpdate> FlowOdometry::add_frame(core::Seconds t_s, const cv::M
   const std::optional<double> h1 = camera_height_m(t_s, R_ob1);
   const Vec3 t_bc = camera_.T_body_camera().translation();
   const Mat3& R_bc = camera_.T_body_camera().linear();
+  const Vec3 dv_imu = dv_since_frame_m_s_;
+  dv_since_frame_m_s_.setZero();
 
   auto finish = [&](core::Seconds t) {
+    choose_features();
     std::swap(prev_pyramid_, pyramid_);
     prev_t_s_ = t;
     prev_R_gyro_ = R_g1;
@@ -227,7 +339,7 @@ std::optional<FlowUpdate> FlowOdometry::add_frame(core::Seconds t_s, const cv::M
   FlowUpdate u;
   u.t_s = t_s;
   u.dt_s = t_s - prev_t_s_;
-  u.grid_points = static_cast<int>(grid_.size());
+  u.grid_points = static_cast<int>(prev_features_.size());
   // Rotation of the camera from the previous frame to this one, from the gyro alone.
   const Mat3 R_c0c1 = opts_.derotate
                           ? Mat3(R_bc.transpose() * (prev_R_gyro_.transpose() * R_g1) * R_bc)
@@ -236,42 +348,46 @@ std::optional<FlowUpdate> FlowOdometry::add_frame(core::Seconds t_s, const cv::M
   auto pixel = [&](const Vec3& d) {  // OpenCV pixel of a camera-frame direction (z > 0)
     return Vec2(k.fx_px * d.x() / d.z() + k.cx_px - 0.5, k.fy_px * d.y() / d.z() + k.cy_px - 0.5);
   };
-
-  // Start each point where the rotation and the last translational flow would take it.
   const cv::Point2f tl(static_cast<float>(roi_.x), static_cast<float>(roi_.y));
-  std::vector<cv::Point2f> prev_pts(grid_.size());
-  next_pts_.resize(grid_.size());
-  for (std::size_t i = 0; i < grid_.size(); ++i) {
-    prev_pts[i] = grid_[i] - tl;
-    const Vec3 d1 = R_c0c1.transpose() * ray(grid_[i]);
-    Vec2 guess(grid_[i].x, grid_[i].y);
+  // Where the rotation and the last translational flow would take a pixel (ROI coordinates).
+  auto predicted = [&](const cv::Point2f& p_roi) {
+    const cv::Point2f p = p_roi + tl;
+    const Vec3 d1 = R_c0c1.transpose() * ray(p);
+    Vec2 guess(p.x, p.y);
     if (d1.z() > 0.1) guess = pixel(d1);
     guess += prev_flow_px_;
-    next_pts_[i] = cv::Point2f(static_cast<float>(guess.x()), static_cast<float>(guess.y())) - tl;
-  }
-  cv::calcOpticalFlowPyrLK(prev_pyramid_, pyramid_, prev_pts, next_pts_, status_, err_, win,
-                           opts_.pyramid_levels,
-                           cv::TermCriteria(cv::TermCriteria::COUNT | cv::TermCriteria::EPS,
-                                            opts_.max_iterations, opts_.epsilon_px),
-                           cv::OPTFLOW_USE_INITIAL_FLOW, opts_.min_eigenvalue);
+    return cv::Point2f(static_cast<float>(guess.x()), static_cast<float>(guess.y())) - tl;
+  };
 
-  // De-rotated flow of every tracked point: the tracked pixel seen with the previous
-  // frame's orientation, minus the grid point.
+  // Pairs of pixels (previous frame, current frame; image coordinates) and their de-rotated
+  // flow: the tracked pixel seen with the previous frame's orientation, minus the start.
+  std::vector<cv::Point2f> from, to;
   std::vector<Vec2> flow;
-  std::vector<std::size_t> index;
-  flow.reserve(grid_.size());
-  index.reserve(grid_.size());
-  for (std::size_t i = 0; i < grid_.size(); ++i) {
-    if (!status_[i]) continue;
-    const cv::Point2f p1 = next_pts_[i] + tl;
+  auto add_pair = [&](const cv::Point2f& p0, const cv::Point2f& p1) {
     if (!std::isfinite(p1.x) || !std::isfinite(p1.y) || p1.x < 0 || p1.y < 0 ||
         p1.x > k.width_px - 1 || p1.y > k.height_px - 1) {
-      continue;
+      return;
     }
     const Vec3 d = R_c0c1 * ray(p1);
-    if (d.z() < 0.1) continue;
-    flow.push_back(pixel(d) - Vec2(grid_[i].x, grid_[i].y));
-    index.push_back(i);
+    if (d.z() < 0.1) return;
+    from.push_back(p0);
+    to.push_back(p1);
+    flow.push_back(pixel(d) - Vec2(p0.x, p0.y));
+  };
+
+  if (!prev_features_.empty()) {
+    next_pts_.resize(prev_features_.size());
+    for (std::size_t i = 0; i < prev_features_.size(); ++i) {
+      next_pts_[i] = predicted(prev_features_[i]);
+    }
+    cv::calcOpticalFlowPyrLK(prev_pyramid_, pyramid_, prev_features_, next_pts_, status_, err_,
+                             win, opts_.pyramid_levels,
+                             cv::TermCriteria(cv::TermCriteria::COUNT | cv::TermCriteria::EPS,
+                                              opts_.max_iterations, opts_.epsilon_px),
+                             cv::OPTFLOW_USE_INITIAL_FLOW, opts_.min_eigenvalue);
+    for (std::size_t i = 0; i < prev_features_.size(); ++i) {
+      if (status_[i]) add_pair(prev_features_[i] + tl, next_pts_[i] + tl);
+    }
   }
   u.tracked = static_cast<int>(flow.size());
 
@@ -302,17 +418,43 @@ std::optional<FlowUpdate> FlowOdometry::add_frame(core::Seconds t_s, const cv::M
   }
 
   if (!h1 || !prev_height_m_) {
-    u.quality = Quality::kNoRange;
-  } else if (u.tracked < opts_.min_tracked_fraction * u.grid_points || u.tracked == 0) {
-    u.quality = Quality::kLowTexture;
+    u.features = Quality::kNoRange;
+  } else if (u.tracked < opts_.min_tracked) {
+    u.features = Quality::kLowTexture;
   } else if (u.inliers < opts_.min_inlier_fraction * u.tracked ||
              u.flow_std_px > opts_.max_flow_std_px) {
-    u.quality = Quality::kHighVariance;
+    u.features = Quality::kHighVariance;
+  }
+  u.quality = u.features;
+
+  if (u.features != Quality::kOk && u.features != Quality::kNoRange && opts_.whole_image) {
+    // Too few features: the flow of the whole image, taken at the ROI's centre.
+    const auto tic = std::chrono::steady_clock::now();
+    const cv::Point2f c0(0.5f * static_cast<float>(roi_.width - 1),
+                         0.5f * static_cast<float>(roi_.height - 1));
+    const auto shift = whole_image_shift(prev_pyramid_[0], pyramid_[0], predicted(c0) - c0,
+                                         opts_.search_margin_px, opts_.whole_image_max_iterations,
+                                         opts_.whole_image_min_contrast,
+                                         opts_.whole_image_min_correlation);
+    u.whole_image_ms =
+        std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - tic).count();
+    if (shift) {
+      from.clear(), to.clear(), flow.clear();
+      add_pair(c0 + tl, c0 + shift->shift_px + tl);
+      if (!flow.empty()) {
+        inlier.assign(1, 1);
+        u.flow_px = flow[0];
+        u.flow_std_px = 0;
+        u.correlation = shift->correlation;
+        u.quality = Quality::kWholeImage;
+      }
+    }
   }
 
   Vec3 dp = Vec3::Zero();
-  bool measured = false;
-  if (u.quality == Quality::kOk) {
+  const Vec3 v_before = v_odom_m_s_;
+  bool took = false;
+  if (measured(u.quality)) {
     // Metric displacement of the camera: each inlier's ground point, found along its ray
     // from the previous camera, seen along its ray from the current one.
     const Mat3 R_oc0 = prev_R_odom_body_ * R_bc;
@@ -322,8 +464,8 @@ std::optional<FlowUpdate> FlowOdometry::add_frame(core::Seconds t_s, const cv::M
     int n = 0;
     for (std::size_t i = 0; i < flow.size(); ++i) {
       if (!inlier[i]) continue;
-      const Vec3 r0 = R_oc0 * ray(grid_[index[i]]);
-      const Vec3 r1 = R_oc1 * ray(next_pts_[index[i]] + tl);
+      const Vec3 r0 = R_oc0 * ray(from[i]);
+      const Vec3 r1 = R_oc1 * ray(to[i]);
       if (r0.z() > -0.05 || r1.z() > -0.05) continue;  // looking at the horizon
       const Vec3 ground = h0 / -r0.z() * r0;
       const Vec3 dc = ground - *h1 / -r1.z() * r1;
@@ -336,19 +478,44 @@ std::optional<FlowUpdate> FlowOdometry::add_frame(core::Seconds t_s, const cv::M
       // Vertically, the filtered rate: a step of the filtered height when a reading arrives
       // is noise, not motion.
       dp.z() = height_rate_m_s_ * u.dt_s;
-      v_odom_m_s_ = dp / u.dt_s;
+      const Vec3 v_meas = dp / u.dt_s;
+      if (has_imu_ && carried_) {
+        // The IMU's prediction corrected by the measurement; a lasting difference between
+        // the two is the accelerometer's bias.
+        Vec3 e = v_meas - (v_before + dv_imu);
+        e.z() = 0;
+        if (measured_last_) accel_bias_m_s2_ -= R_ob1.transpose() * e / opts_.accel_bias_tau_s;
+        v_odom_m_s_ = v_before + dv_imu + opts_.velocity_gain * e;
+        v_odom_m_s_.z() = v_meas.z();
+      } else {
+        v_odom_m_s_ = v_meas;
+      }
       prev_flow_px_ = u.flow_px;
-      measured = true;
+      t_measured_s_ = t_s;
+      took = true;
     } else {
-      u.quality = Quality::kHighVariance;
+      u.quality = u.features == Quality::kOk ? Quality::kHighVariance : u.features;
     }
   }
-  if (!measured) {
-    v_odom_m_s_ *= opts_.decay;
-    dp = v_odom_m_s_ * u.dt_s;
-    prev_flow_px_ *= opts_.decay;
+  measured_last_ = took;
+  carried_ = took;
+  if (!took) {
+    if (has_imu_ && t_s - t_measured_s_ <= opts_.max_inertial_s) {
+      carried_ = true;
+      // Carried by the IMU: the accelerometer's velocity change, the sonar's vertical rate.
+      v_odom_m_s_ = v_before + dv_imu;
+      if (h1) v_odom_m_s_.z() = height_rate_m_s_;
+      dp = 0.5 * (v_before + v_odom_m_s_) * u.dt_s;
+      u.quality = Quality::kInertial;
+    } else {
+      v_odom_m_s_ *= opts_.decay;
+      dp = v_odom_m_s_ * u.dt_s;
+      prev_flow_px_ *= opts_.decay;
+      u.quality = u.features == Quality::kOk ? Quality::kHighVariance : u.features;
+    }
   }
   T_odom_body_.translation() += dp;
+  u.since_measured_s = took ? 0.0 : std::min(t_s - t_measured_s_, 1e9);
   u.height_m = h1.value_or(0.0);
   finish(t_s);
   u.v_odom_m_s = v_odom_m_s_;

@@ -116,7 +116,7 @@ void FlightStack::add_down_frame(const core::CameraFrame& frame) {
   t_frame_s_ = frame.t_s;
   if (last_update_) {
     ++updates_;
-    if (last_update_->quality == odometry::Quality::kOk) {
+    if (odometry::measured(last_update_->quality)) {
       ++ok_updates_;
       if (opts_.pose == PoseSource::kFlowOdometry) t_pose_ok_s_ = frame.t_s;
     }

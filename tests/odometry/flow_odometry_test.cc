@@ -67,6 +67,7 @@ cv::Mat render(const core::PinholeCamera& cam, const Pose& T_world_camera) {
 struct Motion {
   std::function<Pose(double)> T_world_body;
   std::function<Vec3(double)> omega_body;
+  std::function<Vec3(double)> a_world = [](double) { return Vec3::Zero(); };
 };
 
 struct RunOptions {
@@ -95,7 +96,8 @@ Flight run(FlowOdometry& odo, const core::PinholeCamera& cam, const Motion& m,
       core::ImuSample s;
       s.t_s = t_imu;
       s.gyro_rad_s = m.omega_body(t_imu);
-      s.accel_m_s2 = m.T_world_body(t_imu).linear().transpose() * Vec3(0, 0, 9.81);
+      s.accel_m_s2 =
+          m.T_world_body(t_imu).linear().transpose() * (m.a_world(t_imu) + Vec3(0, 0, 9.81));
       odo.add_imu(s);
     }
     for (double t_sonar = 0; (t_sonar = k_sonar / 20.0) <= t + 1e-9; ++k_sonar) {
@@ -222,6 +224,7 @@ TEST(FlowOdometry, TheDecayBehavesAsConfigured) {
   for (const double decay : {0.5, 0.9}) {
     FlowOdometryOptions opts;
     opts.decay = decay;
+    opts.max_inertial_s = 0;  // no carrying by the IMU: the decay starts at once
     FlowOdometry odo(opts, cam);
     // Unrelated random frames: flow vectors scatter (high variance).
     const Flight r = move_then(odo, cam, 20, [](int i, const cv::Mat& img) {
@@ -239,6 +242,8 @@ TEST(FlowOdometry, TheDecayBehavesAsConfigured) {
     for (std::size_t i = last_good + 1; i < r.updates.size(); ++i) {
       const FlowUpdate& u = r.updates[i];
       EXPECT_EQ(u.quality, Quality::kHighVariance) << i;
+      EXPECT_EQ(u.correlation, 0) << i;  // the whole image did not align either
+      EXPECT_GT(u.whole_image_ms, 0) << i;
       const double expected = std::pow(decay, static_cast<double>(i - last_good));
       EXPECT_NEAR(u.v_odom_m_s.x(), v0.x() * expected, 1e-12) << i;
       const Vec3 step = u.T_odom_body.translation() - r.updates[i - 1].T_odom_body.translation();
@@ -251,6 +256,7 @@ TEST(FlowOdometry, TexturelessGroundGivesLowTextureAndADecayingVelocityNeverNaN)
   const core::PinholeCamera cam(down_camera_options());
   FlowOdometryOptions opts;
   opts.decay = 0.8;
+  opts.max_inertial_s = 0;
   FlowOdometry odo(opts, cam);
   const Flight r = move_then(odo, cam, 20, [](int, const cv::Mat& img) {
     return cv::Mat(img.size(), CV_8UC1, cv::Scalar(128));
@@ -264,7 +270,10 @@ TEST(FlowOdometry, TexturelessGroundGivesLowTextureAndADecayingVelocityNeverNaN)
     EXPECT_NE(u.quality, Quality::kOk) << i;
     if (i > 19) {
       EXPECT_EQ(u.quality, Quality::kLowTexture) << i;
+      EXPECT_EQ(u.features, Quality::kLowTexture) << i;
+      EXPECT_EQ(u.grid_points, 0);  // a flat frame offers no feature
       EXPECT_EQ(u.tracked, 0);
+      EXPECT_NEAR(u.since_measured_s, (static_cast<double>(i) - 18) / 120, 1e-9);
     }
     EXPECT_TRUE(u.v_odom_m_s.allFinite());
     EXPECT_TRUE(u.T_odom_body.matrix().allFinite());
@@ -285,8 +294,10 @@ TEST(FlowOdometry, SonarOutOfRangeGivesNoRangeUntilAGoodReading) {
     // The frame at 0.35 s has a height again, but the previous one had none.
     const bool bad = u.t_s >= 0.15 - 1e-9 && u.t_s < 0.35 + 1e-9;
     if (bad) ++no_range;
-    EXPECT_EQ(u.quality, bad ? Quality::kNoRange : Quality::kOk) << u.t_s;
-    EXPECT_TRUE(u.v_odom_m_s.allFinite());
+    // Without a scale nothing is measured; the IMU carries the velocity over the gap.
+    EXPECT_EQ(u.features, bad ? Quality::kNoRange : Quality::kOk) << u.t_s;
+    EXPECT_EQ(u.quality, bad ? Quality::kInertial : Quality::kOk) << u.t_s;
+    EXPECT_NEAR(u.v_odom_m_s.x(), 1.0, 0.02) << u.t_s;
   }
   EXPECT_GT(no_range, 20);
   EXPECT_NEAR(r.updates.back().v_odom_m_s.x(), 1.0, 0.02);
@@ -296,7 +307,11 @@ TEST(FlowOdometry, SonarOutOfRangeGivesNoRangeUntilAGoodReading) {
   RunOptions o2;
   o2.range_scale = 4.0;  // 6.2 m > 5 m
   const Flight r2 = run(far, cam, translation({0, 0, 1.55}, {1.0, 0.0, 0.0}), o2);
-  for (const auto& u : r2.updates) EXPECT_EQ(u.quality, Quality::kNoRange);
+  for (const auto& u : r2.updates) {
+    // Never measured: there is no velocity for the IMU to carry.
+    EXPECT_EQ(u.features, Quality::kNoRange);
+    EXPECT_EQ(u.quality, Quality::kNoRange) << u.t_s;
+  }
 }
 
 TEST(FlowOdometry, ADroppedFrameIsSurvived) {
@@ -329,6 +344,10 @@ TEST(FlowOdometry, RejectsBadFramesAndGridsThatDoNotFit) {
   EXPECT_THROW(FlowOdometry(big, cam), core::InputError);
   EXPECT_STREQ(to_string(Quality::kLowTexture), "low_texture");
   EXPECT_STREQ(to_string(Quality::kNoRange), "no_range");
+  EXPECT_STREQ(to_string(Quality::kWholeImage), "whole_image");
+  EXPECT_STREQ(to_string(Quality::kInertial), "inertial");
+  EXPECT_TRUE(measured(Quality::kWholeImage));
+  EXPECT_FALSE(measured(Quality::kInertial));
 }
 
 TEST(AttitudeFilter, StartsLevelFromGravityAndIntegratesTheGyro) {
@@ -395,6 +414,107 @@ TEST(FlowOdometry, DefaultsAreValidAndDirectlyBuiltOptionsMeetTheConfigRules) {
   } catch (const core::ConfigError& e) {
     EXPECT_EQ(std::string(e.what()), "odometry.flow.window_px: must be odd");
   }
+}
+
+}  // namespace
+}  // namespace thicket::odometry
+
+namespace thicket::odometry {
+namespace {
+
+// The ground texture at a few per cent of its contrast, around mid grey.
+cv::Mat faint(const cv::Mat& img, double contrast) {
+  cv::Mat out;
+  img.convertTo(out, CV_8UC1, contrast, 128.0 * (1.0 - contrast));
+  return out;
+}
+
+TEST(FlowOdometry, FeaturesAdaptToAFaintGround) {
+  const core::PinholeCamera cam(down_camera_options());
+  const Vec3 v(1.2, 0.4, 0.0);
+  for (const double contrast : {1.0, 0.04}) {
+    FlowOdometry odo({}, cam);
+    RunOptions o;
+    o.corrupt = [=](int, const cv::Mat& img) { return faint(img, contrast); };
+    const Flight r = run(odo, cam, translation({0, 0, 1.55}, v), o);
+    for (const auto& u : r.updates) {
+      // Thresholds relative to the frame's strongest response: as many features on a ground
+      // of 4 % contrast (about 10 grey levels) as on the full one.
+      EXPECT_EQ(u.quality, Quality::kOk) << contrast << " " << u.t_s;
+      EXPECT_GE(u.grid_points, FlowOdometryOptions{}.min_features);
+      EXPECT_NEAR((u.v_odom_m_s - v).norm(), 0, 0.03) << contrast;
+    }
+    // The features are the strongest pixels of their cells, not the cell centres.
+    const auto f = odo.features();
+    ASSERT_FALSE(f.empty());
+    int off_centre = 0;
+    for (const auto& p : f) {
+      double nearest = 1e9;
+      for (const auto& g : odo.grid()) nearest = std::min(nearest, static_cast<double>(std::hypot(p.x - g.x, p.y - g.y)));
+      if (nearest > 1.5) ++off_centre;
+    }
+    EXPECT_GT(off_centre, static_cast<int>(f.size()) / 2);
+  }
+}
+
+TEST(FlowOdometry, TheWholeImageMeasuresWhereTheFeaturesFail) {
+  const core::PinholeCamera cam(down_camera_options());
+  FlowOdometryOptions opts;
+  opts.min_tracked = 4096;  // the features never suffice
+  FlowOdometry odo(opts, cam);
+  const Vec3 v(1.0, -0.5, 0.0);
+  const Flight r = run(odo, cam, translation({0, 0, 1.55}, v, 0.3), {});
+  for (const auto& u : r.updates) {
+    EXPECT_EQ(u.features, Quality::kLowTexture);
+    ASSERT_EQ(u.quality, Quality::kWholeImage) << u.t_s;
+    EXPECT_GT(u.correlation, 0.9);
+    EXPECT_GT(u.whole_image_ms, 0);
+    EXPECT_NEAR((u.v_odom_m_s - in_heading_frame(v, 0.3)).norm(), 0, 0.03) << u.t_s;
+  }
+  const Vec3 travelled = odo.T_odom_body().translation();
+  EXPECT_NEAR((travelled - in_heading_frame(v, 0.3) * 0.5).norm(), 0, 0.01);
+}
+
+TEST(FlowOdometry, TheImuCarriesAnAcceleratingVelocityOverABlankStretchThenDecays) {
+  const core::PinholeCamera cam(down_camera_options());
+  FlowOdometryOptions opts;
+  opts.max_inertial_s = 0.5;
+  opts.decay = 0.9;
+  FlowOdometry odo(opts, cam);
+  // 1 m/s forward, accelerating sideways at 1 m/s^2 from t = 0.2 s.
+  auto a = [](double t) { return Vec3(0, t > 0.2 ? 1.0 : 0.0, 0); };
+  auto vel = [](double t) { return Vec3(1.0, std::max(0.0, t - 0.2), 0); };
+  auto pos = [](double t) {
+    const double s = std::max(0.0, t - 0.2);
+    return Vec3(t, 0.5 * s * s, 1.55);
+  };
+  const Motion m{[=](double t) { return core::pose_from_xyz_ypr(pos(t), 0, 0, 0); },
+                 [](double) { return Vec3::Zero(); }, a};
+  RunOptions o;
+  o.seconds = 1.2;
+  o.corrupt = [](int i, const cv::Mat& img) {  // blank from 0.25 s on
+    return i >= 30 ? cv::Mat(img.size(), CV_8UC1, cv::Scalar(128)) : img;
+  };
+  const Flight r = run(odo, cam, m, o);
+  bool decayed = false;
+  double carried_y = 0;
+  for (const auto& u : r.updates) {
+    if (u.t_s < 0.25 - 1e-9) {
+      EXPECT_EQ(u.quality, Quality::kOk) << u.t_s;
+    } else if (u.since_measured_s <= 0.5 + 1e-9) {
+      // Carried: the accelerometer's change of velocity, within 6 cm/s (the attitude filter
+      // takes a little of the sideways acceleration for tilt); held, it would be 0.5 m/s off.
+      EXPECT_EQ(u.quality, Quality::kInertial) << u.t_s;
+      EXPECT_NEAR((u.v_odom_m_s - vel(u.t_s)).norm(), 0, 0.06) << u.t_s;
+      carried_y = u.v_odom_m_s.y();
+    } else {
+      EXPECT_EQ(u.quality, Quality::kLowTexture) << u.t_s;  // beyond the carry: the reason
+      decayed = true;
+    }
+    EXPECT_TRUE(u.v_odom_m_s.allFinite());
+  }
+  EXPECT_GT(carried_y, 0.45);  // at 0.75 s the sideways speed is 0.55 m/s (at 0.25 s, 0.05)
+  EXPECT_TRUE(decayed);
 }
 
 }  // namespace

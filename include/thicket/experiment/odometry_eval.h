@@ -35,6 +35,11 @@ struct OdometryEvalResult {
   double update_ms_p50 = 0.0;         // wall time of one update, median
   double update_ms_p95 = 0.0;         // and 95th percentile
   std::array<long, odometry::kQualityCount> quality_counts{};  // per odometry::Quality
+  double features_ok_pct = 0.0;       // updates measured by the features (quality ok)
+  double measured_pct = 0.0;          // updates measured at all (ok or whole_image)
+  double whole_image_pct = 0.0;       // updates that tried the whole-image alignment
+  double whole_image_ms_p50 = 0.0;    // its cost when tried, median
+  double longest_unmeasured_s = 0.0;  // longest stretch without a measurement
   double max_body_rate_deg_s = 0.0;                            // of the path
   double gyro_bias_left_deg_s = 0.0;                           // gyro bias error at the end
   bool derotation = true;  // whether the gyro de-rotated the flow

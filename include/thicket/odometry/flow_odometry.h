@@ -2,21 +2,31 @@
 // "Vision and Learning for Deliberative Monocular Cluttered Flight", sec. "Pose Estimation",
 // after Honegger et al., "An open source and open hardware embedded metric optical flow CMOS
 // camera for indoor and outdoor applications", ICRA 2013):
-//   1. pyramidal Lucas-Kanade (OpenCV calcOpticalFlowPyrLK; Bouguet 2000) tracks a fixed grid
-//      of pixels around the image centre from the previous frame into the current one;
+//   1. features are chosen per frame as Shi-Tomasi corners (Shi and Tomasi, "Good features to
+//      track", CVPR 1994): in each cell of a grid around the image centre the pixel of the
+//      strongest minimum-eigenvalue response, kept when it reaches a share of the frame's
+//      strongest response (OpenCV goodFeaturesToTrack's quality level) and in any case the
+//      strongest cells up to a minimum count, so that a faint texture is tracked as well as a
+//      rich one; pyramidal Lucas-Kanade (OpenCV calcOpticalFlowPyrLK; Bouguet 2000) tracks
+//      them from the previous frame into the current one;
 //   2. the rotation the gyro measured between the two frames is taken out of each vector
 //      (de-rotation: the tracked pixel is re-projected through the inverse camera rotation);
 //   3. vectors far from the median (robust sigma from the median absolute deviation) are
-//      outliers; when the standard deviation of the rest exceeds a threshold (or too few
-//      points are left) there is no update and the previous velocity decays by a constant
-//      factor;
+//      outliers; when the standard deviation of the rest exceeds a threshold or too few
+//      points are left, the whole image is aligned instead (whole_image_flow.h: enhanced
+//      correlation, the flow at the image centre);
 //   4. the scale comes from the sonar: the height above the (locally flat) ground is the
 //      range times the cosine of the tilt (range along the body's down axis), smoothed with
 //      an alpha-beta filter (Kalata 1984) whose rate gives the vertical motion; each vector's
 //      ray is intersected with the ground in both frames, which gives the metric camera
 //      displacement (for a level camera this is flow * height / focal length);
-//   5. the displacement is integrated with the attitude into the relative pose, and every
-//      update carries a quality: ok, low texture, high variance or no range.
+//   5. between frames the accelerometer, turned by the attitude, predicts the velocity; a
+//      measured velocity corrects the prediction and the accelerometer's bias (a
+//      complementary filter). Without a measurement the prediction carries the velocity for
+//      up to max_inertial_s; beyond that the velocity decays by a constant factor per frame;
+//   6. the displacement is integrated with the attitude into the relative pose, and every
+//      update carries a quality: measured by the features (ok) or the whole image, carried
+//      by the IMU, or, decaying, the reason (low texture, high variance, no range).
 // The pose is relative (consistent over a few seconds, as receding horizon needs), in a
 // gravity-aligned odometry frame whose x axis is the body's heading at the first IMU sample.
 #pragma once
@@ -24,6 +34,7 @@
 #include <opencv2/core.hpp>
 #include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "thicket/core/camera.h"
@@ -38,21 +49,31 @@ class ConfigSchema;
 namespace thicket::odometry {
 
 struct FlowOdometryOptions {
-  int grid_cols = 8;                  // grid points across the image centre
-  int grid_rows = 8;                  // grid points down the image centre
-  int grid_spacing_px = 22;           // distance between neighbouring grid points
+  int grid_cols = 8;                  // feature cells across the image centre
+  int grid_rows = 8;                  // feature cells down the image centre
+  int grid_spacing_px = 22;           // side of a cell (distance between cell centres)
+  double quality_level = 0.05;        // a cell's corner response below this share of the
+                                      // frame's strongest: not tracked ...
+  int min_features = 24;              // ... unless fewer cells pass: the strongest this many
   int window_px = 15;                 // side of the Lucas-Kanade window (odd)
   int pyramid_levels = 2;             // pyramid levels above the image (0: image only)
   int search_margin_px = 24;          // pyramids cover the grid, its windows and this margin
   int max_iterations = 10;            // Lucas-Kanade iterations per level
   double epsilon_px = 0.01;           // Lucas-Kanade stops when the step is below this
-  double min_eigenvalue = 1e-5;       // OpenCV minEigThreshold: flatter windows are untracked
-  double min_tracked_fraction = 0.5;  // fewer tracked grid points: low texture
+  double min_eigenvalue = 1e-6;       // OpenCV minEigThreshold: the noise floor of a window
+  int min_tracked = 12;               // fewer features tracked: low texture
   double outlier_mad_k = 3.0;         // outlier: farther from the median than k robust sigmas
   double outlier_floor_px = 0.3;      // ... and farther than this (robust sigma can be ~0)
   double min_inlier_fraction = 0.5;   // fewer inliers among the tracked: high variance
   double max_flow_std_px = 1.0;       // standard deviation of the inlier flow above: high variance
-  double decay = 0.9;                 // velocity factor per update without a measurement
+  bool whole_image = true;            // align the whole image when the features fail
+  double whole_image_min_correlation = 0.9;  // enhanced correlation below this: no measurement
+  double whole_image_min_contrast = 1.0;     // grey standard deviation below this: no measurement
+  int whole_image_max_iterations = 30;       // enhanced-correlation iterations
+  double velocity_gain = 0.5;         // share of a measurement's velocity innovation taken
+  double accel_bias_tau_s = 10.0;     // time constant of the accelerometer bias estimate
+  double max_inertial_s = 3.0;        // the IMU carries the velocity this long without a measurement
+  double decay = 0.9;                 // velocity factor per update beyond max_inertial_s
   bool derotate = true;               // take the gyro's rotation out of the flow
   double min_range_m = 0.2;           // sonar readings nearer than this: no range
   double max_range_m = 5.0;           // sonar readings farther than this: no range
@@ -64,24 +85,40 @@ struct FlowOdometryOptions {
 
 void describe(core::ConfigSchema& schema, const std::string& prefix, FlowOdometryOptions& opts);
 
-enum class Quality { kOk = 0, kLowTexture = 1, kHighVariance = 2, kNoRange = 3 };
-inline constexpr int kQualityCount = 4;
-// "ok", "low_texture", "high_variance", "no_range".
+// What an update rests on. Measured: kOk (the features) and kWholeImage; kInertial: no
+// measurement, the IMU carries the velocity; the rest: no measurement for longer than the IMU
+// carries, the velocity decays, and the value says why the features failed.
+enum class Quality {
+  kOk = 0,
+  kLowTexture = 1,
+  kHighVariance = 2,
+  kNoRange = 3,
+  kWholeImage = 4,
+  kInertial = 5
+};
+inline constexpr int kQualityCount = 6;
+// "ok", "low_texture", "high_variance", "no_range", "whole_image", "inertial".
 const char* to_string(Quality q);
+// Whether an update of this quality measured the velocity (kOk or kWholeImage).
+bool measured(Quality q);
 
 struct FlowUpdate {
   core::Seconds t_s = 0;
   double dt_s = 0;  // time since the previous frame
   Quality quality = Quality::kOk;
+  Quality features = Quality::kOk;  // what the features alone gave (kOk, or why they failed)
   core::Vec3 v_odom_m_s =
       core::Vec3::Zero();  // body velocity after the update (measured or decayed)
   core::Pose T_odom_body = core::Pose::Identity();  // relative pose after the update
   core::Vec2 flow_px = core::Vec2::Zero();  // mean (de-rotated) inlier flow, current - previous
   double flow_std_px = 0;                   // standard deviation of the inlier flow
-  int grid_points = 0;                      // points tracked from
+  int grid_points = 0;                      // features tracked from (chosen in the previous frame)
   int tracked = 0;                          // of them, tracked into the current frame
   int inliers = 0;                          // of those, kept by the outlier test
   double height_m = 0;                      // camera height above the ground used (0: none)
+  double correlation = 0;                   // kWholeImage: the enhanced correlation reached
+  double whole_image_ms = 0;                // time spent aligning the whole image (0: not tried)
+  double since_measured_s = 0;              // time since the last measured update (0: this one)
 };
 
 class FlowOdometry {
@@ -110,18 +147,23 @@ class FlowOdometry {
   const core::Pose& T_odom_body() const { return T_odom_body_; }
   const core::Vec3& v_odom_m_s() const { return v_odom_m_s_; }
   const FlowOdometryOptions& options() const { return opts_; }
-  // The grid (OpenCV pixel coordinates, pixel centres at integers).
+  // The cell centres (OpenCV pixel coordinates, pixel centres at integers).
   const std::vector<cv::Point2f>& grid() const { return grid_; }
+  // The features chosen in the last frame, tracked from into the next one (same coordinates).
+  std::vector<cv::Point2f> features() const;
 
  private:
   std::optional<double> camera_height_m(core::Seconds t_s, const core::Mat3& R_odom_body) const;
+  void choose_features();
 
   const FlowOdometryOptions opts_;
   const core::PinholeCamera camera_;
   AttitudeFilter attitude_;
   std::vector<cv::Point2f> grid_;
-  cv::Rect roi_;  // the part of the image the pyramids are built on
+  std::vector<cv::Rect> cells_;  // where features are chosen, on the ROI's pyramid level
+  cv::Rect roi_;                 // the part of the image the pyramids are built on
   std::vector<cv::Mat> prev_pyramid_;
+  std::vector<cv::Point2f> prev_features_;  // chosen in the previous frame, ROI coordinates
   bool has_prev_ = false;
   core::Seconds prev_t_s_ = 0;
   core::Mat3 prev_R_gyro_ = core::Mat3::Identity();
@@ -135,8 +177,19 @@ class FlowOdometry {
   core::Pose T_odom_body_ = core::Pose::Identity();
   core::Vec3 v_odom_m_s_ = core::Vec3::Zero();
   bool has_pose_ = false;
+  // The accelerometer between frames: velocity change since the last frame (odometry frame)
+  // and the bias estimate (body frame).
+  bool has_imu_ = false;
+  core::Seconds imu_t_s_ = 0;
+  core::Vec3 dv_since_frame_m_s_ = core::Vec3::Zero();
+  core::Vec3 accel_bias_m_s2_ = core::Vec3::Zero();
+  core::Seconds t_measured_s_ = -1e300;  // time of the last measured velocity
+  bool measured_last_ = false;           // the previous update measured
+  bool carried_ = false;  // the velocity is measured or carried by the IMU (not decayed or unset)
   // Scratch, kept to avoid allocations per frame.
   cv::Mat grey_;
+  cv::Mat response_;
+  std::vector<std::pair<float, cv::Point2f>> best_;  // each cell's strongest response and pixel
   std::vector<cv::Mat> pyramid_;
   std::vector<cv::Point2f> next_pts_;
   std::vector<unsigned char> status_;
