@@ -18,8 +18,8 @@ void cmd_odometry_eval(const Settings& s, const Common& c, const OdometryEvalArg
        << m.velocity_rmse_m_s << " m/s, measured " << std::setprecision(1) << r.measured_pct
        << " % (features " << r.features_ok_pct << " %, whole image " << r.whole_image_pct
        << " %), longest gap " << std::setprecision(2) << r.longest_unmeasured_s << " s, update "
-       << std::setprecision(3) << r.update_ms_p50 << " ms (p50); wrote "
-       << out_dir.string() << "/{metrics.json,track.csv,tracks.png}";
+       << std::setprecision(3) << r.update_ms_p50 << " ms (p50); wrote " << out_dir.string()
+       << "/{metrics.json,track.csv,tracks.png}";
   say(c, line.str());
 }
 

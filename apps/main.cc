@@ -121,8 +121,12 @@ int main(int argc, char** argv) {
       "rendered ground, run the flow odometry on the frames with the simulated gyro and sonar\n"
       "and score it into --out DIR: metrics.json (rpe_3s_pct: mean translation error over 3 s\n"
       "windows in % of the distance travelled; drift_pct: final error over path length;\n"
-      "velocity_rmse_mps, updates_rejected_pct, update_ms_p50), track.csv and tracks.png\n"
-      "(true track red, estimate blue). Path shapes: odometry.eval.*");
+      "velocity_rmse_mps; updates_rejected_pct: updates without a measurement;\n"
+      "features_ok_pct and measured_pct: updates measured by the features, and at all (or by\n"
+      "the whole-image alignment); whole_image_pct and whole_image_ms_p50: how often that\n"
+      "alignment ran and its cost; longest_unmeasured_s: the longest stretch the IMU carried or\n"
+      "the velocity decayed; update_ms_p50), track.csv (each frame's quality) and tracks.png\n"
+      "(true track red, estimate coloured by quality). Path shapes: experiment.odometry_eval.*");
   odometry_eval
       ->add_option("--ground", oargs.ground,
                    "procedural, or a ground image (e.g. an aerial forest tile) tiled at --gsd-m")

@@ -231,9 +231,8 @@ OdometryEvalResult evaluate_odometry(const Settings& s, const OdometryEvalArgs& 
   const double gyro_bias_error =
       core::rad_to_deg((gyro_bias_estimate - rig.imu().gyro_bias_rad_s()).norm());
   const long updates = static_cast<long>(update_ms.size());
-  const long rejected =
-      updates - quality_counts[static_cast<std::size_t>(odometry::Quality::kOk)] -
-      quality_counts[static_cast<std::size_t>(odometry::Quality::kWholeImage)];
+  const long rejected = updates - quality_counts[static_cast<std::size_t>(odometry::Quality::kOk)] -
+                        quality_counts[static_cast<std::size_t>(odometry::Quality::kWholeImage)];
   OdometryEvalResult r;
   r.metrics = m;
   r.updates = updates;
@@ -281,7 +280,8 @@ OdometryEvalResult evaluate_odometry(const Settings& s, const OdometryEvalArgs& 
         << a.seconds << " s at " << a.rate_hz << " Hz" << (fopts.derotate ? "" : ", no de-rotation")
         << ": RPE(3 s) " << std::setprecision(2) << m.rpe_pct << " %, drift " << m.drift_pct
         << " %";
-  core::write_image(out.stage("tracks.png").string(), draw_tracks(truth, est, qualities, title.str()));
+  core::write_image(out.stage("tracks.png").string(),
+                    draw_tracks(truth, est, qualities, title.str()));
   out.commit();
 
   return r;

@@ -230,8 +230,8 @@ void FlowOdometry::choose_features() {
     }
     if (!(v > 0)) continue;  // flat: nothing to track
     strongest = std::max(strongest, v);
-    best_.emplace_back(v, cv::Point2f(static_cast<float>(loc.x * scale),
-                                      static_cast<float>(loc.y * scale)));
+    best_.emplace_back(
+        v, cv::Point2f(static_cast<float>(loc.x * scale), static_cast<float>(loc.y * scale)));
   }
   std::stable_sort(best_.begin(), best_.end(),
                    [](const auto& a, const auto& b) { return a.first > b.first; });
@@ -331,6 +331,7 @@ std::optional<FlowUpdate> FlowOdometry::add_frame(core::Seconds t_s, const cv::M
     if (!has_pose_) {
       has_pose_ = true;
       T_odom_body_.setIdentity();
+      t_first_s_ = t_s;
     }
     finish(t_s);
     return std::nullopt;
@@ -380,8 +381,8 @@ std::optional<FlowUpdate> FlowOdometry::add_frame(core::Seconds t_s, const cv::M
     for (std::size_t i = 0; i < prev_features_.size(); ++i) {
       next_pts_[i] = predicted(prev_features_[i]);
     }
-    cv::calcOpticalFlowPyrLK(prev_pyramid_, pyramid_, prev_features_, next_pts_, status_, err_,
-                             win, opts_.pyramid_levels,
+    cv::calcOpticalFlowPyrLK(prev_pyramid_, pyramid_, prev_features_, next_pts_, status_, err_, win,
+                             opts_.pyramid_levels,
                              cv::TermCriteria(cv::TermCriteria::COUNT | cv::TermCriteria::EPS,
                                               opts_.max_iterations, opts_.epsilon_px),
                              cv::OPTFLOW_USE_INITIAL_FLOW, opts_.min_eigenvalue);
@@ -432,10 +433,10 @@ std::optional<FlowUpdate> FlowOdometry::add_frame(core::Seconds t_s, const cv::M
     const auto tic = std::chrono::steady_clock::now();
     const cv::Point2f c0(0.5f * static_cast<float>(roi_.width - 1),
                          0.5f * static_cast<float>(roi_.height - 1));
-    const auto shift = whole_image_shift(prev_pyramid_[0], pyramid_[0], predicted(c0) - c0,
-                                         opts_.search_margin_px, opts_.whole_image_max_iterations,
-                                         opts_.whole_image_min_contrast,
-                                         opts_.whole_image_min_correlation);
+    const auto shift =
+        whole_image_shift(prev_pyramid_[0], pyramid_[0], predicted(c0) - c0, opts_.search_margin_px,
+                          opts_.whole_image_max_iterations, opts_.whole_image_min_contrast,
+                          opts_.whole_image_min_correlation);
     u.whole_image_ms =
         std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - tic).count();
     if (shift) {
@@ -515,7 +516,7 @@ std::optional<FlowUpdate> FlowOdometry::add_frame(core::Seconds t_s, const cv::M
     }
   }
   T_odom_body_.translation() += dp;
-  u.since_measured_s = took ? 0.0 : std::min(t_s - t_measured_s_, 1e9);
+  u.since_measured_s = took ? 0.0 : t_s - std::max(t_measured_s_, t_first_s_);
   u.height_m = h1.value_or(0.0);
   finish(t_s);
   u.v_odom_m_s = v_odom_m_s_;

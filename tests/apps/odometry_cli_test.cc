@@ -28,9 +28,11 @@ fs::path scratch(const std::string& name) {
 TEST(OdometryCli, HelpNamesEveryOptionAndMetric) {
   const Outcome r = run("odometry eval --help");
   EXPECT_EQ(r.code, 0);
-  for (const char* word : {"--ground", "--gsd-m", "--path", "--speed", "--seconds", "--rate-hz",
-                           "--no-derotation", "rpe_3s_pct", "drift_pct", "velocity_rmse_mps",
-                           "updates_rejected_pct", "update_ms_p50", "tracks.png"}) {
+  for (const char* word :
+       {"--ground", "--gsd-m", "--path", "--speed", "--seconds", "--rate-hz", "--no-derotation",
+        "rpe_3s_pct", "drift_pct", "velocity_rmse_mps", "updates_rejected_pct", "features_ok_pct",
+        "measured_pct", "whole_image_pct", "whole_image_ms_p50", "longest_unmeasured_s",
+        "update_ms_p50", "tracks.png"}) {
     EXPECT_NE(r.output.find(word), std::string::npos) << word << "\n" << r.output;
   }
 }
@@ -41,8 +43,9 @@ TEST(OdometryCli, ALineOverProceduralGroundWritesTheMetricsTrackAndPlot) {
                         " odometry eval --path line --speed 1.5 --seconds 4 --rate-hz 60");
   ASSERT_EQ(r.code, 0) << r.output;
   const auto j = read_json(out / "metrics.json");
-  for (const char* key :
-       {"rpe_3s_pct", "drift_pct", "velocity_rmse_mps", "updates_rejected_pct", "update_ms_p50"}) {
+  for (const char* key : {"rpe_3s_pct", "drift_pct", "velocity_rmse_mps", "updates_rejected_pct",
+                          "features_ok_pct", "measured_pct", "whole_image_pct",
+                          "whole_image_ms_p50", "longest_unmeasured_s", "update_ms_p50"}) {
     EXPECT_TRUE(j.contains(key)) << key;
   }
   // 6 m travelled: the known answer is the line itself, to a few per cent.
@@ -53,6 +56,9 @@ TEST(OdometryCli, ALineOverProceduralGroundWritesTheMetricsTrackAndPlot) {
   EXPECT_LT(j.at("drift_pct").get<double>(), 3.0);
   EXPECT_LT(j.at("velocity_rmse_mps").get<double>(), 0.1);
   EXPECT_LT(j.at("updates_rejected_pct").get<double>(), 5.0);
+  EXPECT_NEAR(j.at("measured_pct").get<double>(),
+              100.0 - j.at("updates_rejected_pct").get<double>(), 1e-9);
+  EXPECT_LE(j.at("features_ok_pct").get<double>(), j.at("measured_pct").get<double>());
   EXPECT_GT(j.at("update_ms_p50").get<double>(), 0.0);
   const cv::Mat png = cv::imread((out / "tracks.png").string());
   EXPECT_EQ(png.cols, 800);

@@ -4,7 +4,6 @@
 // texture (a blurred tile, a faint tile, a repeating pattern). Each flight is scored as
 // `thicket odometry eval` scores it; the quality it reports must fall where its error rises.
 #include <gtest/gtest.h>
-
 #include <unistd.h>
 
 #include <cctype>
@@ -96,8 +95,8 @@ OdometryEvalResult fly(const Ground& g, bool derotate = true, double seconds = 1
   a.seconds = seconds;
   a.no_derotation = !derotate;
   // A folder of this process's own (tests run in parallel), removed after.
-  const fs::path out = kScratch / (label(g) + (derotate ? "" : "_norot") + "-" +
-                                   std::to_string(::getpid()));
+  const fs::path out =
+      kScratch / (label(g) + (derotate ? "" : "_norot") + "-" + std::to_string(::getpid()));
   const OdometryEvalResult r = evaluate_odometry(s, a, 1, out);
   fs::remove_all(out);
   return r;

@@ -450,7 +450,8 @@ TEST(FlowOdometry, FeaturesAdaptToAFaintGround) {
     int off_centre = 0;
     for (const auto& p : f) {
       double nearest = 1e9;
-      for (const auto& g : odo.grid()) nearest = std::min(nearest, static_cast<double>(std::hypot(p.x - g.x, p.y - g.y)));
+      for (const auto& g : odo.grid())
+        nearest = std::min(nearest, static_cast<double>(std::hypot(p.x - g.x, p.y - g.y)));
       if (nearest > 1.5) ++off_centre;
     }
     EXPECT_GT(off_centre, static_cast<int>(f.size()) / 2);

@@ -40,9 +40,9 @@ struct OdometryEvalResult {
   double whole_image_pct = 0.0;       // updates that tried the whole-image alignment
   double whole_image_ms_p50 = 0.0;    // its cost when tried, median
   double longest_unmeasured_s = 0.0;  // longest stretch without a measurement
-  double max_body_rate_deg_s = 0.0;                            // of the path
-  double gyro_bias_left_deg_s = 0.0;                           // gyro bias error at the end
-  bool derotation = true;  // whether the gyro de-rotated the flow
+  double max_body_rate_deg_s = 0.0;   // of the path
+  double gyro_bias_left_deg_s = 0.0;  // gyro bias error at the end
+  bool derotation = true;             // whether the gyro de-rotated the flow
 };
 
 // Runs the evaluation, seeded by `seed`, and writes into `out_dir` (atomically) metrics.json,

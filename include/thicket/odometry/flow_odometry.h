@@ -49,38 +49,38 @@ class ConfigSchema;
 namespace thicket::odometry {
 
 struct FlowOdometryOptions {
-  int grid_cols = 8;                  // feature cells across the image centre
-  int grid_rows = 8;                  // feature cells down the image centre
-  int grid_spacing_px = 22;           // side of a cell (distance between cell centres)
-  double quality_level = 0.05;        // a cell's corner response below this share of the
-                                      // frame's strongest: not tracked ...
-  int min_features = 24;              // ... unless fewer cells pass: the strongest this many
-  int window_px = 15;                 // side of the Lucas-Kanade window (odd)
-  int pyramid_levels = 2;             // pyramid levels above the image (0: image only)
-  int search_margin_px = 24;          // pyramids cover the grid, its windows and this margin
-  int max_iterations = 10;            // Lucas-Kanade iterations per level
-  double epsilon_px = 0.01;           // Lucas-Kanade stops when the step is below this
-  double min_eigenvalue = 1e-6;       // OpenCV minEigThreshold: the noise floor of a window
-  int min_tracked = 12;               // fewer features tracked: low texture
-  double outlier_mad_k = 3.0;         // outlier: farther from the median than k robust sigmas
-  double outlier_floor_px = 0.3;      // ... and farther than this (robust sigma can be ~0)
-  double min_inlier_fraction = 0.5;   // fewer inliers among the tracked: high variance
-  double max_flow_std_px = 1.0;       // standard deviation of the inlier flow above: high variance
-  bool whole_image = true;            // align the whole image when the features fail
+  int grid_cols = 8;                 // feature cells across the image centre
+  int grid_rows = 8;                 // feature cells down the image centre
+  int grid_spacing_px = 22;          // side of a cell (distance between cell centres)
+  double quality_level = 0.05;       // a cell's corner response below this share of the
+                                     // frame's strongest: not tracked ...
+  int min_features = 24;             // ... unless fewer cells pass: the strongest this many
+  int window_px = 15;                // side of the Lucas-Kanade window (odd)
+  int pyramid_levels = 2;            // pyramid levels above the image (0: image only)
+  int search_margin_px = 24;         // pyramids cover the grid, its windows and this margin
+  int max_iterations = 10;           // Lucas-Kanade iterations per level
+  double epsilon_px = 0.01;          // Lucas-Kanade stops when the step is below this
+  double min_eigenvalue = 1e-6;      // OpenCV minEigThreshold: the noise floor of a window
+  int min_tracked = 12;              // fewer features tracked: low texture
+  double outlier_mad_k = 3.0;        // outlier: farther from the median than k robust sigmas
+  double outlier_floor_px = 0.3;     // ... and farther than this (robust sigma can be ~0)
+  double min_inlier_fraction = 0.5;  // fewer inliers among the tracked: high variance
+  double max_flow_std_px = 1.0;      // standard deviation of the inlier flow above: high variance
+  bool whole_image = true;           // align the whole image when the features fail
   double whole_image_min_correlation = 0.9;  // enhanced correlation below this: no measurement
   double whole_image_min_contrast = 1.0;     // grey standard deviation below this: no measurement
   int whole_image_max_iterations = 30;       // enhanced-correlation iterations
-  double velocity_gain = 0.5;         // share of a measurement's velocity innovation taken
-  double accel_bias_tau_s = 10.0;     // time constant of the accelerometer bias estimate
-  double max_inertial_s = 3.0;        // the IMU carries the velocity this long without a measurement
-  double decay = 0.9;                 // velocity factor per update beyond max_inertial_s
-  bool derotate = true;               // take the gyro's rotation out of the flow
-  double min_range_m = 0.2;           // sonar readings nearer than this: no range
-  double max_range_m = 5.0;           // sonar readings farther than this: no range
-  double max_sonar_age_s = 0.25;      // last valid reading older than this: no range
-  double height_alpha = 0.3;          // alpha-beta filter of the sonar height: position gain
-  double height_beta = 0.1;           // ... and rate gain (the rate gives the vertical motion)
-  AttitudeFilterOptions attitude;     // odometry.flow.attitude.*
+  double velocity_gain = 0.5;                // share of a measurement's velocity innovation taken
+  double accel_bias_tau_s = 10.0;            // time constant of the accelerometer bias estimate
+  double max_inertial_s = 3.0;     // the IMU carries the velocity this long without a measurement
+  double decay = 0.9;              // velocity factor per update beyond max_inertial_s
+  bool derotate = true;            // take the gyro's rotation out of the flow
+  double min_range_m = 0.2;        // sonar readings nearer than this: no range
+  double max_range_m = 5.0;        // sonar readings farther than this: no range
+  double max_sonar_age_s = 0.25;   // last valid reading older than this: no range
+  double height_alpha = 0.3;       // alpha-beta filter of the sonar height: position gain
+  double height_beta = 0.1;        // ... and rate gain (the rate gives the vertical motion)
+  AttitudeFilterOptions attitude;  // odometry.flow.attitude.*
 };
 
 void describe(core::ConfigSchema& schema, const std::string& prefix, FlowOdometryOptions& opts);
@@ -118,7 +118,8 @@ struct FlowUpdate {
   double height_m = 0;                      // camera height above the ground used (0: none)
   double correlation = 0;                   // kWholeImage: the enhanced correlation reached
   double whole_image_ms = 0;                // time spent aligning the whole image (0: not tried)
-  double since_measured_s = 0;              // time since the last measured update (0: this one)
+  // Time since the last measured update, or since the first frame (0: this one measured).
+  double since_measured_s = 0;
 };
 
 class FlowOdometry {
@@ -184,6 +185,7 @@ class FlowOdometry {
   core::Vec3 dv_since_frame_m_s_ = core::Vec3::Zero();
   core::Vec3 accel_bias_m_s2_ = core::Vec3::Zero();
   core::Seconds t_measured_s_ = -1e300;  // time of the last measured velocity
+  core::Seconds t_first_s_ = 0;          // time of the first frame
   bool measured_last_ = false;           // the previous update measured
   bool carried_ = false;  // the velocity is measured or carried by the IMU (not decayed or unset)
   // Scratch, kept to avoid allocations per frame.

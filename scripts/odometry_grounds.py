@@ -1,0 +1,112 @@
+#!/usr/bin/env python3
+"""The flow odometry over every real ground tile: `thicket odometry eval` for each tile of
+DATA/aerial-forest (and the procedural ground) at 0.05, 0.1 and 0.2 m per pixel, on the
+figure-8, walk and line paths, with and without de-rotation, and at 0.8 and 3 m over the
+figure-8; one default configuration. Writes OUT/<run>/ (each eval's own folder; runs already
+there are kept, so an interrupted sweep resumes) and OUT/table.md.
+
+usage: scripts/odometry_grounds.py [--thicket build/apps/thicket] [--data ../shared/data]
+                                   [--out out/odometry-grounds] [--jobs 2] [--seconds 30]
+"""
+import argparse
+import concurrent.futures
+import json
+import os
+import subprocess
+import sys
+
+
+def runs(tiles):
+    for tile in tiles:
+        for gsd in (0.05, 0.1, 0.2):
+            for path in ("figure8", "walk", "line"):
+                for derotate in (True, False):
+                    if tile == "procedural" and gsd != 0.1:
+                        continue  # the procedural ground has its own scale
+                    yield (tile, gsd, path, 1.5, derotate)
+        for height in (0.8, 3.0):
+            yield (tile, 0.1, "figure8", height, True)
+
+
+def name(run):
+    tile, gsd, path, height, derotate = run
+    base = os.path.basename(tile).split(".")[0]
+    return f"{base}-{gsd:g}-{path}-{height:g}m" + ("" if derotate else "-norot")
+
+
+def fly(args, run):
+    tile, gsd, path, height, derotate = run
+    out = os.path.join(args.out, name(run))
+    if os.path.exists(os.path.join(out, "metrics.json")):
+        return run, out, None
+    height_key = "walk_height_m" if path == "walk" else "height_m"
+    cmd = [args.thicket, "--quiet", "--seed", "1", "--out", out,
+           "--set", f"experiment.odometry_eval.{height_key}={height}",
+           "odometry", "eval", "--ground", tile, "--gsd-m", str(gsd), "--path", path,
+           "--speed", "2", "--seconds", str(args.seconds), "--rate-hz", "120"]
+    if not derotate:
+        cmd.append("--no-derotation")
+    p = subprocess.run(cmd, capture_output=True, text=True)
+    return run, out, (p.stdout + p.stderr).strip() if p.returncode != 0 else None
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0],
+                                 formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("--thicket", default="build/apps/thicket")
+    ap.add_argument("--data", default="../shared/data")
+    ap.add_argument("--out", default="out/odometry-grounds")
+    ap.add_argument("--jobs", type=int, default=2)
+    ap.add_argument("--seconds", type=float, default=30.0)
+    args = ap.parse_args()
+    folder = os.path.join(args.data, "aerial-forest")
+    if not os.path.isdir(folder):
+        sys.exit(f"odometry_grounds: no folder {folder} (give --data)")
+    tiles = sorted(os.path.join(folder, f) for f in os.listdir(folder)
+                   if f.lower().endswith((".png", ".jpg", ".jpeg", ".tif", ".tiff")))
+    todo = list(runs(tiles + ["procedural"]))
+    os.makedirs(args.out, exist_ok=True)
+    results, failed = {}, []
+    with concurrent.futures.ThreadPoolExecutor(args.jobs) as pool:
+        for i, (run, out, error) in enumerate(pool.map(lambda r: fly(args, r), todo), 1):
+            print(f"\r[{i}/{len(todo)}] {name(run):60s}", end="", file=sys.stderr, flush=True)
+            if error:
+                failed.append(f"{name(run)}: {error}")
+                continue
+            with open(os.path.join(out, "metrics.json")) as f:
+                results[run] = json.load(f)
+    print(file=sys.stderr)
+
+    lines = ["| ground | m/px | path | height m | rpe_3s % | without de-rotation | ratio | "
+             "drift % | features ok % | measured % | whole image % (ms p50) | longest gap s |",
+             "|---|---|---|---|---|---|---|---|---|---|---|---|"]
+    for run in todo:
+        tile, gsd, path, height, derotate = run
+        if not derotate or run not in results:
+            continue
+        m = results[run]
+        off = results.get((tile, gsd, path, height, False))
+        without = f"{off['rpe_3s_pct']:.2f}" if off else ""
+        ratio = f"{off['rpe_3s_pct'] / m['rpe_3s_pct']:.1f}" if off and m["rpe_3s_pct"] > 0 else ""
+        whole = f"{m['whole_image_pct']:.1f}"
+        if m["whole_image_pct"] > 0:
+            whole += f" ({m['whole_image_ms_p50']:.2f})"
+        lines.append(
+            f"| {os.path.basename(tile)} | {gsd:g} | {path} | {height:g} | {m['rpe_3s_pct']:.2f} | "
+            f"{without} | {ratio} | {m['drift_pct']:.2f} | {m['features_ok_pct']:.1f} | "
+            f"{m['measured_pct']:.1f} | {whole} | {m['longest_unmeasured_s']:.2f} |")
+    table = "\n".join(lines) + "\n"
+    tmp = os.path.join(args.out, f".table.md.tmp-{os.getpid()}")
+    with open(tmp, "w") as f:
+        f.write(table)
+        f.flush()
+        os.fsync(f.fileno())
+    os.replace(tmp, os.path.join(args.out, "table.md"))
+    print(table, end="")
+    for line in failed:
+        print("failed: " + line, file=sys.stderr)
+    return 1 if failed else 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
