@@ -14,6 +14,20 @@ option(THICKET_BUILD_TESTS "Build the tests" ON)
 option(THICKET_BUILD_BENCH "Build the benchmarks" ON)
 set(THICKET_DATA_DIR "${CMAKE_SOURCE_DIR}/../shared/data" CACHE PATH
     "Folder of real external test data (../shared/data); tests skip where absent")
+option(THICKET_FUZZ "Build the libFuzzer fuzzers of fuzz/ (clang only)" OFF)
+set(THICKET_SANITIZE "" CACHE STRING "Sanitizers for every target, e.g. address,undefined")
+
+if(THICKET_SANITIZE)
+  add_compile_options(-fsanitize=${THICKET_SANITIZE} -fno-omit-frame-pointer
+                      -fno-sanitize-recover=all)
+  add_link_options(-fsanitize=${THICKET_SANITIZE})
+endif()
+if(THICKET_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+    message(FATAL_ERROR "THICKET_FUZZ needs clang (libFuzzer): configure with clang++-14")
+  endif()
+  add_compile_options(-fsanitize=fuzzer-no-link)  # coverage for libFuzzer in every library
+endif()
 
 find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc imgcodecs video calib3d ml)
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
@@ -57,6 +71,14 @@ target_compile_definitions(thicket_experiment PRIVATE
                            THICKET_DATA_DIR="${THICKET_DATA_DIR}")
 
 add_subdirectory(apps)
+
+# The fuzz harnesses: linked into the fuzzers (THICKET_FUZZ) and into the corpus replay test.
+add_library(thicket_fuzz_harnesses fuzz/harnesses.cc)
+target_include_directories(thicket_fuzz_harnesses PUBLIC ${CMAKE_SOURCE_DIR})
+target_link_libraries(thicket_fuzz_harnesses PUBLIC thicket::experiment PRIVATE thicket_warnings)
+if(THICKET_FUZZ)
+  add_subdirectory(fuzz)
+endif()
 
 if(THICKET_BUILD_TESTS)
   enable_testing()

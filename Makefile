@@ -2,7 +2,14 @@
 #   make run    install what is missing, build, run the main job on its defaults
 #   make test   install what is missing, build, run the whole test suite
 #   make bench  build and run the benchmarks (Google Benchmark, JSON in build/bench/)
+#   make fuzz SECONDS=N   libFuzzer on every loader under ASan and UBSan (clang-14), N s each
+#   make test SANITIZE=address,undefined   the suite under sanitizers (its own build folder)
+SANITIZE ?=
+ifneq ($(SANITIZE),)
+BUILD ?= build-sanitize
+else
 BUILD ?= build
+endif
 BUILD_TYPE ?= Release
 WERROR ?= OFF
 JOBS ?= 2
@@ -10,14 +17,14 @@ THICKET_DATA_DIR ?= $(abspath ../shared/data)
 OUT ?= out
 MODEL ?= $(OUT)/model/depth.yml
 
-.PHONY: deps configure build build-app model run test bench clean
+.PHONY: deps configure build build-app model run test bench fuzz clean
 
 deps:
 	@scripts/install-deps.sh
 
 configure: deps
 	@cmake -S . -B $(BUILD) -DCMAKE_BUILD_TYPE=$(BUILD_TYPE) -DTHICKET_WERROR=$(WERROR) \
-	  -DTHICKET_DATA_DIR=$(THICKET_DATA_DIR) >/dev/null
+	  -DTHICKET_DATA_DIR=$(THICKET_DATA_DIR) -DTHICKET_SANITIZE=$(SANITIZE) >/dev/null
 
 build: configure
 	@cmake --build $(BUILD) -j$(JOBS)
@@ -48,6 +55,19 @@ test: build
 bench: build
 	@cmake --build $(BUILD) -j$(JOBS) --target thicket-bench
 	$(BUILD)/bench/thicket-bench --benchmark_min_time=2 --benchmark_out=$(BUILD)/bench/results.json --benchmark_out_format=json
+
+# The fuzzers: a build folder of their own (clang, libFuzzer, ASan, UBSan); each harness runs
+# SECONDS on its corpus, and what crashes, hangs or runs out of memory lands in
+# fuzz/regressions/<harness>/, which `make test` replays.
+SECONDS ?= 60
+FUZZ_BUILD ?= build-fuzz
+fuzz:
+	@scripts/install-deps.sh --fuzz
+	@cmake -S . -B $(FUZZ_BUILD) -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_COMPILER=clang++-14 \
+	  -DTHICKET_FUZZ=ON -DTHICKET_SANITIZE=address,undefined -DTHICKET_BUILD_TESTS=OFF \
+	  -DTHICKET_BUILD_BENCH=OFF -DTHICKET_DATA_DIR=$(THICKET_DATA_DIR) >/dev/null
+	@cmake --build $(FUZZ_BUILD) -j$(JOBS) --target fuzzers
+	@scripts/fuzz.sh $(FUZZ_BUILD) $(SECONDS)
 
 clean:
 	rm -rf $(BUILD)

@@ -25,6 +25,7 @@ thicket_tests(control thicket::control)
 thicket_tests(stack thicket::stack)
 thicket_tests(experiment thicket::experiment)
 thicket_tests(apps thicket_app)
+thicket_tests(fuzz thicket_fuzz_harnesses)
 
 # The command-line tests run the real binary.
 add_dependencies(apps_tests thicket)

@@ -1,0 +1,3 @@
+control:
+  pursuit:
+    max_speed_m_s: -1

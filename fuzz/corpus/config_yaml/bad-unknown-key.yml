@@ -1,0 +1,3 @@
+world:
+  generatr:
+    density_per_m2: 0.1

@@ -1,0 +1,3 @@
+name: x
+seeds: 1
+conditions: []
