@@ -57,7 +57,7 @@ void BM_FlowOdometryUpdate(benchmark::State& state) {
 BENCHMARK(BM_FlowOdometryUpdate)->Unit(benchmark::kMillisecond);
 
 // The fallback's cost: the features are made to fail (odometry.flow.min_tracked above the
-// cells), so every update aligns the whole image (enhanced correlation, 30 iterations at most).
+// cells), so every update aligns the whole image (one Lucas-Kanade window of 169x169 px).
 void BM_FlowOdometryWholeImage(benchmark::State& state) {
   odometry::FlowOdometryOptions opts;
   opts.min_tracked = 4096;

@@ -18,10 +18,10 @@ odometry:
     outlier_floor_px: 0.3  # ... and farther than this (the robust sigma of a uniform field is near 0) [px] (>= 0)
     min_inlier_fraction: 0.5  # fewer inliers than this share of the tracked points: high_variance (>= 0, <= 1)
     max_flow_std_px: 1  # standard deviation of the inlier flow above this: high_variance, no update [px] (> 0)
-    whole_image: true  # align the whole image (enhanced correlation) when the features fail
-    whole_image_min_correlation: 0.9  # whole-image alignment reaching a lower correlation: no measurement (>= 0, <= 1)
+    whole_image: true  # align the whole image (one Lucas-Kanade window as large as the frame) when the features fail
+    whole_image_min_correlation: 0.9  # whole-image alignment whose correlation (zero-mean normalised) is lower: no measurement (>= 0, <= 1)
     whole_image_min_contrast: 1  # grey standard deviation of the frame below this: no whole-image alignment [grey levels] (>= 0)
-    whole_image_max_iterations: 30  # enhanced-correlation iterations (>= 1, <= 1000)
+    whole_image_max_iterations: 20  # Lucas-Kanade iterations per pyramid level of the whole-image alignment (>= 1, <= 1000)
     velocity_gain: 0.5  # share of a measured velocity's difference from the IMU prediction taken (1: the measurement alone) (> 0, <= 1)
     accel_bias_tau_s: 10  # time constant of the accelerometer bias estimate [s] (> 0)
     max_inertial_s: 3  # the IMU carries the velocity this long without a measurement (0: never) [s] (>= 0, <= 60)

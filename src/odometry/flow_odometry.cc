@@ -68,16 +68,18 @@ void describe(core::ConfigSchema& s, const std::string& p, FlowOdometryOptions& 
         "standard deviation of the inlier flow above this: high_variance, no update")
       .min(0, true);
   s.add(p + ".whole_image", &o.whole_image, "",
-        "align the whole image (enhanced correlation) when the features fail");
+        "align the whole image (one Lucas-Kanade window as large as the frame) when the "
+        "features fail");
   s.add(p + ".whole_image_min_correlation", &o.whole_image_min_correlation, "",
-        "whole-image alignment reaching a lower correlation: no measurement")
+        "whole-image alignment whose correlation (zero-mean normalised) is lower: no "
+        "measurement")
       .min(0)
       .max(1);
   s.add(p + ".whole_image_min_contrast", &o.whole_image_min_contrast, "grey levels",
         "grey standard deviation of the frame below this: no whole-image alignment")
       .min(0);
   s.add(p + ".whole_image_max_iterations", &o.whole_image_max_iterations, "",
-        "enhanced-correlation iterations")
+        "Lucas-Kanade iterations per pyramid level of the whole-image alignment")
       .min(1)
       .max(1000);
   s.add(p + ".velocity_gain", &o.velocity_gain, "",
@@ -435,8 +437,8 @@ std::optional<FlowUpdate> FlowOdometry::add_frame(core::Seconds t_s, const cv::M
                          0.5f * static_cast<float>(roi_.height - 1));
     const auto shift =
         whole_image_shift(prev_pyramid_[0], pyramid_[0], predicted(c0) - c0, opts_.search_margin_px,
-                          opts_.whole_image_max_iterations, opts_.whole_image_min_contrast,
-                          opts_.whole_image_min_correlation);
+                          opts_.pyramid_levels, opts_.whole_image_max_iterations,
+                          opts_.whole_image_min_contrast, opts_.whole_image_min_correlation);
     u.whole_image_ms =
         std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - tic).count();
     if (shift) {

@@ -38,13 +38,12 @@ cv::Mat waves(int seed, cv::Point2f offset = {0, 0}) {
 
 TEST(WholeImageFlow, FindsASubpixelShiftOfASmoothTexture) {
   // Waves of 25 px and more: a window of 15 px sees little gradient, the whole image enough.
-  // OpenCV warps at 1/32 px, so the shift is found to about that.
   const cv::Mat a = waves(3);
   for (const cv::Point2f s : {cv::Point2f(2.3f, -0.7f), cv::Point2f(-5.6f, 4.2f)}) {
-    const auto r = whole_image_shift(a, waves(3, s), {0, 0}, 24, 30, 1.0, 0.9);
+    const auto r = whole_image_shift(a, waves(3, s), {0, 0}, 24, 2, 20, 1.0, 0.9);
     ASSERT_TRUE(r.has_value());
-    EXPECT_NEAR(r->shift_px.x, s.x, 0.03);
-    EXPECT_NEAR(r->shift_px.y, s.y, 0.03);
+    EXPECT_NEAR(r->shift_px.x, s.x, 0.01);
+    EXPECT_NEAR(r->shift_px.y, s.y, 0.01);
     EXPECT_GT(r->correlation, 0.98);
   }
 }
@@ -52,10 +51,10 @@ TEST(WholeImageFlow, FindsASubpixelShiftOfASmoothTexture) {
 TEST(WholeImageFlow, RefusesFlatAndUnrelatedFrames) {
   const cv::Mat flat(300, 300, CV_8UC1, cv::Scalar(200));
   const cv::Mat a = waves(3), b = waves(4);
-  EXPECT_FALSE(whole_image_shift(flat, flat, {0, 0}, 24, 30, 1.0, 0.9).has_value());
-  EXPECT_FALSE(whole_image_shift(a, b, {0, 0}, 24, 30, 1.0, 0.9).has_value());
+  EXPECT_FALSE(whole_image_shift(flat, flat, {0, 0}, 24, 2, 20, 1.0, 0.9).has_value());
+  EXPECT_FALSE(whole_image_shift(a, b, {0, 0}, 24, 2, 20, 1.0, 0.9).has_value());
   // A border that leaves too little to align.
-  EXPECT_FALSE(whole_image_shift(a, a, {0, 0}, 145, 30, 1.0, 0.9).has_value());
+  EXPECT_FALSE(whole_image_shift(a, a, {0, 0}, 145, 2, 20, 1.0, 0.9).has_value());
 }
 
 }  // namespace

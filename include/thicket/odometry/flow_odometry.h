@@ -13,8 +13,8 @@
 //      (de-rotation: the tracked pixel is re-projected through the inverse camera rotation);
 //   3. vectors far from the median (robust sigma from the median absolute deviation) are
 //      outliers; when the standard deviation of the rest exceeds a threshold or too few
-//      points are left, the whole image is aligned instead (whole_image_flow.h: enhanced
-//      correlation, the flow at the image centre);
+//      points are left, the whole image is aligned instead (whole_image_flow.h: one
+//      Lucas-Kanade window as large as the frame, the flow at the image centre);
 //   4. the scale comes from the sonar: the height above the (locally flat) ground is the
 //      range times the cosine of the tilt (range along the body's down axis), smoothed with
 //      an alpha-beta filter (Kalata 1984) whose rate gives the vertical motion; each vector's
@@ -67,9 +67,9 @@ struct FlowOdometryOptions {
   double min_inlier_fraction = 0.5;  // fewer inliers among the tracked: high variance
   double max_flow_std_px = 1.0;      // standard deviation of the inlier flow above: high variance
   bool whole_image = true;           // align the whole image when the features fail
-  double whole_image_min_correlation = 0.9;  // enhanced correlation below this: no measurement
+  double whole_image_min_correlation = 0.9;  // correlation at the result below: no measurement
   double whole_image_min_contrast = 1.0;     // grey standard deviation below this: no measurement
-  int whole_image_max_iterations = 30;       // enhanced-correlation iterations
+  int whole_image_max_iterations = 20;       // its Lucas-Kanade iterations per level
   double velocity_gain = 0.5;                // share of a measurement's velocity innovation taken
   double accel_bias_tau_s = 10.0;            // time constant of the accelerometer bias estimate
   double max_inertial_s = 3.0;     // the IMU carries the velocity this long without a measurement
@@ -116,7 +116,7 @@ struct FlowUpdate {
   int tracked = 0;                          // of them, tracked into the current frame
   int inliers = 0;                          // of those, kept by the outlier test
   double height_m = 0;                      // camera height above the ground used (0: none)
-  double correlation = 0;                   // kWholeImage: the enhanced correlation reached
+  double correlation = 0;                   // kWholeImage: the correlation at the result
   double whole_image_ms = 0;                // time spent aligning the whole image (0: not tried)
   // Time since the last measured update, or since the first frame (0: this one measured).
   double since_measured_s = 0;

@@ -1,8 +1,8 @@
-// The flow of a whole downward frame when too few features track: the translation that
-// aligns the previous frame with the current one by enhanced correlation (Evangelidis and
-// Psarakis, "Parametric image alignment using enhanced correlation coefficient maximization",
-// IEEE TPAMI 2008; OpenCV findTransformECC), which uses every gradient of the image, however
-// faint, and reports how well the two frames agree (a zero-mean normalised correlation).
+// The flow of a whole downward frame when too few features track: one Lucas-Kanade window as
+// large as the frame allows (Lucas and Kanade, IJCAI 1981; OpenCV calcOpticalFlowPyrLK,
+// Bouguet 2000), the translation that best aligns the previous frame with the current one.
+// It uses every gradient of the frame, however faint, where a small window sees none. How
+// well the two frames agree at that translation is their zero-mean normalised correlation.
 #pragma once
 
 #include <opencv2/core.hpp>
@@ -16,11 +16,12 @@ struct WholeImageShift {
 };
 
 // `prev` and `cur` are 8-bit grey frames of one size; the central part of `prev`, inside a
-// border of `margin_px`, is aligned within `cur`, starting from `guess_px`. nullopt when the
-// previous frame's contrast (grey standard deviation) is below `min_contrast`, when the
-// alignment fails or leaves the frame, or when its correlation is below `min_correlation`.
+// border of `margin_px`, is aligned within `cur`, starting from `guess_px`, over `levels`
+// pyramid levels with at most `max_iterations` per level. nullopt when the previous frame's
+// contrast (grey standard deviation) is below `min_contrast`, when the alignment fails or
+// leaves the frame, or when the correlation at the result is below `min_correlation`.
 std::optional<WholeImageShift> whole_image_shift(const cv::Mat& prev, const cv::Mat& cur,
-                                                 cv::Point2f guess_px, int margin_px,
+                                                 cv::Point2f guess_px, int margin_px, int levels,
                                                  int max_iterations, double min_contrast,
                                                  double min_correlation);
 
