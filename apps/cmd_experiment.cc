@@ -103,6 +103,15 @@ void cmd_experiment(const Settings& s, const Common& c, const ExperimentArgs& a)
   const auto resolved = experiment::resolve_plan(plan, s, c.sets);
 
   const fs::path out = c.out.empty() ? fs::path("experiment-" + plan.name) : fs::path(c.out);
+  // Like fly and dataset: only a new or empty folder, or an earlier experiment (resumed).
+  if (fs::exists(out) && !fs::is_directory(out)) {
+    throw core::InputError(out.string() + ": exists and is not a folder; choose another --out");
+  }
+  if (fs::is_directory(out) && !fs::is_empty(out) && !fs::is_directory(out / "runs")) {
+    throw core::InputError(out.string() +
+                           ": exists and is not an earlier experiment (no runs/); choose "
+                           "another --out");
+  }
   std::vector<Job> jobs;
   std::size_t done = 0, total_m = 0;
   for (const auto& r : resolved) {
@@ -142,9 +151,9 @@ void cmd_experiment(const Settings& s, const Common& c, const ExperimentArgs& a)
   const experiment::ExperimentTables tables = experiment::make_tables(plan, resolved, runs);
   {
     core::StagedOutput staged(out);
-    std::ofstream(staged.stage("results.csv")) << tables.csv;
-    std::ofstream(staged.stage("results.json")) << tables.json.dump(2) << "\n";
-    std::ofstream(staged.stage("table.md")) << tables.markdown;
+    staged.write("results.csv", tables.csv);
+    staged.write("results.json", tables.json.dump(2) + "\n");
+    staged.write("table.md", tables.markdown);
     staged.commit();
   }
   say(c, "\n" + tables.markdown);

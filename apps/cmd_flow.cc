@@ -74,11 +74,7 @@ void cmd_flow_eval(const Settings& s, const Common& c, const FlowEvalArgs& a) {
                             {"method", core::enum_name(opts.method)}};
   const fs::path path = c.out.empty() ? fs::path("metrics.json") : fs::path(c.out);
   core::StagedOutput out(path.has_parent_path() ? path.parent_path() : fs::path("."));
-  {
-    std::ofstream file(out.stage(path.filename().string()));
-    file << std::setw(2) << j << "\n";
-    if (!file) throw core::InputError(path.string() + ": write failed");
-  }
+  out.write(path.filename().string(), j.dump(2) + "\n");
   out.commit();
   std::ostringstream line;
   line << core::enum_name(opts.method) << ": end-point error " << std::fixed << std::setprecision(3)

@@ -36,12 +36,6 @@ double colour_range_m(const cv::Mat& depth_m) {
   return std::max(1e-3, static_cast<double>(finite[static_cast<std::size_t>(k)]));
 }
 
-void write_json(const fs::path& path, const nlohmann::json& j) {
-  std::ofstream out(path);
-  out << std::setw(2) << j << "\n";
-  if (!out) throw core::InputError(path.string() + ": write failed");
-}
-
 }  // namespace
 
 void cmd_stereo(const Settings& s, const Common& c, const StereoArgs& a) {
@@ -101,7 +95,7 @@ void cmd_stereo_eval(const Common& c, const std::string& disparity_path,
                             {"evaluated_px", m.evaluated_px}};
   const fs::path path = c.out.empty() ? fs::path("metrics.json") : fs::path(c.out);
   core::StagedOutput out(path.has_parent_path() ? path.parent_path() : fs::path("."));
-  write_json(out.stage(path.filename().string()), j);
+  out.write(path.filename().string(), j.dump(2) + "\n");
   out.commit();
   std::ostringstream line;
   line << std::fixed << std::setprecision(2) << "density " << 100.0 * m.density << " %, bad 2 px "

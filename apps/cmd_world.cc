@@ -1,4 +1,6 @@
+#include <charconv>
 #include <iostream>
+#include <optional>
 #include <sstream>
 
 #include "commands.h"
@@ -13,6 +15,17 @@ namespace fs = std::filesystem;
 
 void say(const Common& c, const std::string& line) {
   if (!c.quiet) std::cerr << line << "\n";
+}
+
+std::uint64_t parse_seed(const std::string& text) {
+  std::uint64_t v = 0;
+  const char* end = text.data() + text.size();
+  const auto [ptr, ec] = std::from_chars(text.data(), end, v);
+  if (text.empty() || ec != std::errc() || ptr != end) {
+    throw core::InputError("--seed " + text +
+                           ": expected a whole number in [0, 18446744073709551615]");
+  }
+  return v;
 }
 
 constexpr double kMaxAreaM2 = 4e7;
@@ -68,6 +81,13 @@ void cmd_world_generate(const Settings& s, const Common& c, const std::string& e
 }
 
 void cmd_world_import(const Settings& s, const Common& c, const std::string& stem_map) {
+  const fs::path out = c.out.empty() ? fs::path("world.yml") : fs::path(c.out);
+  std::error_code ec;
+  if (fs::equivalent(out, stem_map, ec)) {
+    throw core::InputError("--out " + out.string() +
+                           ": is the stem map being imported; choose "
+                           "another --out");
+  }
   auto spec = experiment::load_world("", stem_map, s, c.seed);
   experiment::fill_heights(spec, world::build_forest(spec));
   write_world(c, spec, "world.yml");
@@ -78,7 +98,13 @@ void cmd_world_show(const Settings& s, const Common& c, const WorldArgs& w, doub
   const world::Forest forest = world::build_forest(spec);
   render::OverheadOptions o;
   o.px_per_m = px_per_m;
-  render::OverheadMap map(forest, spec.extent, o);
+  std::optional<render::OverheadMap> built;
+  try {
+    built.emplace(forest, spec.extent, o);
+  } catch (const core::InputError& e) {
+    throw core::InputError(std::string("--px-per-m: ") + e.what());
+  }
+  const render::OverheadMap& map = *built;
   const fs::path out = c.out.empty() ? fs::path("overhead.png") : fs::path(c.out);
   core::StagedOutput staged(out.has_parent_path() ? out.parent_path() : fs::path("."));
   core::write_image(staged.stage(out.filename().string()).string(), map.image(),

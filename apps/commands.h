@@ -112,6 +112,8 @@ void cmd_features_time(const Settings& s, const Common& c, const std::string& da
 // comparison with the best subset per budget into the folder c.out; costs "" is DIR/costs.json.
 void cmd_features_select(const Settings& s, const Common& c, const std::string& data,
                          const std::string& method, const std::string& costs);
+// "--seed N": a whole number in [0, 2^64), else core::InputError stating the range.
+std::uint64_t parse_seed(const std::string& text);
 // "WxH" in metres, e.g. "200x100".
 std::pair<double, double> parse_extent(const std::string& text);
 // "x,y,z,yaw_deg,pitch_deg,roll_deg" as a pose.

@@ -1,13 +1,16 @@
 // thicket: the command line of the project (README, docs/cli.md).
 #include <CLI/CLI.hpp>
+#include <filesystem>
 #include <iostream>
 
 #include "commands.h"
 #include "thicket/core/errors.h"
+#include "thicket/core/output.h"
 
 using namespace thicket;
 
 int main(int argc, char** argv) {
+  core::clean_up_on_signals();  // no half-written .NAME.tmp-PID left by Ctrl-C or kill
   CLI::App app{
       "thicket: deliberative monocular flight through clutter, after Dey, Shankar, Zeng et al.,\n"
       "\"Vision and Learning for Deliberative Monocular Cluttered Flight\", on a simulated "
@@ -19,7 +22,9 @@ int main(int argc, char** argv) {
       ->check(CLI::ExistingFile);
   app.add_option("--set", common.sets,
                  "Override one key, e.g. --set render.max_range_m=40 (repeatable)");
-  app.add_option("--seed", common.seed, "Seed of every random draw")->capture_default_str();
+  std::string seed_text;
+  app.add_option("--seed", seed_text,
+                 "Seed of every random draw, an integer in [0, 2^64) (default 1)");
   app.add_option("--out", common.out, "Output file or folder (written atomically)");
   app.add_flag("--quiet", common.quiet, "Print nothing but errors");
 
@@ -313,6 +318,7 @@ int main(int argc, char** argv) {
     return code == 0 ? 0 : 2;
   }
   try {
+    if (!seed_text.empty()) common.seed = app::parse_seed(seed_text);
     experiment::Settings settings;
     core::ConfigSchema schema;
     experiment::describe(schema, settings);
@@ -373,6 +379,11 @@ int main(int argc, char** argv) {
     }
   } catch (const core::InputError& e) {
     std::cerr << "thicket: error: " << e.what() << "\n";
+    return 2;
+  } catch (const std::filesystem::filesystem_error& e) {
+    // The file system refused (read-only, no space, not a folder): the user can act on it.
+    std::cerr << "thicket: error: " << core::user_path(e.path1()).string() << ": "
+              << e.code().message() << "\n";
     return 2;
   } catch (const std::exception& e) {
     std::cerr << "thicket: internal error (please report): " << e.what() << "\n";

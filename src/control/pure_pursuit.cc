@@ -31,7 +31,8 @@ void describe(core::ConfigSchema& s, const std::string& p, PurePursuitOptions& o
       .min(0, true);
   s.add(p + ".kd_s", &o.kd_s, "s", "derivative gain on the waypoint error").min(0);
   s.add(p + ".max_speed_m_s", &o.max_speed_m_s, "m/s", "bound of the horizontal velocity set-point")
-      .min(0, true);
+      .min(0.05)
+      .max(30);
   s.add(p + ".max_climb_rate_m_s", &o.max_climb_rate_m_s, "m/s",
         "bound of the vertical velocity set-point")
       .min(0);

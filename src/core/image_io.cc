@@ -2,14 +2,20 @@
 
 #include <cmath>
 #include <cstring>
+#include <filesystem>
 #include <fstream>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
+#include <sstream>
 #include <vector>
 
 #include "thicket/core/errors.h"
+#include "thicket/core/output.h"
 
 namespace thicket::core {
+namespace {
+constexpr long long kMaxPfmSidePx = 1 << 15;  // 32768 px a side
+}  // namespace
 
 // OpenCV's encoder writes what this file always wrote: "Pf\n<w> <h>\n-1\n", rows from the
 // bottom, little-endian.
@@ -21,31 +27,54 @@ void write_pfm(const std::string& path, const cv::Mat& image) {
 // Not cv::imread: OpenCV divides the values by |scale| and gives no reason for a bad file;
 // this reader keeps the values as stored (Middlebury writes scale -1 or 1 anyway).
 cv::Mat read_pfm(const std::string& path) {
+  if (std::filesystem::is_directory(path)) throw InputError(path + ": is a folder, not a PFM file");
   std::ifstream in(path, std::ios::binary);
   if (!in) throw InputError(path + ": cannot open");
-  std::string magic;
-  int w = 0, h = 0;
+  // Three header lines (LF or CRLF): "Pf", "<width> <height>", "<scale>".
+  const auto header_line = [&](const char* what) {
+    std::string line;
+    if (!std::getline(in, line) || line.size() > 64) {
+      throw InputError(path + ": not a PFM file (no " + what + " line in its header)");
+    }
+    if (!line.empty() && line.back() == '\r') line.pop_back();
+    return line;
+  };
+  const std::string magic = header_line("'Pf'");
+  if (magic == "PF") throw InputError(path + ": a colour PFM (PF); expected greyscale (Pf)");
+  if (magic != "Pf") throw InputError(path + ": not a greyscale PFM (its first line is not 'Pf')");
+  std::istringstream size_line(header_line("size"));
+  long long w = 0, h = 0;
+  std::string rest;
+  if (!(size_line >> w >> h) || (size_line >> rest) || w <= 0 || h <= 0 || w > kMaxPfmSidePx ||
+      h > kMaxPfmSidePx) {
+    throw InputError(path + ": PFM size line must be '<width> <height>', each in [1, " +
+                     std::to_string(kMaxPfmSidePx) + "] px");
+  }
+  std::istringstream scale_line(header_line("scale"));
   double scale = 0;
-  in >> magic >> w >> h >> scale;
-  in.get();  // the single whitespace after the header
-  if (magic != "Pf" || w <= 0 || h <= 0 || scale == 0) {
-    throw InputError(path + ": not a greyscale PFM (header '" + magic + "')");
+  if (!(scale_line >> scale) || (scale_line >> rest) || !std::isfinite(scale) || scale == 0) {
+    throw InputError(path +
+                     ": PFM scale line must be one finite, non-zero number (-1: little-"
+                     "endian, 1: big-endian)");
   }
   // Check the size the header claims against the file before allocating it.
   const std::streamoff data_start = in.tellg();
   in.seekg(0, std::ios::end);
   const std::streamoff data_bytes = in.tellg() - data_start;
   in.seekg(data_start);
-  const unsigned long long need = 4ull * static_cast<unsigned>(w) * static_cast<unsigned>(h);
-  if (data_bytes < 0 || static_cast<unsigned long long>(data_bytes) < need) {
-    throw InputError(path + ": truncated PFM data (" + std::to_string(w) + "x" + std::to_string(h) +
-                     " floats need " + std::to_string(need) + " bytes, the file has " +
-                     std::to_string(data_bytes) + ")");
+  const unsigned long long need = 4ull * static_cast<unsigned long long>(w * h);
+  if (data_bytes < 0 || static_cast<unsigned long long>(data_bytes) != need) {
+    throw InputError(path + ": PFM data of " + std::to_string(w) + "x" + std::to_string(h) +
+                     " floats is " + std::to_string(need) + " bytes, the file has " +
+                     std::to_string(data_bytes) +
+                     (data_bytes < 0 || static_cast<unsigned long long>(data_bytes) < need
+                          ? " (truncated)"
+                          : " (trailing bytes)"));
   }
-  cv::Mat image(h, w, CV_32FC1);
+  cv::Mat image(static_cast<int>(h), static_cast<int>(w), CV_32FC1);
   std::vector<char> row(static_cast<std::size_t>(w) * 4);
   const bool swap = scale > 0;  // positive scale: big-endian
-  for (int r = h - 1; r >= 0; --r) {
+  for (int r = static_cast<int>(h) - 1; r >= 0; --r) {
     if (!in.read(row.data(), static_cast<std::streamsize>(row.size()))) {
       throw InputError(path + ": truncated PFM data");
     }
@@ -69,10 +98,7 @@ void write_image(const std::string& path, const cv::Mat& image, const std::strin
     encoded = false;
   }
   if (!encoded) throw InputError(path + ": cannot encode an image as '" + ext + "' (use .png)");
-  std::ofstream out(path, std::ios::binary);
-  out.write(reinterpret_cast<const char*>(bytes.data()),
-            static_cast<std::streamsize>(bytes.size()));
-  if (!out) throw InputError(path + ": write failed");
+  write_file(path, std::string_view(reinterpret_cast<const char*>(bytes.data()), bytes.size()));
 }
 
 cv::Mat read_color_image(const std::string& path) {

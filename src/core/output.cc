@@ -1,14 +1,107 @@
 #include "thicket/core/output.h"
 
+#include <fcntl.h>
+#include <pthread.h>
+#include <signal.h>
 #include <unistd.h>
+
+#include <cerrno>
+#include <csignal>
+#include <cstring>
+#include <mutex>
+#include <regex>
+#include <set>
+#include <thread>
 
 #include "thicket/core/errors.h"
 
 namespace thicket::core {
+namespace {
+
+// Staged paths not yet committed, for the signal thread to remove.
+std::mutex staged_mutex;
+std::set<std::filesystem::path>& staged_paths() {
+  static std::set<std::filesystem::path> paths;
+  return paths;
+}
+void track(const std::filesystem::path& p) {
+  const std::lock_guard lock(staged_mutex);
+  staged_paths().insert(p);
+}
+void untrack(const std::filesystem::path& p) {
+  const std::lock_guard lock(staged_mutex);
+  staged_paths().erase(p);
+}
+
+}  // namespace
+
+void clean_up_on_signals() {
+  sigset_t set;
+  sigemptyset(&set);
+  sigaddset(&set, SIGINT);
+  sigaddset(&set, SIGTERM);
+  pthread_sigmask(SIG_BLOCK, &set, nullptr);  // inherited by every thread started later
+  std::thread([set] {
+    int sig = 0;
+    if (sigwait(&set, &sig) != 0) return;
+    {
+      const std::lock_guard lock(staged_mutex);
+      for (const auto& p : staged_paths()) {
+        std::error_code ec;
+        std::filesystem::remove_all(p, ec);
+      }
+    }
+    std::signal(sig, SIG_DFL);
+    pthread_sigmask(SIG_UNBLOCK, &set, nullptr);
+    raise(sig);
+  }).detach();
+}
+
+std::filesystem::path user_path(const std::filesystem::path& p) {
+  static const std::regex staged(R"(\.(.+)\.tmp-[0-9]+)");
+  std::filesystem::path out;
+  for (const auto& part : p) {
+    std::smatch m;
+    const std::string s = part.string();
+    out /= std::regex_match(s, m, staged) ? m[1].str() : s;
+  }
+  return out;
+}
+
+void write_file(const std::filesystem::path& path, std::string_view bytes) {
+  const auto fail = [&](const char* what) {
+    throw InputError(user_path(path).string() + ": " + what + " (" + std::strerror(errno) + ")");
+  };
+  if (std::filesystem::is_directory(path)) {
+    throw InputError(user_path(path).string() + ": is a folder; cannot write a file there");
+  }
+  const int fd = ::open(path.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
+  if (fd < 0) fail("cannot create");
+  std::size_t done = 0;
+  while (done < bytes.size()) {
+    const ssize_t n = ::write(fd, bytes.data() + done, bytes.size() - done);
+    if (n < 0 && errno == EINTR) continue;
+    if (n <= 0) {
+      const int err = errno;
+      ::close(fd);
+      errno = err;
+      fail("write failed");
+    }
+    done += static_cast<std::size_t>(n);
+  }
+  if (::fsync(fd) != 0) {
+    const int err = errno;
+    ::close(fd);
+    errno = err;
+    fail("write failed");
+  }
+  if (::close(fd) != 0) fail("write failed");
+}
 
 StagedOutput::StagedOutput(std::filesystem::path dir) : dir_(std::move(dir)) {
   if (dir_.empty()) dir_ = ".";
   std::error_code ec;
+  created_dir_ = !std::filesystem::exists(dir_, ec);
   std::filesystem::create_directories(dir_, ec);
   if (ec || !std::filesystem::is_directory(dir_)) {
     throw InputError(dir_.string() + ": cannot create the output folder (" + ec.message() + ")");
@@ -19,13 +112,23 @@ StagedOutput::~StagedOutput() {
   for (const auto& [tmp, final_path] : staged_) {
     std::error_code ec;
     std::filesystem::remove(tmp, ec);
+    untrack(tmp);
   }
+  std::error_code ec;
+  if (!committed_ && created_dir_ && std::filesystem::is_empty(dir_, ec)) {
+    std::filesystem::remove(dir_, ec);
+  }
+}
+
+void StagedOutput::write(const std::string& name, std::string_view bytes) {
+  write_file(stage(name), bytes);
 }
 
 std::filesystem::path StagedOutput::stage(const std::string& name) {
   auto final_path = dir_ / name;
   auto tmp = dir_ / ("." + name + ".tmp-" + std::to_string(::getpid()));
   staged_.emplace_back(tmp, final_path);
+  track(tmp);
   return tmp;
 }
 
@@ -43,11 +146,28 @@ void StagedOutput::commit() {
     std::error_code ec;
     std::filesystem::rename(tmp, final_path, ec);
     if (ec) throw InputError(final_path.string() + ": cannot write (" + ec.message() + ")");
+    untrack(tmp);
   }
   staged_.clear();
+  committed_ = true;
 }
 
 namespace {
+// Removes parent/<prefix><PID> (and its ".old") of every PID that is no longer running.
+void remove_stale(const std::filesystem::path& parent, const std::string& prefix) {
+  std::error_code ec;
+  for (const auto& entry : std::filesystem::directory_iterator(parent, ec)) {
+    const std::string name = entry.path().filename().string();
+    if (name.rfind(prefix, 0) != 0) continue;
+    std::string pid = name.substr(prefix.size());
+    if (pid.size() > 4 && pid.compare(pid.size() - 4, 4, ".old") == 0) pid.resize(pid.size() - 4);
+    if (pid.empty() || pid.find_first_not_of("0123456789") != std::string::npos) continue;
+    const long id = std::stol(pid);
+    if (id == ::getpid() || ::kill(static_cast<pid_t>(id), 0) == 0 || errno != ESRCH) continue;
+    std::filesystem::remove_all(entry.path(), ec);
+  }
+}
+
 bool replaceable(const std::filesystem::path& dir, const std::string& marker) {
   if (!std::filesystem::exists(dir)) return true;
   if (!std::filesystem::is_directory(dir)) return false;
@@ -71,6 +191,8 @@ StagedFolder::StagedFolder(std::filesystem::path target, std::string marker)
   name += std::to_string(::getpid());
   tmp_ = parent / name;
   std::error_code ec;
+  remove_stale(parent, name.substr(0, name.size() - std::to_string(::getpid()).size()));
+  track(tmp_);
   std::filesystem::remove_all(tmp_, ec);
   std::filesystem::create_directories(tmp_, ec);
   if (ec) throw InputError(tmp_.string() + ": cannot create (" + ec.message() + ")");
@@ -80,6 +202,7 @@ StagedFolder::~StagedFolder() {
   if (committed_) return;
   std::error_code ec;
   std::filesystem::remove_all(tmp_, ec);
+  untrack(tmp_);
 }
 
 void StagedFolder::commit() {
@@ -95,6 +218,7 @@ void StagedFolder::commit() {
   std::filesystem::rename(tmp_, target_, ec);
   if (ec) throw InputError(target_.string() + ": cannot write (" + ec.message() + ")");
   committed_ = true;
+  untrack(tmp_);
   std::filesystem::remove_all(old, ec);
 }
 

@@ -53,6 +53,18 @@ YAML::Node load_yaml_file(const std::string& path, const std::string& what) {
   return parse(text, path);
 }
 
+void throw_yaml_type(const std::string& source, const YAML::Node& node, const std::string& key,
+                     const std::string& type) {
+  std::string got = "a list or mapping";
+  if (node.IsScalar()) {
+    got = "'" + node.Scalar().substr(0, 40) + "'";
+  } else if (!node.IsDefined() || node.IsNull()) {
+    got = "nothing";
+  }
+  throw InputError(where_of(source, node.Mark()) + ": " + key + ": expected " + type + ", got " +
+                   got);
+}
+
 YAML::Node load_yaml_string(const std::string& text, const std::string& source) {
   return parse(text, source);
 }

@@ -84,10 +84,8 @@ DepthTraining train_depth_model(const Settings& s, const std::string& data,
   std::shared_ptr<const perception::TreePixelClassifier> tree;
   if (has(names, "tree")) {
     const std::string path = (fs::path(data) / "tree_classifier.yml").string();
-    cv::FileStorage fs(path, cv::FileStorage::READ);
-    if (!fs.isOpened()) throw core::InputError(path + ": cannot open");
     tree = std::make_shared<const perception::TreePixelClassifier>(
-        perception::TreePixelClassifier::read(fs["tree_classifier"]));
+        perception::TreePixelClassifier::read_file(path, "tree_classifier"));
   }
   say("fitting " + core::enum_name(opts.regressor.kind) + " on " +
       std::to_string(split.x_train.rows()) + " patches x " + std::to_string(x.cols) +

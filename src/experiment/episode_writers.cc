@@ -7,6 +7,7 @@
 #include <sstream>
 
 #include "thicket/core/image_io.h"
+#include "thicket/core/output.h"
 #include "thicket/world/world_file.h"
 
 namespace thicket::experiment {
@@ -26,20 +27,21 @@ std::string csv_pose(const core::Pose& T) {
 }  // namespace
 
 void write_summary(const fs::path& path, const EpisodeSummary& summary) {
-  std::ofstream(path) << to_json(summary).dump(2) << "\n";
+  core::write_file(path, to_json(summary).dump(2) + "\n");
 }
 
 void write_trajectory(const fs::path& path, const sim::FlightResult& result) {
-  std::ofstream csv(path);
+  std::ostringstream csv;
   csv << "t_s,x_m,y_m,z_m,yaw_deg,x_est_m,y_est_m,z_est_m,yaw_est_deg\n";
   for (const auto& p : result.trajectory) {
     csv << p.t_s << "," << csv_pose(p.T_world_body) << "," << csv_pose(p.T_world_body_estimate)
         << "\n";
   }
+  core::write_file(path, csv.str());
 }
 
 void write_events(const fs::path& path, const sim::FlightResult& r) {
-  std::ofstream csv(path);
+  std::ostringstream csv;
   csv << "t_s,event,detail,x_m,y_m,progress_m\n";
   std::size_t i = 0;
   auto intervention = [&](const sim::Intervention& iv) {
@@ -55,6 +57,7 @@ void write_events(const fs::path& path, const sim::FlightResult& r) {
         << rp.points << " points " << std::setprecision(3) << rp.ms << " ms,,,\n";
   }
   for (; i < r.interventions.size(); ++i) intervention(r.interventions[i]);
+  core::write_file(path, csv.str());
 }
 
 std::vector<std::string> write_episode(const fs::path& dir, const Settings& s, const EpisodeSpec& e,

@@ -41,10 +41,8 @@ std::string fmt(double v, int digits = 3) {
 
 std::shared_ptr<const perception::TreePixelClassifier> read_tree(const fs::path& data) {
   const std::string path = (data / "tree_classifier.yml").string();
-  cv::FileStorage f(path, cv::FileStorage::READ);
-  if (!f.isOpened()) throw core::InputError(path + ": cannot open");
   return std::make_shared<const perception::TreePixelClassifier>(
-      perception::TreePixelClassifier::read(f["tree_classifier"]));
+      perception::TreePixelClassifier::read_file(path, "tree_classifier"));
 }
 
 // CPU time of the calling thread (ms): with OpenCV on one thread it is a group's cost, and
@@ -205,7 +203,7 @@ FeatureTimes time_feature_groups(const Settings& s, const std::string& data, int
   times.total_ms = total;
   j["total_ms"] = total;
   core::StagedOutput staged(out.has_parent_path() ? out.parent_path() : fs::path("."));
-  std::ofstream(staged.stage(out.filename().string())) << j.dump(2) << "\n";
+  staged.write(out.filename().string(), j.dump(2) + "\n");
   staged.commit();
   return times;
 }
@@ -328,8 +326,8 @@ FeatureSelection select_feature_groups(const Settings& s, const std::string& dat
                               {"explained_variance", sub.explained_variance}});
   }
   seq["min_optimality_ratio"] = min_ratio;
-  std::ofstream(staged.stage("sequence.json")) << seq.dump(2) << "\n";
-  std::ofstream(staged.stage("optimality.json")) << opt.dump(2) << "\n";
+  staged.write("sequence.json", seq.dump(2) + "\n");
+  staged.write("optimality.json", opt.dump(2) + "\n");
   const std::string title =
       (method == perception::SelectionMethod::kForwardRegression ? std::string("FR")
                                                                  : std::string("OMP")) +

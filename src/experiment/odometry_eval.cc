@@ -10,6 +10,8 @@
 #include <opencv2/imgproc.hpp>
 #include <sstream>
 
+#include "thicket/control/pure_pursuit.h"
+#include "thicket/core/config.h"
 #include "thicket/core/errors.h"
 #include "thicket/core/image_io.h"
 #include "thicket/core/output.h"
@@ -159,16 +161,25 @@ OdometryEvalResult evaluate_odometry(const Settings& s, const OdometryEvalArgs& 
   if (!(a.seconds > 0) || a.seconds > 3600) {
     throw core::InputError("--seconds " + std::to_string(a.seconds) + ": must be in (0, 3600]");
   }
-  if (!(a.gsd_m > 0)) {
-    throw core::InputError("--gsd-m " + std::to_string(a.gsd_m) + ": must be positive");
-  }
+  // The speed and the ground's scale meet the rules of their configuration keys.
+  const auto checked = [](const char* flag, const auto& opts, const char* prefix) {
+    try {
+      core::validate(opts, prefix);
+    } catch (const core::ConfigError& e) {
+      throw core::InputError(std::string(flag) + ": " + e.what());
+    }
+  };
+  control::PurePursuitOptions speed = s.stack.pursuit;
+  speed.max_speed_m_s = a.speed_m_s;
+  checked("--speed", speed, "control.pursuit");
   render::RenderOptions ropts = s.render;
+  ropts.ground_image_gsd_m = a.gsd_m;
+  checked("--gsd-m", ropts, "render");
   if (a.ground != "procedural") {
     if (!fs::is_regular_file(a.ground)) {
       throw core::InputError("--ground " + a.ground + ": no such image file (or say procedural)");
     }
     ropts.ground_image = a.ground;
-    ropts.ground_image_gsd_m = a.gsd_m;
   }
   const sim::EvalPath path(kind, a.speed_m_s, s.odometry_eval);
 

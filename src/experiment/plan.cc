@@ -11,6 +11,7 @@
 #include "thicket/core/config.h"
 #include "thicket/core/errors.h"
 #include "thicket/core/yaml_file.h"
+#include "thicket/experiment/episode_forest.h"
 
 #ifndef THICKET_DATA_DIR
 #define THICKET_DATA_DIR "../shared/data"
@@ -190,6 +191,11 @@ std::vector<ResolvedCondition> resolve_plan(const ExperimentPlan& plan, const Se
       throw InputError(where + e.what());
     }
     check_episode_files(r.condition.spec, where);
+    try {
+      (void)make_forest(r.settings, r.condition.spec);  // every input read before any flight
+    } catch (const InputError& e) {
+      throw InputError(where + e.what());
+    }
     out.push_back(std::move(r));
   }
   return out;

@@ -73,8 +73,8 @@ void record_condition(const fs::path& dir, const ResolvedCondition& r) {
     return;
   }
   core::StagedOutput out(dir);
-  std::ofstream(out.stage("condition.json")) << record.dump(2) << "\n";
-  std::ofstream(out.stage("settings.yml")) << kSettingsHeader << r.settings_yaml;
+  out.write("condition.json", record.dump(2) + "\n");
+  out.write("settings.yml", kSettingsHeader + r.settings_yaml);
   out.commit();
 }
 

@@ -151,6 +151,12 @@ DepthModel DepthModel::load(const std::string& path) {
     for (const auto& g : need(root, "groups", path)) {
       GroupSlice s{static_cast<std::string>(g["name"]), static_cast<int>(g["offset"]),
                    static_cast<int>(g["dims"])};
+      const auto& known = feature_group_names();
+      if (std::find(known.begin(), known.end(), s.name) == known.end()) {
+        throw core::InputError(path + ": groups: '" + s.name +
+                               "' is not a feature group (flow, radon, structure_tensor, laws, "
+                               "hog, tree)");
+      }
       if (s.offset != offset || s.dims <= 0) {
         throw core::InputError(path + ": groups: inconsistent offset or dims of " + s.name);
       }

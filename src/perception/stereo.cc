@@ -45,7 +45,7 @@ void describe(core::ConfigSchema& s, const std::string& p, StereoOptions& o) {
   s.add(p + ".num_disparities", &o.num_disparities, "px",
         "disparity search range, a multiple of 16 (0: the calibration's ndisp rounded up)")
       .min(0)
-      .max(1024);
+      .max(kMaxDisparities);
   s.check(p + ".num_disparities", "a multiple of 16", [&o] { return o.num_disparities % 16 == 0; });
   s.add(p + ".min_disparity_px", &o.min_disparity_px, "px", "smallest disparity searched")
       .min(-1024)
@@ -151,6 +151,10 @@ MiddleburyCalib read_middlebury_calib(const std::string& path) {
     }
     std::string key = line.substr(0, eq);
     while (!key.empty() && (key.back() == ' ' || key.back() == '\t')) key.pop_back();
+    if (const auto it = values.find(key); it != values.end()) {
+      throw core::InputError(path + ":" + std::to_string(n) + ": duplicate key " + key +
+                             " (also on line " + std::to_string(it->second.second) + ")");
+    }
     values[key] = {line.substr(eq + 1), n};
   }
   auto where = [&](const std::string& key) {
@@ -227,6 +231,11 @@ MiddleburyCalib read_middlebury_calib(const std::string& path) {
     throw core::InputError(where(c.width_px == 0 ? "width" : "height") + ": must be positive");
   }
   if (values.count("ndisp")) c.ndisp = integer("ndisp");
+  if (c.ndisp > kMaxDisparities) {
+    throw core::InputError(where("ndisp") + " = " + std::to_string(c.ndisp) + ": must be in [0, " +
+                           std::to_string(kMaxDisparities) +
+                           "] (perception.stereo.num_disparities has the same limit)");
+  }
   return c;
 }
 

@@ -293,6 +293,21 @@ void TreePixelClassifier::write(cv::FileStorage& fs, const std::string& name) co
   fs << "}";
 }
 
+TreePixelClassifier TreePixelClassifier::read_file(const std::string& path,
+                                                   const std::string& name) {
+  try {
+    cv::FileStorage fs(path, cv::FileStorage::READ);
+    if (!fs.isOpened()) throw core::InputError(path + ": cannot open");
+    return read(fs[name]);
+  } catch (const cv::Exception& e) {
+    throw core::InputError(path + ": not a tree classifier file (" + e.err + ")");
+  } catch (const core::InputError& e) {
+    const std::string what = e.what();
+    if (what.rfind(path, 0) == 0) throw;
+    throw core::InputError(path + ": " + what);
+  }
+}
+
 TreePixelClassifier TreePixelClassifier::read(const cv::FileNode& node) {
   if (node.empty()) throw core::InputError("tree classifier: the model has no classifier node");
   if (!node.isMap()) {

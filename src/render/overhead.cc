@@ -3,15 +3,33 @@
 #include <algorithm>
 #include <cmath>
 #include <opencv2/imgproc.hpp>
+#include <string>
+
+#include "thicket/core/errors.h"
 
 namespace thicket::render {
+namespace {
+constexpr double kMaxPxPerM = 1000;  // 1 mm a pixel
+constexpr int kMaxSidePx = 20000;    // 1.2 GB of BGR at most
+}  // namespace
 
 OverheadMap::OverheadMap(const world::Forest& forest, const world::Rect& area,
                          const OverheadOptions& opts)
     : area_(area) {
   const double w = std::max(1.0, area.max_x - area.min_x),
                h = std::max(1.0, area.max_y - area.min_y);
+  if (!(opts.px_per_m >= 0 && opts.px_per_m <= kMaxPxPerM)) {
+    throw core::InputError("px_per_m = " + std::to_string(opts.px_per_m) +
+                           ": must be 0 (fit) or in (0, " +
+                           std::to_string(static_cast<int>(kMaxPxPerM)) + "] px/m");
+  }
   px_per_m_ = opts.px_per_m > 0 ? opts.px_per_m : opts.max_side_px / std::max(w, h);
+  if (!(std::max(w, h) * px_per_m_ <= kMaxSidePx)) {
+    throw core::InputError("px_per_m = " + std::to_string(px_per_m_) + ": the " +
+                           std::to_string(w) + " x " + std::to_string(h) +
+                           " m area would be more than " + std::to_string(kMaxSidePx) +
+                           " px a side; give a smaller scale");
+  }
   const int margin = 40;
   image_ =
       cv::Mat(static_cast<int>(h * px_per_m_) + 2 * margin,

@@ -29,7 +29,8 @@ void describe(core::ConfigSchema& s, const std::string& p, RenderOptions& o) {
         "external ground texture image (\"\": procedural)");
   s.add(p + ".ground_image_gsd_m", &o.ground_image_gsd_m, "m/px",
         "ground sample distance of ground_image")
-      .min(0.001, false);
+      .min(0.001, false)
+      .max(100);
   s.add(p + ".stereo_baseline_m", &o.stereo_baseline_m, "m", "baseline of the stereo pair")
       .min(0.01)
       .max(2);

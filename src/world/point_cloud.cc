@@ -15,6 +15,7 @@
 #include "thicket/core/config.h"
 #include "thicket/core/errors.h"
 #include "thicket/core/random.h"
+#include "thicket/world/limits.h"
 
 namespace thicket::world {
 namespace {
@@ -161,6 +162,12 @@ Header parse_header(const std::string& bytes, const std::string& source) {
   if (!ended) throw core::InputError(source + ": PLY header has no end_header line");
   if (!format_seen) throw core::InputError(source + ": PLY header has no format line");
   h.data_offset = pos;
+  for (const Element& e : h.elements) {
+    if (e.count > 0 && e.properties.empty()) {
+      throw core::InputError(source + ": PLY element " + e.name + " has " +
+                             std::to_string(e.count) + " instances but no properties");
+    }
+  }
   auto vertex = std::find_if(h.elements.begin(), h.elements.end(),
                              [](const Element& e) { return e.name == "vertex"; });
   if (vertex == h.elements.end()) throw core::InputError(source + ": PLY has no vertex element");
@@ -229,7 +236,7 @@ PointCloud read_binary(const std::string& bytes, const Header& h, const std::str
   PointCloud cloud;
   std::size_t pos = h.data_offset;
   const std::size_t n = bytes.size();
-  for (std::size_t e = 0; e <= h.vertex; ++e) {
+  for (std::size_t e = 0; e < h.elements.size(); ++e) {
     const Element& el = h.elements[e];
     const bool is_vertex = e == h.vertex;
     auto truncated = [&](std::uint64_t i) {
@@ -272,6 +279,10 @@ PointCloud read_binary(const std::string& bytes, const Header& h, const std::str
       if (is_vertex) add_point(cloud, xyz);
     }
   }
+  if (pos != n) {
+    throw core::InputError(source + ": PLY has " + std::to_string(n - pos) +
+                           " bytes after its last element (are the element counts right?)");
+  }
   return cloud;
 }
 
@@ -280,7 +291,7 @@ PointCloud read_ascii(const std::string& bytes, const Header& h, const std::stri
   std::size_t pos = h.data_offset;
   int line_no = h.lines;
   std::vector<double> values;
-  for (std::size_t e = 0; e <= h.vertex; ++e) {
+  for (std::size_t e = 0; e < h.elements.size(); ++e) {
     const Element& el = h.elements[e];
     const bool is_vertex = e == h.vertex;
     if (is_vertex && el.count < bytes.size()) cloud.points.reserve(el.count);
@@ -349,6 +360,11 @@ PointCloud read_ascii(const std::string& bytes, const Header& h, const std::stri
       if (is_vertex) add_point(cloud, xyz);
     }
   }
+  const std::size_t rest = pos < bytes.size() ? bytes.find_first_not_of(" \t\r\n", pos) : pos;
+  if (rest != std::string::npos && rest < bytes.size()) {
+    throw core::InputError(source + ":" + std::to_string(line_no + 1) +
+                           ": PLY data after its last element (are the element counts right?)");
+  }
   return cloud;
 }
 
@@ -367,7 +383,14 @@ long cell_of(double v, double size) { return static_cast<long>(std::floor(v / si
 
 PointCloud parse_ply_points(const std::string& bytes, const std::string& source) {
   const Header h = parse_header(bytes, source);
-  return h.ascii ? read_ascii(bytes, h, source) : read_binary(bytes, h, source);
+  PointCloud cloud = h.ascii ? read_ascii(bytes, h, source) : read_binary(bytes, h, source);
+  for (std::size_t i = 0; i < cloud.points.size(); ++i) {
+    if (const std::string e = point_range_error(cloud.points[i]); !e.empty()) {
+      throw core::InputError(source + ": PLY point " + std::to_string(i) +
+                             " (of the finite ones): " + e);
+    }
+  }
+  return cloud;
 }
 
 PointCloud read_ply_points(const std::string& path) {

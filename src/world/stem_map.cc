@@ -8,6 +8,7 @@
 
 #include "thicket/core/config.h"
 #include "thicket/core/errors.h"
+#include "thicket/world/limits.h"
 
 namespace thicket::world {
 namespace {
@@ -98,19 +99,19 @@ StemMap parse_stem_map(const std::string& text, const std::string& source,
       if (used != f.size() || used == 0 || !std::isfinite(v)) {
         fail(std::string("column '") + name + "' is not a number: '" + f + "'");
       }
-      if (std::abs(v) > 1e7) fail(std::string("column '") + name + "' is out of range: " + f);
       return v;
     };
     Stem s;
     s.xy_m = Vec2(number(col_x, "x_m"), number(col_y, "y_m"));
     s.dbh_m = number(col_dbh, "dbh_m");
-    if (s.dbh_m <= 0)
-      fail("dbh_m must be positive, got " + fields[static_cast<std::size_t>(col_dbh)]);
     if (col_h >= 0 && col_h < static_cast<int>(fields.size()) &&
         !fields[static_cast<std::size_t>(col_h)].empty()) {
       s.height_m = number(col_h, "height_m");
-      if (s.height_m <= 0) fail("height_m must be positive");
+      if (s.height_m <= 0)
+        fail("height_m = " + fields[static_cast<std::size_t>(col_h)] +
+             ": must be positive when given (leave it empty for the allometry)");
     }
+    if (const std::string e = stem_range_error(s); !e.empty()) fail(e);
     const long cx = static_cast<long>(std::floor(s.xy_m.x() / cell_m));
     const long cy = static_cast<long>(std::floor(s.xy_m.y() / cell_m));
     const std::size_t self = stems.size();

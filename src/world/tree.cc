@@ -5,6 +5,7 @@
 
 #include "thicket/core/config.h"
 #include "thicket/core/random.h"
+#include "thicket/world/limits.h"
 
 namespace thicket::world {
 
@@ -43,6 +44,12 @@ void describe(core::ConfigSchema& s, const std::string& p, TreeShapeOptions& o) 
       .max(1);
   s.add(p + ".bush_chance", &o.bush_chance, "", "chance of a bush beside a tree").min(0).max(1);
   s.add(p + ".bush_radius_m", &o.bush_radius_m, "m", "mean bush radius").min(0.1).max(3);
+  // A grown tree is never taller than a world file may say (world/limits.h).
+  s.check(
+      p + ".height_base_m",
+      "(height_base_m + height_scale_m) * (1 + height_jitter) must be <= 200 m, the largest "
+      "tree height",
+      [&o] { return (o.height_base_m + o.height_scale_m) * (1 + o.height_jitter) <= kMaxHeightM; });
 }
 
 Tree grow_tree(const Stem& stem, double ground_z_m, const TreeShapeOptions& o, std::uint64_t seed) {

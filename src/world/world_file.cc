@@ -11,12 +11,12 @@
 #include "thicket/core/config.h"
 #include "thicket/core/errors.h"
 #include "thicket/core/yaml_file.h"
+#include "thicket/world/limits.h"
 
 namespace thicket::world {
 namespace {
 
 constexpr int kFormatVersion = 1;
-constexpr double kMaxCoordinateM = 1e7, kMaxDbhM = 10, kMaxHeightM = 200;
 
 }  // namespace
 
@@ -42,6 +42,16 @@ Rect stems_extent(const std::vector<Stem>& stems) {
 }
 
 void write_world_file(const std::string& path, const WorldSpec& spec) {
+  // Refuse to write what read_world_file would refuse.
+  if (const std::string e = extent_range_error(spec.extent); !e.empty()) {
+    throw core::InputError(path + ": cannot write the world: " + e);
+  }
+  for (const Stem& s : spec.stems) {
+    if (const std::string e = stem_range_error(s); !e.empty()) {
+      throw core::InputError(path + ": cannot write the world: stem " + std::to_string(s.id) + " " +
+                             e);
+    }
+  }
   std::ofstream out(path);
   if (!out) throw core::InputError(path + ": cannot write the world file");
   WorldSpec copy = spec;  // the schema binds mutable references
@@ -77,15 +87,19 @@ WorldSpec read_world_file(const std::string& path) {
                                     "ground", "tree_shape", "stems"};
   try {
     for (auto it = root.begin(); it != root.end(); ++it) {
-      const std::string key = it->first.as<std::string>();
+      const std::string key = core::yaml_as<std::string>(it->first, path, "key", "a string");
       if (!known.count(key))
         throw core::InputError(core::yaml_where(path, it->first) + ": unknown key '" + key + "'");
     }
-    if (!root["format"] || root["format"].as<int>() != kFormatVersion) {
+    if (!root["format"] ||
+        core::yaml_as<int>(root["format"], path, "format", "an integer") != kFormatVersion) {
       throw core::InputError(path + ": format must be " + std::to_string(kFormatVersion));
     }
-    if (root["seed"]) spec.seed = root["seed"].as<std::uint64_t>();
-    if (root["source"]) spec.source = root["source"].as<std::string>();
+    if (root["seed"])
+      spec.seed =
+          core::yaml_as<std::uint64_t>(root["seed"], path, "seed", "an integer in [0, 2^64)");
+    if (root["source"])
+      spec.source = core::yaml_as<std::string>(root["source"], path, "source", "a string");
     YAML::Node sub;
     sub["ground"] = root["ground"];
     sub["tree_shape"] = root["tree_shape"];
@@ -100,21 +114,15 @@ WorldSpec read_world_file(const std::string& path) {
                                ": a stem is [id, x_m, y_m, dbh_m, height_m]");
       }
       Stem stem;
-      stem.id = s[0].as<std::uint64_t>();
-      stem.xy_m = Vec2(s[1].as<double>(), s[2].as<double>());
-      stem.dbh_m = s[3].as<double>();
-      stem.height_m = s[4].as<double>();
-      if (!(std::abs(stem.xy_m.x()) <= kMaxCoordinateM &&
-            std::abs(stem.xy_m.y()) <= kMaxCoordinateM)) {
-        throw core::InputError(core::yaml_where(path, s) +
-                               ": x_m and y_m must be finite and within 1e7 m");
-      }
-      if (!(stem.dbh_m > 0 && stem.dbh_m <= kMaxDbhM)) {
-        throw core::InputError(core::yaml_where(path, s) +
-                               ": dbh_m must be positive and at most 10 m");
-      }
-      if (!(stem.height_m >= 0 && stem.height_m <= kMaxHeightM)) {
-        throw core::InputError(core::yaml_where(path, s) + ": height_m must be in [0, 200] m");
+      const auto num = [&](int i, const char* key) {
+        return core::yaml_as<double>(s[i], path, std::string("stems: ") + key, "a number");
+      };
+      stem.id = core::yaml_as<std::uint64_t>(s[0], path, "stems: id", "an integer in [0, 2^64)");
+      stem.xy_m = Vec2(num(1, "x_m"), num(2, "y_m"));
+      stem.dbh_m = num(3, "dbh_m");
+      stem.height_m = num(4, "height_m");
+      if (const std::string e = stem_range_error(stem); !e.empty()) {
+        throw core::InputError(core::yaml_where(path, s) + ": stem " + e);
       }
       if (!ids.insert(stem.id).second) {
         throw core::InputError(core::yaml_where(path, s) + ": stem id " + std::to_string(stem.id) +
@@ -123,11 +131,15 @@ WorldSpec read_world_file(const std::string& path) {
       spec.stems.push_back(stem);
     }
     if (root["extent_m"]) {
-      auto e = root["extent_m"].as<std::vector<double>>();
+      auto e = core::yaml_as<std::vector<double>>(root["extent_m"], path, "extent_m",
+                                                  "a list of 4 numbers");
       if (e.size() != 4)
         throw core::InputError(core::yaml_where(path, root["extent_m"]) +
                                ": extent_m has 4 values");
       spec.extent = {e[0], e[1], e[2], e[3]};
+      if (const std::string err = extent_range_error(spec.extent); !err.empty()) {
+        throw core::InputError(core::yaml_where(path, root["extent_m"]) + ": " + err);
+      }
     } else {
       spec.extent = stems_extent(spec.stems);
     }

@@ -149,7 +149,8 @@ TEST(Cli, BadInputExitsTwoAndWritesNothing) {
   const std::string csv = write(dir / "plot.csv", "x_m,y_m,dbh_m\n1,2,0.3\n5,6,-1\n");
   Outcome r = run("world import --stem-map " + csv + " --out " + (dir / "w.yml").string());
   EXPECT_EQ(r.code, 2);
-  EXPECT_NE(r.output.find(csv + ":3: dbh_m must be positive"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find(csv + ":3: dbh_m = -1: must be in (0, 10] m"), std::string::npos)
+      << r.output;
   EXPECT_FALSE(fs::exists(dir / "w.yml"));
 
   const std::string good = write(dir / "good.csv", "x_m,y_m,dbh_m\n5,0,0.3\n8,2,0.4\n");

@@ -168,7 +168,7 @@ TEST(Pfm, RejectsTruncatedFiles) {
 
   const fs::path header_cut = scratch_file("header_cut.pfm");
   put_bytes(header_cut, "Pf\n6 4\n");
-  expect_rejected(read, header_cut, "not a greyscale PFM");
+  expect_rejected(read, header_cut, "no scale line");
 
   const fs::path no_data = scratch_file("no_data.pfm");
   put_bytes(no_data, "Pf\n6 4\n-1\n");

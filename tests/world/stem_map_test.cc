@@ -54,17 +54,19 @@ TEST(StemMap, EachErrorNamesTheLineAndWhat) {
             std::string::npos);
   EXPECT_EQ(error_of("x_m,y_m,dbh_m\n1,2,0.3\nabc,4,0.2\n"),
             "plot.csv:3: column 'x_m' is not a number: 'abc'");
-  EXPECT_EQ(error_of("x_m,y_m,dbh_m\n1,2,-0.3\n"), "plot.csv:2: dbh_m must be positive, got -0.3");
-  EXPECT_EQ(error_of("x_m,y_m,dbh_m\n1,2,0\n"), "plot.csv:2: dbh_m must be positive, got 0");
+  EXPECT_EQ(error_of("x_m,y_m,dbh_m\n1,2,-0.3\n"),
+            "plot.csv:2: dbh_m = -0.3: must be in (0, 10] m");
+  EXPECT_EQ(error_of("x_m,y_m,dbh_m\n1,2,0\n"), "plot.csv:2: dbh_m = 0: must be in (0, 10] m");
   EXPECT_EQ(error_of("x_m,y_m,dbh_m\n1,2,0.3\n1,2,inf\n"),
             "plot.csv:3: column 'dbh_m' is not a number: 'inf'");
   EXPECT_EQ(error_of("x_m,y_m,dbh_m\nnan,2,0.3\n"),
             "plot.csv:2: column 'x_m' is not a number: 'nan'");
-  EXPECT_EQ(error_of("x_m,y_m,dbh_m,height_m\n1,2,0.3,-4\n"),
-            "plot.csv:2: height_m must be positive");
+  EXPECT_EQ(
+      error_of("x_m,y_m,dbh_m,height_m\n1,2,0.3,-4\n"),
+      "plot.csv:2: height_m = -4: must be positive when given (leave it empty for the allometry)");
   EXPECT_NE(error_of("# only a comment\n").find("no header"), std::string::npos);
   EXPECT_EQ(error_of("x_m,y_m,dbh_m\n1e300,2,0.3\n"),
-            "plot.csv:2: column 'x_m' is out of range: 1e300");
+            "plot.csv:2: x_m = 1e+300: must be finite and in [-1e7, 1e7] m");
   EXPECT_EQ(parse_stem_map("\xEF\xBB\xBFx_m,y_m,dbh_m\n1,2,0.3\n", "bom.csv").stems.size(), 1u);
   EXPECT_THROW(read_stem_map("/nonexistent/plot.csv"), core::InputError);
 }

@@ -80,18 +80,20 @@ TEST(WorldFile, BadFilesNameTheLine) {
             std::string::npos);
   EXPECT_NE(error_of("format: 1\nstems:\n  - [1, 0, 0, 0.3]\n").find(":3: a stem is"),
             std::string::npos);
-  EXPECT_NE(error_of("format: 1\nstems:\n  - [1, 0, 0, -0.3, 0]\n").find("dbh_m must be positive"),
+  EXPECT_NE(error_of("format: 1\nstems:\n  - [1, 0, 0, -0.3, 0]\n")
+                .find("dbh_m = -0.3: must be in (0, 10] m"),
             std::string::npos);
   EXPECT_NE(error_of("format: 1\nground:\n  wobble_m: 1\nstems: []\n").find("ground.wobble_m"),
             std::string::npos);
   EXPECT_NE(error_of("format: 2\nstems: []\n").find("format must be 1"), std::string::npos);
   EXPECT_NE(error_of("format: 1\nstems:\n  - [1, 1e300, 0, 0.3, 0]\n")
-                .find(":3: x_m and y_m must be finite"),
+                .find(":3: stem x_m = 1e+300: must be finite"),
             std::string::npos);
-  EXPECT_NE(error_of("format: 1\nstems:\n  - [1, 0, 0, .nan, 0]\n").find("dbh_m must be positive"),
+  EXPECT_NE(error_of("format: 1\nstems:\n  - [1, 0, 0, .nan, 0]\n").find("dbh_m = nan: must be"),
             std::string::npos);
-  EXPECT_NE(error_of("format: 1\nstems:\n  - [1, 0, 0, 0.3, .inf]\n").find("height_m must be in"),
-            std::string::npos);
+  EXPECT_NE(
+      error_of("format: 1\nstems:\n  - [1, 0, 0, 0.3, .inf]\n").find("height_m = inf: must be in"),
+      std::string::npos);
   EXPECT_NE(
       error_of("format: 1\nstems:\n  - [1, 0, 0, 0.3, 0]\n  - [1, 5, 0, 0.3, 0]\n").find("repeats"),
       std::string::npos);

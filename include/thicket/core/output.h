@@ -4,9 +4,21 @@
 
 #include <filesystem>
 #include <string>
+#include <string_view>
 #include <vector>
 
 namespace thicket::core {
+
+// `p` as the user named it: staging names ".NAME.tmp-PID" in it read as NAME again.
+std::filesystem::path user_path(const std::filesystem::path& p);
+
+// From now on SIGINT and SIGTERM remove every uncommitted staged file and folder, then end
+// the process with that signal. Call once at the start of main, before any thread starts.
+void clean_up_on_signals();
+
+// Writes `bytes` to `path` durably: every write checked, then fsync and close. Throws
+// InputError naming user_path(path) and the system's reason (e.g. no space left on device).
+void write_file(const std::filesystem::path& path, std::string_view bytes);
 
 class StagedOutput {
  public:
@@ -19,6 +31,8 @@ class StagedOutput {
 
   // A temporary path to write `name` to; it becomes dir/name on commit().
   std::filesystem::path stage(const std::string& name);
+  // stage(name) and write_file() in one.
+  void write(const std::string& name, std::string_view bytes);
   // Renames every staged file into place.
   void commit();
 
@@ -26,13 +40,16 @@ class StagedOutput {
 
  private:
   std::filesystem::path dir_;
+  bool created_dir_ = false;  // removed again, when empty, if nothing was committed
+  bool committed_ = false;
   std::vector<std::pair<std::filesystem::path, std::filesystem::path>> staged_;
 };
 
 // A whole output folder built under a temporary name beside it and renamed into place on
 // commit(); an uncommitted one is removed. A folder already at the target is replaced only
 // if it holds `marker` (e.g. the manifest of an earlier data set); any other non-empty
-// folder there is refused at construction, before any work is done.
+// folder there is refused at construction, before any work is done. Temporary folders of
+// the same target left by processes that are gone (kill -9) are removed then too.
 class StagedFolder {
  public:
   StagedFolder(std::filesystem::path target, std::string marker);

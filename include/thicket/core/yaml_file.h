@@ -19,4 +19,17 @@ YAML::Node load_yaml_file(const std::string& path, const std::string& what = "fi
 // As load_yaml_file, from text; `source` names it in messages.
 YAML::Node load_yaml_string(const std::string& text, const std::string& source);
 
+// node.as<T>(), or InputError "source:line: key: expected <type>, got 'text'".
+[[noreturn]] void throw_yaml_type(const std::string& source, const YAML::Node& node,
+                                  const std::string& key, const std::string& type);
+template <class T>
+T yaml_as(const YAML::Node& node, const std::string& source, const std::string& key,
+          const std::string& type) {
+  try {
+    return node.as<T>();
+  } catch (const YAML::Exception&) {
+    throw_yaml_type(source, node, key, type);
+  }
+}
+
 }  // namespace thicket::core

@@ -26,6 +26,9 @@ const core::EnumNames<SgmMode>& enum_names(SgmMode);
 // The defaults were chosen on Middlebury Motorcycle and Cones (docs/cli.md, `thicket stereo`):
 // 3-way SGM on colour, uniqueness 15 % and the left margin padded give 92.5 % density and
 // 5.1 % bad 2 px on Motorcycle, against 84.8 % and 5.7 % of OpenCV's plain SGBM.
+// The largest disparity search range, of the configuration and of a calibration's ndisp.
+inline constexpr int kMaxDisparities = 1024;
+
 struct StereoOptions {
   // Disparity search range in px (a multiple of 16); 0 takes the calibration's ndisp rounded
   // up to a multiple of 16 (disparity_range), or 64 when there is none.

@@ -77,6 +77,9 @@ class TreePixelClassifier {
   // Reads what write() wrote (pass fs[name]). Throws core::InputError when the node is
   // missing or malformed, of another format version or feature layout.
   static TreePixelClassifier read(const cv::FileNode& node);
+  // The node `name` of the file at `path`; core::InputError naming the path when the file
+  // cannot be opened or parsed (an empty file too) or its node is malformed.
+  static TreePixelClassifier read_file(const std::string& path, const std::string& name);
 
  private:
   // The forest's trees in one array, for a prediction loop that gives exactly the values of

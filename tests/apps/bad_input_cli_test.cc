@@ -1,0 +1,151 @@
+// Issue 19, end to end: extreme numbers, clamped flags, a command's own input as its output,
+// folders that are not earlier outputs. Each is refused with exit 2 and a message stating the
+// rule, before any work is done; nothing is left behind.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <opencv2/imgcodecs.hpp>
+#include <sstream>
+
+#include "cli_run.h"
+
+namespace thicket::app {
+namespace {
+
+namespace fs = std::filesystem;
+
+using cli::Outcome;
+using cli::run;
+
+fs::path scratch(const std::string& name) { return cli::scratch_in("thicket_bad_input_cli", name); }
+
+std::string write(const fs::path& p, const std::string& text) {
+  std::ofstream(p) << text;
+  return p.string();
+}
+
+std::string read(const fs::path& p) {
+  std::ifstream in(p);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+// Exit 2, the message holds `says`, and `out` does not exist afterwards.
+void expect_refused(const std::string& args, const std::string& says, const fs::path& out) {
+  const Outcome r = run("--quiet " + args + " --out " + out.string());
+  EXPECT_EQ(r.code, 2) << args << "\n" << r.output;
+  EXPECT_NE(r.output.find(says), std::string::npos) << args << "\n" << r.output;
+  EXPECT_FALSE(fs::exists(out)) << args;
+}
+
+TEST(BadInputCli, SeedIsAWholeNumberInRange) {
+  const fs::path out = scratch("seed.yml");
+  for (const char* seed : {"-1", "1e23", "18446744073709551616", "1.5", "x"}) {
+    expect_refused(std::string("--seed ") + seed + " world generate --extent 10x10",
+                   "expected a whole number in [0, 18446744073709551615]", out);
+  }
+  EXPECT_EQ(
+      run("--quiet --seed 18446744073709551615 world generate --extent 10x10 --out " + out.string())
+          .code,
+      0);
+  EXPECT_NE(read(out).find("seed: 18446744073709551615"), std::string::npos);
+}
+
+TEST(BadInputCli, FlightNumbersThatWouldHangAreRefused) {
+  const fs::path out = scratch("fly");
+  expect_refused("fly --speed 1e-300 --distance 1", "control.pursuit.max_speed_m_s", out);
+  expect_refused("fly --speed 0 --distance 1", "must be >= 0.05, <= 30", out);
+  expect_refused("fly --distance inf", "sim.flight.distance_m", out);
+  expect_refused("fly --distance 1e308", "<= 1e+07", out);
+  expect_refused("odometry eval --speed 1e308 --seconds 0.1", "--speed", out);
+  expect_refused("odometry eval --gsd-m 1e308 --seconds 0.1", "--gsd-m", out);
+}
+
+TEST(BadInputCli, StemsBeyondTheRangeAreRefusedAtImport) {
+  const fs::path dir = cli::scratch_dir_in("thicket_bad_input_cli", "stems");
+  const fs::path out = dir / "w.yml";
+  for (const std::string line : {"5,0,1e5,", "5,0,1e4,", "5,0,50,", "5,0,0.3,1e5", "5,0,0.3,500"}) {
+    const std::string csv = write(dir / "s.csv", "x_m,y_m,dbh_m,height_m\n" + line + "\n");
+    expect_refused("world import --stem-map " + csv, "s.csv:2: ", out);
+    expect_refused("fly --distance 1 --stem-map " + csv, "must be in", dir / "flight");
+  }
+}
+
+TEST(BadInputCli, WorldShowScaleAndExtentAreChecked) {
+  const fs::path dir = cli::scratch_dir_in("thicket_bad_input_cli", "show");
+  const std::string csv = write(dir / "s.csv", "x_m,y_m,dbh_m\n5,0,0.3\n8,2,0.4\n");
+  for (const char* px : {"1e6", "inf", "-1", "nan"}) {
+    expect_refused("world show --stem-map " + csv + " --px-per-m " + px, "--px-per-m",
+                   dir / "o.png");
+  }
+  for (const char* extent : {"[0, 0, .inf, 10]", "[0, 0, 1e308, 10]", "[-1e308, 0, 10, 10]"}) {
+    const std::string w = write(dir / "w.yml", std::string("format: 1\nextent_m: ") + extent +
+                                                   "\nstems:\n  - [1, 5, 0, 0.3, 0]\n");
+    expect_refused("world show --world " + w, "extent_m", dir / "o.png");
+  }
+}
+
+TEST(BadInputCli, ImportDoesNotOverwriteItsInput) {
+  const fs::path dir = cli::scratch_dir_in("thicket_bad_input_cli", "same");
+  const std::string text = "x_m,y_m,dbh_m\n5,0,0.3\n";
+  const std::string csv = write(dir / "s.csv", text);
+  const Outcome r = run("--quiet world import --stem-map " + csv + " --out " + csv);
+  EXPECT_EQ(r.code, 2) << r.output;
+  EXPECT_NE(r.output.find("is the stem map being imported"), std::string::npos) << r.output;
+  EXPECT_EQ(read(csv), text);
+}
+
+TEST(BadInputCli, StereoCalibNdispHasTheConfigLimit) {
+  const fs::path dir = cli::scratch_dir_in("thicket_bad_input_cli", "stereo");
+  cv::imwrite((dir / "l.png").string(), cv::Mat(48, 64, CV_8UC3, cv::Scalar(90, 90, 90)));
+  cv::imwrite((dir / "r.png").string(), cv::Mat(48, 64, CV_8UC3, cv::Scalar(90, 90, 90)));
+  const std::string calib =
+      write(dir / "calib.txt",
+            "cam0=[50 0 32; 0 50 24; 0 0 1]\ndoffs=0\nbaseline=100\nwidth=64\nheight=48\n"
+            "ndisp=50000\n");
+  expect_refused("stereo --left " + (dir / "l.png").string() + " --right " +
+                     (dir / "r.png").string() + " --calib " + calib,
+                 "ndisp = 50000: must be in [0, 1024]", dir / "out");
+}
+
+TEST(BadInputCli, ExperimentOutMustBeANewFolderOrAnEarlierExperiment) {
+  const fs::path dir = cli::scratch_dir_in("thicket_bad_input_cli", "experiment");
+  const std::string plan = write(dir / "plan.yml",
+                                 "name: t\nseeds: 1\nsettings: {sim.flight.distance_m: 1}\n"
+                                 "conditions:\n  - {name: a, perception: known-obstacles}\n");
+  const std::string file = write(dir / "a_file", "x");
+  Outcome r = run("--quiet experiment --no-plots --plan " + plan + " --out " + file);
+  EXPECT_EQ(r.code, 2) << r.output;
+  EXPECT_NE(r.output.find("is not a folder"), std::string::npos) << r.output;
+  const fs::path other = dir / "other";
+  fs::create_directories(other);
+  write(other / "notes.txt", "mine");
+  r = run("--quiet experiment --no-plots --plan " + plan + " --out " + other.string());
+  EXPECT_EQ(r.code, 2) << r.output;
+  EXPECT_NE(r.output.find("not an earlier experiment"), std::string::npos) << r.output;
+  EXPECT_FALSE(fs::exists(other / "runs"));
+}
+
+// The second condition's stem map is bad: refused before the first condition flies.
+TEST(BadInputCli, PlanIsCheckedWholeBeforeAnyFlight) {
+  const fs::path dir = cli::scratch_dir_in("thicket_bad_input_cli", "plan");
+  write(dir / "bad.csv", "x_m,y_m,dbh_m\n5,0,nan\n");
+  const std::string plan =
+      write(dir / "plan.yml",
+            "name: t\nseeds: 1\nsettings: {sim.flight.distance_m: 1}\nconditions:\n"
+            "  - {name: a, perception: known-obstacles}\n"
+            "  - {name: b, perception: known-obstacles, stem_map_path: " +
+                (dir / "bad.csv").string() +
+                "}\n"
+                "  - {name: c, scenario: uav-hardware-in-the-loop}\n");
+  const fs::path out = dir / "out";
+  const Outcome r = run("--quiet experiment --no-plots --plan " + plan + " --out " + out.string());
+  EXPECT_EQ(r.code, 2) << r.output;
+  EXPECT_NE(r.output.find("condition b"), std::string::npos) << r.output;
+  EXPECT_FALSE(fs::exists(out / "runs")) << "flew before the whole plan was checked";
+}
+
+}  // namespace
+}  // namespace thicket::app

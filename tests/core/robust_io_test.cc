@@ -1,0 +1,141 @@
+// Readers and writers at the edge (issue 19): PFM headers read exactly or refused with a
+// reason, writes checked to the end (a full device), messages naming the user's path.
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <filesystem>
+#include <fstream>
+
+#include "thicket/core/errors.h"
+#include "thicket/core/image_io.h"
+#include "thicket/core/output.h"
+#include "thicket/core/yaml_file.h"
+
+namespace thicket::core {
+namespace {
+
+namespace fs = std::filesystem;
+
+fs::path scratch(const std::string& name) {
+  const fs::path dir = fs::temp_directory_path() / "thicket_robust_io_test";
+  fs::create_directories(dir);
+  return dir / name;
+}
+
+// A 2x1 little-endian PFM with the given header and the floats 1.5, -2.
+std::string pfm(const std::string& header, const std::string& tail = "") {
+  const float v[2] = {1.5f, -2.0f};
+  const fs::path p = scratch("t.pfm");
+  std::ofstream out(p, std::ios::binary);
+  out << header;
+  out.write(reinterpret_cast<const char*>(v), sizeof v);
+  out << tail;
+  return p.string();
+}
+
+std::string pfm_error(const std::string& path) {
+  try {
+    read_pfm(path);
+  } catch (const InputError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+TEST(RobustIo, PfmWithCrlfHeaderReadsTheSameValues) {
+  for (const std::string header : {"Pf\n2 1\n-1\n", "Pf\r\n2 1\r\n-1\r\n"}) {
+    const cv::Mat m = read_pfm(pfm(header));
+    ASSERT_EQ(m.cols, 2);
+    EXPECT_FLOAT_EQ(m.at<float>(0, 0), 1.5f) << header.size();
+    EXPECT_FLOAT_EQ(m.at<float>(0, 1), -2.0f) << header.size();
+  }
+}
+
+TEST(RobustIo, PfmHeaderErrorsSayWhatIsWrong) {
+  EXPECT_NE(pfm_error(pfm("Pf\n2 1\n0\n")).find("scale line"), std::string::npos);
+  EXPECT_NE(pfm_error(pfm("Pf\n0 1\n-1\n")).find("size line"), std::string::npos);
+  EXPECT_NE(pfm_error(pfm("P6\n2 1\n-1\n")).find("first line is not 'Pf'"), std::string::npos);
+  EXPECT_NE(pfm_error(pfm("PF\n2 1\n-1\n")).find("colour PFM"), std::string::npos);
+  const std::string binary = pfm_error(pfm("\x89PNG\x01\x02\n2 1\n-1\n"));
+  EXPECT_NE(binary, "");
+  EXPECT_EQ(binary.find('\x89'), std::string::npos) << "echoes binary bytes";
+  EXPECT_NE(pfm_error(pfm("Pf\n2 1\n-1\n", "xx")).find("trailing bytes"), std::string::npos);
+  EXPECT_NE(pfm_error(scratch("").string()).find("is a folder"), std::string::npos);
+}
+
+TEST(RobustIo, WriteFileReportsAFullDevice) {
+  if (!fs::exists("/dev/full")) GTEST_SKIP() << "no /dev/full";
+  try {
+    write_file("/dev/full", std::string(100000, 'x'));
+    ADD_FAILURE() << "a write to a full device succeeded";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("/dev/full: write failed"), std::string::npos) << e.what();
+  }
+}
+
+TEST(RobustIo, MessagesNameTheUserPath) {
+  EXPECT_EQ(user_path("out/.metrics.json.tmp-123"), fs::path("out/metrics.json"));
+  EXPECT_EQ(user_path(".flight.tmp-9/summary.json"), fs::path("flight/summary.json"));
+  EXPECT_EQ(user_path("a/.b"), fs::path("a/.b"));
+}
+
+TEST(RobustIo, UncommittedStagedOutputLeavesNoFolder) {
+  const fs::path dir = scratch("never");
+  fs::remove_all(dir);
+  {
+    StagedOutput out(dir);
+    out.write("a.txt", "a");
+    EXPECT_TRUE(fs::exists(dir));
+  }
+  EXPECT_FALSE(fs::exists(dir));
+  {
+    StagedOutput out(dir);
+    out.write("a.txt", "a");
+    out.commit();
+  }
+  EXPECT_TRUE(fs::exists(dir / "a.txt"));
+  fs::remove_all(dir);
+}
+
+TEST(RobustIo, YamlTypeErrorsNameKeyAndType) {
+  const YAML::Node n = load_yaml_string("seed: abc\n", "w.yml");
+  try {
+    yaml_as<std::uint64_t>(n["seed"], "w.yml", "seed", "an integer");
+    ADD_FAILURE() << "abc read as an integer";
+  } catch (const InputError& e) {
+    EXPECT_EQ(std::string(e.what()), "w.yml:1: seed: expected an integer, got 'abc'");
+  }
+}
+
+}  // namespace
+}  // namespace thicket::core
+
+namespace thicket::core {
+namespace {
+
+// The temporary folder of a run killed with -9 is removed by the next run into that target;
+// one of a process still running is left alone.
+TEST(RobustIo, StaleStagedFoldersOfDeadProcessesAreRemoved) {
+  const fs::path parent = scratch("stale");
+  fs::remove_all(parent);
+  fs::create_directories(parent);
+  const pid_t child = fork();
+  if (child == 0) _exit(0);
+  ASSERT_GT(child, 0);
+  ASSERT_EQ(waitpid(child, nullptr, 0), child);  // now a PID of no process
+  const fs::path dead = parent / (".out.tmp-" + std::to_string(child));
+  const fs::path alive = parent / (".out.tmp-" + std::to_string(getppid()));
+  const fs::path other = parent / (".other.tmp-" + std::to_string(child));
+  for (const auto& p : {dead, alive, other}) fs::create_directories(p / "frames");
+  {
+    StagedFolder f(parent / "out", "manifest.json");
+    EXPECT_FALSE(fs::exists(dead));
+    EXPECT_TRUE(fs::exists(alive));
+    EXPECT_TRUE(fs::exists(other));  // another target's
+  }
+  fs::remove_all(parent);
+}
+
+}  // namespace
+}  // namespace thicket::core
