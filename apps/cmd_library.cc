@@ -111,13 +111,12 @@ void cmd_library_build(const Settings& s, const Common& c) {
   lib.write_yaml(out.stage(path.filename().string()).string());
   core::write_image(out.stage(stem + ".png").string(), draw_fan(candidates, lib));
   {
-    const fs::path csv = out.stage(stem + "_dispersion.csv");
-    std::ofstream f(csv);
+    std::ostringstream f;
     f << "pick,candidate,dispersion_m2\n" << std::setprecision(9);
     for (std::size_t i = 0; i < lib.size(); ++i) {
       f << i + 1 << "," << lib[i].candidate << "," << lib.dispersion()[i] << "\n";
     }
-    if (!f) throw core::InputError(csv.string() + ": write failed");
+    out.write(stem + "_dispersion.csv", f.str());
   }
   out.commit();
   std::ostringstream line;

@@ -104,7 +104,7 @@ void cmd_world_show(const Settings& s, const Common& c, const WorldArgs& w, doub
   } catch (const core::InputError& e) {
     throw core::InputError(std::string("--px-per-m: ") + e.what());
   }
-  const render::OverheadMap& map = *built;
+  render::OverheadMap& map = *built;
   const fs::path out = c.out.empty() ? fs::path("overhead.png") : fs::path(c.out);
   core::StagedOutput staged(out.has_parent_path() ? out.parent_path() : fs::path("."));
   core::write_image(staged.stage(out.filename().string()).string(), map.image(),

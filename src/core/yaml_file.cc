@@ -4,6 +4,7 @@
 #include <set>
 
 #include "thicket/core/errors.h"
+#include "thicket/core/input_file.h"
 
 namespace thicket::core {
 namespace {
@@ -46,11 +47,7 @@ std::string yaml_where(const std::string& source, const YAML::Node& node) {
 }
 
 YAML::Node load_yaml_file(const std::string& path, const std::string& what) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw InputError(path + ": cannot open the " + what);
-  std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-  if (in.bad()) throw InputError(path + ": cannot read the " + what);
-  return parse(text, path);
+  return parse(read_input_file(path, what), path);
 }
 
 void throw_yaml_type(const std::string& source, const YAML::Node& node, const std::string& key,

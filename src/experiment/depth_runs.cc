@@ -168,12 +168,7 @@ DepthEvaluation evaluate_depth_model(const std::string& model_path, const std::s
     result.interpretations.emplace_back(name, d);
   }
   core::StagedOutput staged(out.has_parent_path() ? out.parent_path() : fs::path("."));
-  {
-    std::ofstream file(staged.stage(out.filename().string()));
-    file << j.dump(2) << "\n";
-    file.close();
-    if (!file) throw core::InputError(out.string() + ": cannot write");
-  }
+  { staged.write(out.filename().string(), j.dump(2) + "\n"); }
   staged.commit();
   return result;
 }

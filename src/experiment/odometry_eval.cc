@@ -263,14 +263,10 @@ OdometryEvalResult evaluate_odometry(const Settings& s, const OdometryEvalArgs& 
   const nlohmann::json j = metrics_json(r, a, seed);
 
   core::StagedOutput out(out_dir);
-  {
-    std::ofstream file(out.stage("metrics.json"));
-    file << std::setw(2) << j << "\n";
-    if (!file) throw core::InputError((out_dir / "metrics.json").string() + ": write failed");
-  }
+  { out.write("metrics.json", j.dump(2) + "\n"); }
   const std::vector<core::Vec3> est = odometry::aligned_estimate(track);
   {
-    std::ofstream file(out.stage("track.csv"));
+    std::ostringstream file;
     file << "t_s,true_x_m,true_y_m,true_z_m,est_x_m,est_y_m,est_z_m,quality\n";
     file << std::setprecision(6) << std::fixed;
     for (std::size_t i = 0; i < track.size(); ++i) {
@@ -281,7 +277,7 @@ OdometryEvalResult evaluate_odometry(const Settings& s, const OdometryEvalArgs& 
                                 : odometry::to_string(static_cast<odometry::Quality>(qualities[i])))
            << '\n';
     }
-    if (!file) throw core::InputError((out_dir / "track.csv").string() + ": write failed");
+    out.write("track.csv", file.str());
   }
   std::vector<core::Vec3> truth;
   truth.reserve(track.size());

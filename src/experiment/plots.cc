@@ -1,10 +1,15 @@
 #include "thicket/experiment/plots.h"
 
+#include <sys/prctl.h>
 #include <sys/wait.h>
+#include <unistd.h>
 
 #include <array>
+#include <cerrno>
+#include <csignal>
 #include <cstdio>
 #include <cstdlib>
+#include <string>
 #include <vector>
 
 #ifndef THICKET_SCRIPTS_DIR
@@ -14,20 +19,42 @@
 namespace thicket::experiment {
 namespace {
 
-std::string shell_quoted(const std::string& s) {
-  std::string q = "'";
-  for (char ch : s) q += ch == '\'' ? std::string("'\\''") : std::string(1, ch);
-  return q + "'";
-}
-
-// Exit status and output (stdout and stderr) of a shell command.
-std::pair<int, std::string> run(const std::string& cmd) {
-  FILE* pipe = popen((cmd + " 2>&1").c_str(), "r");
-  if (pipe == nullptr) return {-1, "cannot start a shell"};
+// Exit status and output (stdout and stderr) of a program, run without a shell in this
+// process's group and ended (SIGTERM) when this process ends, even by kill -9.
+std::pair<int, std::string> run(const std::vector<std::string>& argv) {
+  int fds[2];
+  if (::pipe(fds) != 0) return {-1, "cannot make a pipe"};
+  const pid_t parent = ::getpid();
+  const pid_t pid = ::fork();
+  if (pid < 0) return {-1, "cannot start " + argv[0]};
+  if (pid == 0) {
+    ::prctl(PR_SET_PDEATHSIG, SIGTERM);
+    if (::getppid() != parent) ::_exit(127);  // the parent ended before prctl
+    sigset_t none;  // the parent blocks SIGINT and SIGTERM (core::clean_up_on_signals)
+    sigemptyset(&none);
+    ::sigprocmask(SIG_SETMASK, &none, nullptr);
+    ::dup2(fds[1], 1);
+    ::dup2(fds[1], 2);
+    ::close(fds[0]);
+    ::close(fds[1]);
+    std::vector<char*> args;
+    for (const auto& a : argv) args.push_back(const_cast<char*>(a.c_str()));
+    args.push_back(nullptr);
+    ::execvp(args[0], args.data());
+    ::_exit(127);
+  }
+  ::close(fds[1]);
   std::string out;
   std::array<char, 4096> buf{};
-  while (std::size_t n = std::fread(buf.data(), 1, buf.size(), pipe)) out.append(buf.data(), n);
-  const int status = pclose(pipe);
+  for (ssize_t n; (n = ::read(fds[0], buf.data(), buf.size())) != 0;) {
+    if (n < 0 && errno == EINTR) continue;
+    if (n < 0) break;
+    out.append(buf.data(), static_cast<std::size_t>(n));
+  }
+  ::close(fds[0]);
+  int status = 0;
+  while (::waitpid(pid, &status, 0) < 0 && errno == EINTR) {
+  }
   return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, out};
 }
 
@@ -45,11 +72,11 @@ PlotOutcome plot_experiment(const std::filesystem::path& results_json) {
   if (const char* py = std::getenv("THICKET_PYTHON")) candidates = {py};
   std::string python, without_matplotlib;
   for (const auto& p : candidates) {
-    if (run(shell_quoted(p) + " -c 'import matplotlib'").first == 0) {
+    if (run({p, "-c", "import matplotlib"}).first == 0) {
       python = p;
       break;
     }
-    if (without_matplotlib.empty() && run(shell_quoted(p) + " -c ''").first == 0) {
+    if (without_matplotlib.empty() && run({p, "-c", ""}).first == 0) {
       without_matplotlib = p;
     }
   }
@@ -61,8 +88,7 @@ PlotOutcome plot_experiment(const std::filesystem::path& results_json) {
                              " (install python3-matplotlib: scripts/install-deps.sh; or set "
                              "THICKET_PYTHON to a python3 that has it)"};
   }
-  const auto [code, out] = run(shell_quoted(python) + " " + shell_quoted(script.string()) + " " +
-                               shell_quoted(results_json.string()));
+  const auto [code, out] = run({python, script.string(), results_json.string()});
   if (code != 0) {
     return {false, "no plots: " + script.filename().string() + " failed (exit " +
                        std::to_string(code) + "):\n" + out};

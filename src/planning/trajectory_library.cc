@@ -13,6 +13,7 @@
 
 #include "thicket/core/config.h"
 #include "thicket/core/errors.h"
+#include "thicket/core/output.h"
 #include "thicket/core/yaml_file.h"
 
 namespace thicket::planning {
@@ -221,10 +222,8 @@ TrajectoryLibrary TrajectoryLibrary::build(const TrajectoryLibraryOptions& opts)
 }
 
 void TrajectoryLibrary::write_yaml(const std::string& path) const {
-  const std::string tmp = path + ".tmp";
   {
-    std::ofstream out(tmp);
-    if (!out) throw core::InputError(path + ": cannot write the trajectory library");
+    std::ostringstream out;
     TrajectoryLibraryOptions copy = opts_;  // the schema binds mutable references
     core::ConfigSchema schema;
     describe(schema, "options", copy);
@@ -250,13 +249,7 @@ void TrajectoryLibrary::write_yaml(const std::string& path) const {
             << ", " << q.s_m << "]\n";
       }
     }
-    if (!out) throw core::InputError(path + ": write failed");
-  }
-  std::error_code ec;
-  std::filesystem::rename(tmp, path, ec);
-  if (ec) {
-    std::filesystem::remove(tmp, ec);
-    throw core::InputError(path + ": cannot rename the written library into place");
+    core::write_file(path, out.str());
   }
 }
 

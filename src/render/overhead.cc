@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <opencv2/imgproc.hpp>
+#include <sstream>
 #include <string>
 
 #include "thicket/core/errors.h"
@@ -19,8 +20,9 @@ OverheadMap::OverheadMap(const world::Forest& forest, const world::Rect& area,
   const double w = std::max(1.0, area.max_x - area.min_x),
                h = std::max(1.0, area.max_y - area.min_y);
   if (!(opts.px_per_m >= 0 && opts.px_per_m <= kMaxPxPerM)) {
-    throw core::InputError("px_per_m = " + std::to_string(opts.px_per_m) +
-                           ": must be 0 (fit) or in (0, " +
+    std::ostringstream v;
+    v << opts.px_per_m;
+    throw core::InputError("px_per_m = " + v.str() + ": must be 0 (fit) or in (0, " +
                            std::to_string(static_cast<int>(kMaxPxPerM)) + "] px/m");
   }
   px_per_m_ = opts.px_per_m > 0 ? opts.px_per_m : opts.max_side_px / std::max(w, h);

@@ -14,6 +14,7 @@
 
 #include "thicket/core/config.h"
 #include "thicket/core/errors.h"
+#include "thicket/core/input_file.h"
 #include "thicket/core/random.h"
 #include "thicket/world/limits.h"
 
@@ -394,12 +395,7 @@ PointCloud parse_ply_points(const std::string& bytes, const std::string& source)
 }
 
 PointCloud read_ply_points(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw core::InputError(path + ": cannot open the PLY file");
-  std::ostringstream ss;
-  ss << in.rdbuf();
-  if (in.bad()) throw core::InputError(path + ": cannot read the PLY file");
-  return parse_ply_points(ss.str(), path);
+  return parse_ply_points(core::read_input_file(path, "PLY file"), path);
 }
 
 void write_ply_points(const std::string& path, const std::vector<Vec3>& points, PlyFormat format,

@@ -8,6 +8,7 @@
 
 #include "thicket/core/config.h"
 #include "thicket/core/errors.h"
+#include "thicket/core/input_file.h"
 #include "thicket/world/limits.h"
 
 namespace thicket::world {
@@ -190,11 +191,7 @@ StemMap parse_stem_map(const std::string& text, const std::string& source,
 }
 
 StemMap read_stem_map(const std::string& path, const StemMapOptions& opts) {
-  std::ifstream in(path);
-  if (!in) throw core::InputError(path + ": cannot open the stem map");
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return parse_stem_map(ss.str(), path, opts);
+  return parse_stem_map(core::read_input_file(path, "stem map"), path, opts);
 }
 
 }  // namespace thicket::world

@@ -7,9 +7,11 @@
 #include <fstream>
 #include <iomanip>
 #include <set>
+#include <sstream>
 
 #include "thicket/core/config.h"
 #include "thicket/core/errors.h"
+#include "thicket/core/output.h"
 #include "thicket/core/yaml_file.h"
 #include "thicket/world/limits.h"
 
@@ -52,8 +54,7 @@ void write_world_file(const std::string& path, const WorldSpec& spec) {
                              e);
     }
   }
-  std::ofstream out(path);
-  if (!out) throw core::InputError(path + ": cannot write the world file");
+  std::ostringstream out;
   WorldSpec copy = spec;  // the schema binds mutable references
   core::ConfigSchema schema;
   describe(schema, "ground", copy.ground);
@@ -72,7 +73,7 @@ void write_world_file(const std::string& path, const WorldSpec& spec) {
     out << "  - [" << s.id << ", " << s.xy_m.x() << ", " << s.xy_m.y() << ", " << s.dbh_m << ", "
         << s.height_m << "]\n";
   }
-  if (!out) throw core::InputError(path + ": write failed");
+  core::write_file(path, out.str());
 }
 
 WorldSpec read_world_file(const std::string& path) {

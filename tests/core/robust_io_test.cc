@@ -139,3 +139,20 @@ TEST(RobustIo, StaleStagedFoldersOfDeadProcessesAreRemoved) {
 
 }  // namespace
 }  // namespace thicket::core
+
+namespace thicket::core {
+namespace {
+
+TEST(RobustIo, AFolderWhereAFileIsExpectedIsNamedSo) {
+  const fs::path dir = scratch("a_folder");
+  fs::create_directories(dir);
+  try {
+    load_yaml_file(dir.string(), "world file");
+    ADD_FAILURE() << "a folder was read as YAML";
+  } catch (const InputError& e) {
+    EXPECT_EQ(std::string(e.what()), dir.string() + ": is a folder, not a world file");
+  }
+}
+
+}  // namespace
+}  // namespace thicket::core

@@ -88,7 +88,7 @@ class TrajectoryLibrary {
   static TrajectoryLibrary build(const TrajectoryLibraryOptions& opts);
 
   // YAML with the options, every trajectory's controls and samples [x, y, z, yaw, s], and the
-  // dispersion after each pick; written to a temporary file and renamed.
+  // dispersion after each pick; every write checked and synced (stage `path` for atomicity).
   void write_yaml(const std::string& path) const;
   // Throws core::InputError naming the file (and line) for anything malformed.
   static TrajectoryLibrary read_yaml(const std::string& path);
