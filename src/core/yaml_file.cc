@@ -2,6 +2,7 @@
 
 #include <fstream>
 #include <set>
+#include <vector>
 
 #include "thicket/core/errors.h"
 #include "thicket/core/input_file.h"
@@ -30,12 +31,17 @@ void refuse_duplicate_keys(const YAML::Node& node, const std::string& source) {
 }
 
 YAML::Node parse(const std::string& text, const std::string& source) {
-  YAML::Node root;
+  std::vector<YAML::Node> docs;
   try {
-    root = YAML::Load(text);
+    docs = YAML::LoadAll(text);
   } catch (const YAML::Exception& e) {
     throw InputError(where_of(source, e.mark) + ": not valid YAML: " + e.msg);
   }
+  if (docs.size() > 1) {
+    throw InputError(where_of(source, docs[1].Mark()) +
+                     ": a second YAML document ('---'); a file holds one");
+  }
+  YAML::Node root = docs.empty() ? YAML::Node() : docs.front();
   refuse_duplicate_keys(root, source);
   return root;
 }

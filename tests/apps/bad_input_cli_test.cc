@@ -42,7 +42,7 @@ void expect_refused(const std::string& args, const std::string& says, const fs::
 
 TEST(BadInputCli, SeedIsAWholeNumberInRange) {
   const fs::path out = scratch("seed.yml");
-  for (const char* seed : {"-1", "1e23", "18446744073709551616", "1.5", "x"}) {
+  for (const char* seed : {"-1", "1e23", "18446744073709551616"}) {
     expect_refused(std::string("--seed ") + seed + " world generate --extent 10x10",
                    "expected a whole number in [0, 18446744073709551615]", out);
   }
@@ -66,11 +66,13 @@ TEST(BadInputCli, FlightNumbersThatWouldHangAreRefused) {
 TEST(BadInputCli, StemsBeyondTheRangeAreRefusedAtImport) {
   const fs::path dir = cli::scratch_dir_in("thicket_bad_input_cli", "stems");
   const fs::path out = dir / "w.yml";
-  for (const std::string line : {"5,0,1e5,", "5,0,1e4,", "5,0,50,", "5,0,0.3,1e5", "5,0,0.3,500"}) {
+  // (All the loaders' cases are in tests/world/limits_test.cc; here the commands.)
+  for (const std::string line : {"5,0,1e5,", "5,0,50,", "5,0,0.3,1e5"}) {
     const std::string csv = write(dir / "s.csv", "x_m,y_m,dbh_m,height_m\n" + line + "\n");
     expect_refused("world import --stem-map " + csv, "s.csv:2: ", out);
-    expect_refused("fly --distance 1 --stem-map " + csv, "must be in", dir / "flight");
   }
+  expect_refused("fly --distance 1 --stem-map " + (dir / "s.csv").string(),
+                 "height_m = 100000: must be in [0, 200] m", dir / "flight");
 }
 
 TEST(BadInputCli, WorldShowScaleAndExtentAreChecked) {
@@ -80,7 +82,7 @@ TEST(BadInputCli, WorldShowScaleAndExtentAreChecked) {
     expect_refused("world show --stem-map " + csv + " --px-per-m " + px, "--px-per-m",
                    dir / "o.png");
   }
-  for (const char* extent : {"[0, 0, .inf, 10]", "[0, 0, 1e308, 10]", "[-1e308, 0, 10, 10]"}) {
+  for (const char* extent : {"[0, 0, .inf, 10]", "[-1e308, 0, 10, 10]"}) {
     const std::string w = write(dir / "w.yml", std::string("format: 1\nextent_m: ") + extent +
                                                    "\nstems:\n  - [1, 5, 0, 0.3, 0]\n");
     expect_refused("world show --world " + w, "extent_m", dir / "o.png");

@@ -177,8 +177,11 @@ TEST(Pfm, RejectsTruncatedFiles) {
   // A header that claims far more data than the file holds must fail as an input error, not
   // by trying to allocate it.
   const fs::path absurd = scratch_file("absurd.pfm");
-  put_bytes(absurd, "Pf\n2000000000 2000000000\n-1\n" + std::string(64, '\0'));
+  put_bytes(absurd, "Pf\n30000 30000\n-1\n" + std::string(64, '\0'));
   expect_rejected(read, absurd, "truncated");
+  const fs::path too_wide = scratch_file("too_wide.pfm");
+  put_bytes(too_wide, "Pf\n2000000000 2000000000\n-1\n" + std::string(64, '\0'));
+  expect_rejected(read, too_wide, "each in [1, 32768] px");
 }
 
 }  // namespace

@@ -79,7 +79,7 @@ TEST(StagedOutput, NothingLandsUntilCommit) {
     // Destroyed without commit: as after a failure.
   }
   EXPECT_FALSE(fs::exists(dir / "a.txt"));
-  EXPECT_TRUE(fs::is_empty(dir));
+  EXPECT_FALSE(fs::exists(dir));  // nor the folder it made
   {
     StagedOutput out(dir);
     std::ofstream(out.stage("a.txt")) << "a";

@@ -43,5 +43,12 @@ TEST(YamlFile, SyntaxErrorsAndDuplicateKeysNameTheLine) {
   EXPECT_EQ(error_of("a: {x: 1}\nb: {x: 1}\n"), "");  // the same key in two mappings is fine
 }
 
+TEST(YamlFile, ASecondDocumentIsRefused) {
+  EXPECT_EQ(error_of("a: 1\n---\na: 2\n").rfind("t.yml:", 0), 0u);
+  EXPECT_NE(error_of("a: 1\n---\na: 2\n").find("second YAML document"), std::string::npos);
+  EXPECT_EQ(error_of("---\na: 1\n"), "");  // one document, marked
+  EXPECT_EQ(error_of(""), "");
+}
+
 }  // namespace
 }  // namespace thicket::core

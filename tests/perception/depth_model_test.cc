@@ -104,6 +104,17 @@ TEST(DepthModel, LoadRejectsForeignAndDamagedFiles) {
   std::ofstream(path) << text.substr(0, text.size() / 2);  // truncated
   EXPECT_THROW(DepthModel::load(path), core::InputError);
   EXPECT_THROW(DepthModel::load(temp("missing.yml")), core::InputError);
+  // A feature group without a name: the message names the model file.
+  const auto name = text.find("name: ");
+  ASSERT_NE(name, std::string::npos);
+  const auto eol = text.find('\n', name);
+  std::ofstream(path) << text.substr(0, name) << "name: \"\"" << text.substr(eol);
+  try {
+    DepthModel::load(path);
+    FAIL() << "an empty group name was read";
+  } catch (const core::InputError& e) {
+    EXPECT_EQ(std::string(e.what()).rfind(path + ": groups: ''", 0), 0u) << e.what();
+  }
   std::filesystem::remove(path);
 }
 

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <fstream>
 #include <opencv2/imgproc.hpp>
 #include <string>
 #include <vector>
@@ -285,6 +286,27 @@ TEST(TreeClassifierOptions, DescribeBindsKeysWithRules) {
   EXPECT_THROW(schema.set("tree.scale=0"), core::ConfigError);
   EXPECT_THROW(schema.set("tree.active_features=37"), core::ConfigError);
   EXPECT_THROW(schema.set("tree.tres=3"), core::ConfigError);
+}
+
+}  // namespace
+}  // namespace thicket::perception
+
+namespace thicket::perception {
+namespace {
+
+// An empty or garbled classifier file (a data set's tree_classifier.yml) is bad input naming
+// the file, not an OpenCV parse exception.
+TEST(TreeClassifierFile, EmptyOrGarbledFileIsInputErrorNamingIt) {
+  const std::string path = ::testing::TempDir() + "thicket_empty_tree_classifier.yml";
+  for (const std::string text : {"", "%YAML:1.0\n---\n", "{{{"}) {
+    { std::ofstream(path) << text; }
+    try {
+      TreePixelClassifier::read_file(path, "tree_classifier");
+      ADD_FAILURE() << "read '" << text << "'";
+    } catch (const core::InputError& e) {
+      EXPECT_EQ(std::string(e.what()).rfind(path + ": ", 0), 0u) << e.what();
+    }
+  }
 }
 
 }  // namespace
