@@ -5,7 +5,7 @@ render:
   max_range_m: 60  # farther surfaces render as sky [m] (>= 1)
   tile_px: 16  # side of the screen tiles used for culling [px] (>= 4, <= 128)
   ground_image: ""  # external ground texture image ("": procedural)
-  ground_image_gsd_m: 0.1  # ground sample distance of ground_image [m/px] (>= 0.001)
+  ground_image_gsd_m: 0.1  # ground sample distance of ground_image [m/px] (>= 0.001, <= 100)
   stereo_baseline_m: 0.12  # baseline of the stereo pair [m] (>= 0.01, <= 2)
   texture_seed: 7  # seed of the procedural textures (>= 0)
   front_camera:
