@@ -114,20 +114,27 @@ void cmd_experiment(const Settings& s, const Common& c, const ExperimentArgs& a)
   }
   std::vector<Job> jobs;
   std::size_t done = 0, total_m = 0;
-  for (const auto& r : resolved) {
-    const fs::path dir = out / "runs" / r.condition.name;
-    fs::create_directories(dir);
-    experiment::record_condition(dir, r);
-    for (auto seed : plan.seeds) {
-      const fs::path run_dir = dir / ("seed-" + std::to_string(seed));
-      experiment::clear_unfinished(dir, run_dir);
-      if (fs::exists(run_dir / "summary.json")) {
-        ++done;
-        continue;
+  const bool fresh = !fs::exists(out);  // a failure before any flight leaves no folder then
+  try {
+    for (const auto& r : resolved) {
+      const fs::path dir = out / "runs" / r.condition.name;
+      fs::create_directories(dir);
+      experiment::record_condition(dir, r);
+      for (auto seed : plan.seeds) {
+        const fs::path run_dir = dir / ("seed-" + std::to_string(seed));
+        experiment::clear_unfinished(dir, run_dir);
+        if (fs::exists(run_dir / "summary.json")) {
+          ++done;
+          continue;
+        }
+        jobs.push_back({&r, seed, run_dir});
+        total_m += static_cast<std::size_t>(std::lround(r.settings.flight.distance_m));
       }
-      jobs.push_back({&r, seed, run_dir});
-      total_m += static_cast<std::size_t>(std::lround(r.settings.flight.distance_m));
     }
+  } catch (...) {
+    std::error_code ec;
+    if (fresh) fs::remove_all(out, ec);
+    throw;
   }
   const int workers =
       std::min<int>(a.jobs, static_cast<int>(std::max<std::size_t>(jobs.size(), 1)));

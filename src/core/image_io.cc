@@ -64,12 +64,11 @@ cv::Mat read_pfm(const std::string& path) {
   in.seekg(data_start);
   const unsigned long long need = 4ull * static_cast<unsigned long long>(w * h);
   if (data_bytes < 0 || static_cast<unsigned long long>(data_bytes) != need) {
-    throw InputError(path + ": PFM data of " + std::to_string(w) + "x" + std::to_string(h) +
-                     " floats is " + std::to_string(need) + " bytes, the file has " +
-                     std::to_string(data_bytes) +
-                     (data_bytes < 0 || static_cast<unsigned long long>(data_bytes) < need
-                          ? " (truncated)"
-                          : " (trailing bytes)"));
+    const bool short_data = data_bytes < 0 || static_cast<unsigned long long>(data_bytes) < need;
+    throw InputError(
+        path + (short_data ? ": truncated PFM data (" : ": trailing bytes after the PFM data (") +
+        std::to_string(w) + "x" + std::to_string(h) + " floats need " + std::to_string(need) +
+        " bytes, the file has " + std::to_string(data_bytes) + ")");
   }
   cv::Mat image(static_cast<int>(h), static_cast<int>(w), CV_32FC1);
   std::vector<char> row(static_cast<std::size_t>(w) * 4);
