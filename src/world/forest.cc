@@ -2,8 +2,14 @@
 
 #include <algorithm>
 #include <cmath>
+#include <sstream>
+
+#include "thicket/core/errors.h"
 
 namespace thicket::world {
+namespace {
+constexpr double kMaxIndexCells = 2.5e7;  // 400 MB of cells
+}  // namespace
 
 std::optional<SurfaceHit> intersect(const Ray& ray, const Primitive& p, double t_min,
                                     double t_max) {
@@ -81,6 +87,16 @@ Forest::Forest(std::vector<Tree> trees, Ground ground, double cell_m)
     max_z_ = std::max(max_z_, primitives_[i].z_max_m);
   }
   origin_x_ = min_x, origin_y_ = min_y;
+  // The index is a dense grid over the forest's extent: refuse one too spread out for memory.
+  const double cells = std::max(1.0, std::ceil((max_x - min_x) / cell_m_)) *
+                       std::max(1.0, std::ceil((max_y - min_y) / cell_m_));
+  if (!(cells <= kMaxIndexCells)) {
+    std::ostringstream os;
+    os << "the forest spans " << max_x - min_x << " x " << max_y - min_y << " m: more than "
+       << kMaxIndexCells << " index cells of " << cell_m_
+       << " m (at most about 100 km^2 at 2 m); split it into smaller forests";
+    throw core::InputError(os.str());
+  }
   nx_ = std::max(1L, static_cast<long>(std::ceil((max_x - min_x) / cell_m_)));
   ny_ = std::max(1L, static_cast<long>(std::ceil((max_y - min_y) / cell_m_)));
   // Two passes: count, then fill (compressed rows).

@@ -138,6 +138,21 @@ TEST(Limits, AllometryCannotExceedTheHeightLimit) {
   EXPECT_NO_THROW(core::validate(o, "world.tree"));
 }
 
+// Stems each within range but 1.8e7 m apart: the forest's index would not fit in memory;
+// refused as bad input (it was std::bad_alloc), while a real plot's spread builds.
+TEST(Limits, AForestTooSpreadOutIsRefusedNotAllocated) {
+  WorldSpec spec;
+  spec.stems = {{1, Vec2(5, 0), 0.3, 0}, {2, Vec2(9e6, -9e6), 0.3, 0}};
+  try {
+    build_forest(spec);
+    ADD_FAILURE() << "built a forest spanning 9e6 m";
+  } catch (const core::InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("the forest spans"), std::string::npos) << e.what();
+  }
+  spec.stems[1].xy_m = Vec2(2000, 1000);
+  EXPECT_EQ(build_forest(spec).trees().size(), 2u);
+}
+
 std::string ply_error(const std::string& bytes) {
   try {
     parse_ply_points(bytes, "p.ply");
