@@ -12,6 +12,20 @@
 namespace thicket::experiment {
 namespace fs = std::filesystem;
 
+namespace {
+
+// build(), its InputError ("the forest spans ...") naming the file the forest came from.
+template <class Build>
+world::Forest named(const std::string& path, Build build) {
+  try {
+    return build();
+  } catch (const core::InputError& e) {
+    throw core::InputError(path + ": " + e.what());
+  }
+}
+
+}  // namespace
+
 EpisodeForest make_forest(const Settings& s, const EpisodeSpec& e) {
   EpisodeForest f;
   const bool hil = e.scenario == Scenario::kUavHardwareInTheLoop;
@@ -23,8 +37,10 @@ EpisodeForest make_forest(const Settings& s, const EpisodeSpec& e) {
   if (hil && fs::path(stem_map).extension() == ".ply") {
     // A point cloud: every point a small obstacle (world/point_cloud.h).
     const world::PointCloud cloud = world::read_ply_points(stem_map);
-    world::Forest points = world::point_obstacle_forest(cloud.points, s.point_obstacles,
-                                                        world::Ground(s.ground, e.seed));
+    world::Forest points = named(stem_map, [&] {
+      return world::point_obstacle_forest(cloud.points, s.point_obstacles,
+                                          world::Ground(s.ground, e.seed));
+    });
     if (points.trees().empty()) {
       throw core::InputError("--virtual-obstacles " + stem_map +
                              ": no point above the ground (world.point_obstacles.min_z_m)");
@@ -40,8 +56,10 @@ EpisodeForest make_forest(const Settings& s, const EpisodeSpec& e) {
   }
   if (!world_path.empty() || !stem_map.empty()) {
     const world::WorldSpec spec = load_world(world_path, stem_map, s, e.seed);
-    f.source = std::make_unique<sim::FixedForestSource>(world::build_forest(spec),
-                                                        world::stems_extent(spec.stems));
+    f.source =
+        std::make_unique<sim::FixedForestSource>(named(world_path.empty() ? stem_map : world_path,
+                                                       [&] { return world::build_forest(spec); }),
+                                                 world::stems_extent(spec.stems));
     f.bounded = true;
     f.description = (hil ? "virtual obstacles of " : "") + spec.source;
   } else {

@@ -73,6 +73,9 @@ TEST(BadInputCli, StemsBeyondTheRangeAreRefusedAtImport) {
   }
   expect_refused("fly --distance 1 --stem-map " + (dir / "s.csv").string(),
                  "height_m = 100000: must be in [0, 200] m", dir / "flight");
+  // Each stem in range, but 1.8e7 m apart: refused naming the file (was std::bad_alloc).
+  const std::string far = write(dir / "far.csv", "x_m,y_m,dbh_m\n5,0,0.3\n9e6,-9e6,1\n");
+  expect_refused("fly --distance 1 --stem-map " + far, "far.csv: the forest spans", dir / "flight");
 }
 
 TEST(BadInputCli, WorldShowScaleAndExtentAreChecked) {
