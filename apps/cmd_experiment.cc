@@ -103,22 +103,38 @@ void cmd_experiment(const Settings& s, const Common& c, const ExperimentArgs& a)
   const auto resolved = experiment::resolve_plan(plan, s, c.sets);
 
   const fs::path out = c.out.empty() ? fs::path("experiment-" + plan.name) : fs::path(c.out);
+  // Like fly and dataset: only a new or empty folder, or an earlier experiment (resumed).
+  if (fs::exists(out) && !fs::is_directory(out)) {
+    throw core::InputError(out.string() + ": exists and is not a folder; choose another --out");
+  }
+  if (fs::is_directory(out) && !fs::is_empty(out) && !fs::is_directory(out / "runs")) {
+    throw core::InputError(out.string() +
+                           ": exists and is not an earlier experiment (no runs/); choose "
+                           "another --out");
+  }
   std::vector<Job> jobs;
   std::size_t done = 0, total_m = 0;
-  for (const auto& r : resolved) {
-    const fs::path dir = out / "runs" / r.condition.name;
-    fs::create_directories(dir);
-    experiment::record_condition(dir, r);
-    for (auto seed : plan.seeds) {
-      const fs::path run_dir = dir / ("seed-" + std::to_string(seed));
-      experiment::clear_unfinished(dir, run_dir);
-      if (fs::exists(run_dir / "summary.json")) {
-        ++done;
-        continue;
+  const bool fresh = !fs::exists(out);  // a failure before any flight leaves no folder then
+  try {
+    for (const auto& r : resolved) {
+      const fs::path dir = out / "runs" / r.condition.name;
+      fs::create_directories(dir);
+      experiment::record_condition(dir, r);
+      for (auto seed : plan.seeds) {
+        const fs::path run_dir = dir / ("seed-" + std::to_string(seed));
+        experiment::clear_unfinished(dir, run_dir);
+        if (fs::exists(run_dir / "summary.json")) {
+          ++done;
+          continue;
+        }
+        jobs.push_back({&r, seed, run_dir});
+        total_m += static_cast<std::size_t>(std::lround(r.settings.flight.distance_m));
       }
-      jobs.push_back({&r, seed, run_dir});
-      total_m += static_cast<std::size_t>(std::lround(r.settings.flight.distance_m));
     }
+  } catch (...) {
+    std::error_code ec;
+    if (fresh) fs::remove_all(out, ec);
+    throw;
   }
   const int workers =
       std::min<int>(a.jobs, static_cast<int>(std::max<std::size_t>(jobs.size(), 1)));
@@ -142,9 +158,9 @@ void cmd_experiment(const Settings& s, const Common& c, const ExperimentArgs& a)
   const experiment::ExperimentTables tables = experiment::make_tables(plan, resolved, runs);
   {
     core::StagedOutput staged(out);
-    std::ofstream(staged.stage("results.csv")) << tables.csv;
-    std::ofstream(staged.stage("results.json")) << tables.json.dump(2) << "\n";
-    std::ofstream(staged.stage("table.md")) << tables.markdown;
+    staged.write("results.csv", tables.csv);
+    staged.write("results.json", tables.json.dump(2) + "\n");
+    staged.write("table.md", tables.markdown);
     staged.commit();
   }
   say(c, "\n" + tables.markdown);

@@ -2,8 +2,10 @@
 
 #include <fstream>
 #include <set>
+#include <vector>
 
 #include "thicket/core/errors.h"
+#include "thicket/core/input_file.h"
 
 namespace thicket::core {
 namespace {
@@ -29,12 +31,17 @@ void refuse_duplicate_keys(const YAML::Node& node, const std::string& source) {
 }
 
 YAML::Node parse(const std::string& text, const std::string& source) {
-  YAML::Node root;
+  std::vector<YAML::Node> docs;
   try {
-    root = YAML::Load(text);
+    docs = YAML::LoadAll(text);
   } catch (const YAML::Exception& e) {
     throw InputError(where_of(source, e.mark) + ": not valid YAML: " + e.msg);
   }
+  if (docs.size() > 1) {
+    throw InputError(where_of(source, docs[1].Mark()) +
+                     ": a second YAML document ('---'); a file holds one");
+  }
+  YAML::Node root = docs.empty() ? YAML::Node() : docs.front();
   refuse_duplicate_keys(root, source);
   return root;
 }
@@ -46,11 +53,19 @@ std::string yaml_where(const std::string& source, const YAML::Node& node) {
 }
 
 YAML::Node load_yaml_file(const std::string& path, const std::string& what) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw InputError(path + ": cannot open the " + what);
-  std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-  if (in.bad()) throw InputError(path + ": cannot read the " + what);
-  return parse(text, path);
+  return parse(read_input_file(path, what), path);
+}
+
+void throw_yaml_type(const std::string& source, const YAML::Node& node, const std::string& key,
+                     const std::string& type) {
+  std::string got = "a list or mapping";
+  if (node.IsScalar()) {
+    got = "'" + node.Scalar().substr(0, 40) + "'";
+  } else if (!node.IsDefined() || node.IsNull()) {
+    got = "nothing";
+  }
+  throw InputError(where_of(source, node.Mark()) + ": " + key + ": expected " + type + ", got " +
+                   got);
 }
 
 YAML::Node load_yaml_string(const std::string& text, const std::string& source) {
