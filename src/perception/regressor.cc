@@ -175,6 +175,22 @@ std::string read_string(const cv::FileNode& node, const std::string& key, const 
 Eigen::MatrixXd read_matrix(const cv::FileNode& node, const std::string& key,
                             const std::string& what, int rows, int cols) {
   const cv::FileNode n = require(node, key, what);
+  // The header checked before OpenCV allocates what it declares (a damaged file may declare
+  // any size): whole rows and cols, as many data as they make, one element type of one channel.
+  const cv::FileNode r = n["rows"], c = n["cols"], d = n["data"], dt = n["dt"];
+  const std::string type = dt.isString() ? static_cast<std::string>(dt) : "";
+  if (!n.isMap() || !r.isInt() || !c.isInt() || !d.isSeq() || type.size() != 1 ||
+      std::string("ucwsifd").find(type) == std::string::npos) {
+    throw core::InputError(what + ": key '" + key +
+                           "' must be an opencv-matrix (rows, cols, dt of one channel, data)");
+  }
+  const long long declared = static_cast<long long>(static_cast<int>(r)) * static_cast<int>(c);
+  if (static_cast<int>(r) < 0 || static_cast<int>(c) < 0 ||
+      declared != static_cast<long long>(d.size())) {
+    throw core::InputError(
+        what + ": key '" + key + "' declares " + std::to_string(static_cast<int>(r)) + " x " +
+        std::to_string(static_cast<int>(c)) + " but holds " + std::to_string(d.size()) + " values");
+  }
   cv::Mat m;
   try {
     n >> m;
