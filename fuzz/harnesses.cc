@@ -84,9 +84,16 @@ Outcome world_yaml(const std::uint8_t* data, std::size_t size) {
 Outcome config_yaml(const std::uint8_t* data, std::size_t size) {
   return guarded([&] {
     const std::string all = text(data, size);
-    experiment::Settings settings;
-    core::ConfigSchema schema;
-    experiment::describe(schema, settings);
+    // One schema for every input (binding it is the slow part), over settings reset to
+    // their defaults before each.
+    struct Bound {
+      experiment::Settings settings;
+      core::ConfigSchema schema;
+      Bound() { experiment::describe(schema, settings); }
+    };
+    static Bound bound;
+    bound.settings = experiment::Settings{};
+    core::ConfigSchema& schema = bound.schema;
     schema.load_string(all, "fuzz.yml");
     std::size_t at = 0;
     while ((at = all.find("#set ", at)) != std::string::npos) {

@@ -8,6 +8,8 @@ set -uo pipefail
 build=${1:?usage: scripts/fuzz.sh BUILD SECONDS}
 seconds=${2:?usage: scripts/fuzz.sh BUILD SECONDS}
 cd "$(dirname "$0")/.."
+# The harnesses' scratch files (loaders that read a path) in memory where there is /dev/shm.
+[ -d /dev/shm ] && export TMPDIR=/dev/shm
 status=0
 rows=()
 for fuzzer in "$build"/fuzz/fuzz_*; do
