@@ -3,10 +3,12 @@
 # fuzz/corpus/<harness>/ and a working corpus in BUILD/corpus/<harness>/ that grows run after
 # run. Inputs that crash, hang (10 s) or allocate past 2 GB are written to
 # fuzz/regressions/<harness>/ and make the run fail; a table of executions ends the run.
-# usage: scripts/fuzz.sh BUILD SECONDS
+# usage: scripts/fuzz.sh BUILD SECONDS [HARNESS ...]   (default: every fuzzer of BUILD)
 set -uo pipefail
-build=${1:?usage: scripts/fuzz.sh BUILD SECONDS}
-seconds=${2:?usage: scripts/fuzz.sh BUILD SECONDS}
+build=${1:?usage: scripts/fuzz.sh BUILD SECONDS [HARNESS ...]}
+seconds=${2:?usage: scripts/fuzz.sh BUILD SECONDS [HARNESS ...]}
+shift 2
+only=" $* "
 cd "$(dirname "$0")/.."
 # The harnesses' scratch files (loaders that read a path) in memory where there is /dev/shm.
 [ -d /dev/shm ] && export TMPDIR=/dev/shm
@@ -15,6 +17,7 @@ rows=()
 for fuzzer in "$build"/fuzz/fuzz_*; do
   [ -x "$fuzzer" ] || continue
   h=${fuzzer##*/fuzz_}
+  [ $# -eq 0 ] || [[ "$only" == *" $h "* ]] || continue
   mkdir -p "$build/corpus/$h" "fuzz/regressions/$h"
   log="$build/corpus/$h.log"
   echo "fuzz: $h for $seconds s" >&2

@@ -134,6 +134,7 @@ DepthModel DepthModel::load(const std::string& path) {
   }
   if (!fs.isOpened()) throw core::InputError(path + ": cannot open the model");
   const cv::FileNode root = fs.root();
+  if (!root.isMap()) throw core::InputError(path + ": not a thicket depth model (not a mapping)");
   if (static_cast<std::string>(need(root, "kind", path)) != "thicket-depth-model") {
     throw core::InputError(path + ": not a thicket depth model (kind)");
   }

@@ -177,9 +177,13 @@ Eigen::MatrixXd read_matrix(const cv::FileNode& node, const std::string& key,
   const cv::FileNode n = require(node, key, what);
   // The header checked before OpenCV allocates what it declares (a damaged file may declare
   // any size): whole rows and cols, as many data as they make, one element type of one channel.
+  if (!n.isMap()) {
+    throw core::InputError(what + ": key '" + key +
+                           "' must be an opencv-matrix (rows, cols, dt of one channel, data)");
+  }
   const cv::FileNode r = n["rows"], c = n["cols"], d = n["data"], dt = n["dt"];
   const std::string type = dt.isString() ? static_cast<std::string>(dt) : "";
-  if (!n.isMap() || !r.isInt() || !c.isInt() || !d.isSeq() || type.size() != 1 ||
+  if (!r.isInt() || !c.isInt() || !d.isSeq() || type.size() != 1 ||
       std::string("ucwsifd").find(type) == std::string::npos) {
     throw core::InputError(what + ": key '" + key +
                            "' must be an opencv-matrix (rows, cols, dt of one channel, data)");
