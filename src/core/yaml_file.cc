@@ -1,5 +1,7 @@
 #include "thicket/core/yaml_file.h"
 
+#include <algorithm>
+#include <cctype>
 #include <fstream>
 #include <set>
 #include <vector>
@@ -30,18 +32,42 @@ void refuse_duplicate_keys(const YAML::Node& node, const std::string& source) {
   }
 }
 
+// The line (1-based) where a second document begins: content after a document marker ("---"
+// or "..." at the start of a line) that follows content; 0 when there is none. Read from the
+// text because yaml-cpp 0.7's LoadAll can loop forever on a damaged file (found by fuzz_plan).
+int second_document_line(const std::string& text) {
+  bool content = false, marker = false;
+  int line_no = 0;
+  for (std::size_t at = 0; at < text.size();) {
+    const std::size_t end = std::min(text.find('\n', at), text.size());
+    const std::string line = text.substr(at, end - at);
+    at = end + 1;
+    ++line_no;
+    std::string rest = line;
+    if ((line.rfind("---", 0) == 0 || line.rfind("...", 0) == 0) &&
+        (line.size() == 3 || std::isspace(static_cast<unsigned char>(line[3])))) {
+      if (content) marker = true;
+      rest = line.substr(3);
+    }
+    const std::size_t first = rest.find_first_not_of(" \t\r");
+    if (first == std::string::npos || rest[first] == '#') continue;
+    if (marker) return line_no;
+    content = true;
+  }
+  return 0;
+}
+
 YAML::Node parse(const std::string& text, const std::string& source) {
-  std::vector<YAML::Node> docs;
+  if (const int line = second_document_line(text)) {
+    throw InputError(source + ":" + std::to_string(line) +
+                     ": a second YAML document ('---'); a file holds one");
+  }
+  YAML::Node root;
   try {
-    docs = YAML::LoadAll(text);
+    root = YAML::Load(text);
   } catch (const YAML::Exception& e) {
     throw InputError(where_of(source, e.mark) + ": not valid YAML: " + e.msg);
   }
-  if (docs.size() > 1) {
-    throw InputError(where_of(source, docs[1].Mark()) +
-                     ": a second YAML document ('---'); a file holds one");
-  }
-  YAML::Node root = docs.empty() ? YAML::Node() : docs.front();
   refuse_duplicate_keys(root, source);
   return root;
 }

@@ -61,6 +61,24 @@ void write_manifest(const fs::path& path, const DatasetManifest& m) {
   if (!out) throw core::InputError(path.string() + ": cannot write");
 }
 
+namespace {
+
+// A whole number of a manifest in [lo, hi]: a float, or one beyond int, is refused rather
+// than converted (an out-of-range conversion is undefined; found by fuzz_manifest).
+double whole(const json& j, const char* key, double lo = -2147483648.0, double hi = 2147483647.0) {
+  const json& v = j.at(key);
+  if (!v.is_number_integer())
+    throw core::InputError(std::string(key) + ": expected a whole number");
+  const double x = v.is_number_unsigned() ? static_cast<double>(v.get<std::uint64_t>())
+                                          : static_cast<double>(v.get<std::int64_t>());
+  if (x < lo || x > hi) {
+    throw core::InputError(std::string(key) + ": " + v.dump() + " is out of range");
+  }
+  return x;
+}
+
+}  // namespace
+
 DatasetManifest read_manifest(const fs::path& dir) {
   const fs::path path = dir / "manifest.json";
   std::ifstream in(path);
@@ -73,28 +91,31 @@ DatasetManifest read_manifest(const fs::path& dir) {
     if (j.at("kind").get<std::string>() != "thicket-dataset") {
       throw core::InputError(path.string() + ": not a thicket data set (kind)");
     }
-    const int version = j.at("format_version").get<int>();
+    const int version = static_cast<int>(whole(j, "format_version"));
     if (version != DatasetManifest::kFormatVersion) {
       throw core::InputError(path.string() + ": format version " + std::to_string(version) +
                              ", this thicket reads " +
                              std::to_string(DatasetManifest::kFormatVersion));
     }
-    m.frames = j.at("frames").get<int>();
-    m.worlds = j.at("worlds").get<int>();
-    m.width_px = j.at("width_px").get<int>();
-    m.height_px = j.at("height_px").get<int>();
-    m.patch_px = j.at("patch_px").get<int>();
+    m.frames = static_cast<int>(whole(j, "frames"));
+    m.worlds = static_cast<int>(whole(j, "worlds"));
+    m.width_px = static_cast<int>(whole(j, "width_px"));
+    m.height_px = static_cast<int>(whole(j, "height_px"));
+    m.patch_px = static_cast<int>(whole(j, "patch_px"));
     m.labels = j.at("labels").get<std::string>();
     m.max_depth_m = j.at("max_depth_m").get<double>();
-    m.seed = j.at("seed").get<std::uint64_t>();
+    whole(j, "seed", 0, 1.8446744073709552e19);  // a whole number, not negative
+    m.seed = j.at("seed").is_number_unsigned()
+                 ? j.at("seed").get<std::uint64_t>()
+                 : static_cast<std::uint64_t>(j.at("seed").get<std::int64_t>());
     m.tree_fingerprint = j.at("tree_fingerprint").get<std::string>();
     for (const auto& g : j.at("groups")) {
-      m.groups.push_back({g.at("name").get<std::string>(), 0, g.at("dims").get<int>()});
+      m.groups.push_back({g.at("name").get<std::string>(), 0, static_cast<int>(whole(g, "dims"))});
     }
     for (const auto& f : j.at("frame_info")) {
-      m.frame_info.push_back({f.at("world").get<int>(), f.at("density_per_m2").get<double>(),
-                              f.at("illumination").get<std::string>(),
-                              f.at("speed_mps").get<double>()});
+      m.frame_info.push_back(
+          {static_cast<int>(whole(f, "world")), f.at("density_per_m2").get<double>(),
+           f.at("illumination").get<std::string>(), f.at("speed_mps").get<double>()});
     }
   } catch (const json::exception& e) {
     throw core::InputError(path.string() + ": " + e.what());
