@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <stdexcept>
 
 #include "thicket/core/config.h"
 #include "thicket/core/errors.h"
@@ -131,6 +132,9 @@ DepthModel DepthModel::load(const std::string& path) {
     fs.open(path, cv::FileStorage::READ);
   } catch (const cv::Exception& e) {
     throw core::InputError(path + ": not a readable model file (" + e.msg + ")");
+  } catch (const std::length_error&) {
+    // OpenCV's YAML parser sizes a string from the damaged text (found by fuzz_depth_model).
+    throw core::InputError(path + ": not a readable model file (a damaged string)");
   }
   if (!fs.isOpened()) throw core::InputError(path + ": cannot open the model");
   const cv::FileNode root = fs.root();
