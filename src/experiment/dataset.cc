@@ -104,10 +104,8 @@ DatasetManifest read_manifest(const fs::path& dir) {
     m.patch_px = static_cast<int>(whole(j, "patch_px"));
     m.labels = j.at("labels").get<std::string>();
     m.max_depth_m = j.at("max_depth_m").get<double>();
-    whole(j, "seed", 0, 1.8446744073709552e19);  // a whole number, not negative
-    m.seed = j.at("seed").is_number_unsigned()
-                 ? j.at("seed").get<std::uint64_t>()
-                 : static_cast<std::uint64_t>(j.at("seed").get<std::int64_t>());
+    whole(j, "seed", 0, 1.8446744073709552e19);  // a whole number, not negative: exact below
+    m.seed = j.at("seed").get<std::uint64_t>();
     m.tree_fingerprint = j.at("tree_fingerprint").get<std::string>();
     for (const auto& g : j.at("groups")) {
       m.groups.push_back({g.at("name").get<std::string>(), 0, static_cast<int>(whole(g, "dims"))});

@@ -2,8 +2,8 @@
 
 #include <algorithm>
 #include <cmath>
-#include <stdexcept>
 
+#include "file_storage_internal.h"
 #include "thicket/core/config.h"
 #include "thicket/core/errors.h"
 
@@ -127,16 +127,7 @@ cv::FileNode need(const cv::FileNode& parent, const std::string& key, const std:
 }  // namespace
 
 DepthModel DepthModel::load(const std::string& path) {
-  cv::FileStorage fs;
-  try {
-    fs.open(path, cv::FileStorage::READ);
-  } catch (const cv::Exception& e) {
-    throw core::InputError(path + ": not a readable model file (" + e.msg + ")");
-  } catch (const std::length_error&) {
-    // OpenCV's YAML parser sizes a string from the damaged text (found by fuzz_depth_model).
-    throw core::InputError(path + ": not a readable model file (a damaged string)");
-  }
-  if (!fs.isOpened()) throw core::InputError(path + ": cannot open the model");
+  const cv::FileStorage fs = open_file_storage(path, "model file");
   const cv::FileNode root = fs.root();
   if (!root.isMap()) throw core::InputError(path + ": not a thicket depth model (not a mapping)");
   if (static_cast<std::string>(need(root, "kind", path)) != "thicket-depth-model") {

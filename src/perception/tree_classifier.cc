@@ -4,6 +4,7 @@
 #include <cmath>
 #include <opencv2/imgproc.hpp>
 
+#include "file_storage_internal.h"
 #include "thicket/core/config.h"
 #include "thicket/core/errors.h"
 #include "thicket/core/random.h"
@@ -296,8 +297,7 @@ void TreePixelClassifier::write(cv::FileStorage& fs, const std::string& name) co
 TreePixelClassifier TreePixelClassifier::read_file(const std::string& path,
                                                    const std::string& name) {
   try {
-    cv::FileStorage fs(path, cv::FileStorage::READ);
-    if (!fs.isOpened()) throw core::InputError(path + ": cannot open");
+    const cv::FileStorage fs = open_file_storage(path, "tree classifier file");
     return read(fs[name]);
   } catch (const cv::Exception& e) {
     throw core::InputError(path + ": not a tree classifier file (" + e.err + ")");
