@@ -41,19 +41,23 @@ double parse_number(const std::string& text, const std::string& key, const std::
   return v;
 }
 
-std::size_t edit_distance(const std::string& a, const std::string& b) {
+// Levenshtein distance of a and b, or `limit` once no alignment can stay below it.
+std::size_t edit_distance(const std::string& a, const std::string& b, std::size_t limit) {
   std::vector<std::size_t> row(b.size() + 1);
   for (std::size_t j = 0; j <= b.size(); ++j) row[j] = j;
   for (std::size_t i = 1; i <= a.size(); ++i) {
     std::size_t prev = row[0];
     row[0] = i;
+    std::size_t row_min = row[0];
     for (std::size_t j = 1; j <= b.size(); ++j) {
       std::size_t cur = row[j];
       row[j] = std::min({row[j] + 1, row[j - 1] + 1, prev + (a[i - 1] == b[j - 1] ? 0 : 1)});
+      row_min = std::min(row_min, row[j]);
       prev = cur;
     }
+    if (row_min >= limit) return limit;
   }
-  return row[b.size()];
+  return std::min(row[b.size()], limit);
 }
 
 }  // namespace
@@ -245,7 +249,10 @@ std::string ConfigSchema::suggest(const std::string& key) const {
   std::string best;
   std::size_t best_d = 4;
   for (const auto& e : entries_) {
-    std::size_t d = edit_distance(key, e.key());
+    // The length difference bounds the distance from below: most keys need no table.
+    const std::size_t a = key.size(), b = e.key().size();
+    if ((a > b ? a - b : b - a) >= best_d) continue;
+    std::size_t d = edit_distance(key, e.key(), best_d);
     if (d < best_d) best_d = d, best = e.key();
   }
   return best.empty() ? "" : " (did you mean " + best + "?)";

@@ -5,6 +5,9 @@
 #include <filesystem>
 #include <fstream>
 #include <random>
+#include <string>
+#include <utility>
+#include <vector>
 
 #include "thicket/core/errors.h"
 
@@ -114,6 +117,44 @@ TEST(DepthModel, LoadRejectsForeignAndDamagedFiles) {
     FAIL() << "an empty group name was read";
   } catch (const core::InputError& e) {
     EXPECT_EQ(std::string(e.what()).rfind(path + ": groups: ''", 0), 0u) << e.what();
+  }
+  std::filesystem::remove(path);
+}
+
+// Texts on which OpenCV 4.6's YAML reader never returns or overflows its stack (found by
+// fuzz_depth_model) are refused before it reads them, with the reason; a saved model still
+// loads.
+TEST(DepthModel, LoadRefusesTextOpenCvCannotReadSafely) {
+  const std::string path = temp("unsafe.yml");
+  const DepthModel m = synthetic_model("linear");
+  m.save(path);
+  std::string text;
+  {
+    std::ifstream in(path);
+    text.assign(std::istreambuf_iterator<char>(in), {});
+  }
+  EXPECT_NO_THROW(DepthModel::load(path));
+  const std::string header = "%YAML:1.0\n---\n";
+  ASSERT_EQ(text.rfind(header, 0), 0u);
+  const std::string body = text.substr(header.size());
+  const std::vector<std::pair<std::string, std::string>> cases = {
+      {"%YAML:1.\n----i\n-\n", "does not start with"},
+      {header + "kind: x\n...\n---\n-\n", "line 4: a second document"},
+      {header + body + "-\n", "a '-' at column 0"},
+      {header + "a: " + std::string(40, '[') + "\n", "nested over 32 deep"},
+      {header + "kind: thicket\xff\n", "line 3: a byte that is not ASCII"},
+      {header + std::string("kind: a\0b\n", 11), "not ASCII text"},
+  };
+  for (const auto& [bad, reason] : cases) {
+    std::ofstream(path, std::ios::binary) << bad;
+    try {
+      DepthModel::load(path);
+      ADD_FAILURE() << "read: " << bad.substr(0, 40);
+    } catch (const core::InputError& e) {
+      const std::string what = e.what();
+      EXPECT_EQ(what.rfind(path + ": not a readable model file (", 0), 0u) << what;
+      EXPECT_NE(what.find(reason), std::string::npos) << what;
+    }
   }
   std::filesystem::remove(path);
 }
