@@ -4,6 +4,7 @@
 
 #include <cstdint>
 #include <string>
+#include <vector>
 
 #include "thicket/experiment/episode.h"
 #include "thicket/experiment/odometry_eval.h"
@@ -84,9 +85,14 @@ struct ExperimentArgs {
   std::string plan;       // --plan FILE.yml (config/experiments/)
   int jobs = 2;           // --jobs N: episodes flown at once, one thread each
   bool no_plots = false;  // --no-plots
+  std::string shard;      // --shard K/N: fly only shard K of N (thicket/experiment/shards.h)
+  bool merge = false;     // --merge: gather every run (of --out and --from) and write tables
+  std::vector<std::string> from;  // --from DIR...: shard folders merged into --out
+  bool list = false;              // --list: print the runs (of --shard), not in --out
 };
-// Every (condition, seed) of a plan into c.out/runs/<condition>/seed-<n>/ (those already there
-// are kept: resumable), then results.csv, results.json, table.md and the plots.
+// Every (condition, seed) of a plan (or of its shard) into c.out/runs/<condition>/seed-<n>/
+// (those already there are kept: resumable), then results.csv, results.json, table.md and the
+// plots; --merge writes those from the runs of several shards, --list prints the runs.
 void cmd_experiment(const Settings& s, const Common& c, const ExperimentArgs& a);
 
 // Frame pairs, labels and cached features of `frames` training flights into the folder c.out.

@@ -212,6 +212,17 @@ int main(int argc, char** argv) {
       ->capture_default_str()
       ->check(CLI::PositiveNumber);
   experiment_cmd->add_flag("--no-plots", exp_args.no_plots, "Only the tables");
+  experiment_cmd->add_option("--shard", exp_args.shard,
+                             "K/N: fly only shard K (0 to N-1) of N, balanced by estimated cost; "
+                             "the tables wait for --merge (Slurm: scripts/slurm/)");
+  experiment_cmd->add_flag("--merge", exp_args.merge,
+                           "Check that every run is in --out (or a --from folder), flown with "
+                           "this plan and configuration, and write the tables and plots");
+  experiment_cmd->add_option("--from", exp_args.from,
+                             "With --merge: shard folders whose runs are copied into --out");
+  experiment_cmd->add_flag("--list", exp_args.list,
+                           "Print the runs (of --shard K/N; with --out, those not yet flown): "
+                           "condition, seed, estimated cost in s, tab-separated");
 
   int frames = 100;
   std::string labels = "groundtruth";

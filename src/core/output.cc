@@ -14,6 +14,7 @@
 #include <thread>
 
 #include "thicket/core/errors.h"
+#include "thicket/core/process_tag.h"
 
 namespace thicket::core {
 namespace {
@@ -34,6 +35,9 @@ void untrack(const std::filesystem::path& p) {
 }
 
 }  // namespace
+
+void remove_on_signal(const std::filesystem::path& p) { track(p); }
+void forget_on_signal(const std::filesystem::path& p) { untrack(p); }
 
 void clean_up_on_signals() {
   sigset_t set;
@@ -58,7 +62,7 @@ void clean_up_on_signals() {
 }
 
 std::filesystem::path user_path(const std::filesystem::path& p) {
-  static const std::regex staged(R"(\.(.+)\.tmp-[0-9]+)");
+  static const std::regex staged(R"(\.(.+)\.tmp-[0-9]+(@[A-Za-z0-9._-]*)?)");
   std::filesystem::path out;
   for (const auto& part : p) {
     std::smatch m;
@@ -126,7 +130,7 @@ void StagedOutput::write(const std::string& name, std::string_view bytes) {
 
 std::filesystem::path StagedOutput::stage(const std::string& name) {
   auto final_path = dir_ / name;
-  auto tmp = dir_ / ("." + name + ".tmp-" + std::to_string(::getpid()));
+  auto tmp = dir_ / ("." + name + ".tmp-" + process_tag());
   staged_.emplace_back(tmp, final_path);
   track(tmp);
   return tmp;
@@ -153,17 +157,16 @@ void StagedOutput::commit() {
 }
 
 namespace {
-// Removes parent/<prefix><PID> (and its ".old") of every PID that is no longer running.
+// Removes parent/<prefix><TAG> (and its ".old") of every owner (PID@HOST) of this host that is
+// no longer running; those of other hosts are left alone.
 void remove_stale(const std::filesystem::path& parent, const std::string& prefix) {
   std::error_code ec;
   for (const auto& entry : std::filesystem::directory_iterator(parent, ec)) {
     const std::string name = entry.path().filename().string();
     if (name.rfind(prefix, 0) != 0) continue;
-    std::string pid = name.substr(prefix.size());
-    if (pid.size() > 4 && pid.compare(pid.size() - 4, 4, ".old") == 0) pid.resize(pid.size() - 4);
-    if (pid.empty() || pid.find_first_not_of("0123456789") != std::string::npos) continue;
-    const long id = std::stol(pid);
-    if (id == ::getpid() || ::kill(static_cast<pid_t>(id), 0) == 0 || errno != ESRCH) continue;
+    std::string tag = name.substr(prefix.size());
+    if (tag.size() > 4 && tag.compare(tag.size() - 4, 4, ".old") == 0) tag.resize(tag.size() - 4);
+    if (!tag_owner_gone(tag)) continue;
     std::filesystem::remove_all(entry.path(), ec);
   }
 }
@@ -188,10 +191,11 @@ StagedFolder::StagedFolder(std::filesystem::path target, std::string marker)
   std::string name = ".";  // built by appending: GCC 12 warns falsely on "." + string
   name += target_.filename().string();
   name += ".tmp-";
-  name += std::to_string(::getpid());
+  const std::string prefix = name;
+  name += process_tag();
   tmp_ = parent / name;
   std::error_code ec;
-  remove_stale(parent, name.substr(0, name.size() - std::to_string(::getpid()).size()));
+  remove_stale(parent, prefix);
   track(tmp_);
   std::filesystem::remove_all(tmp_, ec);
   std::filesystem::create_directories(tmp_, ec);

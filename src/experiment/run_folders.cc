@@ -1,14 +1,11 @@
 #include "thicket/experiment/run_folders.h"
 
-#include <signal.h>
-
-#include <cerrno>
-#include <cstdlib>
 #include <fstream>
 #include <sstream>
 
 #include "thicket/core/errors.h"
 #include "thicket/core/output.h"
+#include "thicket/core/process_tag.h"
 
 namespace thicket::experiment {
 namespace fs = std::filesystem;
@@ -23,7 +20,7 @@ std::string read_text(const fs::path& p) {
 
 constexpr const char* kSettingsHeader = "# The configuration this condition was flown with.\n";
 
-// Whether `dir` holds a staged file that was never renamed into place (".name.tmp-PID").
+// Whether `dir` holds a staged file that was never renamed into place (".name.tmp-PID@HOST").
 bool holds_staged(const fs::path& dir) {
   for (const auto& entry : fs::directory_iterator(dir)) {
     const std::string name = entry.path().filename().string();
@@ -44,11 +41,11 @@ json condition_record(const ResolvedCondition& r) {
   return record;
 }
 
-// Writes runs/<name>/condition.json and settings.yml, or checks them against an earlier start.
-void record_condition(const fs::path& dir, const ResolvedCondition& r) {
+bool check_condition(const fs::path& dir, const ResolvedCondition& r) {
   const json record = condition_record(r);
   const fs::path record_path = dir / "condition.json", yaml_path = dir / "settings.yml";
-  if (fs::exists(record_path)) {
+  if (!fs::exists(record_path)) return false;
+  {
     json before;
     try {
       before = json::parse(read_text(record_path));
@@ -70,17 +67,26 @@ void record_condition(const fs::path& dir, const ResolvedCondition& r) {
       throw core::InputError(dir.string() + " was flown with another configuration (" +
                              yaml_path.string() + " has '" + la + "', now '" + lb + "')" + fix);
     }
-    return;
   }
+  return true;
+}
+
+// Writes runs/<name>/condition.json and settings.yml, or checks them against an earlier start.
+// Shards starting at once may both write them: the same bytes, under names of their own.
+void record_condition(const fs::path& dir, const ResolvedCondition& r) {
+  if (check_condition(dir, r)) return;
+  const json record = condition_record(r);
   core::StagedOutput out(dir);
-  out.write("condition.json", record.dump(2) + "\n");
+  // settings.yml renamed first: whoever sees condition.json finds settings.yml beside it.
   out.write("settings.yml", kSettingsHeader + r.settings_yaml);
+  out.write("condition.json", record.dump(2) + "\n");
   out.commit();
 }
 
 // A run folder without summary.json, or with files still staged (a kill while its files were
 // renamed into place), was not finished: remove it; and the temporary folders of episodes
-// whose process has died (a kill leaves them beside the run folders).
+// whose process has died (a kill leaves them beside the run folders; only those of this host,
+// where that can be told).
 void clear_unfinished(const fs::path& condition_dir, const fs::path& run_dir) {
   if (fs::exists(run_dir) && (!fs::exists(run_dir / "summary.json") || holds_staged(run_dir))) {
     fs::remove_all(run_dir);
@@ -91,10 +97,9 @@ void clear_unfinished(const fs::path& condition_dir, const fs::path& run_dir) {
   for (const auto& entry : fs::directory_iterator(condition_dir)) {
     const std::string name = entry.path().filename().string();
     if (name.rfind(prefix, 0) != 0) continue;
-    const long pid = std::atol(name.c_str() + prefix.size());
-    if (pid > 0 && ::kill(static_cast<pid_t>(pid), 0) != 0 && errno == ESRCH) {
-      fs::remove_all(entry.path());
-    }
+    std::string tag = name.substr(prefix.size());
+    if (tag.size() > 4 && tag.compare(tag.size() - 4, 4, ".old") == 0) tag.resize(tag.size() - 4);
+    if (core::tag_owner_gone(tag)) fs::remove_all(entry.path());
   }
 }
 

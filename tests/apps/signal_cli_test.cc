@@ -1,4 +1,4 @@
-// SIGINT and SIGTERM end `thicket fly` without leaving its temporary .NAME.tmp-PID folder.
+// SIGINT and SIGTERM end `thicket fly` without leaving its temporary .NAME.tmp-PID@HOST folder.
 #include <gtest/gtest.h>
 #include <signal.h>
 #include <sys/wait.h>
@@ -10,6 +10,7 @@
 #include <thread>
 
 #include "cli_run.h"
+#include "thicket/core/process_tag.h"
 
 namespace thicket::app {
 namespace {
@@ -26,7 +27,8 @@ TEST(SignalCli, InterruptedFlightLeavesNoTemporaryFolder) {
       _exit(127);
     }
     ASSERT_GT(pid, 0);
-    const fs::path tmp = out.parent_path() / (".flight.tmp-" + std::to_string(pid));
+    const fs::path tmp =
+        out.parent_path() / (".flight.tmp-" + std::to_string(pid) + "@" + core::host_name());
     // Wait (bounded) until the flight has begun writing, then interrupt it.
     for (int i = 0; i < 600 && !fs::exists(tmp); ++i) {
       std::this_thread::sleep_for(std::chrono::milliseconds(50));

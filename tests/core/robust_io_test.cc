@@ -10,6 +10,7 @@
 #include "thicket/core/errors.h"
 #include "thicket/core/image_io.h"
 #include "thicket/core/output.h"
+#include "thicket/core/process_tag.h"
 #include "thicket/core/yaml_file.h"
 
 namespace thicket::core {
@@ -77,6 +78,7 @@ TEST(RobustIo, WriteFileReportsAFullDevice) {
 TEST(RobustIo, MessagesNameTheUserPath) {
   EXPECT_EQ(user_path("out/.metrics.json.tmp-123"), fs::path("out/metrics.json"));
   EXPECT_EQ(user_path(".flight.tmp-9/summary.json"), fs::path("flight/summary.json"));
+  EXPECT_EQ(user_path("out/.m.json.tmp-12@node-3.cluster/x"), fs::path("out/m.json/x"));
   EXPECT_EQ(user_path("a/.b"), fs::path("a/.b"));
 }
 
@@ -127,12 +129,22 @@ TEST(RobustIo, StaleStagedFoldersOfDeadProcessesAreRemoved) {
   const fs::path dead = parent / (".out.tmp-" + std::to_string(child));
   const fs::path alive = parent / (".out.tmp-" + std::to_string(getppid()));
   const fs::path other = parent / (".other.tmp-" + std::to_string(child));
-  for (const auto& p : {dead, alive, other}) fs::create_directories(p / "frames");
+  // Tagged with a host: this host's dead owner is known to be gone, another host's never is
+  // (a shard on another machine sharing the folder may still be writing it).
+  const std::string tag = std::to_string(child) + "@";
+  const fs::path dead_here = parent / (".out.tmp-" + tag + host_name());
+  const fs::path elsewhere = parent / (".out.tmp-" + tag + "another-host");
+  for (const auto& p : {dead, alive, other, dead_here, elsewhere}) {
+    fs::create_directories(p / "frames");
+  }
   {
     StagedFolder f(parent / "out", "manifest.json");
     EXPECT_FALSE(fs::exists(dead));
+    EXPECT_FALSE(fs::exists(dead_here));
     EXPECT_TRUE(fs::exists(alive));
+    EXPECT_TRUE(fs::exists(elsewhere));
     EXPECT_TRUE(fs::exists(other));  // another target's
+    EXPECT_EQ(f.path().filename().string(), ".out.tmp-" + process_tag());
   }
   fs::remove_all(parent);
 }

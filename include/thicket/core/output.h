@@ -9,12 +9,20 @@
 
 namespace thicket::core {
 
-// `p` as the user named it: staging names ".NAME.tmp-PID" in it read as NAME again.
+// Staged files and folders are named ".NAME.tmp-PID@HOST" beside their target (process_tag.h):
+// unique across the machines that share a folder.
+
+// `p` as the user named it: staging names ".NAME.tmp-PID@HOST" in it read as NAME again.
 std::filesystem::path user_path(const std::filesystem::path& p);
 
 // From now on SIGINT and SIGTERM remove every uncommitted staged file and folder, then end
 // the process with that signal. Call once at the start of main, before any thread starts.
 void clean_up_on_signals();
+
+// `p` is removed as an uncommitted staged file is when SIGINT or SIGTERM ends the process (a
+// claim file, say); forget_on_signal(p) once it has been released.
+void remove_on_signal(const std::filesystem::path& p);
+void forget_on_signal(const std::filesystem::path& p);
 
 // Writes `bytes` to `path` durably: every write checked, then fsync and close. Throws
 // InputError naming user_path(path) and the system's reason (e.g. no space left on device).

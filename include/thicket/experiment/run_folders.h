@@ -22,6 +22,10 @@ nlohmann::json condition_record(const ResolvedCondition& r);
 // core::InputError when they differ.
 void record_condition(const std::filesystem::path& dir, const ResolvedCondition& r);
 
+// Checks `dir`/condition.json and settings.yml against `r`: false when there are none;
+// core::InputError naming the difference when they differ.
+bool check_condition(const std::filesystem::path& dir, const ResolvedCondition& r);
+
 // A run folder without summary.json, or with files still staged (a kill while its files were
 // renamed into place), was not finished: removes it; and the temporary folders of episodes
 // whose process has died.
