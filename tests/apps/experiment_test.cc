@@ -9,12 +9,15 @@
 #include <sstream>
 
 #include "cli_run.h"
+#include "experiment_compare.h"
 #include "thicket/core/errors.h"
 
 namespace thicket::app {
 namespace {
 
 namespace fs = std::filesystem;
+using cli::csv_without_timing;
+using cli::without_timing;
 using nlohmann::json;
 
 const std::string kSmoke = std::string(THICKET_SOURCE_DIR) + "/config/experiments/smoke.yml";
@@ -31,64 +34,6 @@ std::string read(const fs::path& p) {
 void write(const fs::path& p, const std::string& text) {
   fs::create_directories(p.parent_path());
   std::ofstream(p) << text;
-}
-
-// Wall-clock measures differ between any two runs; everything else must not.
-bool is_timing(const std::string& key) {
-  return key == "timing" || key == "realtime_factor" || key == "wall_s" ||
-         key.find("_ms_p") != std::string::npos;
-}
-
-json without_timing(json j) {
-  if (j.is_object()) {
-    json out = json::object();
-    for (auto it = j.begin(); it != j.end(); ++it) {
-      if (!is_timing(it.key())) out[it.key()] = without_timing(it.value());
-    }
-    return out;
-  }
-  if (j.is_array()) {
-    for (auto& v : j) v = without_timing(v);
-  }
-  return j;
-}
-
-// The fields of one CSV line (quoted fields may hold commas; no field spans lines here).
-std::vector<std::string> csv_fields(const std::string& line) {
-  std::vector<std::string> fields(1);
-  bool quoted = false;
-  for (char ch : line) {
-    if (ch == '"') {
-      quoted = !quoted;
-    } else if (ch == ',' && !quoted) {
-      fields.emplace_back();
-    } else {
-      fields.back() += ch;
-    }
-  }
-  return fields;
-}
-
-// results.csv without its timing columns.
-std::string csv_without_timing(const fs::path& p) {
-  std::istringstream in(read(p));
-  std::string line, out;
-  std::vector<bool> keep;
-  while (std::getline(in, line)) {
-    const std::vector<std::string> fields = csv_fields(line);
-    if (keep.empty()) {
-      for (const auto& f : fields) {
-        const auto dot = f.rfind('.');
-        keep.push_back(!is_timing(dot == std::string::npos ? f : f.substr(dot + 1)));
-      }
-    }
-    EXPECT_EQ(fields.size(), keep.size()) << line;
-    for (std::size_t i = 0; i < fields.size() && i < keep.size(); ++i) {
-      if (keep[i]) out += fields[i] + ",";
-    }
-    out += "\n";
-  }
-  return out;
 }
 
 json results(const fs::path& dir) { return json::parse(read(dir / "results.json")); }
