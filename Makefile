@@ -49,7 +49,9 @@ model: build-app
 run: model
 	$(BUILD)/apps/thicket --seed 1 fly --scenario whole-system --model $(MODEL) --out $(OUT)/whole-system
 
+# Slurm and GNU parallel for the tests of experiments in shards (skipped without them).
 test: build
+	@scripts/install-deps.sh --cluster
 	@cd $(BUILD) && ctest --output-on-failure -j$(JOBS)
 
 bench: build
