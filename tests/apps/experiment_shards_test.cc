@@ -167,6 +167,22 @@ TEST(ExperimentShards, ClaimsOfLiveProcessesAreRespectedAndThoseOfGoneOnesTakenO
   expect_same_tables(reference(), out);
 }
 
+TEST(ExperimentShards, MergedPlotsAreThoseOfOneMachine) {
+  const fs::path one = scratch("plots-one"), shards = scratch("plots-shards");
+  const std::string plan = "--quiet experiment --plan " + kSmoke;
+  const cli::Outcome r = cli::run(plan + " --out " + one.string());
+  ASSERT_EQ(r.code, 0) << r.output;
+  if (!fs::exists(one / "plot_failures.png")) GTEST_SKIP() << "no matplotlib here: " << r.output;
+  ASSERT_EQ(cli::run(plan + " --no-plots --out " + shards.string() + " --shard 0/2").code, 0);
+  ASSERT_EQ(cli::run(plan + " --no-plots --out " + shards.string() + " --shard 1/2").code, 0);
+  ASSERT_EQ(cli::run(plan + " --out " + shards.string() + " --merge").code, 0);
+  for (const std::string p : {"plot_distance_between_interventions.png", "plot_failures.png",
+                              "plot_trees_avoided.png", "sheet_overheads.png"}) {
+    ASSERT_TRUE(fs::exists(shards / p)) << p;
+    EXPECT_TRUE(cli::read_text(one / p) == cli::read_text(shards / p)) << p << " differs";
+  }
+}
+
 TEST(ExperimentShards, BadShardFlagsExitTwo) {
   for (const std::string flags :
        {"--shard 2/2", "--shard 1", "--shard -1/2", "--shard 0/0", "--shard a/b", "--from x",
