@@ -1,15 +1,19 @@
 // thicket experiment in shards: --shard K/N shares of the smoke plan flown into one folder or
 // into several, merged (--merge, --merge --from), give the tables of one run on one machine
 // (wall-time measures aside); missing runs are named; --list; claims of runs held by other
-// processes are respected and those of processes that are gone taken over.
+// processes are respected, those of processes that are gone taken over, and those of a shard
+// ended by SIGTERM released.
 #include <gtest/gtest.h>
+#include <signal.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <chrono>
 #include <filesystem>
 #include <fstream>
 #include <set>
 #include <sstream>
+#include <thread>
 
 #include "cli_run.h"
 #include "experiment_compare.h"
@@ -180,6 +184,35 @@ TEST(ExperimentShards, MergedPlotsAreThoseOfOneMachine) {
                               "plot_trees_avoided.png", "sheet_overheads.png"}) {
     ASSERT_TRUE(fs::exists(shards / p)) << p;
     EXPECT_TRUE(cli::read_text(one / p) == cli::read_text(shards / p)) << p << " differs";
+  }
+}
+
+// A shard ended by SIGTERM (Slurm's time limit, scancel) leaves no claim and no temporary
+// folder: the runs it was flying are free for the next shard that comes.
+TEST(ExperimentShards, ATerminatedShardReleasesItsClaims) {
+  const fs::path out = scratch("terminated");
+  const pid_t pid = fork();
+  if (pid == 0) {
+    execl(THICKET_BIN, THICKET_BIN, "--quiet", "--set", "sim.flight.distance_m=100000",
+          "experiment", "--no-plots", "--jobs", "2", "--shard", "0/1", "--plan", kSmoke.c_str(),
+          "--out", out.c_str(), static_cast<char*>(nullptr));
+    _exit(127);
+  }
+  ASSERT_GT(pid, 0);
+  const fs::path claim = out / "runs" / "high" / ".seed-1.claim";
+  for (int i = 0; i < 600 && !fs::exists(claim); ++i) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  }
+  ASSERT_TRUE(fs::exists(claim)) << "the shard never claimed its first run";
+  std::this_thread::sleep_for(std::chrono::milliseconds(300));  // flying by now
+  kill(pid, SIGTERM);
+  int status = 0;
+  ASSERT_EQ(waitpid(pid, &status, 0), pid);
+  EXPECT_TRUE(WIFSIGNALED(status) && WTERMSIG(status) == SIGTERM) << status;
+  for (const auto& e : fs::recursive_directory_iterator(out)) {
+    const std::string name = e.path().filename().string();
+    EXPECT_EQ(name.find(".claim"), std::string::npos) << e.path();
+    EXPECT_EQ(name.find(".tmp-"), std::string::npos) << e.path();
   }
 }
 
