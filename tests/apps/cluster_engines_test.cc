@@ -186,9 +186,11 @@ class SlurmCluster {
   pid_t ctld_ = -1, slurmd_ = -1;
 };
 
-// The smoke plan on this machine, in one process.
+// The smoke plan on this machine, in one process (a folder per test: ctest runs them at once).
 fs::path local_reference(const std::string& suite) {
-  const fs::path dir = cli::scratch_in(suite, "local");
+  const fs::path dir =
+      cli::scratch_in(suite, std::string("local-") +
+                                 ::testing::UnitTest::GetInstance()->current_test_info()->name());
   const cli::Outcome r =
       cli::run("--quiet experiment --no-plots --plan " + kSmoke + " --out " + dir.string());
   EXPECT_EQ(r.code, 0) << r.output;

@@ -51,10 +51,12 @@ std::vector<std::string> lines(const std::string& text) {
   return out;
 }
 
-// The one-machine experiment of the smoke plan, flown once for the tests below.
+// The one-machine experiment of the smoke plan, flown once per test (a folder of each test's
+// own: ctest runs them at once).
 const fs::path& reference() {
   static const fs::path dir = [] {
-    const fs::path d = scratch("reference");
+    const fs::path d = scratch(std::string("reference-") +
+                               ::testing::UnitTest::GetInstance()->current_test_info()->name());
     const cli::Outcome r = cli::run(kExperiment + " --out " + d.string());
     EXPECT_EQ(r.code, 0) << r.output;
     return d;
