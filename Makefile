@@ -3,6 +3,7 @@
 #   make test   install what is missing, build, run the whole test suite
 #   make bench  build and run the benchmarks (Google Benchmark, JSON in build/bench/)
 #   make fuzz SECONDS=N   libFuzzer on every loader under ASan and UBSan (clang-14), N s each
+#   make fuzz SECONDS=N RUNS=M HARNESS="plan pfm"   at most M executions each, some harnesses
 #   make test SANITIZE=address,undefined   the suite under sanitizers (its own build folder)
 SANITIZE ?=
 ifneq ($(SANITIZE),)
@@ -60,6 +61,8 @@ bench: build
 # SECONDS on its corpus, and what crashes, hangs or runs out of memory lands in
 # fuzz/regressions/<harness>/, which `make test` replays.
 SECONDS ?= 60
+RUNS ?=
+HARNESS ?=
 FUZZ_BUILD ?= build-fuzz
 fuzz:
 	@scripts/install-deps.sh --fuzz
@@ -67,7 +70,7 @@ fuzz:
 	  -DTHICKET_FUZZ=ON -DTHICKET_SANITIZE=address,undefined -DTHICKET_BUILD_TESTS=OFF \
 	  -DTHICKET_BUILD_BENCH=OFF -DTHICKET_DATA_DIR=$(THICKET_DATA_DIR) >/dev/null
 	@cmake --build $(FUZZ_BUILD) -j$(JOBS) --target fuzzers
-	@scripts/fuzz.sh $(FUZZ_BUILD) $(SECONDS)
+	@RUNS=$(RUNS) scripts/fuzz.sh $(FUZZ_BUILD) $(SECONDS) $(HARNESS)
 
 clean:
 	rm -rf $(BUILD)

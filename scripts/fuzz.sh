@@ -4,6 +4,7 @@
 # run. Inputs that crash, hang (10 s) or allocate past 2 GB are written to
 # fuzz/regressions/<harness>/ and make the run fail; a table of executions ends the run.
 # usage: scripts/fuzz.sh BUILD SECONDS [HARNESS ...]   (default: every fuzzer of BUILD)
+# RUNS=M in the environment ends each harness after M executions (or SECONDS, the first).
 set -uo pipefail
 build=${1:?usage: scripts/fuzz.sh BUILD SECONDS [HARNESS ...]}
 seconds=${2:?usage: scripts/fuzz.sh BUILD SECONDS [HARNESS ...]}
@@ -21,7 +22,7 @@ for fuzzer in "$build"/fuzz/fuzz_*; do
   mkdir -p "$build/corpus/$h" "fuzz/regressions/$h"
   log="$build/corpus/$h.log"
   echo "fuzz: $h for $seconds s" >&2
-  "$fuzzer" -max_total_time="$seconds" -timeout=10 -rss_limit_mb=2048 -malloc_limit_mb=2048 \
+  "$fuzzer" -max_total_time="$seconds" ${RUNS:+-runs="$RUNS"} -timeout=10 -rss_limit_mb=2048 -malloc_limit_mb=2048 \
     -print_final_stats=1 -artifact_prefix="fuzz/regressions/$h/" \
     "$build/corpus/$h" "fuzz/corpus/$h" >"$log" 2>&1
   rc=$?

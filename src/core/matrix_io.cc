@@ -6,6 +6,7 @@
 #include <fstream>
 
 #include "thicket/core/errors.h"
+#include "thicket/core/output.h"
 
 namespace thicket::core {
 namespace {
@@ -14,17 +15,15 @@ constexpr char kMagic[8] = {'T', 'H', 'K', 'M', 'A', 'T', '0', '1'};
 
 void write_float_matrix(const std::string& path, const cv::Mat& m) {
   CV_Assert(m.type() == CV_32FC1);
-  std::ofstream out(path, std::ios::binary);
-  if (!out) throw InputError(path + ": cannot write");
+  DurableFile out(path);
   const std::int64_t dims[2] = {m.rows, m.cols};
-  out.write(kMagic, sizeof kMagic);
-  out.write(reinterpret_cast<const char*>(dims), sizeof dims);
+  out.write(std::string_view(kMagic, sizeof kMagic));
+  out.write(std::string_view(reinterpret_cast<const char*>(dims), sizeof dims));
   for (int r = 0; r < m.rows; ++r) {
-    out.write(reinterpret_cast<const char*>(m.ptr<float>(r)),
-              static_cast<std::streamsize>(m.cols * sizeof(float)));
+    out.write(std::string_view(reinterpret_cast<const char*>(m.ptr<float>(r)),
+                               static_cast<std::size_t>(m.cols) * sizeof(float)));
   }
-  out.close();  // the last buffer is written here: a failure shows only after it
-  if (!out) throw InputError(path + ": write failed (disk full?)");
+  out.close();
 }
 
 cv::Mat read_float_matrix(const std::string& path) {

@@ -33,6 +33,22 @@ void untrack(const std::filesystem::path& p) {
   staged_paths().erase(p);
 }
 
+
+// Removes parent/<prefix><PID> (and its ".old") of every PID that is no longer running.
+void remove_stale(const std::filesystem::path& parent, const std::string& prefix) {
+  std::error_code ec;
+  for (const auto& entry : std::filesystem::directory_iterator(parent, ec)) {
+    const std::string name = entry.path().filename().string();
+    if (name.rfind(prefix, 0) != 0) continue;
+    std::string pid = name.substr(prefix.size());
+    if (pid.size() > 4 && pid.compare(pid.size() - 4, 4, ".old") == 0) pid.resize(pid.size() - 4);
+    if (pid.empty() || pid.find_first_not_of("0123456789") != std::string::npos) continue;
+    const long id = std::stol(pid);
+    if (id == ::getpid() || ::kill(static_cast<pid_t>(id), 0) == 0 || errno != ESRCH) continue;
+    std::filesystem::remove_all(entry.path(), ec);
+  }
+}
+
 }  // namespace
 
 void clean_up_on_signals() {
@@ -68,34 +84,66 @@ std::filesystem::path user_path(const std::filesystem::path& p) {
   return out;
 }
 
-void write_file(const std::filesystem::path& path, std::string_view bytes) {
-  const auto fail = [&](const char* what) {
-    throw InputError(user_path(path).string() + ": " + what + " (" + std::strerror(errno) + ")");
-  };
-  if (std::filesystem::is_directory(path)) {
-    throw InputError(user_path(path).string() + ": is a folder; cannot write a file there");
+DurableFile::DurableFile(std::filesystem::path path) : path_(std::move(path)) {
+  if (std::filesystem::is_directory(path_)) {
+    throw InputError(user_path(path_).string() + ": is a folder; cannot write a file there");
   }
-  const int fd = ::open(path.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
-  if (fd < 0) fail("cannot create");
+  fd_ = ::open(path_.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
+  if (fd_ < 0) fail("cannot create");
+}
+
+DurableFile::~DurableFile() {
+  if (fd_ >= 0) ::close(fd_);
+}
+
+void DurableFile::fail(const char* what) {
+  const int err = errno;
+  if (fd_ >= 0) ::close(fd_);
+  fd_ = -1;
+  throw InputError(user_path(path_).string() + ": " + what + " (" + std::strerror(err) + ")");
+}
+
+void DurableFile::write(std::string_view bytes) {
+  constexpr std::size_t kBuffer = 1 << 20;
+  if (buffer_.size() + bytes.size() > kBuffer) flush();
+  if (bytes.size() > kBuffer) {
+    buffer_ = bytes;  // one large write goes straight through
+    flush();
+  } else {
+    buffer_ += bytes;
+  }
+}
+
+void DurableFile::flush() {
   std::size_t done = 0;
-  while (done < bytes.size()) {
-    const ssize_t n = ::write(fd, bytes.data() + done, bytes.size() - done);
+  while (done < buffer_.size()) {
+    const ssize_t n = ::write(fd_, buffer_.data() + done, buffer_.size() - done);
     if (n < 0 && errno == EINTR) continue;
-    if (n <= 0) {
-      const int err = errno;
-      ::close(fd);
-      errno = err;
+    if (n < 0) fail("write failed");
+    if (n == 0) {
+      errno = ENOSPC;
       fail("write failed");
     }
     done += static_cast<std::size_t>(n);
   }
-  if (::fsync(fd) != 0) {
+  buffer_.clear();
+}
+
+void DurableFile::close() {
+  flush();
+  if (::fsync(fd_) != 0) fail("write failed");
+  const int fd = fd_;
+  fd_ = -1;
+  if (::close(fd) != 0) {
     const int err = errno;
-    ::close(fd);
-    errno = err;
-    fail("write failed");
+    throw InputError(user_path(path_).string() + ": write failed (" + std::strerror(err) + ")");
   }
-  if (::close(fd) != 0) fail("write failed");
+}
+
+void write_file(const std::filesystem::path& path, std::string_view bytes) {
+  DurableFile f(path);
+  f.write(bytes);
+  f.close();
 }
 
 StagedOutput::StagedOutput(std::filesystem::path dir) : dir_(std::move(dir)) {
@@ -126,6 +174,8 @@ void StagedOutput::write(const std::string& name, std::string_view bytes) {
 
 std::filesystem::path StagedOutput::stage(const std::string& name) {
   auto final_path = dir_ / name;
+  // Left by a writer that was killed (kill -9) before it could remove them.
+  remove_stale(dir_, "." + name + ".tmp-");
   auto tmp = dir_ / ("." + name + ".tmp-" + std::to_string(::getpid()));
   staged_.emplace_back(tmp, final_path);
   track(tmp);
@@ -153,21 +203,6 @@ void StagedOutput::commit() {
 }
 
 namespace {
-// Removes parent/<prefix><PID> (and its ".old") of every PID that is no longer running.
-void remove_stale(const std::filesystem::path& parent, const std::string& prefix) {
-  std::error_code ec;
-  for (const auto& entry : std::filesystem::directory_iterator(parent, ec)) {
-    const std::string name = entry.path().filename().string();
-    if (name.rfind(prefix, 0) != 0) continue;
-    std::string pid = name.substr(prefix.size());
-    if (pid.size() > 4 && pid.compare(pid.size() - 4, 4, ".old") == 0) pid.resize(pid.size() - 4);
-    if (pid.empty() || pid.find_first_not_of("0123456789") != std::string::npos) continue;
-    const long id = std::stol(pid);
-    if (id == ::getpid() || ::kill(static_cast<pid_t>(id), 0) == 0 || errno != ESRCH) continue;
-    std::filesystem::remove_all(entry.path(), ec);
-  }
-}
-
 bool replaceable(const std::filesystem::path& dir, const std::string& marker) {
   if (!std::filesystem::exists(dir)) return true;
   if (!std::filesystem::is_directory(dir)) return false;

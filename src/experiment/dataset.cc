@@ -6,6 +6,7 @@
 
 #include "thicket/core/errors.h"
 #include "thicket/core/matrix_io.h"
+#include "thicket/core/output.h"
 #include "thicket/core/random.h"
 
 namespace thicket::experiment {
@@ -55,10 +56,7 @@ void write_manifest(const fs::path& path, const DatasetManifest& m) {
                                {"illumination", f.illumination},
                                {"speed_mps", f.speed_m_s}});
   }
-  std::ofstream out(path);
-  out << j.dump(1) << "\n";
-  out.close();  // a failed write of the last buffer shows only here
-  if (!out) throw core::InputError(path.string() + ": cannot write");
+  core::write_file(path, j.dump(1) + "\n");
 }
 
 namespace {

@@ -226,10 +226,7 @@ fs::path generate_dataset(const Settings& s, int frames, const std::string& labe
   m.groups.push_back({"tree", 0, tree_rows.cols});
   core::write_float_matrix((dir / "labels.bin").string(), label_rows);
   core::write_float_matrix((dir / "labels_groundtruth.bin").string(), truth_rows);
-  {
-    cv::FileStorage fs((dir / "tree_classifier.yml").string(), cv::FileStorage::WRITE);
-    tree->write(fs, "tree_classifier");
-  }
+  tree->write_file((dir / "tree_classifier.yml").string(), "tree_classifier");
   m.tree_fingerprint = tree_fingerprint(*tree);
   write_manifest(dir / "manifest.json", m);
   folder.commit();

@@ -94,26 +94,25 @@ Interpretations DepthModel::interpret_rows(FeatureRows x) const {
 }
 
 void DepthModel::save(const std::string& path) const {
-  cv::FileStorage fs(path, cv::FileStorage::WRITE | cv::FileStorage::FORMAT_YAML);
-  if (!fs.isOpened()) throw core::InputError(path + ": cannot write the model");
-  fs << "kind"
-     << "thicket-depth-model";
-  fs << "format_version" << kFormatVersion;
-  fs << "width_px" << layout_.width_px << "height_px" << layout_.height_px;
-  fs << "patch_px" << layout_.patch_px;
-  fs << "groups"
-     << "[";
-  for (const auto& g : layout_.groups) {
-    fs << "{"
-       << "name" << g.name << "offset" << g.offset << "dims" << g.dims << "}";
-  }
-  fs << "]";
-  fs << "target" << core::enum_name(target_) << "min_depth_m" << min_depth_m_ << "max_depth_m"
-     << max_depth_m_;
-  regressor_->write(fs, "regressor");
-  lut_.write(fs, "lut");
-  if (tree_) tree_->write(fs, "tree_classifier");
-  fs.release();
+  save_file_storage(path, [&](cv::FileStorage& fs) {
+    fs << "kind"
+       << "thicket-depth-model";
+    fs << "format_version" << kFormatVersion;
+    fs << "width_px" << layout_.width_px << "height_px" << layout_.height_px;
+    fs << "patch_px" << layout_.patch_px;
+    fs << "groups"
+       << "[";
+    for (const auto& g : layout_.groups) {
+      fs << "{"
+         << "name" << g.name << "offset" << g.offset << "dims" << g.dims << "}";
+    }
+    fs << "]";
+    fs << "target" << core::enum_name(target_) << "min_depth_m" << min_depth_m_ << "max_depth_m"
+       << max_depth_m_;
+    regressor_->write(fs, "regressor");
+    lut_.write(fs, "lut");
+    if (tree_) tree_->write(fs, "tree_classifier");
+  });
 }
 
 namespace {

@@ -4,6 +4,7 @@
 
 #include "thicket/core/errors.h"
 #include "thicket/core/input_file.h"
+#include "thicket/core/output.h"
 
 namespace thicket::perception {
 
@@ -38,6 +39,14 @@ std::string file_storage_text_problem(const std::string& text) {
     }
   }
   return "";
+}
+
+void save_file_storage(const std::string& path,
+                       const std::function<void(cv::FileStorage&)>& fill) {
+  cv::FileStorage fs(".yml", cv::FileStorage::WRITE | cv::FileStorage::MEMORY |
+                                 cv::FileStorage::FORMAT_YAML);
+  fill(fs);
+  core::write_file(path, fs.releaseAndGetString());
 }
 
 cv::FileStorage open_file_storage(const std::string& path, const std::string& what) {

@@ -2,6 +2,7 @@
 // parser on a damaged file turned into bad input. Internal to the perception module.
 #pragma once
 
+#include <functional>
 #include <opencv2/core.hpp>
 #include <string>
 
@@ -12,6 +13,10 @@ namespace thicket::perception {
 // OpenCV's parser fails: a cv::Exception, or a std::length_error when it sizes a string from
 // the damaged text (found by fuzz_depth_model).
 cv::FileStorage open_file_storage(const std::string& path, const std::string& what);
+
+// What `fill` writes into a YAML FileStorage, written to `path` by core::write_file: every
+// write checked and synced, a failure (a full disk) an InputError naming the path.
+void save_file_storage(const std::string& path, const std::function<void(cv::FileStorage&)>& fill);
 
 // Why `text` is not a model file as OpenCV writes it, or "" when it is: ASCII text that
 // starts "%YAML:1.0\n---\n", holds one document and nests flow collections at most 32

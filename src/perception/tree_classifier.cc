@@ -294,6 +294,10 @@ void TreePixelClassifier::write(cv::FileStorage& fs, const std::string& name) co
   fs << "}";
 }
 
+void TreePixelClassifier::write_file(const std::string& path, const std::string& name) const {
+  save_file_storage(path, [&](cv::FileStorage& fs) { write(fs, name); });
+}
+
 TreePixelClassifier TreePixelClassifier::read_file(const std::string& path,
                                                    const std::string& name) {
   try {

@@ -6,7 +6,6 @@
 #include <cstdint>
 #include <cstdlib>
 #include <cstring>
-#include <fstream>
 #include <iomanip>
 #include <sstream>
 #include <tuple>
@@ -15,6 +14,7 @@
 #include "thicket/core/config.h"
 #include "thicket/core/errors.h"
 #include "thicket/core/input_file.h"
+#include "thicket/core/output.h"
 #include "thicket/core/random.h"
 #include "thicket/world/limits.h"
 
@@ -225,12 +225,17 @@ double load_value(const char* p, Type t) {
   return 0;
 }
 
-void add_point(PointCloud& cloud, const double xyz[3]) {
-  if (std::isfinite(xyz[0]) && std::isfinite(xyz[1]) && std::isfinite(xyz[2])) {
-    cloud.points.emplace_back(xyz[0], xyz[1], xyz[2]);
-  } else {
-    ++cloud.skipped_non_finite;
+// Non-finite coordinates are refused, as everywhere else (world/limits.h): an invalid
+// return marked NaN is the writer's to drop.
+void add_point(PointCloud& cloud, const double xyz[3], const std::string& source) {
+  if (!std::isfinite(xyz[0]) || !std::isfinite(xyz[1]) || !std::isfinite(xyz[2])) {
+    std::ostringstream v;
+    v << xyz[0] << " " << xyz[1] << " " << xyz[2];
+    throw core::InputError(source + ": PLY vertex " + std::to_string(cloud.points.size()) +
+                           ": a coordinate is not finite (" + v.str() +
+                           "); drop invalid points before importing");
   }
+  cloud.points.emplace_back(xyz[0], xyz[1], xyz[2]);
 }
 
 PointCloud read_binary(const std::string& bytes, const Header& h, const std::string& source) {
@@ -277,7 +282,7 @@ PointCloud read_binary(const std::string& bytes, const Header& h, const std::str
         }
         pos += s;
       }
-      if (is_vertex) add_point(cloud, xyz);
+      if (is_vertex) add_point(cloud, xyz, source);
     }
   }
   if (pos != n) {
@@ -358,7 +363,7 @@ PointCloud read_ascii(const std::string& bytes, const Header& h, const std::stri
       if (at != values.size()) {
         fail("has " + std::to_string(values.size()) + " values, expected " + std::to_string(at));
       }
-      if (is_vertex) add_point(cloud, xyz);
+      if (is_vertex) add_point(cloud, xyz, source);
     }
   }
   const std::size_t rest = pos < bytes.size() ? bytes.find_first_not_of(" \t\r\n", pos) : pos;
@@ -388,7 +393,7 @@ PointCloud parse_ply_points(const std::string& bytes, const std::string& source)
   for (std::size_t i = 0; i < cloud.points.size(); ++i) {
     if (const std::string e = point_range_error(cloud.points[i]); !e.empty()) {
       throw core::InputError(source + ": PLY point " + std::to_string(i) +
-                             " (of the finite ones): " + e);
+                             ": " + e);
     }
   }
   return cloud;
@@ -400,8 +405,7 @@ PointCloud read_ply_points(const std::string& path) {
 
 void write_ply_points(const std::string& path, const std::vector<Vec3>& points, PlyFormat format,
                       bool doubles) {
-  std::ofstream out(path, std::ios::binary);
-  if (!out) throw core::InputError(path + ": cannot write the PLY file");
+  std::ostringstream out;
   const bool ascii = format == PlyFormat::kAscii;
   const char* type = doubles ? "double" : "float";
   out << "ply\nformat " << (ascii ? "ascii" : "binary_little_endian") << " 1.0\n"
@@ -436,8 +440,7 @@ void write_ply_points(const std::string& path, const std::vector<Vec3>& points, 
       }
     }
   }
-  out.close();
-  if (!out) throw core::InputError(path + ": cannot write the PLY file");
+  core::write_file(path, out.str());
 }
 
 void describe(core::ConfigSchema& s, const std::string& p, PointObstacleOptions& o) {

@@ -1,11 +1,14 @@
-// SIGINT and SIGTERM end `thicket fly` without leaving its temporary .NAME.tmp-PID folder.
+// SIGINT and SIGTERM end `thicket fly` without leaving its temporary .NAME.tmp-PID folder, and
+// kill -9 of `thicket experiment` ends the plotting script it started.
 #include <gtest/gtest.h>
 #include <signal.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
 #include <chrono>
+#include <cstdlib>
 #include <filesystem>
+#include <fstream>
 #include <string>
 #include <thread>
 
@@ -39,6 +42,51 @@ TEST(SignalCli, InterruptedFlightLeavesNoTemporaryFolder) {
     EXPECT_FALSE(fs::exists(tmp)) << "signal " << sig << " left " << tmp;
     EXPECT_FALSE(fs::exists(out));
   }
+}
+
+// True once `pid` is gone or a zombie (PID 1 of a container may never reap it).
+bool ended(pid_t pid) {
+  std::ifstream stat("/proc/" + std::to_string(pid) + "/stat");
+  std::string id, name, state;
+  if (!(stat >> id >> name >> state)) return true;
+  return state == "Z" || state == "X";
+}
+
+TEST(SignalCli, KilledExperimentEndsItsPlotter) {
+  const fs::path dir = cli::scratch_dir_in("thicket_signal_cli", "plotter");
+  const fs::path out = dir / "experiment", pid_file = dir / "plotter.pid";
+  const std::string plan = std::string(THICKET_SOURCE_DIR) + "/config/experiments/smoke.yml";
+  ASSERT_EQ(cli::run("--quiet experiment --no-plots --plan " + plan + " --out " + out.string()).code,
+            0);
+  // A stand-in for python3: it has matplotlib, and its plotting never ends.
+  const fs::path python = dir / "python3";
+  std::ofstream(python) << "#!/bin/sh\n[ \"$1\" = -c ] && exit 0\necho $$ > " << pid_file.string()
+                        << "\nexec sleep 600\n";
+  fs::permissions(python, fs::perms::owner_all);
+  const pid_t pid = fork();
+  if (pid == 0) {
+    setenv("THICKET_PYTHON", python.c_str(), 1);
+    execl(THICKET_BIN, THICKET_BIN, "--quiet", "experiment", "--plan", plan.c_str(), "--out",
+          out.c_str(), static_cast<char*>(nullptr));
+    _exit(127);
+  }
+  ASSERT_GT(pid, 0);
+  pid_t plotter = 0;
+  for (int i = 0; i < 600 && plotter == 0; ++i) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(50));
+    std::ifstream(pid_file) >> plotter;
+  }
+  ASSERT_GT(plotter, 0) << "the experiment never started its plotter";
+  EXPECT_FALSE(ended(plotter));
+  kill(pid, SIGKILL);
+  int status = 0;
+  ASSERT_EQ(waitpid(pid, &status, 0), pid);
+  for (int i = 0; i < 100 && !ended(plotter); ++i) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  }
+  EXPECT_TRUE(ended(plotter)) << "plotter " << plotter << " outlived its experiment";
+  if (!ended(plotter)) kill(plotter, SIGKILL);
+  fs::remove_all(dir);
 }
 
 }  // namespace

@@ -9,6 +9,7 @@
 
 #include "thicket/core/errors.h"
 #include "thicket/core/image_io.h"
+#include "thicket/core/matrix_io.h"
 #include "thicket/core/output.h"
 #include "thicket/core/yaml_file.h"
 
@@ -151,6 +152,70 @@ TEST(RobustIo, AFolderWhereAFileIsExpectedIsNamedSo) {
     ADD_FAILURE() << "a folder was read as YAML";
   } catch (const InputError& e) {
     EXPECT_EQ(std::string(e.what()), dir.string() + ": is a folder, not a world file");
+  }
+}
+
+}  // namespace
+}  // namespace thicket::core
+
+namespace thicket::core {
+namespace {
+
+// Staged files of a writer killed with -9 are removed by the next one staging that name;
+// one of a process still running, and another name's, are left alone.
+TEST(RobustIo, StaleStagedFilesOfDeadProcessesAreRemoved) {
+  const fs::path dir = scratch("stale_files");
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  const pid_t child = fork();
+  if (child == 0) _exit(0);
+  ASSERT_GT(child, 0);
+  ASSERT_EQ(waitpid(child, nullptr, 0), child);
+  const fs::path dead = dir / (".a.pfm.tmp-" + std::to_string(child));
+  const fs::path alive = dir / (".a.pfm.tmp-" + std::to_string(getppid()));
+  const fs::path other = dir / (".b.pfm.tmp-" + std::to_string(child));
+  for (const auto& p : {dead, alive, other}) std::ofstream(p) << "partial";
+  {
+    StagedOutput out(dir);
+    out.write("a.pfm", "x");
+    EXPECT_FALSE(fs::exists(dead));
+    EXPECT_TRUE(fs::exists(alive));
+    EXPECT_TRUE(fs::exists(other));
+    out.commit();
+  }
+  fs::remove_all(dir);
+}
+
+// A DurableFile writes what it is given, in pieces of any size, and a full device fails
+// the write (or the close that flushes it) with the system's reason.
+TEST(RobustIo, DurableFileStreamsAndReportsAFullDevice) {
+  const fs::path p = scratch("durable.bin");
+  std::string expected;
+  {
+    DurableFile f(p);
+    for (int i = 0; i < 300; ++i) {
+      const std::string piece(static_cast<std::size_t>(i * 97 % 20011), static_cast<char>('a' + i % 26));
+      f.write(piece);
+      expected += piece;
+    }
+    const std::string big(3 << 20, 'z');  // larger than its buffer
+    f.write(big);
+    expected += big;
+    f.close();
+  }
+  std::ifstream in(p, std::ios::binary);
+  const std::string got((std::istreambuf_iterator<char>(in)), {});
+  EXPECT_EQ(got.size(), expected.size());
+  EXPECT_TRUE(got == expected);
+  fs::remove(p);
+  if (!fs::exists("/dev/full")) GTEST_SKIP() << "no /dev/full";
+  try {
+    write_float_matrix("/dev/full", cv::Mat(64, 64, CV_32FC1, cv::Scalar(1.0f)));
+    ADD_FAILURE() << "a matrix was written to a full device";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("/dev/full: write failed (No space left on device)"),
+              std::string::npos)
+        << e.what();
   }
 }
 

@@ -134,6 +134,14 @@ TEST(DepthModel, LoadRefusesTextOpenCvCannotReadSafely) {
     text.assign(std::istreambuf_iterator<char>(in), {});
   }
   EXPECT_NO_THROW(DepthModel::load(path));
+  if (std::filesystem::exists("/dev/full")) {  // a save that cannot be written says so
+    try {
+      m.save("/dev/full");
+      ADD_FAILURE() << "a model was saved to a full device";
+    } catch (const core::InputError& e) {
+      EXPECT_NE(std::string(e.what()).find("/dev/full: write failed"), std::string::npos);
+    }
+  }
   const std::string header = "%YAML:1.0\n---\n";
   ASSERT_EQ(text.rfind(header, 0), 0u);
   const std::string body = text.substr(header.size());

@@ -6,6 +6,7 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <random>
 #include <set>
 
@@ -68,7 +69,6 @@ TEST(PlyPoints, RoundTripsAsciiAndBinaryFloatAndDouble) {
       write_ply_points(path, points, format, doubles);
       const PointCloud cloud = read_ply_points(path);
       ASSERT_EQ(cloud.points.size(), points.size());
-      EXPECT_EQ(cloud.skipped_non_finite, 0u);
       for (std::size_t i = 0; i < points.size(); ++i) {
         for (int a = 0; a < 3; ++a) {
           const double expected = doubles ? points[i][a] : static_cast<float>(points[i][a]);
@@ -79,23 +79,21 @@ TEST(PlyPoints, RoundTripsAsciiAndBinaryFloatAndDouble) {
   }
 }
 
-TEST(PlyPoints, SkipsOtherElementsPropertiesAndNonFinitePoints) {
+TEST(PlyPoints, SkipsOtherElementsAndProperties) {
   const std::string ascii =
       "ply\r\nformat ascii 1.0\r\ncomment made by hand\r\nobj_info scanner\r\n"
       "element camera 1\r\nproperty float fx\r\nproperty list uchar int ids\r\n"
-      "element vertex 3\r\nproperty uchar red\r\nproperty double x\r\nproperty float y\r\n"
+      "element vertex 2\r\nproperty uchar red\r\nproperty double x\r\nproperty float y\r\n"
       "property list uchar float normals\r\nproperty float z\r\n"
       "element face 1\r\nproperty list uchar int vertex_indices\r\nend_header\r\n"
       "500 2 7 8\r\n"
       "255 1.5 -2 3 0 0 1 0.25\r\n\r\n"
-      "0 nan 1 0 0.5\r\n"
       "9 4 5 1 0.5 6\r\n"
       "3 0 1 2\r\n";
   const PointCloud a = parse_ply_points(ascii, "a.ply");
   ASSERT_EQ(a.points.size(), 2u);
   EXPECT_EQ(a.points[0], Vec3(1.5, -2, 0.25));
   EXPECT_EQ(a.points[1], Vec3(4, 5, 6));
-  EXPECT_EQ(a.skipped_non_finite, 1u);
 
   std::string bin =
       "ply\nformat binary_little_endian 1.0\nelement camera 1\nproperty short id\n"
@@ -155,6 +153,22 @@ TEST(PlyPoints, EachErrorNamesTheFileAndWhatIsWrong) {
   std::string huge =
       "ply\nformat binary_little_endian 1.0\nelement vertex 4000000000\n" + xyz + "end_header\n";
   EXPECT_NE(error_of(huge).find("PLY data is truncated"), std::string::npos);
+  // Non-finite coordinates are refused, ascii or binary, naming the vertex.
+  EXPECT_EQ(error_of(head + xyz + "end_header\n1 2 3\n0 nan 1\n"),
+            "cloud.ply: PLY vertex 1: a coordinate is not finite (0 nan 1); drop invalid points "
+            "before importing");
+  std::string inf = "ply\nformat binary_little_endian 1.0\nelement vertex 1\n" + xyz + "end_header\n";
+  put<float>(inf, 1.f), put<float>(inf, std::numeric_limits<float>::infinity()), put<float>(inf, 3.f);
+  EXPECT_NE(error_of(inf).find("PLY vertex 0: a coordinate is not finite (1 inf 3)"),
+            std::string::npos);
+  if (std::filesystem::exists("/dev/full")) {
+    try {
+      write_ply_points("/dev/full", random_points(100000, 5.0, 3), PlyFormat::kAscii);
+      ADD_FAILURE() << "a PLY file was written to a full device";
+    } catch (const core::InputError& e) {
+      EXPECT_NE(std::string(e.what()).find("/dev/full: write failed"), std::string::npos);
+    }
+  }
 
   try {
     read_ply_points("/nonexistent/cloud.ply");

@@ -16,8 +16,30 @@ std::filesystem::path user_path(const std::filesystem::path& p);
 // the process with that signal. Call once at the start of main, before any thread starts.
 void clean_up_on_signals();
 
-// Writes `bytes` to `path` durably: every write checked, then fsync and close. Throws
-// InputError naming user_path(path) and the system's reason (e.g. no space left on device).
+// A file written durably as a stream, for outputs too large to hold in memory: every write
+// checked, then fsync and close in close(). Failures throw InputError naming user_path(path)
+// and the system's reason (e.g. no space left on device). Not closed: the file is left as
+// it is, for the staging around it to remove.
+class DurableFile {
+ public:
+  explicit DurableFile(std::filesystem::path path);  // created, or truncated
+  ~DurableFile();
+  DurableFile(const DurableFile&) = delete;
+  DurableFile& operator=(const DurableFile&) = delete;
+
+  void write(std::string_view bytes);
+  void close();
+
+ private:
+  void flush();
+  [[noreturn]] void fail(const char* what);
+
+  std::filesystem::path path_;
+  int fd_ = -1;
+  std::string buffer_;
+};
+
+// `bytes` written to `path` by a DurableFile.
 void write_file(const std::filesystem::path& path, std::string_view bytes);
 
 class StagedOutput {

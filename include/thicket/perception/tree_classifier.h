@@ -80,6 +80,8 @@ class TreePixelClassifier {
   // The node `name` of the file at `path`; core::InputError naming the path when the file
   // cannot be opened or parsed (an empty file too) or its node is malformed.
   static TreePixelClassifier read_file(const std::string& path, const std::string& name);
+  // write() as the only node of the file at `path`, written durably (core::write_file).
+  void write_file(const std::string& path, const std::string& name) const;
 
  private:
   // The forest's trees in one array, for a prediction loop that gives exactly the values of

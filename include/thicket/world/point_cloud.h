@@ -30,8 +30,7 @@ class ConfigSchema;
 namespace thicket::world {
 
 struct PointCloud {
-  std::vector<Vec3> points;            // world frame (x forward, y left, z up), metres
-  std::size_t skipped_non_finite = 0;  // vertices with a NaN or infinite coordinate
+  std::vector<Vec3> points;  // world frame (x forward, y left, z up), metres
 };
 
 enum class PlyFormat { kAscii, kBinaryLittleEndian };
