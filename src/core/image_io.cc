@@ -1,5 +1,7 @@
 #include "thicket/core/image_io.h"
 
+#include <algorithm>
+#include <bit>
 #include <cmath>
 #include <cstring>
 #include <filesystem>
@@ -17,11 +19,26 @@ namespace {
 constexpr long long kMaxPfmSidePx = 1 << 15;  // 32768 px a side
 }  // namespace
 
-// OpenCV's encoder writes what this file always wrote: "Pf\n<w> <h>\n-1\n", rows from the
-// bottom, little-endian.
+// "Pf\n<w> <h>\n-1\n", rows from the bottom, little-endian: what OpenCV's encoder writes. Not
+// cv::imencode, which encodes PFM through a temporary file and ignores a failed write to it
+// (a full /tmp gave a short image and exit 0).
 void write_pfm(const std::string& path, const cv::Mat& image) {
   CV_Assert(image.type() == CV_32FC1);
-  write_image(path, image, ".pfm");
+  std::string bytes =
+      "Pf\n" + std::to_string(image.cols) + " " + std::to_string(image.rows) + "\n-1\n";
+  const std::size_t row_bytes = static_cast<std::size_t>(image.cols) * sizeof(float);
+  for (int r = image.rows - 1; r >= 0; --r) {
+    const char* row = reinterpret_cast<const char*>(image.ptr<float>(r));
+    const std::size_t at = bytes.size();
+    bytes.append(row, row_bytes);
+    if constexpr (std::endian::native == std::endian::big) {
+      for (std::size_t i = at; i < bytes.size(); i += sizeof(float)) {
+        std::reverse(bytes.begin() + static_cast<std::ptrdiff_t>(i),
+                     bytes.begin() + static_cast<std::ptrdiff_t>(i + sizeof(float)));
+      }
+    }
+  }
+  write_file(path, bytes);
 }
 
 // Not cv::imread: OpenCV divides the values by |scale| and gives no reason for a bad file;

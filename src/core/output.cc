@@ -33,7 +33,6 @@ void untrack(const std::filesystem::path& p) {
   staged_paths().erase(p);
 }
 
-
 // Removes parent/<prefix><PID> (and its ".old") of every PID that is no longer running.
 void remove_stale(const std::filesystem::path& parent, const std::string& prefix) {
   std::error_code ec;

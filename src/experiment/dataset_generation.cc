@@ -47,8 +47,10 @@ void parallel_items(int n, const Body& body) {
                      [&](std::size_t i) { body(static_cast<int>(i)); });
 }
 
+// Encoded in memory and written by core::write_file: cv::imwrite does not report every
+// failed write.
 void write_png(const fs::path& path, const cv::Mat& image) {
-  if (!cv::imwrite(path.string(), image)) throw core::InputError(path.string() + ": cannot write");
+  core::write_image(path.string(), image, ".png");
 }
 
 // Stereo labels: SGBM on the rendered pair, unknown (NaN) where it finds no match.

@@ -41,10 +41,9 @@ std::string file_storage_text_problem(const std::string& text) {
   return "";
 }
 
-void save_file_storage(const std::string& path,
-                       const std::function<void(cv::FileStorage&)>& fill) {
-  cv::FileStorage fs(".yml", cv::FileStorage::WRITE | cv::FileStorage::MEMORY |
-                                 cv::FileStorage::FORMAT_YAML);
+void save_file_storage(const std::string& path, const std::function<void(cv::FileStorage&)>& fill) {
+  cv::FileStorage fs(
+      ".yml", cv::FileStorage::WRITE | cv::FileStorage::MEMORY | cv::FileStorage::FORMAT_YAML);
   fill(fs);
   core::write_file(path, fs.releaseAndGetString());
 }
@@ -52,7 +51,8 @@ void save_file_storage(const std::string& path,
 cv::FileStorage open_file_storage(const std::string& path, const std::string& what) {
   const std::string text = core::read_input_file(path, what);
   const std::string problem = file_storage_text_problem(text);
-  if (!problem.empty()) throw core::InputError(path + ": not a readable " + what + " (" + problem + ")");
+  if (!problem.empty())
+    throw core::InputError(path + ": not a readable " + what + " (" + problem + ")");
   cv::FileStorage fs;
   try {
     fs.open(text, cv::FileStorage::READ | cv::FileStorage::MEMORY);

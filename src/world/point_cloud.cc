@@ -392,8 +392,7 @@ PointCloud parse_ply_points(const std::string& bytes, const std::string& source)
   PointCloud cloud = h.ascii ? read_ascii(bytes, h, source) : read_binary(bytes, h, source);
   for (std::size_t i = 0; i < cloud.points.size(); ++i) {
     if (const std::string e = point_range_error(cloud.points[i]); !e.empty()) {
-      throw core::InputError(source + ": PLY point " + std::to_string(i) +
-                             ": " + e);
+      throw core::InputError(source + ": PLY point " + std::to_string(i) + ": " + e);
     }
   }
   return cloud;

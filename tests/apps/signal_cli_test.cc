@@ -56,8 +56,8 @@ TEST(SignalCli, KilledExperimentEndsItsPlotter) {
   const fs::path dir = cli::scratch_dir_in("thicket_signal_cli", "plotter");
   const fs::path out = dir / "experiment", pid_file = dir / "plotter.pid";
   const std::string plan = std::string(THICKET_SOURCE_DIR) + "/config/experiments/smoke.yml";
-  ASSERT_EQ(cli::run("--quiet experiment --no-plots --plan " + plan + " --out " + out.string()).code,
-            0);
+  ASSERT_EQ(
+      cli::run("--quiet experiment --no-plots --plan " + plan + " --out " + out.string()).code, 0);
   // A stand-in for python3: it has matplotlib, and its plotting never ends.
   const fs::path python = dir / "python3";
   std::ofstream(python) << "#!/bin/sh\n[ \"$1\" = -c ] && exit 0\necho $$ > " << pid_file.string()

@@ -194,7 +194,8 @@ TEST(RobustIo, DurableFileStreamsAndReportsAFullDevice) {
   {
     DurableFile f(p);
     for (int i = 0; i < 300; ++i) {
-      const std::string piece(static_cast<std::size_t>(i * 97 % 20011), static_cast<char>('a' + i % 26));
+      const std::string piece(static_cast<std::size_t>(i * 97 % 20011),
+                              static_cast<char>('a' + i % 26));
       f.write(piece);
       expected += piece;
     }

@@ -157,8 +157,10 @@ TEST(PlyPoints, EachErrorNamesTheFileAndWhatIsWrong) {
   EXPECT_EQ(error_of(head + xyz + "end_header\n1 2 3\n0 nan 1\n"),
             "cloud.ply: PLY vertex 1: a coordinate is not finite (0 nan 1); drop invalid points "
             "before importing");
-  std::string inf = "ply\nformat binary_little_endian 1.0\nelement vertex 1\n" + xyz + "end_header\n";
-  put<float>(inf, 1.f), put<float>(inf, std::numeric_limits<float>::infinity()), put<float>(inf, 3.f);
+  std::string inf =
+      "ply\nformat binary_little_endian 1.0\nelement vertex 1\n" + xyz + "end_header\n";
+  put<float>(inf, 1.f), put<float>(inf, std::numeric_limits<float>::infinity()),
+      put<float>(inf, 3.f);
   EXPECT_NE(error_of(inf).find("PLY vertex 0: a coordinate is not finite (1 inf 3)"),
             std::string::npos);
   if (std::filesystem::exists("/dev/full")) {
