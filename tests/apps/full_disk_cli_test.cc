@@ -151,6 +151,12 @@ TEST(FullDiskCli, ExperimentFailsCleanlyAndRunsAgainWithRoom) {
       "experiment", "experiment --no-plots --plan " + inputs().plan.string() + " --out OUT", 4096);
 }
 
+TEST(FullDiskCli, FlyAndWorldLeaveNothing) {
+  expect_clean_failure("fly", "fly --distance 5 --out OUT", 4096);
+  expect_clean_failure("world_show",
+                       "world show --stem-map " + inputs().stems.string() + " --out OUT", 64);
+}
+
 TEST(FullDiskCli, FeaturesTimeLeavesTheDataSetAsItWas) {
   const fs::path data = cli::scratch_in("thicket_full_disk_cli", "data");
   ASSERT_EQ(cli::run("--quiet --seed 4 --set sim.dataset.frames_per_world=2 dataset generate "
@@ -168,6 +174,12 @@ TEST(FullDiskCli, FeaturesTimeLeavesTheDataSetAsItWas) {
   EXPECT_EQ(run_capped("features time --data " + data.string() + " --frames 1", RLIM_INFINITY).code,
             0);
   EXPECT_TRUE(fs::exists(data / "costs.json"));
+  // Generating a data set and training on it fail as cleanly.
+  expect_clean_failure("dataset",
+                       "--seed 4 --set sim.dataset.frames_per_world=2 dataset generate "
+                       "--frames 2 --out OUT",
+                       4096);
+  expect_clean_failure("depth_train", "depth train --data " + data.string() + " --out OUT", 4096);
 }
 
 }  // namespace
