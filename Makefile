@@ -4,7 +4,8 @@
 #   make bench  build and run the benchmarks (Google Benchmark, JSON in build/bench/)
 #   make fuzz SECONDS=N   libFuzzer on every loader under ASan and UBSan (clang-14), N s each
 #   make fuzz SECONDS=N RUNS=M HARNESS="plan pfm"   at most M executions each, some harnesses
-#   make test SANITIZE=address,undefined   the suite under sanitizers (its own build folder)
+#   make test SANITIZE=address,undefined   core, world and perception tests under sanitizers
+#     (own build folder; SANITIZE_MODULES="core odometry" or all for others)
 SANITIZE ?=
 ifneq ($(SANITIZE),)
 BUILD ?= build-sanitize
@@ -50,8 +51,21 @@ model: build-app
 run: model
 	$(BUILD)/apps/thicket --seed 1 fly --scenario whole-system --model $(MODEL) --out $(OUT)/whole-system
 
+# With SANITIZE, the unit tests of SANITIZE_MODULES (the modules that read files) in their own
+# build folder; SANITIZE_MODULES=all builds and runs the whole suite.
+SANITIZE_MODULES ?= core world perception
+ifeq ($(SANITIZE),)
 test: build
 	@cd $(BUILD) && ctest --output-on-failure -j$(JOBS)
+else ifeq ($(SANITIZE_MODULES),all)
+test: build
+	@cd $(BUILD) && ctest --output-on-failure -j$(JOBS)
+else
+test: configure
+	@cmake --build $(BUILD) -j$(JOBS) --target $(addsuffix _tests,$(SANITIZE_MODULES))
+	@set -e; for m in $(SANITIZE_MODULES); do echo "== $$m (sanitizers: $(SANITIZE))"; \
+	  $(BUILD)/tests/$${m}_tests --gtest_brief=1; done
+endif
 
 bench: build
 	@cmake --build $(BUILD) -j$(JOBS) --target thicket-bench

@@ -24,6 +24,14 @@ fs::path scratch(const std::string& name) {
   return dir / name;
 }
 
+// The PID of a child that has ended and been reaped: a PID of no process (-1 on failure).
+pid_t pid_of_no_process() {
+  const pid_t child = fork();
+  if (child == 0) _exit(0);
+  if (child < 0 || waitpid(child, nullptr, 0) != child) return -1;
+  return child;
+}
+
 // A 2x1 little-endian PFM with the given header and the floats 1.5, -2.
 std::string pfm(const std::string& header, const std::string& tail = "") {
   const float v[2] = {1.5f, -2.0f};
@@ -121,10 +129,8 @@ TEST(RobustIo, StaleStagedFoldersOfDeadProcessesAreRemoved) {
   const fs::path parent = scratch("stale");
   fs::remove_all(parent);
   fs::create_directories(parent);
-  const pid_t child = fork();
-  if (child == 0) _exit(0);
+  const pid_t child = pid_of_no_process();
   ASSERT_GT(child, 0);
-  ASSERT_EQ(waitpid(child, nullptr, 0), child);  // now a PID of no process
   const fs::path dead = parent / (".out.tmp-" + std::to_string(child));
   const fs::path alive = parent / (".out.tmp-" + std::to_string(getppid()));
   const fs::path other = parent / (".other.tmp-" + std::to_string(child));
@@ -167,10 +173,8 @@ TEST(RobustIo, StaleStagedFilesOfDeadProcessesAreRemoved) {
   const fs::path dir = scratch("stale_files");
   fs::remove_all(dir);
   fs::create_directories(dir);
-  const pid_t child = fork();
-  if (child == 0) _exit(0);
+  const pid_t child = pid_of_no_process();
   ASSERT_GT(child, 0);
-  ASSERT_EQ(waitpid(child, nullptr, 0), child);
   const fs::path dead = dir / (".a.pfm.tmp-" + std::to_string(child));
   const fs::path alive = dir / (".a.pfm.tmp-" + std::to_string(getppid()));
   const fs::path other = dir / (".b.pfm.tmp-" + std::to_string(child));
