@@ -3,7 +3,9 @@
 #   make test   install what is missing, build, run the whole test suite
 #   make bench  build and run the benchmarks (Google Benchmark, JSON in build/bench/)
 #   make fuzz SECONDS=N   libFuzzer on every loader under ASan and UBSan (clang-14), N s each
-#   make test SANITIZE=address,undefined   the suite under sanitizers (its own build folder)
+#   make fuzz SECONDS=N RUNS=M HARNESS="plan pfm"   at most M executions each, some harnesses
+#   make test SANITIZE=address,undefined   core, world and perception tests under sanitizers
+#     (own build folder; SANITIZE_MODULES="core odometry" or all for others)
 SANITIZE ?=
 ifneq ($(SANITIZE),)
 BUILD ?= build-sanitize
@@ -49,10 +51,24 @@ model: build-app
 run: model
 	$(BUILD)/apps/thicket --seed 1 fly --scenario whole-system --model $(MODEL) --out $(OUT)/whole-system
 
-# Slurm and GNU parallel for the tests of experiments in shards (skipped without them).
+# With SANITIZE, the unit tests of SANITIZE_MODULES (the modules that read files) in their own
+# build folder; SANITIZE_MODULES=all builds and runs the whole suite. Slurm and GNU parallel
+# for the tests of experiments in shards (skipped without them).
+SANITIZE_MODULES ?= core world perception
+ifeq ($(SANITIZE),)
 test: build
 	@scripts/install-deps.sh --cluster
 	@cd $(BUILD) && ctest --output-on-failure -j$(JOBS)
+else ifeq ($(SANITIZE_MODULES),all)
+test: build
+	@scripts/install-deps.sh --cluster
+	@cd $(BUILD) && ctest --output-on-failure -j$(JOBS)
+else
+test: configure
+	@cmake --build $(BUILD) -j$(JOBS) --target $(addsuffix _tests,$(SANITIZE_MODULES))
+	@set -e; for m in $(SANITIZE_MODULES); do echo "== $$m (sanitizers: $(SANITIZE))"; \
+	  $(BUILD)/tests/$${m}_tests --gtest_brief=1; done
+endif
 
 bench: build
 	@cmake --build $(BUILD) -j$(JOBS) --target thicket-bench
@@ -62,6 +78,8 @@ bench: build
 # SECONDS on its corpus, and what crashes, hangs or runs out of memory lands in
 # fuzz/regressions/<harness>/, which `make test` replays.
 SECONDS ?= 60
+RUNS ?=
+HARNESS ?=
 FUZZ_BUILD ?= build-fuzz
 fuzz:
 	@scripts/install-deps.sh --fuzz
@@ -69,7 +87,7 @@ fuzz:
 	  -DTHICKET_FUZZ=ON -DTHICKET_SANITIZE=address,undefined -DTHICKET_BUILD_TESTS=OFF \
 	  -DTHICKET_BUILD_BENCH=OFF -DTHICKET_DATA_DIR=$(THICKET_DATA_DIR) >/dev/null
 	@cmake --build $(FUZZ_BUILD) -j$(JOBS) --target fuzzers
-	@scripts/fuzz.sh $(FUZZ_BUILD) $(SECONDS)
+	@RUNS=$(RUNS) scripts/fuzz.sh $(FUZZ_BUILD) $(SECONDS) $(HARNESS)
 
 clean:
 	rm -rf $(BUILD)

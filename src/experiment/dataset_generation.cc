@@ -47,8 +47,10 @@ void parallel_items(int n, const Body& body) {
                      [&](std::size_t i) { body(static_cast<int>(i)); });
 }
 
+// Encoded in memory and written by core::write_file: cv::imwrite does not report every
+// failed write.
 void write_png(const fs::path& path, const cv::Mat& image) {
-  if (!cv::imwrite(path.string(), image)) throw core::InputError(path.string() + ": cannot write");
+  core::write_image(path.string(), image, ".png");
 }
 
 // Stereo labels: SGBM on the rendered pair, unknown (NaN) where it finds no match.
@@ -226,10 +228,7 @@ fs::path generate_dataset(const Settings& s, int frames, const std::string& labe
   m.groups.push_back({"tree", 0, tree_rows.cols});
   core::write_float_matrix((dir / "labels.bin").string(), label_rows);
   core::write_float_matrix((dir / "labels_groundtruth.bin").string(), truth_rows);
-  {
-    cv::FileStorage fs((dir / "tree_classifier.yml").string(), cv::FileStorage::WRITE);
-    tree->write(fs, "tree_classifier");
-  }
+  tree->write_file((dir / "tree_classifier.yml").string(), "tree_classifier");
   m.tree_fingerprint = tree_fingerprint(*tree);
   write_manifest(dir / "manifest.json", m);
   folder.commit();

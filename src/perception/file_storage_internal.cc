@@ -4,6 +4,7 @@
 
 #include "thicket/core/errors.h"
 #include "thicket/core/input_file.h"
+#include "thicket/core/output.h"
 
 namespace thicket::perception {
 
@@ -40,10 +41,18 @@ std::string file_storage_text_problem(const std::string& text) {
   return "";
 }
 
+void save_file_storage(const std::string& path, const std::function<void(cv::FileStorage&)>& fill) {
+  cv::FileStorage fs(
+      ".yml", cv::FileStorage::WRITE | cv::FileStorage::MEMORY | cv::FileStorage::FORMAT_YAML);
+  fill(fs);
+  core::write_file(path, fs.releaseAndGetString());
+}
+
 cv::FileStorage open_file_storage(const std::string& path, const std::string& what) {
   const std::string text = core::read_input_file(path, what);
   const std::string problem = file_storage_text_problem(text);
-  if (!problem.empty()) throw core::InputError(path + ": not a readable " + what + " (" + problem + ")");
+  if (!problem.empty())
+    throw core::InputError(path + ": not a readable " + what + " (" + problem + ")");
   cv::FileStorage fs;
   try {
     fs.open(text, cv::FileStorage::READ | cv::FileStorage::MEMORY);
