@@ -2,7 +2,8 @@
 // machines"): a single-node Slurm cluster on 127.0.0.1 started for the test (slurmctld and
 // slurmd in the foreground, a generated slurm.conf, no authentication: a test only) runs the
 // smoke plan as a job array of 2 shards and a merge job (scripts/slurm/submit.sh); GNU
-// parallel runs it in 2 shards (scripts/parallel/experiment.sh). Both merged results equal
+// parallel runs it in 2 shards (scripts/parallel/experiment.sh). A lost run is flown again by
+// `submit.sh --resubmit`, which submits only its shard. Every merged result equals
 // those of one `thicket experiment` on this machine, wall-time measures aside. Skipped where
 // Slurm or GNU parallel are not installed (scripts/install-deps.sh installs them).
 #include <arpa/inet.h>
@@ -251,7 +252,26 @@ TEST(SlurmCluster, ArrayOfTwoShardsAndTheMergeJobGiveTheLocalResults) {
   for (const char* task : {"shard-0.out", "shard-1.out"}) {
     EXPECT_TRUE(fs::exists(out / "logs" / task)) << task;
   }
-  expect_same_results(local_reference("thicket_cluster_engines_test"), out);
+  const fs::path reference = local_reference("thicket_cluster_engines_test");
+  expect_same_results(reference, out);
+
+  // A lost run (its shard failed, say): --resubmit submits only the shard that holds it
+  // (low seed 2: shard 1 of 2), then the merge, and the tables come out the same.
+  fs::remove_all(out / "runs" / "low" / "seed-2");
+  fs::remove(out / "results.csv");
+  const cli::Outcome again =
+      shell(kScripts + "/slurm/submit.sh --plan " + kSmoke + " --out " + out.string() +
+            " --shards 2 --no-plots --resubmit --thicket " + THICKET_BIN);
+  ASSERT_EQ(again.code, 0) << again.output;
+  EXPECT_NE(again.output.find("(array 1)"), std::string::npos) << again.output;
+  const auto merge_again = job_id(again.output, "merge");
+  ASSERT_TRUE(merge_again) << again.output;
+  ASSERT_TRUE(wait_for([] { return shell("squeue -h -o %i").output.empty(); }, 180))
+      << shell("scontrol show job").output << cluster.logs();
+  EXPECT_NE(shell("scontrol show job " + *merge_again).output.find("JobState=COMPLETED"),
+            std::string::npos)
+      << tail(out / "logs/merge.out");
+  expect_same_results(reference, out);
 }
 
 TEST(GnuParallel, TwoShardsMergedGiveTheLocalResults) {
