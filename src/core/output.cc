@@ -110,17 +110,16 @@ void DurableFile::write(std::string_view bytes) {
   constexpr std::size_t kBuffer = 1 << 20;
   if (buffer_.size() + bytes.size() > kBuffer) flush();
   if (bytes.size() > kBuffer) {
-    buffer_ = bytes;  // one large write goes straight through
-    flush();
+    write_all(bytes);  // a large piece goes straight through, not copied
   } else {
     buffer_ += bytes;
   }
 }
 
-void DurableFile::flush() {
+void DurableFile::write_all(std::string_view bytes) {
   std::size_t done = 0;
-  while (done < buffer_.size()) {
-    const ssize_t n = ::write(fd_, buffer_.data() + done, buffer_.size() - done);
+  while (done < bytes.size()) {
+    const ssize_t n = ::write(fd_, bytes.data() + done, bytes.size() - done);
     if (n < 0 && errno == EINTR) continue;
     if (n < 0) fail("write failed");
     if (n == 0) {
@@ -129,6 +128,10 @@ void DurableFile::flush() {
     }
     done += static_cast<std::size_t>(n);
   }
+}
+
+void DurableFile::flush() {
+  write_all(buffer_);
   buffer_.clear();
 }
 
@@ -136,11 +139,8 @@ void DurableFile::close() {
   flush();
   if (::fsync(fd_) != 0) fail("write failed");
   const int fd = fd_;
-  fd_ = -1;
-  if (::close(fd) != 0) {
-    const int err = errno;
-    throw InputError(user_path(path_).string() + ": write failed (" + std::strerror(err) + ")");
-  }
+  fd_ = -1;  // fail() must not close it again
+  if (::close(fd) != 0) fail("write failed");
 }
 
 void write_file(const std::filesystem::path& path, std::string_view bytes) {

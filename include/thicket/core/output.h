@@ -39,6 +39,7 @@ class DurableFile {
   void close();
 
  private:
+  void write_all(std::string_view bytes);
   void flush();
   [[noreturn]] void fail(const char* what);
 
