@@ -145,20 +145,20 @@ EpisodeFlight fly_episode(EpisodeSetup& b, const EpisodeProgress& progress) {
     return std::string(sim::failure_name(kind));
   };
   hooks.on_replan = [&](const sim::ReplanView& v) {
-    if (!snap.taken && v.progress_m >= std::min(50.0, 0.25 * flight.distance_m) &&
-        v.plan.best >= 0 && !v.stack.memories()[0].empty()) {
+    if (!snap.taken && v.stack && v.progress_m >= std::min(50.0, 0.25 * flight.distance_m) &&
+        v.plan->best >= 0 && !v.stack->memories()[0].empty()) {
       snap.taken = true;
       snap.T_world_body = v.T_world_body;
-      snap.best = v.plan.best;
+      snap.best = v.plan->best;
       for (std::size_t i = 0; i < b.library.size(); ++i) {
         std::vector<core::Vec3> w;
-        for (const auto& q : b.library[i].resample(0.25)) w.push_back(v.plan.T_local_start * q);
+        for (const auto& q : b.library[i].resample(0.25)) w.push_back(v.plan->T_local_start * q);
         snap.fan.push_back(w);
-        snap.in_collision.push_back(v.plan.scores[i].in_collision);
+        snap.in_collision.push_back(v.plan->scores[i].in_collision);
       }
-      for (const auto& m : v.stack.memories()[0].points()) snap.points.push_back(m.p_local);
+      for (const auto& m : v.stack->memories()[0].points()) snap.points.push_back(m.p_local);
     }
-    if (v.perceived && static_cast<int>(examples.size()) < n_examples &&
+    if (v.stack && v.perceived && static_cast<int>(examples.size()) < n_examples &&
         v.progress_m >= next_example_m) {
       next_example_m += flight.distance_m / n_examples;
       DepthExample ex;
@@ -171,7 +171,7 @@ EpisodeFlight fly_episode(EpisodeSetup& b, const EpisodeProgress& progress) {
       ex.truth_m = cv::Mat(grid.rows(), grid.cols(), CV_32F);
       std::copy(labels.begin(), labels.end(), ex.truth_m.ptr<float>());
       ex.image_bgr = frame.bgr;
-      const perception::DepthMaps& maps = v.stack.last_depth();
+      const perception::DepthMaps& maps = v.stack->last_depth();
       ex.nominal_m = maps.nominal.clone();
       if (b.spec.perception == PerceptionMode::kMonocular) {
         ex.near_m = maps.near.clone();

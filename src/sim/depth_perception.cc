@@ -23,7 +23,7 @@ RenderedDepth::RenderedDepth(DepthSource source, const render::RenderOptions& re
     : source_(source), renderer_(render), camera_(camera), stereo_(stereo) {}
 
 void RenderedDepth::capture(const world::Forest& forest, const VehicleState& truth, double t_s,
-                            stack::FlightStack& stack) {
+                            StackLink& stack) {
   const core::Pose T_world_camera = truth.T_world_body * camera_.T_body_camera();
   core::DepthFrame f;
   f.t_s = t_s;
@@ -48,7 +48,7 @@ FrontCamera::FrontCamera(const render::RenderOptions& render, const core::Pinhol
 }
 
 void FrontCamera::capture(const world::Forest& forest, const VehicleState& truth, double t_s,
-                          stack::FlightStack& stack) {
+                          StackLink& stack) {
   const core::Pose T_body_camera = camera_.T_body_camera();
   stack.add_front_frame(core::camera_frame(
       camera_, t_s - prev_dt_s_,

@@ -75,7 +75,7 @@ KnownObstacles::KnownObstacles(const core::PinholeCamera& camera, const KnownObs
     : camera_(camera), max_range_m_(o.max_range_m), stride_px_(std::max(1, o.stride_px)) {}
 
 void KnownObstacles::capture(const world::Forest& forest, const VehicleState& truth, double t_s,
-                             stack::FlightStack& stack) {
+                             StackLink& stack) {
   const core::Pose T_world_camera = truth.T_world_body * camera_.T_body_camera();
   const core::Pose T_body_world = truth.T_world_body.inverse();
   world::RayFilter filter;
@@ -210,7 +210,18 @@ FlightResult fly(ForestSource& forest, FrontSensor& front, SensorRig& rig,
                  stack::FlightStack& stack, const FlightOptions& o,
                  const VehicleOptions& vehicle_opts, const EncounterOptions& encounter_opts,
                  std::uint64_t seed, const FlightHooks& hooks) {
+  InProcessStack link(stack);
+  return fly(forest, front, rig, link, o, vehicle_opts, encounter_opts, seed, hooks);
+}
+
+FlightResult fly(ForestSource& forest, FrontSensor& front, SensorRig& rig, StackLink& direct,
+                 const FlightOptions& o, const VehicleOptions& vehicle_opts,
+                 const EncounterOptions& encounter_opts, std::uint64_t seed,
+                 const FlightHooks& hooks) {
   const auto wall0 = std::chrono::steady_clock::now();
+  std::optional<RecordedLink> recorded;
+  if (hooks.recorder) recorded.emplace(direct, *hooks.recorder);
+  StackLink& stack = recorded ? static_cast<StackLink&>(*recorded) : direct;
   core::Rng rng(seed);
   std::uniform_real_distribution<double> unit(0.0, 1.0);
   const double dt = 1.0 / o.control_rate_hz;
@@ -219,7 +230,6 @@ FlightResult fly(ForestSource& forest, FrontSensor& front, SensorRig& rig,
   const double speed_m_s = so.pursuit.max_speed_m_s;
   const bool external_pose = so.pose == stack::PoseSource::kExternal;
   TreeEncounters encounters(encounter_opts);
-  StackSensors sensors(stack);
   FlightResult result;
 
   // One ground for the whole flight (a streaming forest's windows share it).
@@ -247,21 +257,21 @@ FlightResult fly(ForestSource& forest, FrontSensor& front, SensorRig& rig,
 
   Vehicle vehicle(vehicle_opts, ground);
   // The operator puts the vehicle at p and restarts the stack there.
+  double t = 0;
   auto restart_at = [&](const core::Vec3& p, double speed) {
     vehicle.place(p, speed);
-    stack.reset(vehicle.state().T_world_body);
+    stack.reset(vehicle.state().T_world_body, t);
     rig.restart();
     if (hooks.pose) hooks.pose->reset();
   };
   core::Vec3 start = crossing_start();
   planning::Goal goal{start, core::Vec3::UnitX()};
-  stack.set_goal(goal);
+  stack.set_goal(goal, t);
   if (const auto at_rest = rig.at_rest(level_pose(start, 0.0)); !at_rest.empty()) {
-    stack.calibrate_gyro(at_rest);
+    stack.calibrate_gyro(at_rest, t);
   }
   restart_at(start, speed_m_s);
   std::vector<PathPoint> path{{start, 0.0}};
-  double t = 0;
   const double t_max = o.timeout_factor * o.distance_m / speed_m_s;
 
   ProgressJudge progress(goal.direction_local, result);
@@ -275,7 +285,8 @@ FlightResult fly(ForestSource& forest, FrontSensor& front, SensorRig& rig,
     const VehicleState& truth = vehicle.state();
     const core::Vec3 p = truth.T_world_body.translation();
     const world::Forest& f = forest.around(p.head<2>());
-    rig.step(f, truth, t, sensors);
+    if (hooks.recorder) hooks.recorder->truth(t, truth);
+    rig.step(f, truth, t, stack);
     if (external_pose) {
       stack.add_pose({t, hooks.pose ? hooks.pose->measure(truth, t) : truth.T_world_body});
     }
@@ -285,7 +296,7 @@ FlightResult fly(ForestSource& forest, FrontSensor& front, SensorRig& rig,
       if (hooks.on_perceive) hooks.on_perceive(truth, t);
     }
     const stack::StackOutput out = stack.step(t);
-    const core::Pose T = stack.T_world_body(t);  // what the flight stack believes
+    const core::Pose T = stack.T_world_body_estimate();  // what the flight stack believes
     if (result.trajectory.empty() || t - result.trajectory.back().t_s >= 0.1 - 1e-9) {
       result.trajectory.push_back({t, truth.T_world_body, T});
     }
@@ -294,7 +305,9 @@ FlightResult fly(ForestSource& forest, FrontSensor& front, SensorRig& rig,
       result.replans.push_back(
           {t, out.status.plan, out.status.best, out.status.replan_ms, out.status.memory_points});
       if (hooks.on_replan) {
-        hooks.on_replan({t, result.progress_m, T, stack.last_plan(), stack, out.status.perceived});
+        const stack::FlightStack* local = stack.local();
+        hooks.on_replan({t, result.progress_m, T, local ? &local->last_plan() : nullptr, local,
+                         out.status.perceived});
       }
     }
     vehicle.step(out.command, dt, rng);
@@ -338,7 +351,7 @@ FlightResult fly(ForestSource& forest, FrontSensor& front, SensorRig& rig,
     if (forest.bounded() && q.x() > forest.bounds().max_x + o.crossing_margin_m) {
       start = crossing_start();
       goal.origin_local = start;
-      stack.set_goal(goal);
+      stack.set_goal(goal, t);
       restart_at(start, speed_m_s);
       path = {{start, result.path_m}};
       progress.restart_crossing(start, t);

@@ -31,7 +31,8 @@ core::SonarReading Sonar::measure(const core::Pose& T_world_body, const world::G
   double range = hit->t;
   if (opts_.noise_sigma_m > 0)
     range += std::normal_distribution<double>(0, opts_.noise_sigma_m)(rng);
-  out.range_m = std::clamp(range, opts_.min_range_m, opts_.max_range_m);
+  // In single precision, as a sensor_msgs/Range carries it.
+  out.range_m = static_cast<float>(std::clamp(range, opts_.min_range_m, opts_.max_range_m));
   out.valid = true;
   return out;
 }

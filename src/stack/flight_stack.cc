@@ -67,14 +67,14 @@ void FlightStack::start_odometry(const core::Pose& T_world_body) {
 }
 
 void FlightStack::calibrate_gyro(const std::vector<core::ImuSample>& at_rest) {
-  if (log_) record(GyroCalibrationMessage{at_rest});
+  if (log_) record(GyroCalibrationMessage{at_rest, t_s_});
   if (at_rest.empty()) throw core::InputError("flight stack: gyro calibration without samples");
   at_rest_ = at_rest;
   odo_->calibrate_gyro(at_rest_);
 }
 
 void FlightStack::reset(const core::Pose& T_world_body) {
-  if (log_) record(ResetMessage{T_world_body});
+  if (log_) record(ResetMessage{T_world_body, t_s_});
   trail_.clear();
   back_off_to_.reset();
   turning_home_ = false;
@@ -90,7 +90,7 @@ void FlightStack::reset(const core::Pose& T_world_body) {
 }
 
 void FlightStack::set_goal(const planning::Goal& goal_world) {
-  if (log_) record(GoalMessage{goal_world});
+  if (log_) record(GoalMessage{goal_world, t_s_});
   goal_ = goal_world;
 }
 

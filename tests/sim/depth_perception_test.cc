@@ -24,8 +24,10 @@ TEST(DepthPerception, GroundTruthPointsLieOnTheTreeAhead) {
   s.T_world_body = core::pose_from_xyz_ypr({0, 0, 1.5}, 0, 0, 0);
   stack::FlightStack stack(test::stack_on_given_pose(stack::PerceptionMode::kDepthImage), library(),
                            down_camera());
-  stack.reset(s.T_world_body);
-  eyes.capture(forest, s, 0.0, stack);
+  InProcessStack link(stack);
+  link.reset(s.T_world_body, 0.0);
+  eyes.capture(forest, s, 0.0, link);
+  link.step(0.0);  // the inbox hands the frame over
   ASSERT_EQ(stack.memories().size(), 1u);
   std::vector<core::Vec3> points;
   for (const auto& m : stack.memories()[0].points()) points.push_back(m.p_local);

@@ -36,7 +36,7 @@ class Blind : public FrontSensor {
  public:
   std::string name() const override { return "blind"; }
   void capture(const world::Forest&, const VehicleState&, double t_s,
-               stack::FlightStack& stack) override {
+               StackLink& stack) override {
     ++frames;
     stack.add_points({t_s, {}});
   }

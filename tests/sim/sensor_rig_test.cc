@@ -28,6 +28,18 @@ const world::Forest& ground_only() {
   return f;
 }
 
+// The rig's samples straight into a flight stack.
+class DirectSink : public SensorSink {
+ public:
+  explicit DirectSink(stack::FlightStack& stack) : stack_(stack) {}
+  void add_imu(const core::ImuSample& s) override { stack_.add_imu(s); }
+  void add_range(const core::SonarReading& r) override { stack_.add_range(r); }
+  void add_down_frame(const core::CameraFrame& f) override { stack_.add_down_frame(f); }
+
+ private:
+  stack::FlightStack& stack_;
+};
+
 // The rig and a flight stack estimating its pose from it (flow odometry), as in the loop.
 struct Estimator {
   Estimator(const core::Pose& start, std::uint64_t seed, const SensorRigOptions& o = {})
@@ -56,7 +68,7 @@ struct Estimator {
 
   SensorRig rig;
   stack::FlightStack stack;
-  StackSensors sink;
+  DirectSink sink;
   double t_s = 0;
 };
 

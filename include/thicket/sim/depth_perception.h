@@ -27,7 +27,7 @@ class RenderedDepth : public FrontSensor {
     return source_ == DepthSource::kStereo ? "stereo-depth" : "groundtruth-depth";
   }
   void capture(const world::Forest& forest, const VehicleState& truth, double t_s,
-               stack::FlightStack& stack) override;
+               StackLink& stack) override;
 
  private:
   DepthSource source_;
@@ -44,7 +44,7 @@ class FrontCamera : public FrontSensor {
               double prev_frame_dt_s);
   std::string name() const override { return "front-camera"; }
   void capture(const world::Forest& forest, const VehicleState& truth, double t_s,
-               stack::FlightStack& stack) override;
+               StackLink& stack) override;
   const cv::Mat& last_image() const { return last_image_; }
 
  private:

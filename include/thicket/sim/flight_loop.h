@@ -21,6 +21,7 @@
 #include "thicket/sim/quadrotor.h"
 #include "thicket/sim/rover.h"
 #include "thicket/sim/sensor_rig.h"
+#include "thicket/sim/stack_link.h"
 #include "thicket/sim/tree_encounters.h"
 #include "thicket/stack/flight_stack.h"
 #include "thicket/world/streaming_forest.h"
@@ -87,7 +88,7 @@ class FrontSensor {
   virtual ~FrontSensor() = default;
   virtual std::string name() const = 0;
   virtual void capture(const world::Forest& forest, const VehicleState& truth, double t_s,
-                       stack::FlightStack& stack) = 0;
+                       StackLink& stack) = 0;
 };
 
 // The points of real obstacles within the front camera's field of view and range, as a
@@ -105,7 +106,7 @@ class KnownObstacles : public FrontSensor {
   KnownObstacles(const core::PinholeCamera& camera, const KnownObstaclesOptions& opts);
   std::string name() const override { return "known-obstacles"; }
   void capture(const world::Forest& forest, const VehicleState& truth, double t_s,
-               stack::FlightStack& stack) override;
+               StackLink& stack) override;
 
  private:
   core::PinholeCamera camera_;
@@ -188,23 +189,13 @@ struct ReplanView {
   double t_s;
   double progress_m;
   const core::Pose& T_world_body;
-  const planning::PlanResult& plan;
-  const stack::FlightStack& stack;  // its memories, depth maps and odometry
-  bool perceived;                   // the perception ran just before this replan
+  // The plan and the stack (its memories, depth maps and odometry) when the stack runs in
+  // this process; nullptr over ROS.
+  const planning::PlanResult* plan;
+  const stack::FlightStack* stack;
+  bool perceived;  // the perception ran just before this replan
 };
 using ReplanCallback = std::function<void(const ReplanView&)>;
-
-// The rig's samples into a flight stack.
-class StackSensors : public SensorSink {
- public:
-  explicit StackSensors(stack::FlightStack& stack) : stack_(stack) {}
-  void add_imu(const core::ImuSample& s) override { stack_.add_imu(s); }
-  void add_range(const core::SonarReading& r) override { stack_.add_range(r); }
-  void add_down_frame(const core::CameraFrame& f) override { stack_.add_down_frame(f); }
-
- private:
-  stack::FlightStack& stack_;
-};
 
 struct FlightHooks {
   PoseSensor* pose = nullptr;  // external pose mode: nullptr gives the true pose
@@ -212,12 +203,18 @@ struct FlightHooks {
   InterventionCallback on_intervention;
   // Called after every perception frame with the true state (e.g. to record the camera's view).
   std::function<void(const VehicleState& truth, double t_s)> on_perceive;
+  FlightRecorder* recorder = nullptr;  // sees every message, output and true state
 };
 
-// Flies `stack` (fed only sensor messages: the rig's IMU, sonar and downward frames, the
-// front sensor's frames, and in external pose mode the pose sensor's readings) with the
-// vehicle; the cruise speed is the stack's control.pursuit.max_speed_m_s (the rover is bounded
-// by its own max_speed_m_s too), the flight height its stack.altitude.height_m.
+// Flies the stack behind `link` (fed only sensor messages: the rig's IMU, sonar and downward
+// frames, the front sensor's frames, and in external pose mode the pose sensor's readings)
+// with the vehicle; the cruise speed is the stack's control.pursuit.max_speed_m_s (the rover
+// is bounded by its own max_speed_m_s too), the flight height its stack.altitude.height_m.
+FlightResult fly(ForestSource& forest, FrontSensor& front, SensorRig& rig, StackLink& link,
+                 const FlightOptions& opts, const VehicleOptions& vehicle,
+                 const EncounterOptions& encounters, std::uint64_t seed,
+                 const FlightHooks& hooks = {});
+// The same with `stack` in this process (an InProcessStack).
 FlightResult fly(ForestSource& forest, FrontSensor& front, SensorRig& rig,
                  stack::FlightStack& stack, const FlightOptions& opts,
                  const VehicleOptions& vehicle, const EncounterOptions& encounters,

@@ -13,6 +13,7 @@
 namespace thicket::stack {
 
 class FlightStack;
+struct StackOutput;
 
 struct DownFrameMessage {
   core::CameraFrame frame;
@@ -20,14 +21,19 @@ struct DownFrameMessage {
 struct FrontFrameMessage {
   core::CameraFrame frame;
 };
+// Operator messages carry the time they were given at (the stack itself ignores it; a
+// MessageInbox orders by it).
 struct ResetMessage {
   core::Pose T_world_body = core::Pose::Identity();
+  core::Seconds t_s = 0;
 };
 struct GoalMessage {
   planning::Goal goal;
+  core::Seconds t_s = 0;
 };
 struct GyroCalibrationMessage {
   std::vector<core::ImuSample> at_rest;
+  core::Seconds t_s = 0;
 };
 struct StepMessage {
   core::Seconds t_s = 0;
@@ -45,5 +51,12 @@ struct MessageLog {
 
 // Feeds every message of `log` into `stack` in order; the commands its steps return.
 std::vector<core::MotionCommand> replay(const MessageLog& log, FlightStack& stack);
+
+// Hands one message to `stack`; for a StepMessage, steps it, writes its output into `out`
+// (when given) and returns true.
+bool deliver(const StackMessage& message, FlightStack& stack, StackOutput* out = nullptr);
+
+// The time a message was given at (its stamp).
+core::Seconds stamp_of(const StackMessage& message);
 
 }  // namespace thicket::stack
