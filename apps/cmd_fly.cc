@@ -5,6 +5,9 @@
 #include "commands.h"
 #include "thicket/core/opencv_threads.h"
 #include "thicket/core/progress.h"
+#ifdef THICKET_HAVE_ROS
+#include "thicket_ros/ros_world.h"
+#endif
 
 namespace thicket::app {
 namespace fs = std::filesystem;
@@ -31,12 +34,35 @@ void cmd_fly(const Settings& s, const Common& c, const FlyArgs& a) {
        << (e.perception == PerceptionMode::kMonocular ? " (" + mode_name(e.predictions) + ")" : "")
        << ", pose " << mode_name(e.pose);
   say(c, head.str());
+  EpisodeIo io;
+  std::unique_ptr<sim::FlightRecorder> recorder;
+#ifdef THICKET_HAVE_ROS
+  if (a.ros) {
+    io.remote_stack = [](const stack::FlightStackOptions& so) {
+      return ros1::connect_flight_node(so);
+    };
+  }
+  if (!a.bag_path.empty()) {
+    recorder = ros1::open_bag_recorder(a.bag_path);
+    io.recorder = recorder.get();
+  }
+#else
+  if (a.ros || !a.bag_path.empty()) {
+    throw core::InputError(std::string(a.ros ? "--ros" : "--bag") +
+                           ": this thicket was built without ROS (install it with "
+                           "scripts/install-deps.sh, then rebuild)");
+  }
+#endif
   std::unique_ptr<core::Progress> bar;  // metres flown
-  const auto outcome = run_episode(s, e, dir, [&](double flown_m, double total_m) {
-    if (!bar) bar = std::make_unique<core::Progress>("fly (m)", std::size_t(total_m), !c.quiet);
-    const auto m = static_cast<std::size_t>(std::min(flown_m, total_m));
-    if (m > bar->done()) bar->advance(m - bar->done());
-  });
+  const auto outcome = run_episode(
+      s, e, dir,
+      [&](double flown_m, double total_m) {
+        if (!bar) bar = std::make_unique<core::Progress>("fly (m)", std::size_t(total_m), !c.quiet);
+        const auto m = static_cast<std::size_t>(std::min(flown_m, total_m));
+        if (m > bar->done()) bar->advance(m - bar->done());
+      },
+      io);
+  recorder.reset();
   bar.reset();
   const EpisodeSummary& m = outcome.summary;
   std::ostringstream line;
@@ -52,7 +78,8 @@ void cmd_fly(const Settings& s, const Common& c, const FlyArgs& a) {
   say(c, line.str());
   std::string files;
   for (const auto& f : outcome.files) files += (files.empty() ? "" : ",") + f;
-  say(c, "wrote " + dir.string() + "/{" + files + "}");
+  say(c, "wrote " + dir.string() + "/{" + files + "}" +
+             (a.bag_path.empty() ? "" : " and " + a.bag_path));
 }
 
 }  // namespace thicket::app

@@ -76,6 +76,8 @@ struct FlyArgs {
   std::string pose = "groundtruth";            // --pose
   std::string vehicle = "quadrotor";           // --vehicle
   std::string world_path, stem_map_path, virtual_obstacles_path, model_path;
+  bool ros = false;      // --ros: the stack is a thicket_flight_node reached over ROS
+  std::string bag_path;  // --bag FILE.bag: record the flight
 };
 // A closed-loop episode (thicket/experiment/episode.h) into the folder c.out, seeded by
 // c.seed, OpenCV single-threaded (the realtime factor is one core's).

@@ -193,6 +193,14 @@ int main(int argc, char** argv) {
                       "Trees per m^2 of the generated forest (world.generator.density_per_m2)");
   fly_cmd->add_option("--speed", speed, "Cruise speed m/s (control.pursuit.max_speed_m_s)");
   fly_cmd->add_option("--distance", distance, "Distance to fly m (sim.flight.distance_m)");
+  fly_cmd->add_flag("--ros", fly_args.ros,
+                    "Fly a thicket_flight_node over ROS instead of the stack in this process:\n"
+                    "the simulator publishes the sensors (and /clock) on the node's topics and\n"
+                    "takes its cmd_vel, in lockstep (start the node with _lockstep:=true and the\n"
+                    "same modes; ros/launch/sim_flight.launch does both)");
+  fly_cmd->add_option("--bag", fly_args.bag_path,
+                      "Record the flight into FILE.bag: sensor messages, lockstep markers, the\n"
+                      "stack's cmd_vel, odom and status, and the true pose (ground_truth/odom)");
 
   app::ExperimentArgs exp_args;
   auto* experiment_cmd = app.add_subcommand(

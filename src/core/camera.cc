@@ -61,4 +61,17 @@ Vec3 PinholeCamera::unproject(const Vec2& uv, double z) const {
   return Vec3((uv.x() - k_.cx_px) / k_.fx_px * z, (uv.y() - k_.cy_px) / k_.fy_px * z, z);
 }
 
+CameraOptions default_front_camera() {
+  CameraOptions c;
+  c.mount_xyz_m = {0.10, 0.0, 0.0};
+  return c;
+}
+
+CameraOptions default_down_camera() {
+  CameraOptions c;
+  c.mount_xyz_m = {0.0, 0.0, -0.05};
+  c.mount_pitch_deg = 90.0;
+  return c;
+}
+
 }  // namespace thicket::core

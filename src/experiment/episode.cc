@@ -113,7 +113,7 @@ EpisodeSetupPtr build_episode(const Settings& s, const EpisodeSpec& e) {
   return setup;
 }
 
-EpisodeFlight fly_episode(EpisodeSetup& b, const EpisodeProgress& progress) {
+EpisodeFlight fly_episode(EpisodeSetup& b, const EpisodeProgress& progress, const EpisodeIo& io) {
   const Settings& s = b.s;
   const auto& camera = b.camera;
   const sim::FlightOptions& flight = b.flight;
@@ -185,8 +185,12 @@ EpisodeFlight fly_episode(EpisodeSetup& b, const EpisodeProgress& progress) {
     }
   };
 
-  out.result = sim::fly(*b.forest.source, *b.eyes, *b.rig, *b.stack, flight, b.vehicle,
-                        s.encounters, b.spec.seed, hooks);
+  hooks.recorder = io.recorder;
+  sim::InProcessStack in_process(*b.stack);
+  std::unique_ptr<sim::StackLink> remote;
+  if (io.remote_stack) remote = io.remote_stack(b.stack_options);
+  out.result = sim::fly(*b.forest.source, *b.eyes, *b.rig, remote ? *remote : in_process, flight,
+                        b.vehicle, s.encounters, b.spec.seed, hooks);
   if (progress) progress(out.result.progress_m, flight.distance_m);
   return out;
 }
@@ -250,12 +254,12 @@ EpisodeSummary summarize_episode(const EpisodeSetup& b, const EpisodeFlight& fli
 }
 
 EpisodeOutcome run_episode(const Settings& s, const EpisodeSpec& spec, const fs::path& out_dir,
-                           const EpisodeProgress& progress) {
+                           const EpisodeProgress& progress, const EpisodeIo& io) {
   const EpisodeSpec e = resolve_spec(spec);
   // Refuses a non-empty folder that is not an earlier flight before anything is flown.
   core::StagedFolder out(out_dir, "summary.json");
   EpisodeSetupPtr setup = build_episode(s, e);
-  const EpisodeFlight flight = fly_episode(*setup, progress);
+  const EpisodeFlight flight = fly_episode(*setup, progress, io);
   EpisodeOutcome outcome;
   outcome.summary = summarize_episode(*setup, flight);
   outcome.files = write_episode(out.path(), s, e, setup->forest, flight, outcome.summary);

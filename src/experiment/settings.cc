@@ -7,18 +7,9 @@
 
 namespace thicket::experiment {
 
-core::CameraOptions Settings::default_front_camera() {
-  core::CameraOptions c;  // PlayStation Eye at QVGA, about 75 degrees horizontal
-  c.mount_xyz_m = {0.10, 0.0, 0.0};
-  return c;
-}
+core::CameraOptions Settings::default_front_camera() { return core::default_front_camera(); }
 
-core::CameraOptions Settings::default_down_camera() {
-  core::CameraOptions c;
-  c.mount_xyz_m = {0.0, 0.0, -0.05};
-  c.mount_pitch_deg = 90.0;  // straight down, image top towards body forward
-  return c;
-}
+core::CameraOptions Settings::default_down_camera() { return core::default_down_camera(); }
 
 void describe(core::ConfigSchema& schema, Settings& s) {
   world::describe(schema, "world.generator", s.generator);

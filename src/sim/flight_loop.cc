@@ -358,6 +358,7 @@ FlightResult fly(ForestSource& forest, FrontSensor& front, SensorRig& rig, Stack
     }
   }
   result.time_s = t;
+  if (hooks.recorder) hooks.recorder->finish();
   result.encounters = encounters.counts();
   result.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
   return result;

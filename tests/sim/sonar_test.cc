@@ -29,7 +29,7 @@ TEST(Sonar, LevelOverFlatGroundReadsHeight) {
   for (double h : {0.3, 1.0, 2.5, 5.9}) {
     const core::SonarReading r = sonar.measure(at(4, -7, h, 1.2), ground, rng, 3.0);
     ASSERT_TRUE(r.valid) << h;
-    EXPECT_NEAR(r.range_m, h, 1e-12);
+    EXPECT_NEAR(r.range_m, h, 1e-6);  // single precision, as sensor_msgs/Range
     EXPECT_DOUBLE_EQ(r.t_s, 3.0);
   }
 }
@@ -44,8 +44,8 @@ TEST(Sonar, TiltedBeamReadsSlantRange) {
     const auto rolled = sonar.measure(at(0, 0, h, 0, 0, phi), ground, rng, 0);
     const auto pitched = sonar.measure(at(0, 0, h, 0.5, -phi, 0), ground, rng, 0);
     ASSERT_TRUE(rolled.valid && pitched.valid);
-    EXPECT_NEAR(rolled.range_m, h / std::cos(phi), 1e-9) << deg;
-    EXPECT_NEAR(pitched.range_m, h / std::cos(phi), 1e-9) << deg;
+    EXPECT_NEAR(rolled.range_m, h / std::cos(phi), 1e-6) << deg;
+    EXPECT_NEAR(pitched.range_m, h / std::cos(phi), 1e-6) << deg;
   }
 }
 
@@ -68,7 +68,7 @@ TEST(Sonar, DeadZoneReadsMinimumRange) {
   core::Rng rng(1);
   const auto r = sonar.measure(at(0, 0, 0.05), ground, rng, 0);
   ASSERT_TRUE(r.valid);
-  EXPECT_DOUBLE_EQ(r.range_m, 0.15);
+  EXPECT_EQ(r.range_m, static_cast<double>(0.15f));
 }
 
 TEST(Sonar, UndulatingGroundReadsHeightAboveTheSurfaceBelow) {

@@ -33,6 +33,12 @@ struct CameraOptions {
   double mount_roll_deg = 0.0;
 };
 
+// The vehicle's cameras by default (the keys render.front_camera and render.down_camera):
+// forward, a PlayStation Eye at QVGA (about 75 degrees horizontal) 0.1 m ahead of the body
+// origin; downward, 0.05 m below it, image top towards body forward.
+CameraOptions default_front_camera();
+CameraOptions default_down_camera();
+
 // Registers `opts` under `prefix` (e.g. "render.front_camera").
 void describe(ConfigSchema& schema, const std::string& prefix, CameraOptions& opts);
 

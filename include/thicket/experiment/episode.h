@@ -76,8 +76,17 @@ struct EpisodeFlight {
   std::vector<DepthExample> examples;  // depth modes: frames along the flight
 };
 
+// Where the flight stack runs and what records the flight (thicket fly --ros, --bag).
+struct EpisodeIo {
+  // A link to a stack outside this process, made from the stack's options (unset: the
+  // episode's own stack, in this process).
+  std::function<std::unique_ptr<sim::StackLink>(const stack::FlightStackOptions&)> remote_stack;
+  sim::FlightRecorder* recorder = nullptr;  // sees every message, answer and true state
+};
+
 // Flies a built episode (single-threaded unless OpenCV's thread count says otherwise).
-EpisodeFlight fly_episode(EpisodeSetup& setup, const EpisodeProgress& progress = {});
+EpisodeFlight fly_episode(EpisodeSetup& setup, const EpisodeProgress& progress = {},
+                          const EpisodeIo& io = {});
 
 // The summary of a flown episode.
 EpisodeSummary summarize_episode(const EpisodeSetup& setup, const EpisodeFlight& flight);
@@ -93,6 +102,6 @@ struct EpisodeOutcome {
 // is not an earlier flight is refused before anything is flown.
 EpisodeOutcome run_episode(const Settings& settings, const EpisodeSpec& spec,
                            const std::filesystem::path& out_dir,
-                           const EpisodeProgress& progress = {});
+                           const EpisodeProgress& progress = {}, const EpisodeIo& io = {});
 
 }  // namespace thicket::experiment

@@ -41,6 +41,8 @@ class FlightRecorder {
   virtual void message(const stack::StackMessage& message) = 0;  // StepMessage for a step
   virtual void output(const stack::StackOutput& out, const core::Pose& T_world_body_estimate) = 0;
   virtual void truth(core::Seconds t_s, const VehicleState& state) = 0;
+  // The flight ended normally (a recorder destroyed without it may drop what it wrote).
+  virtual void finish() {}
 };
 
 // A FlightStack in this process, fed through a MessageInbox (the order the ROS node uses).

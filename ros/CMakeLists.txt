@@ -1,0 +1,54 @@
+# The ROS 1 adapter (ros/): built when Debian's ROS 1 packages are found. C++17, because
+# Debian's message headers do not compile as C++20; the thicket headers it includes are plain
+# C++17, and no C++20 unit includes a ROS header (apps/ sees only thicket_ros/*.h).
+# Debian's ROS CMake configs run Python modules of the system's interpreter (ament_package).
+if(EXISTS /usr/bin/python3)
+  set(Python3_EXECUTABLE /usr/bin/python3)
+  set(PYTHON_EXECUTABLE /usr/bin/python3)
+endif()
+find_package(GTest REQUIRED)
+set(THICKET_ROS_PACKAGES roscpp rosbag rosbag_storage cv_bridge sensor_msgs nav_msgs
+    geometry_msgs visualization_msgs diagnostic_msgs rosgraph_msgs std_msgs)
+set(ros_includes "")
+set(ros_libraries "")
+foreach(pkg ${THICKET_ROS_PACKAGES})
+  find_package(${pkg} REQUIRED CONFIG)
+  list(APPEND ros_includes ${${pkg}_INCLUDE_DIRS})
+  list(APPEND ros_libraries ${${pkg}_LIBRARIES})
+endforeach()
+list(REMOVE_DUPLICATES ros_includes)
+
+# The adapter: conversions, the lockstep protocol, the flight node, the simulator's link and
+# the bag recorder.
+add_library(thicket_ros
+  src/conversions.cc src/camera_fit.cc src/topics.cc src/flight_node.cc src/node_config.cc
+  src/ros_link.cc src/bag_recorder.cc)
+set_target_properties(thicket_ros PROPERTIES CXX_STANDARD 17 CXX_STANDARD_REQUIRED ON)
+target_include_directories(thicket_ros PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
+                           PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
+target_include_directories(thicket_ros SYSTEM PRIVATE ${ros_includes})
+target_link_libraries(thicket_ros PUBLIC thicket::stack thicket::sim PRIVATE ${ros_libraries}
+                      yaml-cpp thicket_warnings)
+target_compile_options(thicket_ros PRIVATE -Wno-deprecated-declarations)
+
+add_executable(thicket_flight_node src/flight_node_main.cc)
+set_target_properties(thicket_flight_node PROPERTIES CXX_STANDARD 17 CXX_STANDARD_REQUIRED ON)
+target_include_directories(thicket_flight_node SYSTEM PRIVATE ${ros_includes})
+target_include_directories(thicket_flight_node PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
+target_link_libraries(thicket_flight_node PRIVATE thicket_ros ${ros_libraries} thicket_warnings)
+
+if(THICKET_BUILD_TESTS)
+  add_executable(ros_tests tests/conversions_test.cc)
+  set_target_properties(ros_tests PROPERTIES CXX_STANDARD 17 CXX_STANDARD_REQUIRED ON)
+  target_include_directories(ros_tests SYSTEM PRIVATE ${ros_includes} ${GTEST_INCLUDE_DIRS})
+  target_include_directories(ros_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
+  target_link_libraries(ros_tests PRIVATE thicket_ros ${ros_libraries} GTest::gtest_main
+                        thicket_warnings)
+  target_compile_options(ros_tests PRIVATE -Wno-deprecated-declarations)
+  target_compile_definitions(ros_tests PRIVATE
+    THICKET_BIN="$<TARGET_FILE:thicket>"
+    THICKET_FLIGHT_NODE="$<TARGET_FILE:thicket_flight_node>"
+    THICKET_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+  add_dependencies(ros_tests thicket thicket_flight_node)
+  gtest_discover_tests(ros_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+endif()
