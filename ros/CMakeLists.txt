@@ -38,11 +38,14 @@ target_include_directories(thicket_flight_node PRIVATE ${CMAKE_CURRENT_SOURCE_DI
 target_link_libraries(thicket_flight_node PRIVATE thicket_ros ${ros_libraries} thicket_warnings)
 
 if(THICKET_BUILD_TESTS)
-  add_executable(ros_tests tests/conversions_test.cc)
+  find_package(topic_tools REQUIRED CONFIG)
+  find_package(nlohmann_json 3 REQUIRED)
+  add_executable(ros_tests tests/ros_node_test.cc tests/conversions_test.cc)
   set_target_properties(ros_tests PROPERTIES CXX_STANDARD 17 CXX_STANDARD_REQUIRED ON)
-  target_include_directories(ros_tests SYSTEM PRIVATE ${ros_includes} ${GTEST_INCLUDE_DIRS})
+  target_include_directories(ros_tests SYSTEM PRIVATE ${ros_includes} ${topic_tools_INCLUDE_DIRS})
   target_include_directories(ros_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
-  target_link_libraries(ros_tests PRIVATE thicket_ros ${ros_libraries} GTest::gtest_main
+  target_link_libraries(ros_tests PRIVATE thicket_ros ${ros_libraries} ${topic_tools_LIBRARIES}
+                        nlohmann_json::nlohmann_json GTest::gtest_main
                         thicket_warnings)
   target_compile_options(ros_tests PRIVATE -Wno-deprecated-declarations)
   target_compile_definitions(ros_tests PRIVATE

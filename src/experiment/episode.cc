@@ -239,7 +239,7 @@ EpisodeSummary summarize_episode(const EpisodeSetup& b, const EpisodeFlight& fli
   if (e.pose == PoseSource::kFlow) {
     FlowPoseSummary f;
     f.frames = b.rig->frames();
-    f.ok_share = b.stack->odometry_ok_share();
+    f.ok_share = result.odometry_ok_share;  // the stack's, wherever it ran
     // Drift: mean over the trajectory of the horizontal error of the estimate.
     double err = 0;
     for (const auto& p : result.trajectory) {

@@ -301,6 +301,7 @@ FlightResult fly(ForestSource& forest, FrontSensor& front, SensorRig& rig, Stack
       result.trajectory.push_back({t, truth.T_world_body, T});
     }
     if (out.status.perceived) result.perception_ms.push_back(out.status.perception_ms);
+    result.odometry_ok_share = out.status.odometry_ok_share;
     if (out.status.replanned) {
       result.replans.push_back(
           {t, out.status.plan, out.status.best, out.status.replan_ms, out.status.memory_points});

@@ -168,6 +168,7 @@ struct FlightResult {
   std::vector<PoseSample> trajectory;  // at 10 Hz
   std::vector<ReplanEvent> replans;
   std::vector<double> perception_ms;  // wall time of each perception frame
+  double odometry_ok_share = 0;       // of the stack's odometry updates, at the last step
   // Both per progress: progress / (interventions + 1) and interventions per km of progress.
   double mean_distance_between_interventions_m() const;
   double interventions_per_km() const;
