@@ -95,6 +95,12 @@ if(THICKET_ROS AND roscpp_FOUND)
   target_compile_definitions(thicket_app PUBLIC THICKET_HAVE_ROS=1)
 else()
   message(STATUS "ROS 1 not found: ros/ is not built (tests of it skip)")
+  if(THICKET_BUILD_TESTS)
+    add_test(NAME RosAdapter.SkippedWithoutRos
+             COMMAND ${CMAKE_COMMAND} -E echo
+             "ROS 1 not found: the ros/ tests skip (scripts/install-deps.sh --ros installs it)")
+    set_tests_properties(RosAdapter.SkippedWithoutRos PROPERTIES SKIP_REGULAR_EXPRESSION "skip")
+  endif()
 endif()
 if(THICKET_BUILD_BENCH)
   add_subdirectory(bench)

@@ -21,8 +21,13 @@ MODEL ?= $(OUT)/model/depth.yml
 
 .PHONY: deps configure build build-app model run test bench fuzz clean
 
+# `make test` also installs Slurm, GNU parallel and ROS 1 (before configuring, so that ros/
+# is built); `make run` needs none of them.
+DEPS_FLAGS ?=
+test: DEPS_FLAGS = --cluster --ros
+
 deps:
-	@scripts/install-deps.sh
+	@scripts/install-deps.sh $(DEPS_FLAGS)
 
 configure: deps
 	@cmake -S . -B $(BUILD) -DCMAKE_BUILD_TYPE=$(BUILD_TYPE) -DTHICKET_WERROR=$(WERROR) \
@@ -57,11 +62,9 @@ run: model
 SANITIZE_MODULES ?= core world perception
 ifeq ($(SANITIZE),)
 test: build
-	@scripts/install-deps.sh --cluster
 	@cd $(BUILD) && ctest --output-on-failure -j$(JOBS)
 else ifeq ($(SANITIZE_MODULES),all)
 test: build
-	@scripts/install-deps.sh --cluster
 	@cd $(BUILD) && ctest --output-on-failure -j$(JOBS)
 else
 test: configure

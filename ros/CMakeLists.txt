@@ -55,3 +55,17 @@ if(THICKET_BUILD_TESTS)
   add_dependencies(ros_tests thicket thicket_flight_node)
   gtest_discover_tests(ros_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
 endif()
+
+# A ROS package in the build folder (package.xml, launch files, the executables), so that
+# `source build/ros/setup.bash` makes `roslaunch thicket_ros sim_flight.launch` work.
+set(pkg_dir ${CMAKE_CURRENT_BINARY_DIR}/package/thicket_ros)
+configure_file(package.xml.in ${pkg_dir}/package.xml @ONLY)
+file(CREATE_LINK ${CMAKE_CURRENT_SOURCE_DIR}/launch ${pkg_dir}/launch SYMBOLIC)
+file(CREATE_LINK ${CMAKE_CURRENT_SOURCE_DIR}/scripts/thicket_sim ${pkg_dir}/thicket_sim SYMBOLIC)
+file(WRITE ${CMAKE_CURRENT_BINARY_DIR}/setup.bash
+     "export ROS_PACKAGE_PATH=${CMAKE_CURRENT_BINARY_DIR}/package\${ROS_PACKAGE_PATH:+:\$ROS_PACKAGE_PATH}\n")
+add_custom_target(thicket_ros_package ALL
+  COMMAND ${CMAKE_COMMAND} -E create_symlink $<TARGET_FILE:thicket_flight_node>
+          ${pkg_dir}/thicket_flight_node
+  COMMAND ${CMAKE_COMMAND} -E create_symlink $<TARGET_FILE:thicket> ${pkg_dir}/thicket
+  DEPENDS thicket_flight_node thicket)

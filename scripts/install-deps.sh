@@ -5,6 +5,9 @@
 #   asks for them; 9 packages, about 30 s with apt-get update here). Debian enables the
 #   slurmctld, slurmd and munge services it installs; without /etc/slurm/slurm.conf the two
 #   Slurm ones do not start, and the tests run daemons of their own on free ports.
+# --ros: also Debian's ROS 1 (Noetic-era packages of bookworm), for ros/ (thicket_flight_node,
+#   thicket fly --ros/--bag) and its tests (`make test` asks for them; 177 packages, about
+#   70 s here). The build finds them through their CMake configs; without them ros/ is skipped.
 set -euo pipefail
 packages=(
   cmake make g++ pkg-config
@@ -16,7 +19,12 @@ for flag in "$@"; do
   case "$flag" in
     --fuzz) packages+=(clang-14 libfuzzer-14-dev) ;;
     --cluster) packages+=(slurm-wlm parallel) ;;
-    *) echo "install-deps: unknown flag $flag (--fuzz, --cluster)" >&2; exit 2 ;;
+    --ros) packages+=(ros-core-dev libcv-bridge-dev libimage-transport-dev libtf2-ros-dev
+                      libsensor-msgs-dev libnav-msgs-dev libgeometry-msgs-dev
+                      libvisualization-msgs-dev libdiagnostic-msgs-dev librosbag-dev
+                      libtopic-tools-dev python3-rostest python3-catkin-pkg
+                      python3-ament-package) ;;
+    *) echo "install-deps: unknown flag $flag (--fuzz, --cluster, --ros)" >&2; exit 2 ;;
   esac
 done
 missing=()
