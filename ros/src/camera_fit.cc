@@ -41,9 +41,9 @@ CameraFit::CameraFit(const sensor_msgs::CameraInfo& info, const core::PinholeInt
                            " is not supported (plumb_bob or rational_polynomial)");
   }
   const bool same = static_cast<int>(info.width) == k.width_px &&
-                    static_cast<int>(info.height) == k.height_px &&
-                    std::abs(fx - k.fx_px) < 1e-6 && std::abs(fy - k.fy_px) < 1e-6 &&
-                    std::abs(cx - k.cx_px) < 1e-6 && std::abs(cy - k.cy_px) < 1e-6;
+                    static_cast<int>(info.height) == k.height_px && std::abs(fx - k.fx_px) < 1e-6 &&
+                    std::abs(fy - k.fy_px) < 1e-6 && std::abs(cx - k.cx_px) < 1e-6 &&
+                    std::abs(cy - k.cy_px) < 1e-6;
   if (same && !distorted(info)) return;
   const cv::Matx33d K_in(fx, 0, cx, 0, fy, cy, 0, 0, 1);
   const cv::Matx33d K_out(k.fx_px, 0, k.cx_px, 0, k.fy_px, k.cy_px, 0, 0, 1);
@@ -64,12 +64,12 @@ CameraFit::CameraFit(const sensor_msgs::CameraInfo& info, const core::PinholeInt
     for (int u : {0, width_ / 2, width_ - 1}) fits &= inside(u, v);
   }
   if (!fits) {
-    throw core::InputError(what + ": this camera (" +
-                           describe(static_cast<int>(info.width), static_cast<int>(info.height),
-                                    fx) +
-                           ") does not see all of what the model's camera (" +
-                           describe(k.width_px, k.height_px, k.fx_px) +
-                           ") sees; use a camera at least as wide, or a model trained for it");
+    throw core::InputError(
+        what + ": this camera (" +
+        describe(static_cast<int>(info.width), static_cast<int>(info.height), fx) +
+        ") does not see all of what the model's camera (" +
+        describe(k.width_px, k.height_px, k.fx_px) +
+        ") sees; use a camera at least as wide, or a model trained for it");
   }
 }
 

@@ -4,8 +4,8 @@
 // input topic, for the lockstep markers.
 #pragma once
 
-#include <diagnostic_msgs/DiagnosticStatus.h>
 #include <diagnostic_msgs/DiagnosticArray.h>
+#include <diagnostic_msgs/DiagnosticStatus.h>
 #include <geometry_msgs/PoseStamped.h>
 
 #include <cmath>

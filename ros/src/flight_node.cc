@@ -7,10 +7,12 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cstdio>
 #include <filesystem>
 
 #include "conversions.h"
 #include "thicket/core/errors.h"
+#include "thicket/core/statistics.h"
 #include "thicket/core/timestamp.h"
 #include "thicket/perception/depth_model.h"
 
@@ -19,8 +21,7 @@ namespace thicket::ros1 {
 namespace {
 
 double wall_s() {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch())
-      .count();
+  return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
 }
 
 core::PinholeIntrinsics intrinsics_of(const sensor_msgs::CameraInfo& info) {
@@ -156,13 +157,12 @@ FlightNode::FlightNode(ros::NodeHandle& nh, const FlightNodeOptions& o)
       inbox_.add(g);
     });
   }));
-  subs_.push_back(
-      nh.subscribe<geometry_msgs::PoseStamped>(topic::kReset, q, [this](const auto& m) {
-        guard([&] {
-          count(topic::kReset);
-          inbox_.add(stack::ResetMessage{pose_of(m->pose), from_ros_time(m->header.stamp)});
-        });
-      }));
+  subs_.push_back(nh.subscribe<geometry_msgs::PoseStamped>(topic::kReset, q, [this](const auto& m) {
+    guard([&] {
+      count(topic::kReset);
+      inbox_.add(stack::ResetMessage{pose_of(m->pose), from_ros_time(m->header.stamp)});
+    });
+  }));
   subs_.push_back(nh.subscribe<sensor_msgs::Imu>(topic::kImuAtRest, q, [this](const auto& m) {
     guard([&] {
       count(topic::kImuAtRest);
@@ -233,7 +233,8 @@ void FlightNode::pair(Camera& c, bool use_latest_info) {
       }
       inbox_.add(f);
     } else {
-      if (!c.fit || !c.fit->made_for(*info)) c.fit.emplace(*info, c.model.intrinsics(), c.info_topic);
+      if (!c.fit || !c.fit->made_for(*info))
+        c.fit.emplace(*info, c.model.intrinsics(), c.info_topic);
       const cv::Mat image = c.fit->apply(image_of(*img.image, false, c.image_topic));
       const core::CameraFrame f = core::camera_frame(c.model, t, image);
       if (&c == &front_) {
@@ -246,8 +247,8 @@ void FlightNode::pair(Camera& c, bool use_latest_info) {
     c.last_wall_s = img.arrival_wall_s;
     c.images.pop_front();
     // Keep the infos a waiting image may still need, and the latest.
-    while (c.infos.size() > 1 &&
-           (c.images.empty() || c.infos.front()->header.stamp < c.images.front().image->header.stamp)) {
+    while (c.infos.size() > 1 && (c.images.empty() || c.infos.front()->header.stamp <
+                                                          c.images.front().image->header.stamp)) {
       c.infos.pop_front();
     }
   }
@@ -290,7 +291,9 @@ void FlightNode::step(core::Seconds t_s) {
     inbox_.add(stack::GyroCalibrationMessage{at_rest_, at_rest_t_s_});
     at_rest_.clear();
   }
+  const double t0 = wall_s();
   const stack::StackOutput out = inbox_.step(t_s, *stack_);
+  step_ms_ = 1e3 * (wall_s() - t0);
   ++steps_;
   publish(out, to_ros_time(t_s));
 }
@@ -328,10 +331,11 @@ void FlightNode::publish(const stack::StackOutput& out, const ros::Time& stamp) 
     d.level = std::max<std::uint8_t>(d.level, diagnostic_msgs::DiagnosticStatus::WARN);
     d.message += "; inputs missing [" + missing + "] stale [" + stale + "]";
   }
-  if (out.status.perceived && perceived_arrival_wall_s_) {
-    d.values.push_back(kv("frame_to_command_ms", std::to_string(1e3 * (now - *perceived_arrival_wall_s_))));
-  }
   status_pub_.publish(status);
+  if (out.status.perceived && perceived_arrival_wall_s_) {
+    frame_to_command_ms_.push_back(1e3 * (wall_s() - *perceived_arrival_wall_s_));
+    perceived_step_ms_.push_back(step_ms_);
+  }
 
   if (!out.status.replanned) return;
   const planning::PlanResult& plan = stack_->last_plan();
@@ -374,6 +378,24 @@ void FlightNode::publish(const stack::StackOutput& out, const ros::Time& stamp) 
     fan.markers.push_back(m);
   }
   library_pub_.publish(fan);
+}
+
+std::string FlightNode::latency_report() const {
+  if (frame_to_command_ms_.empty()) return "no perception input was used";
+  std::vector<double> over;
+  for (std::size_t i = 0; i < frame_to_command_ms_.size(); ++i) {
+    over.push_back(frame_to_command_ms_[i] - perceived_step_ms_[i]);
+  }
+  char b[320];
+  std::snprintf(b, sizeof b,
+                "%zu perception inputs: arrival to command p50 %.2f ms, p99 %.2f ms; the stack's "
+                "own step p50 %.2f ms, p99 %.2f ms; the node's addition per input p50 %.2f ms, "
+                "p99 %.2f ms",
+                frame_to_command_ms_.size(), core::quantile(frame_to_command_ms_, 0.5),
+                core::quantile(frame_to_command_ms_, 0.99), core::quantile(perceived_step_ms_, 0.5),
+                core::quantile(perceived_step_ms_, 0.99), core::quantile(over, 0.5),
+                core::quantile(over, 0.99));
+  return b;
 }
 
 }  // namespace thicket::ros1

@@ -39,10 +39,10 @@ struct FlightNodeOptions {
   std::string model_path;   // ~model: the depth model (monocular perception)
   stack::PerceptionMode perception = stack::PerceptionMode::kMonocular;  // ~perception
   stack::PoseSource pose = stack::PoseSource::kFlowOdometry;             // ~pose
-  bool multiple_predictions = true;  // ~multiple_predictions
-  bool lockstep = false;             // ~lockstep: step on sim/step markers
-  double control_rate_hz = 50.0;     // ~control_rate_hz: steps per second of ROS time
-  double input_timeout_s = 0.5;      // ~input_timeout_s: an input this old is named stale
+  bool multiple_predictions = true;                                      // ~multiple_predictions
+  bool lockstep = false;          // ~lockstep: step on sim/step markers
+  double control_rate_hz = 50.0;  // ~control_rate_hz: steps per second of ROS time
+  double input_timeout_s = 0.5;   // ~input_timeout_s: an input this old is named stale
 };
 
 // The private parameters of the node; core::InputError naming the parameter for a bad one.
@@ -55,6 +55,9 @@ class FlightNode {
   // Set when an input stopped the node (a camera that does not fit): the message.
   const std::optional<std::string>& fatal() const { return fatal_; }
   long steps() const { return steps_; }
+  // For the steps that used a new perception input: from that input's arrival to the command
+  // published, and the stack's own work in the step (what it costs in process), p50 and p99.
+  std::string latency_report() const;
 
  private:
   struct PendingImage {
@@ -103,6 +106,8 @@ class FlightNode {
   ros::Timer timer_;
   std::optional<std::string> fatal_;
   long steps_ = 0;
+  double step_ms_ = 0;  // wall time of the last inbox.step (the stack's own work)
+  std::vector<double> frame_to_command_ms_, perceived_step_ms_;
 };
 
 }  // namespace thicket::ros1

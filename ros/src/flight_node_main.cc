@@ -14,6 +14,8 @@ int main(int argc, char** argv) {
     thicket::ros1::FlightNode node(nh, opts);
     ROS_INFO("thicket_flight_node: ready (%s)", opts.lockstep ? "lockstep" : "on ROS time");
     ros::spin();
+    std::cerr << "thicket_flight_node: " << node.steps() << " steps; " << node.latency_report()
+              << "\n";
     if (node.fatal()) {
       std::cerr << "thicket_flight_node: " << *node.fatal() << "\n";
       return 2;

@@ -22,7 +22,8 @@ void init_ros(const std::string& name) {
   int argc = 1;
   char arg0[] = "thicket";
   char* argv[] = {arg0, nullptr};
-  ros::init(argc, argv, name, ros::init_options::NoSigintHandler | ros::init_options::AnonymousName);
+  ros::init(argc, argv, name,
+            ros::init_options::NoSigintHandler | ros::init_options::AnonymousName);
   if (!ros::master::check()) {
     throw core::InputError("--ros: no ROS master at " + ros::master::getURI() +
                            " (start roscore, or set ROS_MASTER_URI)");
@@ -79,7 +80,8 @@ class RosLink : public sim::StackLink {
         topic::kCmdVel, 100, [this](const auto& m) { cmd_[m->header.stamp] = command_of(*m); },
         ros::VoidConstPtr(), ros::TransportHints().tcpNoDelay()));
     subs_.push_back(nh.subscribe<nav_msgs::Odometry>(
-        topic::kOdom, 100, [this](const auto& m) { odom_[m->header.stamp] = pose_of(m->pose.pose); },
+        topic::kOdom, 100,
+        [this](const auto& m) { odom_[m->header.stamp] = pose_of(m->pose.pose); },
         ros::VoidConstPtr(), ros::TransportHints().tcpNoDelay()));
     subs_.push_back(nh.subscribe<diagnostic_msgs::DiagnosticArray>(
         topic::kStatus, 100,
@@ -122,9 +124,9 @@ class RosLink : public sim::StackLink {
     while (!(cmd_.count(t) && odom_.count(t) && status_.count(t))) {
       if (!ros::ok()) throw core::InputError("--ros: ROS was shut down during the flight");
       if (ros::WallTime::now() > until) {
-        throw core::InputError("--ros: thicket_flight_node did not answer the step at t = " +
-                               std::to_string(t_s) + " s within " +
-                               std::to_string(opts_.step_timeout_s) + " s");
+        throw core::InputError(
+            "--ros: thicket_flight_node did not answer the step at t = " + std::to_string(t_s) +
+            " s within " + std::to_string(opts_.step_timeout_s) + " s");
       }
       queue_.callAvailable(ros::WallDuration(0.01));
     }

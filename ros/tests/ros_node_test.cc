@@ -19,8 +19,8 @@
 #include <filesystem>
 #include <fstream>
 #include <map>
-#include <optional>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <set>
 #include <sstream>
 #include <string>
@@ -146,7 +146,7 @@ nlohmann::json summary(const fs::path& dir) {
 // The summary's fields that do not measure wall time.
 void expect_same_flight(const nlohmann::json& a, const nlohmann::json& b) {
   const std::set<std::string> timing{"perception_ms_p50", "perception_ms_p99", "replan_ms_p50",
-                                     "replan_ms_p99", "realtime_factor", "wall_s"};
+                                     "replan_ms_p99",     "realtime_factor",   "wall_s"};
   int compared = 0;
   for (const auto& [k, v] : a.items()) {
     if (timing.count(k)) continue;
@@ -160,9 +160,9 @@ TEST(RosFlight, AClosedLoopOverRosGivesTheSameSummaryAsInProcess) {
   const fs::path d = folder("closed_loop");
   const std::string flight =
       " fly --perception groundtruth-depth --pose flow --distance 200 --seed 3";
-  const pid_t node = spawn(kNode + " _lockstep:=true _perception:=depth _pose:=flow " +
-                               "__name:=node_closed_loop",
-                           d / "node.log");
+  const pid_t node =
+      spawn(kNode + " _lockstep:=true _perception:=depth _pose:=flow " + "__name:=node_closed_loop",
+            d / "node.log");
   ASSERT_EQ(std::system((kThicket + " --quiet" + flight + " --ros --out " + (d / "ros").string() +
                          " > " + (d / "ros.log").string() + " 2>&1")
                             .c_str()),
@@ -199,8 +199,7 @@ std::map<ros::Time, core::MotionCommand> play(const fs::path& bag_path) {
   std::map<std::string, ros::Publisher> pubs;
   std::map<ros::Time, core::MotionCommand> commands;
   auto sub = nh.subscribe<geometry_msgs::TwistStamped>(
-      topic::kCmdVel, 1000,
-      [&](const geometry_msgs::TwistStampedConstPtr& m) {
+      topic::kCmdVel, 1000, [&](const geometry_msgs::TwistStampedConstPtr& m) {
         commands[m->header.stamp] = command_of(*m);
       });
   rosbag::View view(bag);
@@ -268,9 +267,9 @@ TEST(RosFlight, ABagOfASeededFlightPlaysIntoTheNodeWithTheSameCommands) {
   }
   ASSERT_GT(recorded.size(), 1000u);
   EXPECT_GE(truths, recorded.size());
-  const pid_t node = spawn(kNode + " _lockstep:=true _perception:=depth _pose:=flow " +
-                               "__name:=node_bag",
-                           d / "node.log");
+  const pid_t node =
+      spawn(kNode + " _lockstep:=true _perception:=depth _pose:=flow " + "__name:=node_bag",
+            d / "node.log");
   const auto replayed = play(bag);
   stop(node);
   ASSERT_EQ(replayed.size(), recorded.size()) << slurp(d / "node.log");
@@ -303,7 +302,8 @@ TEST(RosFlight, ACameraThatCannotFitEndsTheNodeNamingTheTopic) {
   ros::NodeHandle nh;
   auto info = nh.advertise<sensor_msgs::CameraInfo>(topic::kDownInfo, 10);
   auto image = nh.advertise<sensor_msgs::Image>(topic::kDownImage, 10);
-  for (int i = 0; i < 600 && (info.getNumSubscribers() == 0 || image.getNumSubscribers() == 0); ++i) {
+  for (int i = 0; i < 600 && (info.getNumSubscribers() == 0 || image.getNumSubscribers() == 0);
+       ++i) {
     ros::Duration(0.05).sleep();
   }
   // A 20-degree camera where the odometry expects its 75-degree downward camera.

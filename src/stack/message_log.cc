@@ -18,17 +18,17 @@ Overloaded(Ts...) -> Overloaded<Ts...>;
 bool deliver(const StackMessage& message, FlightStack& stack, StackOutput* out) {
   bool stepped = false;
   std::visit(Overloaded{
-                   [&](const core::ImuSample& m) { stack.add_imu(m); },
-                   [&](const core::SonarReading& m) { stack.add_range(m); },
-                   [&](const DownFrameMessage& m) { stack.add_down_frame(m.frame); },
-                   [&](const FrontFrameMessage& m) { stack.add_front_frame(m.frame); },
-                   [&](const core::DepthFrame& m) { stack.add_depth(m); },
-                   [&](const core::PointSet& m) { stack.add_points(m); },
-                   [&](const core::PoseReading& m) { stack.add_pose(m); },
-                   [&](const ResetMessage& m) { stack.reset(m.T_world_body); },
-                   [&](const GoalMessage& m) { stack.set_goal(m.goal); },
-                   [&](const GyroCalibrationMessage& m) { stack.calibrate_gyro(m.at_rest); },
-                   [&](const StepMessage& m) {
+                 [&](const core::ImuSample& m) { stack.add_imu(m); },
+                 [&](const core::SonarReading& m) { stack.add_range(m); },
+                 [&](const DownFrameMessage& m) { stack.add_down_frame(m.frame); },
+                 [&](const FrontFrameMessage& m) { stack.add_front_frame(m.frame); },
+                 [&](const core::DepthFrame& m) { stack.add_depth(m); },
+                 [&](const core::PointSet& m) { stack.add_points(m); },
+                 [&](const core::PoseReading& m) { stack.add_pose(m); },
+                 [&](const ResetMessage& m) { stack.reset(m.T_world_body); },
+                 [&](const GoalMessage& m) { stack.set_goal(m.goal); },
+                 [&](const GyroCalibrationMessage& m) { stack.calibrate_gyro(m.at_rest); },
+                 [&](const StepMessage& m) {
                    const StackOutput o = stack.step(m.t_s);
                    if (out) *out = o;
                    stepped = true;

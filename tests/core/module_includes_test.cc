@@ -8,6 +8,7 @@
 #include <regex>
 #include <set>
 #include <string>
+#include <vector>
 
 namespace {
 
@@ -28,6 +29,9 @@ const std::map<std::string, std::set<std::string>>& allowed() {
       {"experiment",
        {"core", "world", "render", "perception", "odometry", "planning", "control", "stack",
         "sim"}},
+      // The ROS adapter: the stack, the components it is built from (a node loads the library
+      // and the depth model it takes), and sim for the simulator's side; never world/render.
+      {"ros", {"core", "perception", "odometry", "planning", "control", "stack", "sim"}},
   };
   return table;
 }
@@ -37,7 +41,11 @@ std::vector<std::string> violations(const std::string& module) {
   const fs::path root(THICKET_SOURCE_DIR);
   const std::regex include_re(R"re(#include\s+"thicket/([a-z_]+)/)re");
   std::vector<std::string> out;
-  for (const fs::path& dir : {root / "include" / "thicket" / module, root / "src" / module}) {
+  const std::vector<fs::path> dirs =
+      module == "ros" ? std::vector<fs::path>{root / "ros"}
+                      : std::vector<fs::path>{root / "include" / "thicket" / module,
+                                              root / "src" / module};
+  for (const fs::path& dir : dirs) {
     if (!fs::exists(dir)) continue;
     for (const auto& entry : fs::recursive_directory_iterator(dir)) {
       if (!entry.is_regular_file()) continue;

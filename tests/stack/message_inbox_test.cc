@@ -114,7 +114,7 @@ TEST(MessageInbox, LaterMessagesWaitAndStampsAreWholeNanoseconds) {
   EXPECT_THROW(inbox.add(StepMessage{0.1}), std::invalid_argument);
   const StackOutput out = inbox.step(0.1, stack);
   EXPECT_EQ(out.status.t_s, core::canonical_time(0.1));
-  EXPECT_EQ(inbox.pending(), 1u);  // the pose at 0.3 waits for its step
+  EXPECT_EQ(inbox.pending(), 1u);                  // the pose at 0.3 waits for its step
   EXPECT_NEAR(out.status.pose_age_s, 0.0, 1e-15);  // 0.1 + 1e-12 rounds to 0.1 exactly
   inbox.step(0.3, stack);
   EXPECT_EQ(inbox.pending(), 0u);

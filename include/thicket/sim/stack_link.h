@@ -89,25 +89,45 @@ class RecordedLink : public StackLink {
  public:
   RecordedLink(StackLink& inner, FlightRecorder& recorder) : in_(inner), rec_(recorder) {}
   const stack::FlightStackOptions& options() const override { return in_.options(); }
-  void add_imu(const core::ImuSample& s) override { rec_.message(s); in_.add_imu(s); }
-  void add_range(const core::SonarReading& r) override { rec_.message(r); in_.add_range(r); }
+  void add_imu(const core::ImuSample& s) override {
+    rec_.message(s);
+    in_.add_imu(s);
+  }
+  void add_range(const core::SonarReading& r) override {
+    rec_.message(r);
+    in_.add_range(r);
+  }
   void add_down_frame(const core::CameraFrame& f) override {
-    rec_.message(stack::DownFrameMessage{f}); in_.add_down_frame(f);
+    rec_.message(stack::DownFrameMessage{f});
+    in_.add_down_frame(f);
   }
-  void add_pose(const core::PoseReading& p) override { rec_.message(p); in_.add_pose(p); }
+  void add_pose(const core::PoseReading& p) override {
+    rec_.message(p);
+    in_.add_pose(p);
+  }
   void add_front_frame(const core::CameraFrame& f) override {
-    rec_.message(stack::FrontFrameMessage{f}); in_.add_front_frame(f);
+    rec_.message(stack::FrontFrameMessage{f});
+    in_.add_front_frame(f);
   }
-  void add_depth(const core::DepthFrame& f) override { rec_.message(f); in_.add_depth(f); }
-  void add_points(const core::PointSet& p) override { rec_.message(p); in_.add_points(p); }
+  void add_depth(const core::DepthFrame& f) override {
+    rec_.message(f);
+    in_.add_depth(f);
+  }
+  void add_points(const core::PointSet& p) override {
+    rec_.message(p);
+    in_.add_points(p);
+  }
   void set_goal(const planning::Goal& g, core::Seconds t_s) override {
-    rec_.message(stack::GoalMessage{g, t_s}); in_.set_goal(g, t_s);
+    rec_.message(stack::GoalMessage{g, t_s});
+    in_.set_goal(g, t_s);
   }
   void calibrate_gyro(const std::vector<core::ImuSample>& at_rest, core::Seconds t_s) override {
-    rec_.message(stack::GyroCalibrationMessage{at_rest, t_s}); in_.calibrate_gyro(at_rest, t_s);
+    rec_.message(stack::GyroCalibrationMessage{at_rest, t_s});
+    in_.calibrate_gyro(at_rest, t_s);
   }
   void reset(const core::Pose& T, core::Seconds t_s) override {
-    rec_.message(stack::ResetMessage{T, t_s}); in_.reset(T, t_s);
+    rec_.message(stack::ResetMessage{T, t_s});
+    in_.reset(T, t_s);
   }
   stack::StackOutput step(core::Seconds t_s) override {
     rec_.message(stack::StepMessage{t_s});
