@@ -40,19 +40,22 @@ target_link_libraries(thicket_flight_node PRIVATE thicket_ros ${ros_libraries} t
 if(THICKET_BUILD_TESTS)
   find_package(topic_tools REQUIRED CONFIG)
   find_package(nlohmann_json 3 REQUIRED)
-  add_executable(ros_tests tests/ros_node_test.cc tests/conversions_test.cc)
-  set_target_properties(ros_tests PROPERTIES CXX_STANDARD 17 CXX_STANDARD_REQUIRED ON)
-  target_include_directories(ros_tests SYSTEM PRIVATE ${ros_includes} ${topic_tools_INCLUDE_DIRS})
-  target_include_directories(ros_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
-  target_link_libraries(ros_tests PRIVATE thicket_ros ${ros_libraries} ${topic_tools_LIBRARIES}
-                        nlohmann_json::nlohmann_json GTest::gtest_main
-                        thicket_warnings)
-  target_compile_options(ros_tests PRIVATE -Wno-deprecated-declarations)
+  # ros_unit_tests: conversions and camera fits; ros_tests: processes over a roscore.
+  add_executable(ros_unit_tests tests/conversions_test.cc)
+  add_executable(ros_tests tests/ros_node_test.cc)
+  foreach(t ros_unit_tests ros_tests)
+    set_target_properties(${t} PROPERTIES CXX_STANDARD 17 CXX_STANDARD_REQUIRED ON)
+    target_include_directories(${t} SYSTEM PRIVATE ${ros_includes} ${topic_tools_INCLUDE_DIRS})
+    target_include_directories(${t} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
+    target_link_libraries(${t} PRIVATE thicket_ros ${ros_libraries} ${topic_tools_LIBRARIES}
+                          nlohmann_json::nlohmann_json GTest::gtest_main thicket_warnings)
+    target_compile_options(${t} PRIVATE -Wno-deprecated-declarations)
+  endforeach()
   target_compile_definitions(ros_tests PRIVATE
     THICKET_BIN="$<TARGET_FILE:thicket>"
-    THICKET_FLIGHT_NODE="$<TARGET_FILE:thicket_flight_node>"
-    THICKET_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+    THICKET_FLIGHT_NODE="$<TARGET_FILE:thicket_flight_node>")
   add_dependencies(ros_tests thicket thicket_flight_node)
+  gtest_discover_tests(ros_unit_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 120)
   gtest_discover_tests(ros_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
 endif()
 

@@ -217,14 +217,14 @@ std::string exact(double v) {
   return b;
 }
 
-diagnostic_msgs::KeyValue kv(const std::string& k, const std::string& v) {
+}  // namespace
+
+diagnostic_msgs::KeyValue key_value(const std::string& key, const std::string& value) {
   diagnostic_msgs::KeyValue p;
-  p.key = k;
-  p.value = v;
+  p.key = key;
+  p.value = value;
   return p;
 }
-
-}  // namespace
 
 diagnostic_msgs::DiagnosticStatus status_msg(const stack::StackStatus& s) {
   diagnostic_msgs::DiagnosticStatus m;
@@ -237,29 +237,29 @@ diagnostic_msgs::DiagnosticStatus status_msg(const stack::StackStatus& s) {
   m.message = std::string("plan ") + planning::to_string(s.plan) + ", failsafe " +
               stack::to_string(s.action);
   auto& v = m.values;
-  v.push_back(kv("t_s", exact(s.t_s)));
-  v.push_back(kv("replanned", s.replanned ? "1" : "0"));
-  v.push_back(kv("plan", std::to_string(static_cast<int>(s.plan))));
-  v.push_back(kv("plan_name", planning::to_string(s.plan)));
-  v.push_back(kv("best", std::to_string(s.best)));
-  v.push_back(kv("replan_ms", exact(s.replan_ms)));
-  v.push_back(kv("perceived", s.perceived ? "1" : "0"));
-  v.push_back(kv("perception_ms", exact(s.perception_ms)));
-  v.push_back(kv("perception_age_s", exact(s.perception_age_s)));
-  v.push_back(kv("pose_age_s", exact(s.pose_age_s)));
-  v.push_back(kv("odometry_quality", s.odometry_quality
-                                         ? std::to_string(static_cast<int>(*s.odometry_quality))
-                                         : "-1"));
-  v.push_back(kv("odometry_quality_name",
-                 s.odometry_quality ? odometry::to_string(*s.odometry_quality) : "none"));
-  v.push_back(kv("odometry_ok_share", exact(s.odometry_ok_share)));
-  v.push_back(kv("memory_points", std::to_string(s.memory_points)));
-  v.push_back(kv("height_m", s.height_m ? exact(*s.height_m) : "nan"));
-  v.push_back(kv("action", std::to_string(static_cast<int>(s.action))));
-  v.push_back(kv("action_name", stack::to_string(s.action)));
-  v.push_back(kv("turn_side", std::to_string(s.turn_side)));
-  v.push_back(kv("backing_off", s.backing_off ? "1" : "0"));
-  v.push_back(kv("turning_home", s.turning_home ? "1" : "0"));
+  v.push_back(key_value("t_s", exact(s.t_s)));
+  v.push_back(key_value("replanned", s.replanned ? "1" : "0"));
+  v.push_back(key_value("plan", std::to_string(static_cast<int>(s.plan))));
+  v.push_back(key_value("plan_name", planning::to_string(s.plan)));
+  v.push_back(key_value("best", std::to_string(s.best)));
+  v.push_back(key_value("replan_ms", exact(s.replan_ms)));
+  v.push_back(key_value("perceived", s.perceived ? "1" : "0"));
+  v.push_back(key_value("perception_ms", exact(s.perception_ms)));
+  v.push_back(key_value("perception_age_s", exact(s.perception_age_s)));
+  v.push_back(key_value("pose_age_s", exact(s.pose_age_s)));
+  v.push_back(
+      key_value("odometry_quality",
+                s.odometry_quality ? std::to_string(static_cast<int>(*s.odometry_quality)) : "-1"));
+  v.push_back(key_value("odometry_quality_name",
+                        s.odometry_quality ? odometry::to_string(*s.odometry_quality) : "none"));
+  v.push_back(key_value("odometry_ok_share", exact(s.odometry_ok_share)));
+  v.push_back(key_value("memory_points", std::to_string(s.memory_points)));
+  v.push_back(key_value("height_m", s.height_m ? exact(*s.height_m) : "nan"));
+  v.push_back(key_value("action", std::to_string(static_cast<int>(s.action))));
+  v.push_back(key_value("action_name", stack::to_string(s.action)));
+  v.push_back(key_value("turn_side", std::to_string(s.turn_side)));
+  v.push_back(key_value("backing_off", s.backing_off ? "1" : "0"));
+  v.push_back(key_value("turning_home", s.turning_home ? "1" : "0"));
   return m;
 }
 

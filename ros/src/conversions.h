@@ -55,6 +55,8 @@ core::MotionCommand command_of(const geometry_msgs::TwistStamped& msg);
 nav_msgs::Odometry odometry_msg(const core::Pose& T_world_body, const ros::Time& t,
                                 const std::string& frame, const std::string& child_frame);
 
+diagnostic_msgs::KeyValue key_value(const std::string& key, const std::string& value);
+
 // Every field of the status as key-values (doubles to 17 digits, so they read back equal);
 // level OK, WARN for a failsafe or a plan other than ok, ERROR when holding.
 diagnostic_msgs::DiagnosticStatus status_msg(const stack::StackStatus& s);

@@ -48,13 +48,6 @@ E choice(const ros::NodeHandle& pnh, const std::string& name, const std::string&
   throw core::InputError("~" + name + ": '" + v + "' is not one of " + names);
 }
 
-diagnostic_msgs::KeyValue kv(const std::string& k, const std::string& v) {
-  diagnostic_msgs::KeyValue p;
-  p.key = k;
-  p.value = v;
-  return p;
-}
-
 }  // namespace
 
 FlightNodeOptions read_node_options(const ros::NodeHandle& pnh) {
@@ -325,8 +318,8 @@ void FlightNode::publish(const stack::StackOutput& out, const ros::Time& stamp) 
   check(topic::kFrontImage, front_.last_wall_s,
         opts_.perception == stack::PerceptionMode::kMonocular);
   check(topic::kDepth, depth_.last_wall_s, opts_.perception == stack::PerceptionMode::kDepthImage);
-  d.values.push_back(kv("missing", missing));
-  d.values.push_back(kv("stale", stale));
+  d.values.push_back(key_value("missing", missing));
+  d.values.push_back(key_value("stale", stale));
   if (!missing.empty() || !stale.empty()) {
     d.level = std::max<std::uint8_t>(d.level, diagnostic_msgs::DiagnosticStatus::WARN);
     d.message += "; inputs missing [" + missing + "] stale [" + stale + "]";

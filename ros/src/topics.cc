@@ -2,18 +2,11 @@
 
 #include <variant>
 
+#include "thicket/core/overloaded.h"
+
 namespace thicket::ros1 {
 
-namespace {
-
-template <class... Ts>
-struct Overloaded : Ts... {
-  using Ts::operator()...;
-};
-template <class... Ts>
-Overloaded(Ts...) -> Overloaded<Ts...>;
-
-}  // namespace
+using core::Overloaded;
 
 void count_message(const stack::StackMessage& message, TopicCounts& counts) {
   std::visit(Overloaded{

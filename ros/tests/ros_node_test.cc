@@ -107,7 +107,7 @@ class Ros : public ::testing::Environment {
     setenv("ROS_IP", "127.0.0.1", 1);
     setenv("ROS_HOME", dir.c_str(), 1);
     roscore = spawn("exec roscore -p " + std::to_string(port), dir / "roscore.log");
-    for (int i = 0; i < 300 && !port_open(port); ++i) {
+    for (int i = 0; i < 1200 && !port_open(port); ++i) {  // 60 s on a loaded machine
       std::this_thread::sleep_for(std::chrono::milliseconds(50));
     }
     ASSERT_TRUE(port_open(port)) << slurp(dir / "roscore.log");

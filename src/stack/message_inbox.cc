@@ -3,18 +3,14 @@
 #include <algorithm>
 #include <stdexcept>
 
+#include "thicket/core/overloaded.h"
 #include "thicket/core/timestamp.h"
 
 namespace thicket::stack {
 
-namespace {
+using core::Overloaded;
 
-template <class... Ts>
-struct Overloaded : Ts... {
-  using Ts::operator()...;
-};
-template <class... Ts>
-Overloaded(Ts...) -> Overloaded<Ts...>;
+namespace {
 
 void set_stamp(StackMessage& message, core::Seconds t_s) {
   std::visit(Overloaded{

@@ -1,19 +1,11 @@
 #include "thicket/stack/message_log.h"
 
+#include "thicket/core/overloaded.h"
 #include "thicket/stack/flight_stack.h"
 
 namespace thicket::stack {
 
-namespace {
-
-template <class... Ts>
-struct Overloaded : Ts... {
-  using Ts::operator()...;
-};
-template <class... Ts>
-Overloaded(Ts...) -> Overloaded<Ts...>;
-
-}  // namespace
+using core::Overloaded;
 
 bool deliver(const StackMessage& message, FlightStack& stack, StackOutput* out) {
   bool stepped = false;

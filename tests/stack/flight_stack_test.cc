@@ -7,31 +7,17 @@
 #include <cmath>
 #include <opencv2/core.hpp>
 
+#include "stack_setup.h"
 #include "thicket/core/errors.h"
 
 namespace thicket::stack {
 namespace {
 
+using test::down_camera;
+using test::library;
+using test::points_options;
+
 using core::Vec3;
-
-const planning::TrajectoryLibrary& library() {
-  static const auto lib = planning::TrajectoryLibrary::build({});
-  return lib;
-}
-
-core::PinholeCamera down_camera() {
-  core::CameraOptions c;
-  c.mount_xyz_m = {0.0, 0.0, -0.05};
-  c.mount_pitch_deg = 90.0;
-  return core::PinholeCamera(c);
-}
-
-FlightStackOptions points_options() {
-  FlightStackOptions o;
-  o.perception = PerceptionMode::kPoints;
-  o.pose = PoseSource::kExternal;
-  return o;
-}
 
 // Points on a vertical wall across the way at x = wall_x_m, from y0 to y1.
 std::vector<Vec3> wall(double wall_x_m, double y0, double y1) {

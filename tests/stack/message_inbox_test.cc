@@ -5,28 +5,15 @@
 
 #include <random>
 
+#include "stack_setup.h"
 #include "thicket/core/timestamp.h"
 
 namespace thicket::stack {
 namespace {
 
-const planning::TrajectoryLibrary& library() {
-  static const auto lib = planning::TrajectoryLibrary::build({});
-  return lib;
-}
-
-core::PinholeCamera down_camera() {
-  core::CameraOptions c;
-  c.mount_pitch_deg = 90.0;
-  return core::PinholeCamera(c);
-}
-
-FlightStackOptions points_options() {
-  FlightStackOptions o;
-  o.perception = PerceptionMode::kPoints;
-  o.pose = PoseSource::kExternal;
-  return o;
-}
+using test::down_camera;
+using test::library;
+using test::points_options;
 
 // One step's messages of a synthetic flight at 50 Hz: a goal, a reset, poses moving forward,
 // IMU samples at 200 Hz, ranges, and points of a wall ahead at 5 Hz.
