@@ -1,6 +1,7 @@
 // thicket over ROS, headless: a roscore on a free port of 127.0.0.1 (stopped by its process
 // group), thicket_flight_node, and `thicket fly --ros / --bag` as separate processes.
 #include <arpa/inet.h>
+#include <diagnostic_msgs/DiagnosticArray.h>
 #include <diagnostic_msgs/DiagnosticStatus.h>
 #include <geometry_msgs/TwistStamped.h>
 #include <gtest/gtest.h>
@@ -281,6 +282,34 @@ TEST(RosFlight, ABagOfASeededFlightPlaysIntoTheNodeWithTheSameCommands) {
   }
   EXPECT_EQ(equal, recorded.size());
   EXPECT_GT(moving, recorded.size() / 2);
+}
+
+TEST(RosFlight, OnAVehicleMissingInputsAreNamedAndTheCommandHolds) {
+  const fs::path d = folder("missing_inputs");
+  const pid_t node =
+      spawn(kNode + " _perception:=points _pose:=external __name:=node_vehicle", d / "node.log");
+  ros::NodeHandle nh;
+  std::optional<diagnostic_msgs::DiagnosticStatus> last;
+  std::optional<core::MotionCommand> cmd;
+  auto status = nh.subscribe<diagnostic_msgs::DiagnosticArray>(
+      topic::kStatus, 10, [&](const diagnostic_msgs::DiagnosticArrayConstPtr& m) {
+        if (!m->status.empty()) last = m->status[0];
+      });
+  auto cmds = nh.subscribe<geometry_msgs::TwistStamped>(
+      topic::kCmdVel, 10,
+      [&](const geometry_msgs::TwistStampedConstPtr& m) { cmd = command_of(*m); });
+  // The node steps on its timer (ROS time, 50 Hz) with nothing to go on.
+  for (int i = 0; i < 600 && !(last && cmd); ++i) ros::spinOnce(), usleep(20000);
+  stop(node);
+  ASSERT_TRUE(last && cmd) << slurp(d / "node.log");
+  std::map<std::string, std::string> v;
+  for (const auto& p : last->values) v[p.key] = p.value;
+  EXPECT_NE(v["missing"].find("imu"), std::string::npos) << v["missing"];
+  EXPECT_NE(v["missing"].find("range"), std::string::npos) << v["missing"];
+  EXPECT_EQ(v["action_name"], "hold");  // no perception and no pose: hover, no yaw
+  EXPECT_EQ(last->level, diagnostic_msgs::DiagnosticStatus::ERROR);
+  EXPECT_EQ(cmd->setpoint.head<2>().norm(), 0.0);
+  EXPECT_EQ(cmd->yaw_rate_rad_s, 0.0);
 }
 
 TEST(RosFlight, ABadConfigKeyEndsTheNodeNamingKeyAndFile) {
