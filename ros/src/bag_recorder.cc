@@ -40,7 +40,7 @@ class BagRecorder : public sim::FlightRecorder {
       bag_.open(tmp_, rosbag::bagmode::Write);
       bag_.setCompression(rosbag::compression::LZ4);
     } catch (const rosbag::BagException& e) {
-      throw core::InputError("--bag " + path + ": cannot write (" + e.what() + ")");
+      throw core::InputError("--bag " + path + ": cannot write (" + reason(e) + ")");
     }
   }
   ~BagRecorder() override {
@@ -97,8 +97,16 @@ class BagRecorder : public sim::FlightRecorder {
     try {
       f();
     } catch (const rosbag::BagException& e) {
-      throw core::InputError("--bag " + path_ + ": cannot write (" + e.what() + ")");
+      throw core::InputError("--bag " + path_ + ": cannot write (" + reason(e) + ")");
     }
+  }
+  // rosbag's message, naming the bag rather than its temporary.
+  std::string reason(const rosbag::BagException& e) const {
+    std::string m = e.what();
+    for (auto at = m.find(tmp_); at != std::string::npos; at = m.find(tmp_)) {
+      m.replace(at, tmp_.size(), path_);
+    }
+    return m;
   }
 
   std::string path_, tmp_;

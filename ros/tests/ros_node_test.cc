@@ -284,6 +284,20 @@ TEST(RosFlight, ABagOfASeededFlightPlaysIntoTheNodeWithTheSameCommands) {
   EXPECT_GT(moving, recorded.size() / 2);
 }
 
+TEST(RosFlight, ABagThatCannotBeWrittenIsRefusedNamingIt) {
+  const fs::path d = folder("bad_bag");
+  const fs::path bag = d / "no_such_folder" / "flight.bag";
+  const int rc =
+      std::system((kThicket + " --quiet fly --distance 5 --bag " + bag.string() + " --out " +
+                   (d / "flight").string() + " > " + (d / "fly.log").string() + " 2>&1")
+                      .c_str());
+  EXPECT_EQ(WEXITSTATUS(rc), 2);
+  const std::string log = slurp(d / "fly.log");
+  EXPECT_NE(log.find("--bag " + bag.string() + ": cannot write"), std::string::npos) << log;
+  EXPECT_EQ(log.find(".tmp-"), std::string::npos) << log;  // never the temporary's name
+  EXPECT_FALSE(fs::exists(d / "flight" / "summary.json"));
+}
+
 TEST(RosFlight, OnAVehicleMissingInputsAreNamedAndTheCommandHolds) {
   const fs::path d = folder("missing_inputs");
   const pid_t node =
