@@ -87,10 +87,17 @@ endif()
 
 # The ROS 1 adapter, where Debian's ROS packages are installed (scripts/install-deps.sh).
 option(THICKET_ROS "Build the ROS 1 adapter (ros/) when ROS is found" ON)
+# Debian's catkin configs cache BUILD_SHARED_LIBS=ON; thicket keeps the caller's choice.
+if(DEFINED CACHE{BUILD_SHARED_LIBS})
+  set(thicket_shared_libs_cached ON)
+endif()
 find_package(roscpp QUIET CONFIG)
 if(THICKET_ROS AND roscpp_FOUND)
   message(STATUS "ROS 1 found: building ros/ (thicket_flight_node, thicket fly --ros/--bag)")
   add_subdirectory(ros)
+  if(NOT thicket_shared_libs_cached)
+    unset(BUILD_SHARED_LIBS CACHE)
+  endif()
   target_link_libraries(thicket_app PUBLIC thicket_ros)
   target_compile_definitions(thicket_app PUBLIC THICKET_HAVE_ROS=1)
 else()

@@ -20,10 +20,11 @@ list(REMOVE_DUPLICATES ros_includes)
 
 # The adapter: conversions, the lockstep protocol, the flight node, the simulator's link and
 # the bag recorder.
-add_library(thicket_ros
+add_library(thicket_ros STATIC
   src/conversions.cc src/camera_fit.cc src/topics.cc src/flight_node.cc src/node_config.cc
   src/ros_link.cc src/bag_recorder.cc)
-set_target_properties(thicket_ros PROPERTIES CXX_STANDARD 17 CXX_STANDARD_REQUIRED ON)
+set_target_properties(thicket_ros PROPERTIES CXX_STANDARD 17 CXX_STANDARD_REQUIRED ON
+                      POSITION_INDEPENDENT_CODE ON)
 target_include_directories(thicket_ros PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
                            PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_include_directories(thicket_ros SYSTEM PRIVATE ${ros_includes})
