@@ -167,7 +167,8 @@ int main(int argc, char** argv) {
                       "(quadrotor, monocular, multiple predictions, flow pose)");
   fly_cmd
       ->add_option("--perception", fly_args.perception,
-                   "known-obstacles | groundtruth-depth | stereo-depth | monocular")
+                   "known-obstacles | groundtruth-depth | stereo-depth | monocular | blind\n"
+                   "(blind: perception off, straight to the goal: the baseline)")
       ->capture_default_str();
   fly_cmd->add_option("--predictions", fly_args.predictions,
                       "single | multiple (monocular only: nominal, near, far; default multiple)");

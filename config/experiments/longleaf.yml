@@ -28,3 +28,10 @@ conditions:
   - name: longleaf-groundtruth
     label: Longleaf, true depth
     perception: groundtruth-depth
+  - name: longleaf-blind
+    label: Longleaf, blind
+    perception: blind   # the baseline: perception off, straight to the goal
+# Interventions paired over the seeds both flew (table.md: exact conditional test, p-value).
+comparisons:
+  - {a: longleaf-multiple, b: longleaf-single}
+  - {a: longleaf-multiple, b: longleaf-blind}

@@ -9,7 +9,8 @@
 name: paper
 description: >-
   Whole system (monocular depth, flow pose) in high and low clutter, multiple against single
-  predictions, ground-truth depth as the ceiling; 2 m/s, 8 seeds x 250 m per condition.
+  predictions, ground-truth depth as the ceiling, blind as the floor; 2 m/s, 8 seeds x 250 m
+  per condition.
 settings:
   sim.flight.distance_m: 250
   control.pursuit.max_speed_m_s: 2
@@ -32,6 +33,10 @@ conditions:
     label: High clutter, true depth
     perception: groundtruth-depth
     settings: {world.generator.density_per_m2: 0.0277778}
+  - name: high-blind
+    label: High clutter, blind
+    perception: blind   # the baseline: perception off, straight to the goal
+    settings: {world.generator.density_per_m2: 0.0277778}
   - name: low-multiple
     label: Low clutter, multiple
     perception: monocular
@@ -46,3 +51,13 @@ conditions:
     label: Low clutter, true depth
     perception: groundtruth-depth
     settings: {world.generator.density_per_m2: 0.0069444}
+  - name: low-blind
+    label: Low clutter, blind
+    perception: blind
+    settings: {world.generator.density_per_m2: 0.0069444}
+# Interventions paired over the seeds both flew (table.md: exact conditional test, p-value).
+comparisons:
+  - {a: high-multiple, b: high-single}
+  - {a: low-multiple, b: low-single}
+  - {a: high-multiple, b: high-blind}
+  - {a: low-multiple, b: low-blind}

@@ -16,3 +16,6 @@ conditions:
   - name: low
     label: Low clutter
     settings: {world.generator.density_per_m2: 0.0069444}   # one tree per 144 m^2
+# Paired over the seeds both flew: table.md's exact test of the intervention counts.
+comparisons:
+  - {a: high, b: low}

@@ -85,7 +85,10 @@ EpisodeSetupPtr build_episode(const Settings& s, const EpisodeSpec& e) {
   so.pose =
       e.pose == PoseSource::kFlow ? stack::PoseSource::kFlowOdometry : stack::PoseSource::kExternal;
   so.multiple_predictions = e.predictions == Predictions::kMultiple;
-  if (e.perception == PerceptionMode::kKnownObstacles) {
+  if (e.perception == PerceptionMode::kBlind) {
+    so.perception = stack::PerceptionMode::kPoints;
+    b.eyes = std::make_unique<sim::NoPerception>();
+  } else if (e.perception == PerceptionMode::kKnownObstacles) {
     so.perception = stack::PerceptionMode::kPoints;
     b.eyes = std::make_unique<sim::KnownObstacles>(b.camera, s.known_obstacles);
   } else if (e.perception == PerceptionMode::kMonocular) {

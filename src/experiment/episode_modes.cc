@@ -22,7 +22,8 @@ const std::vector<std::pair<PerceptionMode, std::string>>& mode_names<Perception
       {PerceptionMode::kKnownObstacles, "known-obstacles"},
       {PerceptionMode::kGroundtruthDepth, "groundtruth-depth"},
       {PerceptionMode::kStereoDepth, "stereo-depth"},
-      {PerceptionMode::kMonocular, "monocular"}};
+      {PerceptionMode::kMonocular, "monocular"},
+      {PerceptionMode::kBlind, "blind"}};
   return names;
 }
 
@@ -65,6 +66,8 @@ template Predictions parse_mode<Predictions>(const std::string&, const std::stri
 template PoseSource parse_mode<PoseSource>(const std::string&, const std::string&);
 template Vehicle parse_mode<Vehicle>(const std::string&, const std::string&);
 
-bool depth_mode(PerceptionMode m) { return m != PerceptionMode::kKnownObstacles; }
+bool depth_mode(PerceptionMode m) {
+  return m != PerceptionMode::kKnownObstacles && m != PerceptionMode::kBlind;
+}
 
 }  // namespace thicket::experiment

@@ -210,8 +210,9 @@ ExperimentPlan load_plan(const std::string& path) {
   const YAML::Node root = core::load_yaml_file(path, "plan file");
   const PlanReader r(path);
   try {
-    r.check_keys(root, "the plan",
-                 {"name", "description", "seeds", "settings", "defaults", "conditions"});
+    r.check_keys(
+        root, "the plan",
+        {"name", "description", "seeds", "settings", "defaults", "conditions", "comparisons"});
     for (const char* required : {"name", "seeds", "conditions"}) {
       if (!root[required]) throw InputError(path + ": " + required + ": missing (required)");
     }
@@ -250,6 +251,22 @@ ExperimentPlan load_plan(const std::string& path) {
       if (!names.insert(c.name).second) r.fail(node["name"], "name", c.name + " is repeated");
       if (c.label.empty()) c.label = c.name;
       plan.conditions.push_back(std::move(c));
+    }
+    if (const YAML::Node cmp = root["comparisons"]) {
+      if (!cmp.IsSequence()) r.fail(cmp, "comparisons", "expected a list of {a: NAME, b: NAME}");
+      for (const auto& node : cmp) {
+        r.check_keys(node, "a comparison", {"a", "b"});
+        PlanComparison pc;
+        for (const char* side : {"a", "b"}) {
+          if (!node[side]) r.fail(node, side, "missing (a comparison names two conditions)");
+          const std::string name = r.text(node[side], side);
+          if (!names.count(name))
+            r.fail(node[side], side, name + " is not a condition of the plan");
+          (side[0] == 'a' ? pc.a : pc.b) = name;
+        }
+        if (pc.a == pc.b) r.fail(node, "b", "a condition compared with itself");
+        plan.comparisons.push_back(pc);
+      }
     }
     return plan;
   } catch (const YAML::Exception& e) {

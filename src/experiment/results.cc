@@ -61,6 +61,46 @@ std::string with_interval(const json& i, const char* format, const std::string& 
          bound(i["upper"], format) + "]";
 }
 
+// Interventions of two conditions over the seeds both flew: counts, distances, rates with
+// Garwood's interval, the exact conditional test and its verdict.
+json compare_conditions(const PlanComparison& c, const std::vector<RunRecord>& runs) {
+  std::map<std::uint64_t, const RunRecord*> a, b;
+  for (const auto& r : runs) {
+    if (r.condition == c.a) a[r.seed] = &r;
+    if (r.condition == c.b) b[r.seed] = &r;
+  }
+  long na = 0, nb = 0;
+  double da = 0, db = 0;
+  json seeds = json::array();
+  for (const auto& [seed, ra] : a) {
+    const auto it = b.find(seed);
+    if (it == b.end()) continue;
+    seeds.push_back(seed);
+    na += ra->summary.interventions;
+    da += ra->summary.progress_m;
+    nb += it->second->summary.interventions;
+    db += it->second->summary.progress_m;
+  }
+  json out = {{"a", c.a},
+              {"b", c.b},
+              {"seeds", seeds},
+              {"interventions_a", na},
+              {"interventions_b", nb},
+              {"distance_a_m", da},
+              {"distance_b_m", db}};
+  if (da > 0 && db > 0) {
+    out["interventions_per_km_a"] = interval_of(poisson_interval(na, kConfidence), 1000.0 / da);
+    out["interventions_per_km_b"] = interval_of(poisson_interval(nb, kConfidence), 1000.0 / db);
+    const double p = conditional_binomial_p(na, da, nb, db);
+    out["p_value"] = p;
+    out["verdict"] = p >= 0.05 ? "undecided" : na / da < nb / db ? c.a + " fewer" : c.b + " fewer";
+  } else {
+    out["p_value"] = nullptr;
+    out["verdict"] = "undecided";
+  }
+  return out;
+}
+
 }  // namespace
 
 json interval_json(double estimate, double lower, double upper) {
@@ -175,6 +215,9 @@ ExperimentTables make_tables(const ExperimentPlan& plan,
       {"confidence", kConfidence},
       {"conditions", conditions},
       {"runs", run_list}};
+  json comparisons = json::array();
+  for (const auto& c : plan.comparisons) comparisons.push_back(compare_conditions(c, runs));
+  if (!comparisons.empty()) t.json["comparisons"] = comparisons;
 
   // results.csv: the preferred keys first, then the rest of every summary's keys, sorted.
   static const std::vector<std::string> preferred{"progress_m",
@@ -305,13 +348,34 @@ ExperimentTables make_tables(const ExperimentPlan& plan,
   }
   row("Realtime factor (mean)",
       [](const json& a) { return with_interval(a["timing"]["realtime_factor"], "%.1f", ""); });
+  if (!comparisons.empty()) {
+    md << "\nPaired comparisons: interventions per km over the seeds both conditions flew "
+          "(95 % Garwood intervals), exact conditional test of the two counts given their sum "
+          "(binomial with the share of distance; two-sided):\n\n"
+          "| A | B | seeds | A per km (count) | B per km (count) | p | verdict |\n"
+          "|---|---|---|---|---|---|---|\n";
+    std::map<std::string, std::string> label;
+    for (const auto& rc : resolved) label[rc.condition.name] = rc.condition.label;
+    for (const auto& c : comparisons) {
+      md << "| " << label[c["a"].get<std::string>()] << " | " << label[c["b"].get<std::string>()]
+         << " | " << c["seeds"].size() << " | ";
+      for (const char* side : {"a", "b"}) {
+        const std::string key = std::string("interventions_per_km_") + side;
+        md << (c.contains(key) ? with_interval(c[key], "%.2f", "") : std::string("-")) << " ("
+           << c[std::string("interventions_") + side].get<long>() << " in "
+           << fmt("%.0f m", c[std::string("distance_") + side + "_m"].get<double>()) << ") | ";
+      }
+      md << (c["p_value"].is_null() ? std::string("-") : fmt("%.3g", c["p_value"].get<double>()))
+         << " | " << c["verdict"].get<std::string>() << " |\n";
+    }
+  }
   md << "\nConditions:\n\n";
   for (const auto& rc : resolved) {
     const ExperimentCondition& c = rc.condition;
     const auto& s = c.spec;
     const Settings& set = rc.settings;
     md << "- " << c.label << " (`" << c.name << "`): " << mode_name(s.perception);
-    if (s.perception != PerceptionMode::kKnownObstacles) {
+    if (depth_mode(s.perception)) {
       md << ", " << mode_name(s.predictions) << " predictions";
     }
     md << ", pose " << mode_name(s.pose) << ", " << mode_name(s.vehicle) << ", "

@@ -34,6 +34,7 @@ double estimated_cost_s(const ResolvedCondition& r, const CostModel& model) {
   double per_s = model.known_obstacles_s_per_sim_s;
   switch (e.perception) {
     case PerceptionMode::kKnownObstacles:
+    case PerceptionMode::kBlind:
       break;
     case PerceptionMode::kGroundtruthDepth:
       per_s = model.groundtruth_depth_s_per_sim_s;

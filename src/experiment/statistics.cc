@@ -1,5 +1,6 @@
 #include "thicket/experiment/statistics.h"
 
+#include <boost/math/distributions/binomial.hpp>
 #include <boost/math/distributions/chi_squared.hpp>
 #include <boost/math/distributions/normal.hpp>
 #include <boost/math/distributions/students_t.hpp>
@@ -99,6 +100,23 @@ Interval distance_between_events(double distance, long events, double confidence
   const Interval count = poisson_interval(events, confidence);
   return {distance / static_cast<double>(events + 1), distance / count.upper,
           count.lower > 0 ? distance / count.lower : kInf};
+}
+
+double conditional_binomial_p(long events_a, double distance_a, long events_b, double distance_b) {
+  if (events_a < 0 || events_b < 0 || !(distance_a > 0) || !(distance_b > 0)) {
+    throw std::invalid_argument("conditional_binomial_p needs events >= 0 and distances > 0");
+  }
+  const long n = events_a + events_b;
+  if (n == 0) return 1.0;
+  const boost::math::binomial_distribution<double> bin(static_cast<double>(n),
+                                                       distance_a / (distance_a + distance_b));
+  const double observed = boost::math::pdf(bin, static_cast<double>(events_a));
+  double p = 0;
+  for (long k = 0; k <= n; ++k) {
+    const double pk = boost::math::pdf(bin, static_cast<double>(k));
+    if (pk <= observed * (1 + 1e-7)) p += pk;
+  }
+  return std::min(1.0, p);
 }
 
 }  // namespace thicket::experiment

@@ -95,6 +95,32 @@ TEST(ExperimentPlan, SeedsDefaultsPathsAndSettings) {
   }
 }
 
+TEST(ExperimentPlan, ComparisonsNameTwoConditionsOfThePlan) {
+  const fs::path plan = scratch("cmp") / "plan.yml";
+  const std::string head =
+      "name: p\nseeds: 2\nconditions:\n  - {name: sys, perception: groundtruth-depth}\n"
+      "  - {name: floor, perception: blind}\n";
+  write(plan, head + "comparisons:\n  - {a: sys, b: floor}\n");
+  const ExperimentPlan p = load_plan(plan.string());
+  ASSERT_EQ(p.comparisons.size(), 1u);
+  EXPECT_EQ(p.comparisons[0].a, "sys");
+  EXPECT_EQ(p.comparisons[0].b, "floor");
+  EXPECT_EQ(p.conditions[1].spec.perception, PerceptionMode::kBlind);
+  const auto refused = [&](const std::string& cmp, const std::string& message) {
+    write(plan, head + "comparisons:\n" + cmp);
+    try {
+      load_plan(plan.string());
+      ADD_FAILURE() << "accepted: " << cmp;
+    } catch (const core::InputError& e) {
+      EXPECT_NE(std::string(e.what()).find(message), std::string::npos) << e.what();
+    }
+  };
+  refused("  - {a: sys, b: ceiling}\n", "plan.yml:7: b: ceiling is not a condition of the plan");
+  refused("  - {a: sys, b: sys}\n", "a condition compared with itself");
+  refused("  - {a: sys}\n", "b: missing");
+  refused("  - {a: sys, b: floor, c: x}\n", "c: unknown key in a comparison");
+}
+
 // Every condition is checked before anything is flown: its settings against the schema, its
 // modes against each other and the files it needs.
 TEST(ExperimentPlan, ResolvingChecksEveryConditionFirst) {

@@ -8,12 +8,52 @@
 #include <nlohmann/json.hpp>
 
 #include "thicket/core/errors.h"
+#include "thicket/experiment/statistics.h"
 
 namespace thicket::experiment {
 namespace {
 
 namespace fs = std::filesystem;
 using nlohmann::json;
+
+// A comparison pairs the seeds both conditions flew and tests their counts exactly.
+TEST(ExperimentResults, PairedComparisonOverTheSeedsBothFlew) {
+  ExperimentPlan plan;
+  plan.name = "t";
+  plan.path = "t.yml";
+  plan.seeds = {1, 2, 3};
+  std::vector<ResolvedCondition> cs(2);
+  cs[0].condition.name = "sys";
+  cs[0].condition.label = "System";
+  cs[1].condition.name = "blind";
+  cs[1].condition.label = "Blind";
+  cs[1].condition.spec.perception = PerceptionMode::kBlind;
+  for (auto& c : cs) plan.conditions.push_back(c.condition);
+  plan.comparisons = {{"sys", "blind"}};
+  const auto run = [](const std::string& c, std::uint64_t seed, double d, int n) {
+    return RunRecord{c, seed, "runs/" + c + "/seed-" + std::to_string(seed),
+                     summary_from_json(json{{"progress_m", d}, {"interventions", n}}, c)};
+  };
+  // Seed 3 of the blind condition is missing: seeds 1 and 2 are paired.
+  const std::vector<RunRecord> runs{run("sys", 1, 1000, 1), run("sys", 2, 1000, 1),
+                                    run("sys", 3, 1000, 9), run("blind", 1, 1000, 12),
+                                    run("blind", 2, 1000, 18)};
+  const ExperimentTables t = make_tables(plan, cs, runs);
+  const json& c = t.json["comparisons"][0];
+  EXPECT_EQ(c["seeds"], json({1, 2}));
+  EXPECT_EQ(c["interventions_a"], 2);
+  EXPECT_EQ(c["interventions_b"], 30);
+  EXPECT_DOUBLE_EQ(c["distance_a_m"].get<double>(), 2000.0);
+  EXPECT_NEAR(c["interventions_per_km_b"]["estimate"].get<double>(), 15.0, 1e-12);
+  EXPECT_NEAR(c["p_value"].get<double>(), conditional_binomial_p(2, 2000, 30, 2000), 1e-15);
+  EXPECT_LT(c["p_value"].get<double>(), 1e-6);
+  EXPECT_EQ(c["verdict"], "sys fewer");
+  EXPECT_NE(t.markdown.find("| System | Blind | 2 | 1.00 ["), std::string::npos) << t.markdown;
+  EXPECT_NE(t.markdown.find("| sys fewer |"), std::string::npos) << t.markdown;
+  // 1 against 2 is not decided.
+  const std::vector<RunRecord> close{run("sys", 1, 1000, 1), run("blind", 1, 1000, 2)};
+  EXPECT_EQ(make_tables(plan, cs, close).json["comparisons"][0]["verdict"], "undecided");
+}
 
 // The tables from hand-written summaries, against counts worked out by hand.
 TEST(ExperimentResults, PooledCountsAndIntervals) {

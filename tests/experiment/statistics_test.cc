@@ -121,5 +121,19 @@ TEST(ExperimentStats, DistanceBetweenInterventions) {
   EXPECT_TRUE(std::isinf(clean.upper));
 }
 
+// The exact conditional test against R's binom.test: binom.test(2, 7, 0.5) p = 0.453125 (the
+// paper-size comparison: 2 against 5 in equal distances), binom.test(0, 10, 0.5) p = 2^-9,
+// binom.test(3, 20, 0.25) p = 0.43937 (unequal distances: 1 km against 3 km).
+TEST(ExperimentStats, ConditionalBinomialTestOfTwoRates) {
+  EXPECT_NEAR(conditional_binomial_p(2, 1000, 5, 1000), 0.453125, 1e-12);
+  EXPECT_NEAR(conditional_binomial_p(5, 1000, 2, 1000), 0.453125, 1e-12);
+  EXPECT_NEAR(conditional_binomial_p(0, 2000, 10, 2000), 1.0 / 512, 1e-12);
+  EXPECT_NEAR(conditional_binomial_p(3, 1000, 17, 3000), 0.4393741, 1e-6);
+  EXPECT_EQ(conditional_binomial_p(0, 1000, 0, 1000), 1.0);
+  EXPECT_EQ(conditional_binomial_p(4, 1000, 4, 1000), 1.0);
+  EXPECT_LT(conditional_binomial_p(2, 10000, 30, 10000), 1e-6);
+  EXPECT_THROW(conditional_binomial_p(1, 0, 1, 1000), std::invalid_argument);
+}
+
 }  // namespace
 }  // namespace thicket::experiment

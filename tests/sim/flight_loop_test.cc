@@ -32,13 +32,12 @@ FlightResult fly_points(ForestSource& forest, FrontSensor& eyes, const FlightOpt
 }
 
 // Sees nothing: the vehicle flies straight into whatever is ahead.
-class Blind : public FrontSensor {
+class Blind : public NoPerception {
  public:
-  std::string name() const override { return "blind"; }
-  void capture(const world::Forest&, const VehicleState&, double t_s,
+  void capture(const world::Forest& f, const VehicleState& s, double t_s,
                StackLink& stack) override {
     ++frames;
-    stack.add_points({t_s, {}});
+    NoPerception::capture(f, s, t_s, stack);
   }
   int frames = 0;
 };

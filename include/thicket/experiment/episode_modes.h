@@ -18,7 +18,9 @@ enum class Scenario {
   kUavHardwareInTheLoop,  // virtual obstacles fed to the planner
   kWholeSystem,           // quadrotor, monocular, multiple predictions, flow pose
 };
-enum class PerceptionMode { kKnownObstacles, kGroundtruthDepth, kStereoDepth, kMonocular };
+// kBlind: perception off (no obstacle points), straight to the goal: the baseline every plan
+// flies beside the system.
+enum class PerceptionMode { kKnownObstacles, kGroundtruthDepth, kStereoDepth, kMonocular, kBlind };
 enum class Predictions { kDefault, kSingle, kMultiple };  // kDefault: multiple for monocular
 enum class PoseSource { kGroundtruth, kFlow };
 enum class Vehicle { kQuadrotor, kRover };

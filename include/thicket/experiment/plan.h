@@ -25,12 +25,18 @@ struct ExperimentCondition {
   std::vector<PlanSetting> settings;  // the plan's, then the condition's own (speed, distance...)
 };
 
+// Two conditions whose interventions table.md compares, paired over the seeds both flew.
+struct PlanComparison {
+  std::string a, b;  // condition names
+};
+
 struct ExperimentPlan {
   std::string path;  // the file read
   std::string name;
   std::string description;
   std::vector<std::uint64_t> seeds;
   std::vector<ExperimentCondition> conditions;
+  std::vector<PlanComparison> comparisons;
 };
 
 // Reads a plan file. Strict: an unknown key, a missing required key or a bad value is a

@@ -40,4 +40,12 @@ Interval poisson_interval(long events, double confidence = 0.95);
 // measure), with the interval distance / Garwood's bounds on the count (upper +inf for 0).
 Interval distance_between_events(double distance, long events, double confidence = 0.95);
 
+// Two event rates compared (interventions of two conditions over the distances they flew on
+// the same seeds): the exact conditional test. Under equal rates, given n = events_a +
+// events_b, events_a is Binomial(n, distance_a / (distance_a + distance_b)) (Przyborowski and
+// Wilenski 1940; Lehmann and Romano, Testing Statistical Hypotheses, sec. 4.5). The two-sided
+// p-value sums the probabilities of the outcomes no likelier than the one observed (as R's
+// binom.test); 1 when there are no events.
+double conditional_binomial_p(long events_a, double distance_a, long events_b, double distance_b);
+
 }  // namespace thicket::experiment

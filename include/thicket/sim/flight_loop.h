@@ -114,6 +114,16 @@ class KnownObstacles : public FrontSensor {
   int stride_px_;
 };
 
+// Perception off: an empty point set at each perception instant, so that the planner chooses
+// on the goal terms alone and flies straight on (the blind baseline of every plan).
+class NoPerception : public FrontSensor {
+ public:
+  std::string name() const override { return "blind"; }
+  void capture(const world::Forest&, const VehicleState&, double t_s, StackLink& stack) override {
+    stack.add_points({t_s, {}});
+  }
+};
+
 // The external pose the stack is given when it does not estimate its own: the truth, or a
 // model of a pose sensor (e.g. one that drifts). reset(): the vehicle was put at `truth`.
 class PoseSensor {
