@@ -50,7 +50,7 @@ void cmd_fly(const Settings& s, const Common& c, const FlyArgs& a) {
   if (a.ros || !a.bag_path.empty()) {
     throw core::InputError(std::string(a.ros ? "--ros" : "--bag") +
                            ": this thicket was built without ROS (install it with "
-                           "scripts/install-deps.sh, then rebuild)");
+                           "scripts/install-deps.sh --ros, then rebuild)");
   }
 #endif
   std::unique_ptr<core::Progress> bar;  // metres flown
