@@ -54,8 +54,9 @@ if(THICKET_BUILD_TESTS)
   endforeach()
   target_compile_definitions(ros_tests PRIVATE
     THICKET_BIN="$<TARGET_FILE:thicket>"
-    THICKET_FLIGHT_NODE="$<TARGET_FILE:thicket_flight_node>")
-  add_dependencies(ros_tests thicket thicket_flight_node)
+    THICKET_FLIGHT_NODE="$<TARGET_FILE:thicket_flight_node>"
+    THICKET_ROS_PACKAGE_PATH="${CMAKE_CURRENT_BINARY_DIR}/package")
+  add_dependencies(ros_tests thicket thicket_flight_node thicket_ros_package)
   gtest_discover_tests(ros_unit_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 120)
   gtest_discover_tests(ros_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
 endif()

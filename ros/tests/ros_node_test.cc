@@ -326,6 +326,35 @@ TEST(RosFlight, OnAVehicleMissingInputsAreNamedAndTheCommandHolds) {
   EXPECT_EQ(cmd->yaw_rate_rad_s, 0.0);
 }
 
+// The launch files parse, with their arguments reaching the node's parameters and remaps.
+TEST(RosLaunch, BothLaunchFilesResolveTheirArguments) {
+  const fs::path d = folder("launch");
+  const std::string env = std::string("ROS_PACKAGE_PATH=") + THICKET_ROS_PACKAGE_PATH + " ";
+  ASSERT_EQ(std::system((env +
+                         "roslaunch --dump-params thicket_ros sim_flight.launch "
+                         "perception:=monocular pose:=groundtruth > " +
+                         (d / "sim.txt").string() + " 2>&1")
+                            .c_str()),
+            0)
+      << slurp(d / "sim.txt");
+  const std::string sim = slurp(d / "sim.txt");
+  EXPECT_NE(sim.find("/thicket_flight_node/lockstep: true"), std::string::npos) << sim;
+  EXPECT_NE(sim.find("/thicket_flight_node/perception: monocular"), std::string::npos) << sim;
+  EXPECT_NE(sim.find("/thicket_flight_node/pose: external"), std::string::npos) << sim;
+  EXPECT_NE(sim.find("/use_sim_time: true"), std::string::npos) << sim;
+  ASSERT_EQ(std::system((env +
+                         "roslaunch --args thicket_flight_node thicket_ros flight.launch "
+                         "cmd_vel:=/mavros/setpoint_velocity/cmd_vel front:=/usb_cam > " +
+                         (d / "vehicle.txt").string() + " 2>&1")
+                            .c_str()),
+            0)
+      << slurp(d / "vehicle.txt");
+  const std::string vehicle = slurp(d / "vehicle.txt");
+  EXPECT_NE(vehicle.find("cmd_vel:=/mavros/setpoint_velocity/cmd_vel"), std::string::npos)
+      << vehicle;
+  EXPECT_NE(vehicle.find("front/image_raw:=/usb_cam/image_raw"), std::string::npos) << vehicle;
+}
+
 TEST(RosFlight, ABadConfigKeyEndsTheNodeNamingKeyAndFile) {
   const fs::path d = folder("bad_config");
   std::ofstream(d / "node.yml") << "stack:\n  perception_rate_hz: 5\n  altitud:\n    height_m: 2\n";
