@@ -181,7 +181,7 @@ void FlightNode::guard(const std::function<void()>& f) {
   try {
     f();
     if (opts_.lockstep) try_lockstep();
-  } catch (const core::InputError& e) {
+  } catch (const std::exception& e) {  // bad input (core::InputError) or a malformed message
     fatal_ = e.what();
     ROS_FATAL("thicket_flight_node: %s", e.what());
     ros::shutdown();
