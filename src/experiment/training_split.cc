@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <map>
 
 namespace thicket::experiment {
 
@@ -49,14 +50,29 @@ perception::FeatureLayout layout_of(const DatasetManifest& m,
 }
 
 std::vector<bool> held_out_frames(const DatasetManifest& m) {
-  // Held out: the last tenth of the forests (whole forests, so that neighbouring frames of
-  // one flight are not on both sides); a one-forest set holds out its last tenth of frames.
   std::vector<bool> held_out(static_cast<std::size_t>(m.frames), false);
-  const int val_worlds = std::max(1, m.worlds / 10);
-  for (int f = 0; f < m.frames; ++f) {
-    held_out[static_cast<std::size_t>(f)] = m.worlds >= 2
-                                                ? m.frame_info[f].world >= m.worlds - val_worlds
-                                                : f >= m.frames - std::max(1, m.frames / 10);
+  // Frames of each forest, in order; forests of each stratum, in order.
+  std::map<int, std::vector<int>> frames_of;
+  for (int f = 0; f < m.frames; ++f) frames_of[m.frame_info[f].world].push_back(f);
+  std::map<std::pair<double, std::string>, std::vector<int>> strata;
+  for (const auto& [world, frames] : frames_of) {
+    const DatasetFrame& info = m.frame_info[frames.front()];
+    strata[{info.density_per_m2, info.illumination}].push_back(world);
+  }
+  for (const auto& [stratum, worlds] : strata) {
+    const int n = static_cast<int>(worlds.size());
+    if (n >= 2) {
+      const int val = std::max(1, n / 10);
+      for (int i = n - val; i < n; ++i) {
+        for (int f : frames_of[worlds[i]]) held_out[static_cast<std::size_t>(f)] = true;
+      }
+    } else {
+      const auto& frames = frames_of[worlds.front()];
+      const int k = static_cast<int>(frames.size());
+      for (int i = k - std::max(1, k / 10); i < k; ++i) {
+        held_out[static_cast<std::size_t>(frames[i])] = true;
+      }
+    }
   }
   return held_out;
 }

@@ -29,8 +29,11 @@ Split split_rows(const cv::Mat& x, const cv::Mat& y, int patches,
 perception::FeatureLayout layout_of(const DatasetManifest& m,
                                     const std::vector<std::string>& names);
 
-// The frames held out for early stopping, the LUT and held-out errors: the last tenth of the
-// forests (the last tenth of the frames in a one-forest set).
+// The frames held out for early stopping, the LUT and held-out errors, stratified over clutter
+// and illumination so that the error table sees every light and density: in each (density,
+// illumination) stratum, the last tenth of its forests (at least one; whole forests, so that
+// neighbouring frames of one flight are not on both sides), or, for a stratum of one forest,
+// the last tenth of that forest's frames.
 std::vector<bool> held_out_frames(const DatasetManifest& m);
 
 }  // namespace thicket::experiment
