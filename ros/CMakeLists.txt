@@ -21,7 +21,7 @@ list(REMOVE_DUPLICATES ros_includes)
 # The adapter: conversions, the lockstep protocol, the flight node, the simulator's link and
 # the bag recorder.
 add_library(thicket_ros STATIC
-  src/conversions.cc src/camera_fit.cc src/topics.cc src/flight_node.cc src/node_config.cc
+  src/conversions.cc src/camera_fit.cc src/flight_node.cc src/node_config.cc
   src/ros_link.cc src/bag_recorder.cc)
 set_target_properties(thicket_ros PROPERTIES CXX_STANDARD 17 CXX_STANDARD_REQUIRED ON
                       POSITION_INDEPENDENT_CODE ON)
@@ -47,7 +47,8 @@ if(THICKET_BUILD_TESTS)
   foreach(t ros_unit_tests ros_tests)
     set_target_properties(${t} PROPERTIES CXX_STANDARD 17 CXX_STANDARD_REQUIRED ON)
     target_include_directories(${t} SYSTEM PRIVATE ${ros_includes} ${topic_tools_INCLUDE_DIRS})
-    target_include_directories(${t} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
+    target_include_directories(${t} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src
+                               ${CMAKE_SOURCE_DIR}/tests)
     target_link_libraries(${t} PRIVATE thicket_ros ${ros_libraries} ${topic_tools_LIBRARIES}
                           nlohmann_json::nlohmann_json GTest::gtest_main thicket_warnings)
     target_compile_options(${t} PRIVATE -Wno-deprecated-declarations)

@@ -1,7 +1,7 @@
 // A stack message as the ROS messages of the ROS world (topics.h), written to any sink with
 // `template <class M> void write(const char* topic, const ros::Time& t, const M& msg)`: the
-// simulator's publishers (ros_link.cc) or a bag (bag_recorder.cc). Counts what it writes per
-// input topic, for the lockstep markers.
+// simulator's publishers (ros_link.cc) or a bag (bag_recorder.cc). Counts what it writes on
+// each input topic, for the lockstep markers.
 #pragma once
 
 #include <diagnostic_msgs/DiagnosticArray.h>
@@ -25,7 +25,6 @@ class Emitter {
 
   void emit(const stack::StackMessage& message) {
     std::visit([&](const auto& m) { this->one(m); }, message);
-    count_message(message, counts_);
   }
   // The lockstep marker of a step at t_s, after every message of the step.
   void marker(core::Seconds t_s) {
@@ -45,17 +44,23 @@ class Emitter {
   const TopicCounts& counts() const { return counts_; }
 
  private:
+  // Every input message goes through here: written and counted.
+  template <class M>
+  void write(const char* name, const ros::Time& t, const M& msg) {
+    sink_.write(name, t, msg);
+    ++counts_[name];
+  }
   void camera(const char* image_topic, const char* info_topic, const core::CameraFrame& f,
               const char* frame) {
     const ros::Time t = to_ros_time(f.t_s);
-    sink_.write(info_topic, t, camera_info_msg(f.intrinsics, t, frame));
-    sink_.write(image_topic, t, *image_msg(f.image, t, frame));
+    write(info_topic, t, camera_info_msg(f.intrinsics, t, frame));
+    write(image_topic, t, *image_msg(f.image, t, frame));
   }
   void one(const core::ImuSample& m) {
-    sink_.write(topic::kImu, to_ros_time(m.t_s), imu_msg(m, to_ros_time(m.t_s)));
+    write(topic::kImu, to_ros_time(m.t_s), imu_msg(m, to_ros_time(m.t_s)));
   }
   void one(const core::SonarReading& m) {
-    sink_.write(topic::kRange, to_ros_time(m.t_s), range_msg(m, to_ros_time(m.t_s)));
+    write(topic::kRange, to_ros_time(m.t_s), range_msg(m, to_ros_time(m.t_s)));
   }
   void one(const stack::DownFrameMessage& m) {
     camera(topic::kDownImage, topic::kDownInfo, m.frame, kDownFrame);
@@ -65,15 +70,15 @@ class Emitter {
   }
   void one(const core::DepthFrame& m) {
     const ros::Time t = to_ros_time(m.t_s);
-    sink_.write(topic::kDepthInfo, t, camera_info_msg(m.intrinsics, t, kFrontFrame));
-    sink_.write(topic::kDepth, t, *image_msg(m.depth_m, t, kFrontFrame));
+    write(topic::kDepthInfo, t, camera_info_msg(m.intrinsics, t, kFrontFrame));
+    write(topic::kDepth, t, *image_msg(m.depth_m, t, kFrontFrame));
   }
   void one(const core::PointSet& m) {
-    sink_.write(topic::kPoints, to_ros_time(m.t_s), cloud_msg(m, to_ros_time(m.t_s)));
+    write(topic::kPoints, to_ros_time(m.t_s), cloud_msg(m, to_ros_time(m.t_s)));
   }
   void one(const core::PoseReading& m) {
     const ros::Time t = to_ros_time(m.t_s);
-    sink_.write(topic::kOdomIn, t, odometry_msg(m.T_world_body, t, kWorldFrame, kBodyFrame));
+    write(topic::kOdomIn, t, odometry_msg(m.T_world_body, t, kWorldFrame, kBodyFrame));
   }
   void one(const stack::ResetMessage& m) { pose(topic::kReset, m.t_s, m.T_world_body); }
   void one(const stack::GoalMessage& m) {
@@ -84,7 +89,7 @@ class Emitter {
   }
   void one(const stack::GyroCalibrationMessage& m) {
     const ros::Time t = to_ros_time(m.t_s);
-    for (const auto& s : m.at_rest) sink_.write(topic::kImuAtRest, t, imu_msg(s, t));
+    for (const auto& s : m.at_rest) write(topic::kImuAtRest, t, imu_msg(s, t));
   }
   void one(const stack::StepMessage&) {}
   void pose(const char* name, core::Seconds t_s, const core::Pose& T) {
@@ -92,7 +97,7 @@ class Emitter {
     p.header.stamp = to_ros_time(t_s);
     p.header.frame_id = kWorldFrame;
     p.pose = pose_msg(T);
-    sink_.write(name, p.header.stamp, p);
+    write(name, p.header.stamp, p);
   }
 
   Sink& sink_;

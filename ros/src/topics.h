@@ -24,8 +24,6 @@
 #include <map>
 #include <string>
 
-#include "thicket/stack/message_log.h"
-
 namespace thicket::ros1 {
 
 namespace topic {
@@ -60,9 +58,5 @@ inline constexpr const char* kTruthFrame = "sim_world";  // the simulator's worl
 
 // Messages per input topic since the start (the lockstep counts).
 using TopicCounts = std::map<std::string, std::uint64_t>;
-
-// The input topics a stack message is sent on (a camera frame: image and camera_info; a gyro
-// calibration: one imu/at_rest message per sample).
-void count_message(const stack::StackMessage& message, TopicCounts& counts);
 
 }  // namespace thicket::ros1

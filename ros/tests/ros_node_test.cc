@@ -28,6 +28,7 @@
 #include <thread>
 
 #include "conversions.h"
+#include "support/local_port.h"
 #include "thicket/core/timestamp.h"
 #include "topics.h"
 
@@ -35,18 +36,6 @@ namespace thicket::ros1 {
 namespace {
 
 namespace fs = std::filesystem;
-
-int free_port() {
-  const int s = socket(AF_INET, SOCK_STREAM, 0);
-  sockaddr_in a{};
-  a.sin_family = AF_INET;
-  a.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
-  bind(s, reinterpret_cast<sockaddr*>(&a), sizeof a);
-  socklen_t n = sizeof a;
-  getsockname(s, reinterpret_cast<sockaddr*>(&a), &n);
-  close(s);
-  return ntohs(a.sin_port);
-}
 
 bool port_open(int port) {
   const int s = socket(AF_INET, SOCK_STREAM, 0);
@@ -102,7 +91,7 @@ class Ros : public ::testing::Environment {
   void SetUp() override {
     dir = fs::temp_directory_path() / ("thicket_ros_test." + std::to_string(getpid()));
     fs::create_directories(dir);
-    port = free_port();
+    port = test::free_local_port();
     const std::string uri = "http://127.0.0.1:" + std::to_string(port);
     setenv("ROS_MASTER_URI", uri.c_str(), 1);
     setenv("ROS_IP", "127.0.0.1", 1);

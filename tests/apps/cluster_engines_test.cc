@@ -26,6 +26,7 @@
 #include <thread>
 #include <vector>
 
+#include "../support/local_port.h"
 #include "cli_run.h"
 #include "experiment_compare.h"
 
@@ -60,22 +61,7 @@ cli::Outcome shell(const std::string& command) {
   return {WEXITSTATUS(status), out};
 }
 
-// A TCP port of 127.0.0.1 free when asked (the kernel's choice for port 0).
-int free_port() {
-  const int fd = ::socket(AF_INET, SOCK_STREAM, 0);
-  sockaddr_in addr{};
-  addr.sin_family = AF_INET;
-  addr.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
-  addr.sin_port = 0;
-  socklen_t len = sizeof addr;
-  int port = 0;
-  if (::bind(fd, reinterpret_cast<sockaddr*>(&addr), sizeof addr) == 0 &&
-      ::getsockname(fd, reinterpret_cast<sockaddr*>(&addr), &len) == 0) {
-    port = ntohs(addr.sin_port);
-  }
-  ::close(fd);
-  return port;
-}
+using test::free_local_port;
 
 // Starts `argv` with stdout and stderr into `log`; its process id.
 pid_t start(const std::vector<std::string>& argv, const fs::path& log) {
@@ -133,8 +119,8 @@ class SlurmCluster {
     std::ofstream(conf_) << "# A single-node test cluster (thicket's cluster_engines_test).\n"
                          << "ClusterName=thicket-test\n"
                          << "SlurmctldHost=localhost(127.0.0.1)\n"
-                         << "SlurmctldPort=" << free_port() << "\n"
-                         << "SlurmdPort=" << free_port() << "\n"
+                         << "SlurmctldPort=" << free_local_port() << "\n"
+                         << "SlurmdPort=" << free_local_port() << "\n"
                          << "AuthType=auth/none\n"  // for this test only: no munge
                          << "CredType=cred/none\n"
                          << "ProctrackType=proctrack/pgid\n"
