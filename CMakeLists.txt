@@ -11,7 +11,7 @@ endif()
 
 option(THICKET_WERROR "Treat warnings as errors" OFF)
 option(THICKET_BUILD_TESTS "Build the tests" ON)
-option(THICKET_BUILD_BENCH "Build the benchmarks" ON)
+option(THICKET_BUILD_BENCH "Configure the benchmarks (built by make bench only)" ON)
 set(THICKET_DATA_DIR "${CMAKE_SOURCE_DIR}/../shared/data" CACHE PATH
     "Folder of real external test data (../shared/data); tests skip where absent")
 option(THICKET_FUZZ "Build the libFuzzer fuzzers of fuzz/ (clang only)" OFF)
@@ -34,6 +34,9 @@ find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(yaml-cpp REQUIRED)
 find_package(CLI11 REQUIRED)
 
+include(GNUInstallDirs)
+include(CMakePackageConfigHelpers)
+
 add_library(thicket_warnings INTERFACE)
 target_compile_options(thicket_warnings INTERFACE -Wall -Wextra -Wpedantic
                        $<$<BOOL:${THICKET_WERROR}>:-Werror>)
@@ -44,8 +47,13 @@ function(thicket_module name)
   file(GLOB srcs CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/src/${name}/*.cc)
   add_library(thicket_${name} ${srcs})
   add_library(thicket::${name} ALIAS thicket_${name})
-  target_include_directories(thicket_${name} PUBLIC ${CMAKE_SOURCE_DIR}/include)
-  target_link_libraries(thicket_${name} PUBLIC ${M_DEPS} PRIVATE thicket_warnings ${M_PRIVATE_DEPS})
+  set_target_properties(thicket_${name} PROPERTIES EXPORT_NAME ${name})
+  target_include_directories(thicket_${name} PUBLIC $<BUILD_INTERFACE:${CMAKE_SOURCE_DIR}/include>
+                             $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+  target_link_libraries(thicket_${name} PUBLIC ${M_DEPS}
+                        PRIVATE $<BUILD_INTERFACE:thicket_warnings> ${M_PRIVATE_DEPS})
+  install(TARGETS thicket_${name} EXPORT thicketTargets COMPONENT dev
+          ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR} LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
 endfunction()
 
 thicket_module(core DEPS Eigen3::Eigen opencv_core opencv_imgproc opencv_imgcodecs opencv_video
@@ -71,6 +79,7 @@ target_compile_definitions(thicket_experiment PRIVATE
                            THICKET_DATA_DIR="${THICKET_DATA_DIR}")
 
 add_subdirectory(apps)
+include(cmake/install.cmake)
 
 # The fuzz harnesses: linked into the fuzzers (THICKET_FUZZ) and into the corpus replay test.
 add_library(thicket_fuzz_harnesses fuzz/harnesses.cc)
@@ -110,5 +119,5 @@ else()
   endif()
 endif()
 if(THICKET_BUILD_BENCH)
-  add_subdirectory(bench)
+  add_subdirectory(bench EXCLUDE_FROM_ALL)  # make bench builds thicket-bench
 endif()

@@ -14,6 +14,7 @@ packages=(
   libopencv-dev libeigen3-dev libyaml-cpp-dev libcli11-dev nlohmann-json3-dev libboost-dev
   libgtest-dev libgmock-dev libbenchmark-dev
   python3 python3-matplotlib
+  dpkg-dev file
 )
 for flag in "$@"; do
   case "$flag" in

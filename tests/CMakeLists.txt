@@ -30,3 +30,8 @@ thicket_tests(fuzz thicket_fuzz_harnesses)
 # The command-line tests run the real binary.
 add_dependencies(apps_tests thicket)
 target_compile_definitions(apps_tests PRIVATE THICKET_BIN="$<TARGET_FILE:thicket>")
+
+# The installed package: cmake --install, an outside find_package(thicket) project, cpack.
+add_test(NAME Install.PackageBuildsAnOutsideProjectThatFlies
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/install/run.sh ${CMAKE_BINARY_DIR} ${CMAKE_SOURCE_DIR})
+set_tests_properties(Install.PackageBuildsAnOutsideProjectThatFlies PROPERTIES TIMEOUT 600)

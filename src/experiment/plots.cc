@@ -58,13 +58,24 @@ std::pair<int, std::string> run(const std::vector<std::string>& argv) {
   return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, out};
 }
 
+// THICKET_SCRIPTS_DIR from the environment; else the source tree the build was made from;
+// else share/thicket/scripts beside an installed binary (bin/thicket).
+std::filesystem::path plot_script() {
+  namespace fs = std::filesystem;
+  const std::string name = "plot_experiment.py";
+  if (const char* dir = std::getenv("THICKET_SCRIPTS_DIR")) return fs::path(dir) / name;
+  const fs::path built = fs::path(THICKET_SCRIPTS_DIR) / name;
+  std::error_code ec;
+  const fs::path exe = fs::read_symlink("/proc/self/exe", ec);
+  if (fs::exists(built) || ec) return built;
+  const fs::path installed = exe.parent_path().parent_path() / "share/thicket/scripts" / name;
+  return fs::exists(installed) ? installed : built;
+}
+
 }  // namespace
 
 PlotOutcome plot_experiment(const std::filesystem::path& results_json) {
-  const char* dir_env = std::getenv("THICKET_SCRIPTS_DIR");
-  const std::filesystem::path script =
-      std::filesystem::path(dir_env != nullptr ? dir_env : THICKET_SCRIPTS_DIR) /
-      "plot_experiment.py";
+  const std::filesystem::path script = plot_script();
   if (!std::filesystem::exists(script)) {
     return {false, "no plots: " + script.string() + " not found (set THICKET_SCRIPTS_DIR)"};
   }
