@@ -29,6 +29,16 @@ if(THICKET_FUZZ)
   add_compile_options(-fsanitize=fuzzer-no-link)  # coverage for libFuzzer in every library
 endif()
 
+# Unity builds: each target's sources compiled a batch per translation unit, so that the
+# headers (Eigen, OpenCV, nlohmann-json, GoogleTest) are parsed and their templates
+# instantiated once per batch instead of once per file. OFF for quicker single-file rebuilds.
+option(THICKET_UNITY_BUILD "Compile each target in batches of sources (unity build)" ON)
+set(THICKET_UNITY_BATCH 8 CACHE STRING "Sources per unity translation unit")
+if(THICKET_UNITY_BUILD)
+  set(CMAKE_UNITY_BUILD ON)
+  set(CMAKE_UNITY_BUILD_BATCH_SIZE ${THICKET_UNITY_BATCH})
+endif()
+
 find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc imgcodecs video calib3d ml)
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(yaml-cpp REQUIRED)

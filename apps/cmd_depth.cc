@@ -20,16 +20,6 @@
 namespace thicket::app {
 namespace fs = std::filesystem;
 
-namespace {
-
-std::string fmt(double v, int digits = 3) {
-  std::ostringstream os;
-  os << std::fixed << std::setprecision(digits) << v;
-  return os.str();
-}
-
-}  // namespace
-
 void cmd_depth_train(const Settings& s, const Common& c, const std::string& data,
                      const std::string& regressor, const std::string& groups) {
   const fs::path out = c.out.empty() ? fs::path("model.yml") : fs::path(c.out);

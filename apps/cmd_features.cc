@@ -11,16 +11,6 @@
 namespace thicket::app {
 namespace fs = std::filesystem;
 
-namespace {
-
-std::string fmt(double v, int digits = 3) {
-  std::ostringstream os;
-  os << std::fixed << std::setprecision(digits) << v;
-  return os.str();
-}
-
-}  // namespace
-
 void cmd_features_time(const Settings& s, const Common& c, const std::string& data, int frames,
                        int repeats) {
   const fs::path out = c.out.empty() ? fs::path(data) / "costs.json" : fs::path(c.out);

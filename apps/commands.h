@@ -3,6 +3,8 @@
 #pragma once
 
 #include <cstdint>
+#include <iomanip>
+#include <sstream>
 #include <string>
 #include <vector>
 
@@ -11,6 +13,13 @@
 #include "thicket/experiment/settings.h"
 
 namespace thicket::app {
+
+// v with `digits` decimals, for the tables the commands print.
+inline std::string fmt(double v, int digits = 3) {
+  std::ostringstream os;
+  os << std::fixed << std::setprecision(digits) << v;
+  return os.str();
+}
 
 using experiment::EpisodeSpec;
 using experiment::OdometryEvalArgs;
@@ -78,9 +87,10 @@ struct FlyArgs {
   std::string world_path, stem_map_path, virtual_obstacles_path, model_path;
   bool ros = false;      // --ros: the stack is a thicket_flight_node reached over ROS
   std::string bag_path;  // --bag FILE.bag: record the flight
+  int threads = 1;       // --threads N: OpenCV threads (rendering bands, feature groups)
 };
 // A closed-loop episode (thicket/experiment/episode.h) into the folder c.out, seeded by
-// c.seed, OpenCV single-threaded (the realtime factor is one core's).
+// c.seed, on a.threads threads (1: OpenCV single-threaded, the realtime factor one core's).
 void cmd_fly(const Settings& s, const Common& c, const FlyArgs& a);
 
 struct ExperimentArgs {

@@ -16,18 +16,13 @@ namespace {
 
 using namespace thicket;
 
-// The shared frames of bench_frames.h (rendered once for the whole program).
-const std::vector<bench::BenchPair>& pairs() { return bench::bench_pairs(); }
-std::shared_ptr<const perception::TreePixelClassifier> tree_classifier() {
-  return bench::bench_tree_classifier();
-}
-
 void BM_Feature(benchmark::State& state, const std::string& name) {
   cv::setNumThreads(1);
-  const auto group = perception::make_feature_group(name, {}, tree_classifier());
+  const auto group = perception::make_feature_group(name, {}, bench::bench_tree_classifier());
   const perception::PatchGrid grid(320, 240);
   std::vector<perception::FeatureFrame> frames;
-  for (const auto& p : pairs()) frames.push_back(perception::make_feature_frame(p.prev, p.cur));
+  for (const auto& p : bench::bench_pairs())
+    frames.push_back(perception::make_feature_frame(p.prev, p.cur));
   cv::Mat out;
   std::size_t i = 0;
   for (auto _ : state) {
@@ -41,13 +36,13 @@ void BM_Feature(benchmark::State& state, const std::string& name) {
 const perception::DepthPredictor& predictor() {
   static const perception::DepthPredictor p = [] {
     const auto& names = perception::feature_group_names();
-    const perception::FeatureExtractor ex(names, {}, tree_classifier());
+    const perception::FeatureExtractor ex(names, {}, bench::bench_tree_classifier());
     const perception::PatchGrid grid(320, 240);
-    perception::RowMatrixXf x(static_cast<Eigen::Index>(pairs().size()) * grid.patch_count(),
-                              ex.dims());
+    perception::RowMatrixXf x(
+        static_cast<Eigen::Index>(bench::bench_pairs().size()) * grid.patch_count(), ex.dims());
     Eigen::VectorXf y(x.rows());
     Eigen::Index r = 0;
-    for (const auto& pair : pairs()) {
+    for (const auto& pair : bench::bench_pairs()) {
       const cv::Mat f = ex.compute(perception::make_feature_frame(pair.prev, pair.cur), grid);
       const auto labels = perception::patch_depth_labels(pair.depth_m, grid);
       for (int k = 0; k < f.rows; ++k, ++r) {
@@ -57,9 +52,9 @@ const perception::DepthPredictor& predictor() {
     }
     perception::FeatureLayout layout{320, 240, 16, ex.layout()};
     const Eigen::Index half = x.rows() * 3 / 4;
-    auto model = perception::DepthModel::train(layout, x.topRows(half), y.head(half),
-                                               x.bottomRows(x.rows() - half),
-                                               y.tail(x.rows() - half), {}, tree_classifier());
+    auto model = perception::DepthModel::train(
+        layout, x.topRows(half), y.head(half), x.bottomRows(x.rows() - half),
+        y.tail(x.rows() - half), {}, bench::bench_tree_classifier());
     return perception::DepthPredictor(std::move(model), {});
   }();
   return p;
@@ -70,7 +65,7 @@ void BM_DepthPredict(benchmark::State& state) {
   const auto& p = predictor();
   std::size_t i = 0;
   for (auto _ : state) {
-    const auto& pair = pairs()[i++ % pairs().size()];
+    const auto& pair = bench::bench_pairs()[i++ % bench::bench_pairs().size()];
     auto maps = p.predict(pair.prev, pair.cur);
     benchmark::DoNotOptimize(maps.nominal.data);
   }

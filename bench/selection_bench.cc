@@ -24,12 +24,6 @@ namespace {
 
 using namespace thicket;
 
-// The shared frames of bench_frames.h (rendered once for the whole program).
-const std::vector<bench::BenchPair>& pairs() { return bench::bench_pairs(); }
-std::shared_ptr<const perception::TreePixelClassifier> tree_classifier() {
-  return bench::bench_tree_classifier();
-}
-
 // The OMP sequence on the bench's frames with costs measured here, and a predictor per prefix.
 struct Anytime {
   std::vector<double> cumulative_ms;
@@ -52,16 +46,16 @@ const Anytime& anytime() {
   static const Anytime a = [] {
     cv::setNumThreads(1);
     const auto& all = perception::feature_group_names();
-    const perception::FeatureExtractor ex(all, {}, tree_classifier());
+    const perception::FeatureExtractor ex(all, {}, bench::bench_tree_classifier());
     const perception::PatchGrid grid(320, 240);
-    perception::RowMatrixXf x(static_cast<Eigen::Index>(pairs().size()) * grid.patch_count(),
-                              ex.dims());
+    perception::RowMatrixXf x(
+        static_cast<Eigen::Index>(bench::bench_pairs().size()) * grid.patch_count(), ex.dims());
     Eigen::VectorXf y(x.rows());
     // Costs as `thicket features time` measures them: thread CPU time of each group alone.
     std::vector<std::vector<double>> ms(all.size());
     cv::Mat block;
     Eigen::Index r = 0;
-    for (const auto& pair : pairs()) {
+    for (const auto& pair : bench::bench_pairs()) {
       const auto frame = perception::make_feature_frame(pair.prev, pair.cur);
       for (std::size_t g = 0; g < all.size(); ++g) {
         const double t0 = thread_cpu_ms();
@@ -104,9 +98,9 @@ const Anytime& anytime() {
         xp.middleCols(p.offset, p.dims) =
             x.middleCols(ex.layout()[index_of(p.name)].offset, p.dims);
       }
-      auto model = perception::DepthModel::train(layout, xp.topRows(half), y.head(half),
-                                                 xp.bottomRows(x.rows() - half),
-                                                 y.tail(x.rows() - half), {}, tree_classifier());
+      auto model = perception::DepthModel::train(
+          layout, xp.topRows(half), y.head(half), xp.bottomRows(x.rows() - half),
+          y.tail(x.rows() - half), {}, bench::bench_tree_classifier());
       out.predictors.push_back(std::make_unique<perception::DepthPredictor>(
           std::move(model), perception::FeatureOptions{}));
     }
@@ -129,7 +123,7 @@ void BM_DepthPredictBudget(benchmark::State& state) {
   const auto& p = *a.predictors[static_cast<std::size_t>(k - 1)];
   std::size_t i = 0;
   for (auto _ : state) {
-    const auto& pair = pairs()[i++ % pairs().size()];
+    const auto& pair = bench::bench_pairs()[i++ % bench::bench_pairs().size()];
     auto maps = p.predict(pair.prev, pair.cur);
     benchmark::DoNotOptimize(maps.nominal.data);
   }

@@ -27,7 +27,9 @@ thicket_tests(experiment thicket::experiment)
 thicket_tests(apps thicket_app)
 thicket_tests(fuzz thicket_fuzz_harnesses)
 
-# The command-line tests run the real binary.
+# The command-line tests run the real binary. Each file keeps its own scratch and plan
+# helpers under the same names, so they compile one by one.
+set_target_properties(apps_tests PROPERTIES UNITY_BUILD OFF)
 add_dependencies(apps_tests thicket)
 target_compile_definitions(apps_tests PRIVATE THICKET_BIN="$<TARGET_FILE:thicket>")
 

@@ -13,7 +13,7 @@
 namespace thicket::perception {
 namespace {
 
-FeatureFrame frame_of_gray(const cv::Mat& gray) {
+FeatureFrame radon_frame_of_gray(const cv::Mat& gray) {
   cv::Mat bgr;
   cv::cvtColor(gray, bgr, cv::COLOR_GRAY2BGR);
   return make_feature_frame(bgr, bgr);
@@ -45,7 +45,7 @@ TEST(RadonFeatures, LargestFirstAtEveryAngle) {
   const PatchGrid grid(320, 240);
   const RadonFeatures radon;
   cv::Mat a;
-  radon.compute(frame_of_gray(textured_gray(320, 240, 7)), grid, a);
+  radon.compute(radon_frame_of_gray(textured_gray(320, 240, 7)), grid, a);
   ASSERT_EQ(a.cols, 3 * 30);
   for (int p = 0; p < a.rows; ++p) {
     for (int j = 0; j < a.cols; j += 2) EXPECT_GE(a.at<float>(p, j), a.at<float>(p, j + 1));
@@ -64,7 +64,7 @@ TEST(RadonFeatures, VerticalEdgeIsStrongestAlongTheEdge) {
   const PatchGrid grid(320, 240);
   cv::Mat g(240, 320, CV_8UC1, cv::Scalar(30));
   g.colRange(168, 320).setTo(220);  // edge inside patch column 10 (x 160..175)
-  const FeatureFrame frame = frame_of_gray(g);
+  const FeatureFrame frame = radon_frame_of_gray(g);
   for (const int angles : {15, 12, 4}) {
     RadonOptions o;
     o.angles = angles;
@@ -106,13 +106,13 @@ TEST(RadonFeatures, HorizontalEdgeIsStrongestAlongRows) {
   o.angles = 12;  // angle 6 is 0 degrees (rows)
   const RadonFeatures radon(o);
   cv::Mat f;
-  radon.compute(frame_of_gray(g), grid, f);
+  radon.compute(radon_frame_of_gray(g), grid, f);
   const int p = grid.index(6, 4);
   EXPECT_EQ(strongest_angle(f, p, 0, 12), 6);
   EXPECT_NEAR(f.at<float>(p, 2 * 6), 90.0f, 1e-3);  // Sobel/8 of a 180-level step
   // With 15 angles the nearest to horizontal are 174 and 6 degrees (angles 7 and 8).
   const RadonFeatures radon15;
-  radon15.compute(frame_of_gray(g), grid, f);
+  radon15.compute(radon_frame_of_gray(g), grid, f);
   const int k = strongest_angle(f, p, 0, 15);
   EXPECT_TRUE(k == 7 || k == 8) << "strongest at angle " << k;
 }
@@ -127,7 +127,7 @@ TEST(RadonFeatures, IntensityProjectionsMatchRowAndColumnMeans) {
   const RadonFeatures radon(o);
   const cv::Mat g = textured_gray(96, 64, 3);
   cv::Mat f;
-  radon.compute(frame_of_gray(g), grid, f);
+  radon.compute(radon_frame_of_gray(g), grid, f);
   cv::Mat gf;
   g.convertTo(gf, CV_32F);
   auto two_largest = [](cv::Mat means) {
@@ -156,7 +156,7 @@ TEST(RadonFeatures, ConstantImageHasNoEdges) {
   const PatchGrid grid(320, 240);
   const RadonFeatures radon;
   cv::Mat f;
-  radon.compute(frame_of_gray(cv::Mat(240, 320, CV_8UC1, cv::Scalar(123))), grid, f);
+  radon.compute(radon_frame_of_gray(cv::Mat(240, 320, CV_8UC1, cv::Scalar(123))), grid, f);
   EXPECT_EQ(cv::norm(f, cv::NORM_INF), 0.0);
 }
 

@@ -10,7 +10,7 @@
 namespace thicket::perception {
 namespace {
 
-FeatureFrame frame_of_gray(const cv::Mat& gray) {
+FeatureFrame tensor_frame_of_gray(const cv::Mat& gray) {
   cv::Mat bgr;
   cv::cvtColor(gray, bgr, cv::COLOR_GRAY2BGR);
   return make_feature_frame(bgr, bgr);
@@ -34,7 +34,7 @@ TEST(StructureTensorFeatures, HistogramSplitsTheMeanCoherenceAndEigenvaluesAreOr
   rng.fill(g, cv::RNG::UNIFORM, 0, 256);
   cv::GaussianBlur(g, g, cv::Size(5, 5), 1.2);
   cv::Mat a;
-  st.compute(frame_of_gray(g), grid, a);
+  st.compute(tensor_frame_of_gray(g), grid, a);
   ASSERT_EQ(a.cols, 3 * 11);
   for (int p = 0; p < a.rows; ++p) {
     for (int r = 0; r < kRegionCount; ++r) {
@@ -53,7 +53,7 @@ TEST(StructureTensorFeatures, ConstantImageHasNoStructure) {
   const PatchGrid grid(320, 240);
   const StructureTensorFeatures st;
   cv::Mat f;
-  st.compute(frame_of_gray(cv::Mat(240, 320, CV_8UC1, cv::Scalar(77))), grid, f);
+  st.compute(tensor_frame_of_gray(cv::Mat(240, 320, CV_8UC1, cv::Scalar(77))), grid, f);
   EXPECT_TRUE(cv::checkRange(f));
   EXPECT_EQ(cv::norm(f, cv::NORM_INF), 0.0);
 }
@@ -66,7 +66,7 @@ TEST(StructureTensorFeatures, StripesPutTheirWeightInTheBinOfTheirGradient) {
   const struct { int dx, dy, bin; } cases[] = {{1, 0, 0}, {0, 1, 4}, {1, 1, 2}};
   for (const auto& c : cases) {
     cv::Mat f;
-    st.compute(frame_of_gray(stripes(320, 240, c.dx, c.dy)), grid, f);
+    st.compute(tensor_frame_of_gray(stripes(320, 240, c.dx, c.dy)), grid, f);
     for (int p = 0; p < grid.patch_count(); ++p) {
       for (int r = 0; r < kRegionCount; ++r) {
         const float* v = f.ptr<float>(p) + r * 11;
@@ -84,7 +84,7 @@ TEST(StructureTensorFeatures, RampHasKnownEigenvalues) {
   for (int x = 0; x < 128; ++x) g.col(x).setTo(2 * x);
   const StructureTensorFeatures st;
   cv::Mat f;
-  st.compute(frame_of_gray(g), grid, f);
+  st.compute(tensor_frame_of_gray(g), grid, f);
   for (int row = 0; row < grid.rows(); ++row) {
     for (int col = 1; col < grid.cols() - 1; ++col) {
       const float* v = f.ptr<float>(grid.index(row, col));
@@ -103,7 +103,7 @@ TEST(StructureTensorFeatures, ColumnsAreMeansOfTheirPatches) {
   rng.fill(g, cv::RNG::UNIFORM, 0, 256);
   const StructureTensorFeatures st;
   cv::Mat f;
-  st.compute(frame_of_gray(g), grid, f);
+  st.compute(tensor_frame_of_gray(g), grid, f);
   for (int col = 0; col < grid.cols(); ++col) {
     for (int j = 0; j < 11; ++j) {
       double mean = 0;

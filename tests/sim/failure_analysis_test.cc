@@ -31,7 +31,7 @@ world::Forest forest_of(std::vector<world::Tree> trees) {
   return world::Forest(std::move(trees), world::Ground{});
 }
 
-core::PinholeCamera front_camera() {
+core::PinholeCamera crash_camera() {
   core::CameraOptions c;  // the default front camera: 320x240, 75 degrees, 10 cm ahead
   c.mount_xyz_m = {0.10, 0.0, 0.0};
   return core::PinholeCamera(c);
@@ -71,7 +71,7 @@ Crash fly_straight_into(const world::Forest& f, const core::PinholeCamera& cam, 
 
 TEST(FailureAnalysis, ThickTrunkInFrontIsALargeTree) {
   const world::Forest f = forest_of({trunk(1, 10.0, 0.0, 0.40)});
-  const auto cam = front_camera();
+  const auto cam = crash_camera();
   // Sphere touches the trunk's surface (x = 9.8) 5 cm deep.
   const Crash c = fly_straight_into(f, cam, 9.8 - kRadiusM + 0.05);
   EXPECT_EQ(c.contact.obstacle_id, 1u);
@@ -87,7 +87,7 @@ TEST(FailureAnalysis, ThickTrunkInFrontIsALargeTree) {
 
 TEST(FailureAnalysis, ThinTrunkInFrontIsAThinTree) {
   const world::Forest f = forest_of({trunk(2, 10.0, 0.0, 0.10)});
-  const auto cam = front_camera();
+  const auto cam = crash_camera();
   const Crash c = fly_straight_into(f, cam, 9.95 - kRadiusM + 0.05);
   EXPECT_EQ(c.contact.obstacle_id, 2u);
   EXPECT_EQ(classify_failure(f, cam, c.history, c.contact, c.p_world, c.t_s, {}),
@@ -95,7 +95,7 @@ TEST(FailureAnalysis, ThinTrunkInFrontIsAThinTree) {
 }
 
 TEST(FailureAnalysis, BranchOrLeavesInFrontAreFoliage) {
-  const auto cam = front_camera();
+  const auto cam = crash_camera();
   {
     // A thick tree beside the path whose branch reaches across it at flight height.
     world::Tree t = trunk(3, 10.0, 2.0, 0.40);
@@ -121,7 +121,7 @@ TEST(FailureAnalysis, BranchOrLeavesInFrontAreFoliage) {
 TEST(FailureAnalysis, TrunkBesideTheVehicleNeverSeenIsNarrowFov) {
   // The vehicle slides sideways (+y) facing +x into a trunk on its left.
   const world::Forest f = forest_of({trunk(5, 0.0, 0.0, 0.40)});
-  const auto cam = front_camera();
+  const auto cam = crash_camera();
   auto p = [](double t) { return Vec3(0.0, -2.45 + t, kHeightM); };
   const double t_hit = 2.0;  // centre at y = -0.45: 5 cm into the trunk
   const Vec3 q = p(t_hit);
@@ -143,7 +143,7 @@ TEST(FailureAnalysis, SeenOnlyThreeSecondsBeforeIsNarrowFov) {
   // Seen ahead at t <= 1 s; then the vehicle looks away (yaw -90 degrees) while it drifts
   // into the trunk at t = 4 s.
   const world::Forest f = forest_of({trunk(6, 10.0, 1.0, 0.40)});
-  const auto cam = front_camera();
+  const auto cam = crash_camera();
   ViewHistory h(5.0);
   fly_views(
       h, cam, 0.0, 1.0, [](double) { return Vec3(6, 0, kHeightM); }, [](double) { return 0.0; });
@@ -170,7 +170,7 @@ TEST(FailureAnalysis, SeenOnlyThreeSecondsBeforeIsNarrowFov) {
 
 TEST(FailureAnalysis, TrunkHiddenBehindAnotherIsNarrowFov) {
   const world::Tree hit_tree = trunk(7, 10.0, 0.0, 0.30);
-  const auto cam = front_camera();
+  const auto cam = crash_camera();
   // Views from x = 2 to 5 on the axis; contact at the hit trunk's front face.
   ViewHistory h;
   fly_views(
@@ -208,7 +208,7 @@ TEST(FailureAnalysis, TrunkHiddenBehindAnotherIsNarrowFov) {
 
 TEST(FailureAnalysis, ViewsOutOfRangeOrAfterTheContactDoNotCount) {
   const world::Forest f = forest_of({trunk(1, 10.0, 0.0, 0.40)});
-  const auto cam = front_camera();
+  const auto cam = crash_camera();
   const Vec3 q(9.55, 0, kHeightM);
   const auto contact = f.sphere_collision(q, kRadiusM);
   ASSERT_TRUE(contact.has_value());

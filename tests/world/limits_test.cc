@@ -19,7 +19,7 @@ namespace {
 
 namespace fs = std::filesystem;
 
-fs::path scratch(const std::string& name) {
+fs::path limits_scratch(const std::string& name) {
   const fs::path dir = fs::temp_directory_path() / "thicket_limits_test";
   fs::create_directories(dir);
   return dir / name;
@@ -35,7 +35,7 @@ std::string csv_error(const std::string& text) {
 }
 
 std::string world_error(const std::string& stems_yaml) {
-  const fs::path p = scratch("w.yml");
+  const fs::path p = limits_scratch("w.yml");
   { std::ofstream(p) << "format: 1\nstems:\n" << stems_yaml; }
   try {
     read_world_file(p.string());
@@ -80,7 +80,7 @@ TEST(Limits, NonFiniteRefusedEverywhere) {
   EXPECT_NE(csv_error("x_m,y_m,dbh_m\n5,0,nan\n"), "");
   EXPECT_NE(world_error("  - [1, 5, 0, .nan, 0]\n"), "");
   EXPECT_NE(world_error("  - [1, .inf, 0, 0.3, 0]\n"), "");
-  const fs::path p = scratch("extent.yml");
+  const fs::path p = limits_scratch("extent.yml");
   { std::ofstream(p) << "format: 1\nextent_m: [.nan, 0, 10, 10]\nstems:\n  - [1, 5, 0, 0.3, 0]\n"; }
   try {
     read_world_file(p.string());
@@ -108,7 +108,7 @@ TEST(Limits, WhatIsWrittenReadsBack) {
       spec.stems.push_back(s);
     }
     spec.extent = stems_extent(spec.stems);
-    const fs::path p = scratch("round.yml");
+    const fs::path p = limits_scratch("round.yml");
     write_world_file(p.string(), spec);
     const WorldSpec back = read_world_file(p.string());
     ASSERT_EQ(back.stems.size(), spec.stems.size());
@@ -120,7 +120,7 @@ TEST(Limits, WhatIsWrittenReadsBack) {
   WorldSpec bad;
   bad.stems.push_back({1, Vec2(0, 0), 50, 0});
   bad.extent = stems_extent(bad.stems);
-  EXPECT_THROW(write_world_file(scratch("bad.yml").string(), bad), core::InputError);
+  EXPECT_THROW(write_world_file(limits_scratch("bad.yml").string(), bad), core::InputError);
 }
 
 // A generated tree is never taller than a world file may hold.

@@ -45,7 +45,7 @@ std::vector<Vec3> scanned_trunk(const Vec2& xy, double r, double z0, double z1) 
   return out;
 }
 
-std::string error_of(const std::string& bytes) {
+std::string ply_error_of(const std::string& bytes) {
   try {
     parse_ply_points(bytes, "cloud.ply");
   } catch (const core::InputError& e) {
@@ -114,54 +114,55 @@ TEST(PlyPoints, SkipsOtherElementsAndProperties) {
 TEST(PlyPoints, EachErrorNamesTheFileAndWhatIsWrong) {
   const std::string head = "ply\nformat ascii 1.0\nelement vertex 2\n";
   const std::string xyz = "property float x\nproperty float y\nproperty float z\n";
-  EXPECT_EQ(error_of("solid cube\n"), "cloud.ply: not a PLY file (its first line is not 'ply')");
-  EXPECT_EQ(error_of(""), "cloud.ply: not a PLY file (its first line is not 'ply')");
-  EXPECT_EQ(error_of(head + xyz), "cloud.ply: PLY header has no end_header line");
-  EXPECT_EQ(error_of("ply\nelement vertex 1\n" + xyz + "end_header\n1 2 3\n"),
+  EXPECT_EQ(ply_error_of("solid cube\n"),
+            "cloud.ply: not a PLY file (its first line is not 'ply')");
+  EXPECT_EQ(ply_error_of(""), "cloud.ply: not a PLY file (its first line is not 'ply')");
+  EXPECT_EQ(ply_error_of(head + xyz), "cloud.ply: PLY header has no end_header line");
+  EXPECT_EQ(ply_error_of("ply\nelement vertex 1\n" + xyz + "end_header\n1 2 3\n"),
             "cloud.ply: PLY header has no format line");
   EXPECT_EQ(
-      error_of("ply\nformat binary_big_endian 1.0\nelement vertex 1\n" + xyz + "end_header\n"),
+      ply_error_of("ply\nformat binary_big_endian 1.0\nelement vertex 1\n" + xyz + "end_header\n"),
       "cloud.ply:2: format binary_big_endian is not supported (ascii or "
       "binary_little_endian)");
-  EXPECT_EQ(error_of("ply\nformat ascii 1.0\nelement face 0\nproperty list uchar int v\n"
-                     "end_header\n"),
+  EXPECT_EQ(ply_error_of("ply\nformat ascii 1.0\nelement face 0\nproperty list uchar int v\n"
+                         "end_header\n"),
             "cloud.ply: PLY has no vertex element");
-  EXPECT_EQ(error_of(head + "property float x\nproperty float y\nend_header\n1 2\n3 4\n"),
+  EXPECT_EQ(ply_error_of(head + "property float x\nproperty float y\nend_header\n1 2\n3 4\n"),
             "cloud.ply: PLY vertex element has no property 'z'");
-  EXPECT_EQ(error_of(head + "property int x\nproperty float y\nproperty float z\nend_header\n"),
+  EXPECT_EQ(ply_error_of(head + "property int x\nproperty float y\nproperty float z\nend_header\n"),
             "cloud.ply: PLY vertex property 'x' must be float or double");
-  EXPECT_EQ(error_of(head + "property half x\n" + xyz + "end_header\n"),
+  EXPECT_EQ(ply_error_of(head + "property half x\n" + xyz + "end_header\n"),
             "cloud.ply:4: property x: unknown type 'half'");
-  EXPECT_EQ(error_of(head + xyz + "end_header\n1 2 3\n"),
+  EXPECT_EQ(ply_error_of(head + xyz + "end_header\n1 2 3\n"),
             "cloud.ply: PLY data is truncated: vertex 1 of 2 is missing");
-  EXPECT_EQ(error_of(head + xyz + "end_header\n1 2 3\n4 five 6\n"),
+  EXPECT_EQ(ply_error_of(head + xyz + "end_header\n1 2 3\n4 five 6\n"),
             "cloud.ply:9: vertex 1: 'five' is not a number");
-  EXPECT_EQ(error_of(head + xyz + "end_header\n1 2 3\n4 5\n"),
+  EXPECT_EQ(ply_error_of(head + xyz + "end_header\n1 2 3\n4 5\n"),
             "cloud.ply:9: vertex 1: has 2 values, too few for its properties");
-  EXPECT_EQ(error_of(head + xyz + "end_header\n1 2 3 4\n4 5 6\n"),
+  EXPECT_EQ(ply_error_of(head + xyz + "end_header\n1 2 3 4\n4 5 6\n"),
             "cloud.ply:8: vertex 0: has 4 values, expected 3");
-  EXPECT_EQ(error_of("ply\nformat ascii 1.0\nelement vertex -1\n" + xyz + "end_header\n"),
+  EXPECT_EQ(ply_error_of("ply\nformat ascii 1.0\nelement vertex -1\n" + xyz + "end_header\n"),
             "cloud.ply:3: element vertex: bad count '-1'");
-  EXPECT_EQ(error_of("ply\nformat ascii 1.0\nvertices 3\nend_header\n"),
+  EXPECT_EQ(ply_error_of("ply\nformat ascii 1.0\nvertices 3\nend_header\n"),
             "cloud.ply:3: unknown header line 'vertices 3'");
 
   std::string bin =
       "ply\nformat binary_little_endian 1.0\nelement vertex 2\n" + xyz + "end_header\n";
   put<float>(bin, 1.f), put<float>(bin, 2.f), put<float>(bin, 3.f), put<float>(bin, 4.f);
-  EXPECT_EQ(error_of(bin),
+  EXPECT_EQ(ply_error_of(bin),
             "cloud.ply: PLY data is truncated: vertex 1 of 2 ends past the end of the file");
   std::string huge =
       "ply\nformat binary_little_endian 1.0\nelement vertex 4000000000\n" + xyz + "end_header\n";
-  EXPECT_NE(error_of(huge).find("PLY data is truncated"), std::string::npos);
+  EXPECT_NE(ply_error_of(huge).find("PLY data is truncated"), std::string::npos);
   // Non-finite coordinates are refused, ascii or binary, naming the vertex.
-  EXPECT_EQ(error_of(head + xyz + "end_header\n1 2 3\n0 nan 1\n"),
+  EXPECT_EQ(ply_error_of(head + xyz + "end_header\n1 2 3\n0 nan 1\n"),
             "cloud.ply: PLY vertex 1: a coordinate is not finite (0 nan 1); drop invalid points "
             "before importing");
   std::string inf =
       "ply\nformat binary_little_endian 1.0\nelement vertex 1\n" + xyz + "end_header\n";
   put<float>(inf, 1.f), put<float>(inf, std::numeric_limits<float>::infinity()),
       put<float>(inf, 3.f);
-  EXPECT_NE(error_of(inf).find("PLY vertex 0: a coordinate is not finite (1 inf 3)"),
+  EXPECT_NE(ply_error_of(inf).find("PLY vertex 0: a coordinate is not finite (1 inf 3)"),
             std::string::npos);
   if (std::filesystem::exists("/dev/full")) {
     try {
