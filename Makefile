@@ -40,15 +40,21 @@ build-app: configure
 	@cmake --build $(BUILD) -j$(JOBS) --target thicket
 
 # The depth model the main job flies with: 1500 frame pairs of seeded training flights
-# (generated forests, both clutter levels, four illuminations), CLS on every feature group.
+# (generated forests, both clutter levels, four illuminations), CLS on the budgeted prefix of
+# the feature selection (docs/results.md, "Budgeted feature selection": the OMP order hog,
+# laws, structure_tensor, radon, tree reaches the held-out error of all six groups in a
+# quarter of their time; flow, three quarters of it, buys nothing). MODEL_GROUPS=all for
+# every group. A model of other groups (MODEL.groups says which) is trained again.
+MODEL_GROUPS ?= hog,laws,structure_tensor,radon,tree
 model: build-app
-	@if [ ! -f $(MODEL) ]; then \
-	  echo "make: no depth model at $(MODEL): training one (a few minutes)"; \
+	@if [ ! -f $(MODEL) ] || [ "$$(cat $(MODEL).groups 2>/dev/null)" != "$(MODEL_GROUPS)" ]; then \
+	  echo "make: no depth model of $(MODEL_GROUPS) at $(MODEL): training one (a few minutes)"; \
 	  if [ ! -f $(OUT)/model/data/manifest.json ]; then \
 	    $(BUILD)/apps/thicket --seed 101 dataset generate --frames 1500 --out $(OUT)/model/data \
 	      || exit 1; \
 	  fi; \
-	  $(BUILD)/apps/thicket depth train --data $(OUT)/model/data --regressor cls --out $(MODEL); \
+	  $(BUILD)/apps/thicket depth train --data $(OUT)/model/data --regressor cls \
+	    --groups $(MODEL_GROUPS) --out $(MODEL) && echo "$(MODEL_GROUPS)" > $(MODEL).groups; \
 	fi
 
 # The main job: the whole system (quadrotor, monocular depth with multiple predictions,

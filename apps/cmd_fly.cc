@@ -26,7 +26,8 @@ void cmd_fly(const Settings& s, const Common& c, const FlyArgs& a) {
   spec.model_path = a.model_path;
   spec.seed = c.seed;
   const EpisodeSpec e = resolve_spec(spec);
-  const core::OpenCvThreads one_core(0);  // the realtime factor is the single-threaded one
+  // One thread: OpenCV runs its loops on this one (the realtime factor is one core's).
+  const core::OpenCvThreads threads(a.threads <= 1 ? 0 : a.threads);
   const fs::path dir = c.out.empty() ? fs::path("flight") : fs::path(c.out);
   std::ostringstream head;
   head << "flying " << (e.scenario == Scenario::kNone ? "" : mode_name(e.scenario) + ": ")

@@ -188,6 +188,12 @@ int main(int argc, char** argv) {
       "uav-hardware-in-the-loop: the planner's virtual obstacles, a stem map CSV or\n"
       "a PLY point cloud (x, y, z in metres)");
   fly_cmd->add_option("--world", fly_args.world_path, "World file (else generated)");
+  fly_cmd
+      ->add_option("--threads", fly_args.threads,
+                   "Threads of the renderer and of the feature groups (1: one core, as the "
+                   "realtime factor of the paper's figures)")
+      ->check(CLI::Range(1, 64))
+      ->capture_default_str();
   fly_cmd->add_option("--stem-map", fly_args.stem_map_path, "Stem map CSV (else generated)");
   fly_cmd->add_flag("--strict", strict_stems, strict_help);
   fly_cmd->add_option("--density", density,

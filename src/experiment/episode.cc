@@ -95,7 +95,8 @@ EpisodeSetupPtr build_episode(const Settings& s, const EpisodeSpec& e) {
     so.perception = stack::PerceptionMode::kMonocular;
     b.predictor = load_predictor(s, e);
     b.eyes = std::make_unique<sim::FrontCamera>(b.render, b.camera,
-                                                1.0 / s.training_flight.camera_rate_hz);
+                                                1.0 / s.training_flight.camera_rate_hz,
+                                                b.predictor->needs_frame_pairs());
   } else {
     so.perception = stack::PerceptionMode::kDepthImage;
     b.eyes = std::make_unique<sim::RenderedDepth>(e.perception == PerceptionMode::kStereoDepth

@@ -213,7 +213,9 @@ cv::Mat DepthPredictor::features(const FeatureFrame& frame, std::vector<double>*
 
 DepthMaps DepthPredictor::predict(const cv::Mat& prev_bgr, const cv::Mat& bgr,
                                   std::vector<double>* group_ms) const {
-  const cv::Mat f = features(make_feature_frame(prev_bgr, bgr), group_ms);
+  const bool pair = needs_frame_pairs() || !prev_bgr.empty();
+  const cv::Mat f =
+      features(pair ? make_feature_frame(prev_bgr, bgr) : make_feature_frame(bgr), group_ms);
   const Eigen::Map<const RowMatrixXf> rows(f.ptr<float>(), f.rows, f.cols);
   const Interpretations in = model_.interpret_rows(rows);
   DepthMaps maps;

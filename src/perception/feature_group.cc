@@ -25,6 +25,16 @@ FeatureFrame make_feature_frame(const cv::Mat& prev_bgr, const cv::Mat& bgr) {
   return f;
 }
 
+FeatureFrame make_feature_frame(const cv::Mat& bgr) {
+  if (bgr.empty()) throw core::InputError("feature frame: the image is empty");
+  if (bgr.type() != CV_8UC3)
+    throw core::InputError("feature frame: images must be 8-bit colour (BGR)");
+  FeatureFrame f;
+  f.bgr = bgr;
+  cv::cvtColor(bgr, f.gray, cv::COLOR_BGR2GRAY);
+  return f;
+}
+
 cv::Mat pool_over_regions(const cv::Mat& per_patch, const PatchGrid& grid,
                           const std::vector<Pool>& ops) {
   const int k = per_patch.cols;

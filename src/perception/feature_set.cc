@@ -2,6 +2,8 @@
 
 #include <algorithm>
 #include <chrono>
+#include <exception>
+#include <opencv2/core/utility.hpp>
 #include <sstream>
 
 #include "thicket/core/errors.h"
@@ -73,20 +75,38 @@ FeatureExtractor::FeatureExtractor(const std::vector<std::string>& groups,
   }
 }
 
+bool FeatureExtractor::uses_previous_frame() const {
+  return std::any_of(groups_.begin(), groups_.end(),
+                     [](const auto& g) { return g->uses_previous_frame(); });
+}
+
 cv::Mat FeatureExtractor::compute(const FeatureFrame& frame, const PatchGrid& grid,
                                   std::vector<double>* group_ms) const {
   cv::Mat out(grid.patch_count(), dims_, CV_32F);
   if (group_ms) group_ms->assign(groups_.size(), 0.0);
-  cv::Mat block;
-  for (std::size_t i = 0; i < groups_.size(); ++i) {
-    const auto t0 = std::chrono::steady_clock::now();
-    groups_[i]->compute(frame, grid, block);
-    if (group_ms) {
-      (*group_ms)[i] =
-          std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+  // One task per group, on OpenCV's threads (cv::setNumThreads; 0 runs them in turn here).
+  // A group's own OpenCV calls then run on its task's thread.
+  std::vector<std::exception_ptr> errors(groups_.size());
+  cv::parallel_for_(cv::Range(0, static_cast<int>(groups_.size())), [&](const cv::Range& r) {
+    cv::Mat block;
+    for (int i = r.start; i < r.end; ++i) {
+      try {
+        const auto t0 = std::chrono::steady_clock::now();
+        groups_[i]->compute(frame, grid, block);
+        if (group_ms) {
+          (*group_ms)[i] =
+              std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0)
+                  .count();
+        }
+        CV_Assert(block.rows == grid.patch_count() && block.cols == layout_[i].dims);
+        block.copyTo(out.colRange(layout_[i].offset, layout_[i].offset + layout_[i].dims));
+      } catch (...) {
+        errors[i] = std::current_exception();
+      }
     }
-    CV_Assert(block.rows == grid.patch_count() && block.cols == layout_[i].dims);
-    block.copyTo(out.colRange(layout_[i].offset, layout_[i].offset + layout_[i].dims));
+  });
+  for (const auto& e : errors) {
+    if (e) std::rethrow_exception(e);
   }
   return out;
 }

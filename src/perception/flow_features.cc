@@ -21,6 +21,9 @@ void FlowFeatures::compute(const FeatureFrame& frame, const PatchGrid& grid, cv:
                            std::to_string(grid.width_px()) + "x" +
                            std::to_string(grid.height_px()));
   }
+  if (frame.prev_gray.empty()) {
+    throw core::InputError("flow features: the frame has no previous image");
+  }
   const cv::Mat flow = compute_flow(frame.prev_gray, frame.gray, opts_);
   std::vector<cv::Mat> uv;
   cv::split(flow, uv);

@@ -254,8 +254,27 @@ cv::Mat TreePixelClassifier::probability(const cv::Mat& bgr) const {
   const int n = features.rows;
   std::vector<double> sum(n, 0.0);
   const FlatNode* nodes = nodes_.data();
+  // Eight pixels descend side by side: their loads overlap instead of waiting in turn.
+  constexpr int kLanes = 8;
+  const int n_lanes = n - n % kLanes;
   for (const int root : roots_) {
-    for (int i = 0; i < n; ++i) {
+    for (int i = 0; i < n_lanes; i += kLanes) {
+      const float* f[kLanes];
+      int k[kLanes];
+      for (int j = 0; j < kLanes; ++j) f[j] = features.ptr<float>(i + j), k[j] = root;
+      bool inner = true;
+      while (inner) {
+        inner = false;
+        for (int j = 0; j < kLanes; ++j) {
+          const FlatNode& node = nodes[k[j]];
+          if (node.feature < 0) continue;
+          k[j] = f[j][node.feature] <= node.threshold ? node.left : node.right;
+          inner = true;
+        }
+      }
+      for (int j = 0; j < kLanes; ++j) sum[i + j] += nodes[k[j]].value;
+    }
+    for (int i = n_lanes; i < n; ++i) {
       const float* f = features.ptr<float>(i);
       int k = root;
       while (nodes[k].feature >= 0) {

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <opencv2/core/utility.hpp>
 #include <optional>
 #include <vector>
 
@@ -92,8 +93,6 @@ Frame Renderer::render(const world::Forest& forest, const core::PinholeCamera& c
       detail::cull_into_tiles(forest, K, T_world_camera, range, light_.bare_trees, opts_.tile_px);
   const detail::Haze haze(light_, range);
   const bool flat_ground_below = ground.flat() && o.z() > 0;
-  std::optional<detail::FlatGround> flat;
-  if (flat_ground_below) flat.emplace(ground_, haze, light_, K, T_world_camera, range);
 
   Frame frame;
   frame.bgr.create(H, W, CV_8UC3);
@@ -110,150 +109,157 @@ Frame Renderer::render(const world::Forest& forest, const core::PinholeCamera& c
   std::vector<double> xc(static_cast<std::size_t>(W));
   for (int u = 0; u < W; ++u) xc[static_cast<std::size_t>(u)] = (u + 0.5 - K.cx_px) * inv_fx;
 
-  // One pixel in general: the ground, then the spans nearest first.
-  auto trace = [&](int u, int v, const Span* spans, const Span* spans_end, cv::Vec3b* bgr,
-                   float* depth, uchar* cls) {
-    const Vec3 d_c(xc[static_cast<std::size_t>(u)], (v + 0.5 - K.cy_px) * inv_fy, 1.0);
-    const double inv_norm = 1.0 / d_c.norm();
-    const Vec3 d = R * (d_c * inv_norm);
-    double t_best = range;
-    int best = -2;  // -2 sky, -1 ground, else a slot of grid.prims
-    bool best_cap = false;
-    Vec3 normal = Vec3::UnitZ();
-    if (ground.flat()) {
-      if (d.z() < 0 && o.z() > 0) {
-        const double t = -o.z() / d.z();
-        if (t < t_best) t_best = t, best = -1;
+  // Bands of tiles [bands.start, bands.end), on OpenCV's threads (cv::setNumThreads; 0 renders
+  // them in turn here); each stripe has its own flat-ground stepper and row buffers.
+  auto render_bands = [&](const cv::Range& bands) {
+    std::optional<detail::FlatGround> flat;
+    if (flat_ground_below) flat.emplace(ground_, haze, light_, K, T_world_camera, range);
+    // One pixel in general: the ground, then the spans nearest first.
+    auto trace = [&](int u, int v, const Span* spans, const Span* spans_end, cv::Vec3b* bgr,
+                     float* depth, uchar* cls) {
+      const Vec3 d_c(xc[static_cast<std::size_t>(u)], (v + 0.5 - K.cy_px) * inv_fy, 1.0);
+      const double inv_norm = 1.0 / d_c.norm();
+      const Vec3 d = R * (d_c * inv_norm);
+      double t_best = range;
+      int best = -2;  // -2 sky, -1 ground, else a slot of grid.prims
+      bool best_cap = false;
+      Vec3 normal = Vec3::UnitZ();
+      if (ground.flat()) {
+        if (d.z() < 0 && o.z() > 0) {
+          const double t = -o.z() / d.z();
+          if (t < t_best) t_best = t, best = -1;
+        }
+      } else if (auto g = ground.intersect(core::Ray{o, d}, t_best)) {
+        t_best = g->t, best = -1, normal = g->normal;
       }
-    } else if (auto g = ground.intersect(core::Ray{o, d}, t_best)) {
-      t_best = g->t, best = -1, normal = g->normal;
-    }
-    for (const Span* s = spans; s != spans_end; ++s) {
-      if (s->lower_bound_m >= t_best) break;
-      if (u < s->lo || u > s->hi) continue;
-      double t;
-      bool cap;
-      if (grid.prims[s->slot].hit(d, t_best, t, cap)) {
-        t_best = t, best = static_cast<int>(s->slot), best_cap = cap;
+      for (const Span* s = spans; s != spans_end; ++s) {
+        if (s->lower_bound_m >= t_best) break;
+        if (u < s->lo || u > s->hi) continue;
+        double t;
+        bool cap;
+        if (grid.prims[s->slot].hit(d, t_best, t, cap)) {
+          t_best = t, best = static_cast<int>(s->slot), best_cap = cap;
+        }
       }
-    }
-    // Flat ground shades alike on every path.
-    if (best == -1 && flat && flat->pixel(u, v, bgr + u, depth + u, cls + u)) return;
-    if (best == -2) {
-      bgr[u] = detail::to_bgr8(detail::sky_color(light_, d));
-      depth[u] = std::numeric_limits<float>::infinity();
-      cls[u] = static_cast<uchar>(PixelClass::kSky);
-      return;
-    }
-    const Vec3 p = o + t_best * d;
-    depth[u] = static_cast<float>(t_best * inv_norm);
-    if (best == -1) {
-      const Vec3 albedo =
-          ground_.albedo(p.x(), p.y(), t_best * inv_fx / std::max(0.1, std::abs(d.dot(normal))));
-      cls[u] = static_cast<uchar>(PixelClass::kGround);
+      // Flat ground shades alike on every path.
+      if (best == -1 && flat && flat->pixel(u, v, bgr + u, depth + u, cls + u)) return;
+      if (best == -2) {
+        bgr[u] = detail::to_bgr8(detail::sky_color(light_, d));
+        depth[u] = std::numeric_limits<float>::infinity();
+        cls[u] = static_cast<uchar>(PixelClass::kSky);
+        return;
+      }
+      const Vec3 p = o + t_best * d;
+      depth[u] = static_cast<float>(t_best * inv_norm);
+      if (best == -1) {
+        const Vec3 albedo =
+            ground_.albedo(p.x(), p.y(), t_best * inv_fx / std::max(0.1, std::abs(d.dot(normal))));
+        cls[u] = static_cast<uchar>(PixelClass::kGround);
+        const double lambert = std::max(0.0, normal.dot(sun));
+        bgr[u] = detail::to_bgr8(haze.apply(
+            albedo.cwiseProduct(light_.ambient_rgb + light_.sun_rgb * lambert), t_best, d));
+        return;
+      }
+      const float px = static_cast<float>(p.x()), py = static_cast<float>(p.y()),
+                  pz = static_cast<float>(p.z());
+      const detail::CameraPrimitive& prim = grid.prims[static_cast<std::size_t>(best)];
+      normal = prim.normal(d, t_best, best_cap);
+      const float* base = bark_bgr;
+      float scale = 0;
+      if (prim.kind == world::ObstacleKind::kFoliage) {
+        const float n = noise.foliage(px * 6, py * 6, pz * 6, seed + 2);
+        base = foliage_bgr, scale = static_cast<float>(prim.tint * (0.45 + 1.0 * n));
+        cls[u] = static_cast<uchar>(PixelClass::kFoliage);
+      } else {
+        // Bark streaks, fixed in world coordinates: around a trunk x and y vary together,
+        // so two skew mixes of them with height make the texture.
+        const float n = noise.pair(0.65f, 14 * (0.8f * px + 0.6f * py), 1.2f * pz, seed + 3, 0.35f,
+                                   40 * (0.6f * px - 0.8f * py), 8 * pz, seed + 4);
+        scale = static_cast<float>(prim.tint * (0.55 + 0.9 * n));
+        const bool trunk = prim.kind == world::ObstacleKind::kTrunk;
+        cls[u] = static_cast<uchar>(trunk ? PixelClass::kTrunk : PixelClass::kBranch);
+      }
       const double lambert = std::max(0.0, normal.dot(sun));
+      if (t_best < haze.near_limit()) {
+        const float albedo[4] = {base[0] * scale, base[1] * scale, base[2] * scale, 0};
+        bgr[u] = near_shader(albedo, static_cast<float>(lambert), static_cast<float>(t_best));
+        return;
+      }
+      const Vec3 albedo = Vec3(base[2], base[1], base[0]) * static_cast<double>(scale);
       bgr[u] = detail::to_bgr8(haze.apply(
           albedo.cwiseProduct(light_.ambient_rgb + light_.sun_rgb * lambert), t_best, d));
-      return;
-    }
-    const float px = static_cast<float>(p.x()), py = static_cast<float>(p.y()),
-                pz = static_cast<float>(p.z());
-    const detail::CameraPrimitive& prim = grid.prims[static_cast<std::size_t>(best)];
-    normal = prim.normal(d, t_best, best_cap);
-    const float* base = bark_bgr;
-    float scale = 0;
-    if (prim.kind == world::ObstacleKind::kFoliage) {
-      const float n = noise.foliage(px * 6, py * 6, pz * 6, seed + 2);
-      base = foliage_bgr, scale = static_cast<float>(prim.tint * (0.45 + 1.0 * n));
-      cls[u] = static_cast<uchar>(PixelClass::kFoliage);
-    } else {
-      // Bark streaks, fixed in world coordinates: around a trunk x and y vary together,
-      // so two skew mixes of them with height make the texture.
-      const float n = noise.pair(0.65f, 14 * (0.8f * px + 0.6f * py), 1.2f * pz, seed + 3, 0.35f,
-                                 40 * (0.6f * px - 0.8f * py), 8 * pz, seed + 4);
-      scale = static_cast<float>(prim.tint * (0.55 + 0.9 * n));
-      const bool trunk = prim.kind == world::ObstacleKind::kTrunk;
-      cls[u] = static_cast<uchar>(trunk ? PixelClass::kTrunk : PixelClass::kBranch);
-    }
-    const double lambert = std::max(0.0, normal.dot(sun));
-    if (t_best < haze.near_limit()) {
-      const float albedo[4] = {base[0] * scale, base[1] * scale, base[2] * scale, 0};
-      bgr[u] = near_shader(albedo, static_cast<float>(lambert), static_cast<float>(t_best));
-      return;
-    }
-    const Vec3 albedo = Vec3(base[2], base[1], base[0]) * static_cast<double>(scale);
-    bgr[u] = detail::to_bgr8(
-        haze.apply(albedo.cwiseProduct(light_.ambient_rgb + light_.sun_rgb * lambert), t_best, d));
-  };
+    };
 
-  // Band by band of tiles: each tile's candidates cut to the pixels of each row they may
-  // cover, then row by row: runs of pixels that none covers are ground or sky, the others
-  // are traced.
-  const int T = grid.tile_px;
-  const auto nx1 = static_cast<std::size_t>(grid.nx) + 1;
-  std::vector<std::vector<Span>> spans(static_cast<std::size_t>(T));
-  std::vector<std::size_t> first(nx1 * static_cast<std::size_t>(T));
-  std::vector<detail::RowMask> covered(static_cast<std::size_t>(T), detail::RowMask(W));
-  std::vector<int> missed(static_cast<std::size_t>(W));
-  for (int ty = 0; ty < grid.ny; ++ty) {
-    const int v0 = ty * T, v1 = std::min(H, v0 + T);
-    for (int r = 0; r < v1 - v0; ++r) {
-      spans[static_cast<std::size_t>(r)].clear();
-      covered[static_cast<std::size_t>(r)].clear();
-    }
-    for (int tx = 0; tx < grid.nx; ++tx) {
+    // Band by band of tiles: each tile's candidates cut to the pixels of each row they may
+    // cover, then row by row: runs of pixels that none covers are ground or sky, the others
+    // are traced.
+    const int T = grid.tile_px;
+    const auto nx1 = static_cast<std::size_t>(grid.nx) + 1;
+    std::vector<std::vector<Span>> spans(static_cast<std::size_t>(T));
+    std::vector<std::size_t> first(nx1 * static_cast<std::size_t>(T));
+    std::vector<detail::RowMask> covered(static_cast<std::size_t>(T), detail::RowMask(W));
+    std::vector<int> missed(static_cast<std::size_t>(W));
+    for (int ty = bands.start; ty < bands.end; ++ty) {
+      const int v0 = ty * T, v1 = std::min(H, v0 + T);
       for (int r = 0; r < v1 - v0; ++r) {
-        first[static_cast<std::size_t>(r) * nx1 + static_cast<std::size_t>(tx)] =
+        spans[static_cast<std::size_t>(r)].clear();
+        covered[static_cast<std::size_t>(r)].clear();
+      }
+      for (int tx = 0; tx < grid.nx; ++tx) {
+        for (int r = 0; r < v1 - v0; ++r) {
+          first[static_cast<std::size_t>(r) * nx1 + static_cast<std::size_t>(tx)] =
+              spans[static_cast<std::size_t>(r)].size();
+        }
+        const int u0 = tx * T, u1 = std::min(W, u0 + T);
+        for (const detail::Candidate& c : grid.at(tx, ty)) {
+          const detail::Outline& outline = grid.outlines[c.slot];
+          for (int v = std::max(v0, static_cast<int>(c.v_lo)),
+                   v_end = std::min(v1 - 1, static_cast<int>(c.v_hi));
+               v <= v_end; ++v) {
+            int lo, hi;
+            if (!c.span(v, u0, u1, outline, lo, hi)) continue;
+            const auto r = static_cast<std::size_t>(v - v0);
+            spans[r].push_back({c.slot, c.lower_bound_m, lo, hi});
+            covered[r].set(lo, hi);
+          }
+        }
+      }
+      for (int r = 0; r < v1 - v0; ++r) {
+        first[static_cast<std::size_t>(r) * nx1 + nx1 - 1] =
             spans[static_cast<std::size_t>(r)].size();
       }
-      const int u0 = tx * T, u1 = std::min(W, u0 + T);
-      for (const detail::Candidate& c : grid.at(tx, ty)) {
-        const detail::Outline& outline = grid.outlines[c.slot];
-        for (int v = std::max(v0, static_cast<int>(c.v_lo)),
-                 v_end = std::min(v1 - 1, static_cast<int>(c.v_hi));
-             v <= v_end; ++v) {
-          int lo, hi;
-          if (!c.span(v, u0, u1, outline, lo, hi)) continue;
-          const auto r = static_cast<std::size_t>(v - v0);
-          spans[r].push_back({c.slot, c.lower_bound_m, lo, hi});
-          covered[r].set(lo, hi);
-        }
-      }
-    }
-    for (int r = 0; r < v1 - v0; ++r) {
-      first[static_cast<std::size_t>(r) * nx1 + nx1 - 1] =
-          spans[static_cast<std::size_t>(r)].size();
-    }
-    for (int v = v0; v < v1; ++v) {
-      const auto r = static_cast<std::size_t>(v - v0);
-      const Span* row_spans = spans[r].data();
-      const std::size_t* row_first = first.data() + r * nx1;
-      const detail::RowMask& row_covered = covered[r];
-      auto* bgr = frame.bgr.ptr<cv::Vec3b>(v);
-      auto* depth = frame.depth_m.ptr<float>(v);
-      auto* cls = frame.classes.ptr<uchar>(v);
-      auto trace_covered = [&](int u) {
-        const auto tx = static_cast<std::size_t>(u / T);
-        trace(u, v, row_spans + row_first[tx], row_spans + row_first[tx + 1], bgr, depth, cls);
-      };
-      if (!flat) {
-        for (int u = 0; u < W; ++u) trace_covered(u);
-        continue;
-      }
-      for (int u = 0; u < W;) {
-        if (row_covered.test(u)) {
-          trace_covered(u++);
+      for (int v = v0; v < v1; ++v) {
+        const auto r = static_cast<std::size_t>(v - v0);
+        const Span* row_spans = spans[r].data();
+        const std::size_t* row_first = first.data() + r * nx1;
+        const detail::RowMask& row_covered = covered[r];
+        auto* bgr = frame.bgr.ptr<cv::Vec3b>(v);
+        auto* depth = frame.depth_m.ptr<float>(v);
+        auto* cls = frame.classes.ptr<uchar>(v);
+        auto trace_covered = [&](int u) {
+          const auto tx = static_cast<std::size_t>(u / T);
+          trace(u, v, row_spans + row_first[tx], row_spans + row_first[tx + 1], bgr, depth, cls);
+        };
+        if (!flat) {
+          for (int u = 0; u < W; ++u) trace_covered(u);
           continue;
         }
-        const int end = row_covered.next(u, true);
-        const int n = flat->run(v, u, end, bgr, depth, cls, missed.data());
-        for (int k = 0; k < n; ++k) {
-          trace(missed[static_cast<std::size_t>(k)], v, nullptr, nullptr, bgr, depth, cls);
+        for (int u = 0; u < W;) {
+          if (row_covered.test(u)) {
+            trace_covered(u++);
+            continue;
+          }
+          const int end = row_covered.next(u, true);
+          const int n = flat->run(v, u, end, bgr, depth, cls, missed.data());
+          for (int k = 0; k < n; ++k) {
+            trace(missed[static_cast<std::size_t>(k)], v, nullptr, nullptr, bgr, depth, cls);
+          }
+          u = end;
         }
-        u = end;
       }
     }
-  }
+  };
+  cv::parallel_for_(cv::Range(0, grid.ny), render_bands);
   return frame;
 }
 

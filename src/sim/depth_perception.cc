@@ -42,17 +42,19 @@ void RenderedDepth::capture(const world::Forest& forest, const VehicleState& tru
 }
 
 FrontCamera::FrontCamera(const render::RenderOptions& render, const core::PinholeCamera& camera,
-                         double prev_frame_dt_s)
-    : renderer_(render), camera_(camera), prev_dt_s_(prev_frame_dt_s) {
+                         double prev_frame_dt_s, bool pairs)
+    : renderer_(render), camera_(camera), prev_dt_s_(prev_frame_dt_s), pairs_(pairs) {
   if (!(prev_frame_dt_s > 0)) throw core::InputError("front camera: frame spacing must be > 0");
 }
 
 void FrontCamera::capture(const world::Forest& forest, const VehicleState& truth, double t_s,
                           StackLink& stack) {
   const core::Pose T_body_camera = camera_.T_body_camera();
-  stack.add_front_frame(core::camera_frame(
-      camera_, t_s - prev_dt_s_,
-      renderer_.render(forest, camera_, pose_before(truth, prev_dt_s_) * T_body_camera).bgr));
+  if (pairs_) {
+    stack.add_front_frame(core::camera_frame(
+        camera_, t_s - prev_dt_s_,
+        renderer_.render(forest, camera_, pose_before(truth, prev_dt_s_) * T_body_camera).bgr));
+  }
   last_image_ = renderer_.render(forest, camera_, truth.T_world_body * T_body_camera).bgr;
   stack.add_front_frame(core::camera_frame(camera_, t_s, last_image_));
 }

@@ -164,10 +164,14 @@ void FlightStack::add_front_frame(const core::CameraFrame& frame) {
   if (log_) record(FrontFrameMessage{deep_copy(frame)});
   require(PerceptionMode::kMonocular, "a front frame");
   t_s_ = std::max(t_s_, frame.t_s);
-  if (perception_due(frame.t_s) && prev_front_ && frame.t_s > prev_front_->t_s &&
-      frame.t_s - prev_front_->t_s <= opts_.max_pair_gap_s + kTimeEps) {
+  // A model of single-frame groups predicts from each frame; one with flow needs the frame
+  // before, at most max_pair_gap_s older.
+  const bool pairs = predictor_->needs_frame_pairs();
+  const bool pair_ok = prev_front_ && frame.t_s > prev_front_->t_s &&
+                       frame.t_s - prev_front_->t_s <= opts_.max_pair_gap_s + kTimeEps;
+  if (perception_due(frame.t_s) && (!pairs || pair_ok)) {
     const auto tic = std::chrono::steady_clock::now();
-    depth_ = predictor_->predict(prev_front_->image, frame.image);
+    depth_ = predictor_->predict(pairs ? prev_front_->image : cv::Mat(), frame.image);
     const core::PinholeCamera camera = core::PinholeCamera(frame.intrinsics, frame.T_body_camera);
     const core::Pose T = T_world_body(frame.t_s);
     std::vector<std::vector<core::Vec3>> points;

@@ -97,8 +97,11 @@ class DepthPredictor {
   DepthPredictor(DepthModel model, const FeatureOptions& opts);
 
   // Throws core::InputError when the images are not of the model's size.
+  // prev_bgr may be empty when needs_frame_pairs() is false.
   DepthMaps predict(const cv::Mat& prev_bgr, const cv::Mat& bgr,
                     std::vector<double>* group_ms = nullptr) const;
+  // Whether the model's groups read the previous frame (flow): then predict needs a pair.
+  bool needs_frame_pairs() const { return extractor_.uses_previous_frame(); }
   cv::Mat features(const FeatureFrame& frame, std::vector<double>* group_ms = nullptr) const;
 
   const DepthModel& model() const { return model_; }

@@ -18,12 +18,14 @@ namespace thicket::perception {
 struct FeatureFrame {
   cv::Mat bgr;        // CV_8UC3, current frame
   cv::Mat gray;       // CV_8UC1 of bgr
-  cv::Mat prev_bgr;   // CV_8UC3, previous frame (same size)
+  cv::Mat prev_bgr;   // CV_8UC3, previous frame (same size); empty for groups of one frame
   cv::Mat prev_gray;  // CV_8UC1 of prev_bgr
 };
 
 // Throws core::InputError when the images are empty, not 8-bit colour or differ in size.
 FeatureFrame make_feature_frame(const cv::Mat& prev_bgr, const cv::Mat& bgr);
+// The current frame alone, for groups that do not use the previous one.
+FeatureFrame make_feature_frame(const cv::Mat& bgr);
 
 class FeatureGroup {
  public:
@@ -35,6 +37,8 @@ class FeatureGroup {
   // Fills `out` (CV_32F, grid.patch_count() rows, kRegionCount * region_dims() columns):
   // row = patch index; columns [r * region_dims(), (r + 1) * region_dims()) hold region r.
   virtual void compute(const FeatureFrame& frame, const PatchGrid& grid, cv::Mat& out) const = 0;
+  // Whether compute() reads the previous frame (flow does; the others see one image).
+  virtual bool uses_previous_frame() const { return false; }
   int dims() const { return kRegionCount * region_dims(); }
 };
 

@@ -62,12 +62,15 @@ class FeatureExtractor {
                    std::shared_ptr<const TreePixelClassifier> tree_classifier = nullptr);
 
   // patch_count rows x dims() columns (CV_32F), the groups' blocks side by side in order.
+  // The groups run in parallel on OpenCV's threads (one at a time under cv::setNumThreads(0)).
   // When `group_ms` is given it receives each group's wall time in milliseconds.
   cv::Mat compute(const FeatureFrame& frame, const PatchGrid& grid,
                   std::vector<double>* group_ms = nullptr) const;
 
   const std::vector<GroupSlice>& layout() const { return layout_; }
   int dims() const { return dims_; }
+  // Whether a group needs the previous frame (make_feature_frame(prev, cur)).
+  bool uses_previous_frame() const;
   std::size_t size() const { return groups_.size(); }
   const FeatureGroup& group(std::size_t i) const { return *groups_.at(i); }
 

@@ -17,6 +17,7 @@ class FlowFeatures : public FeatureGroup {
   std::string name() const override { return "flow"; }
   int region_dims() const override { return 6; }
   void compute(const FeatureFrame& frame, const PatchGrid& grid, cv::Mat& out) const override;
+  bool uses_previous_frame() const override { return true; }
 
  private:
   const FlowOptions opts_;

@@ -40,8 +40,10 @@ class FrontCamera : public FrontSensor {
  public:
   // prev_frame_dt_s: the frame before is rendered where the vehicle was this long before (its
   // velocity extrapolated back), as a camera at 1 / prev_frame_dt_s frames per second.
+  // pairs false: one frame per capture, for a depth model without flow (the frame before
+  // would be rendered for nothing).
   FrontCamera(const render::RenderOptions& render, const core::PinholeCamera& camera,
-              double prev_frame_dt_s);
+              double prev_frame_dt_s, bool pairs = true);
   std::string name() const override { return "front-camera"; }
   void capture(const world::Forest& forest, const VehicleState& truth, double t_s,
                StackLink& stack) override;
@@ -51,6 +53,7 @@ class FrontCamera : public FrontSensor {
   render::Renderer renderer_;
   core::PinholeCamera camera_;
   double prev_dt_s_;
+  bool pairs_;
   cv::Mat last_image_;
 };
 

@@ -1,0 +1,116 @@
+// The whole system of `make run` (Dey, Shankar, Zeng et al.: quadrotor, monocular depth with
+// multiple predictions, downward-camera odometry, receding horizon control) flown 100 m of the
+// seeded high-clutter forest, per depth model and thread count. Models are CLS on the bench's
+// 24 frame pairs: every group (flow by Farneback), and the budgeted prefix of `make run`
+// (hog, laws, structure_tensor, radon, tree: no flow, so one front frame per cycle).
+// BM_WholeSystem/<model>/<threads>: model 0 = all groups, 1 = the prefix. Counters:
+// realtime_factor (simulated / wall time), perception_ms_p50, and speedup, the real-time factor
+// over that of all groups on one thread flown in the same run (the baseline).
+#include <benchmark/benchmark.h>
+
+#include <filesystem>
+#include <opencv2/core/utility.hpp>
+
+#include "bench_frames.h"
+#include "thicket/core/opencv_threads.h"
+#include "thicket/experiment/episode.h"
+#include "thicket/experiment/settings.h"
+#include "thicket/perception/depth_model.h"
+#include "thicket/perception/patch_labels.h"
+
+namespace {
+
+using namespace thicket;
+
+const std::vector<std::string> kPrefix{"hog", "laws", "structure_tensor", "radon", "tree"};
+
+// A CLS model of the groups on the bench's frames, saved where the episode reads it.
+std::string bench_model(const std::vector<std::string>& groups, const std::string& name) {
+  const auto& pairs = bench::bench_pairs();
+  const perception::FeatureExtractor ex(groups, {}, bench::bench_tree_classifier());
+  const perception::PatchGrid grid(320, 240);
+  perception::RowMatrixXf x(static_cast<Eigen::Index>(pairs.size()) * grid.patch_count(),
+                            ex.dims());
+  Eigen::VectorXf y(x.rows());
+  Eigen::Index r = 0;
+  for (const auto& pair : pairs) {
+    const cv::Mat f = ex.compute(perception::make_feature_frame(pair.prev, pair.cur), grid);
+    const auto labels = perception::patch_depth_labels(pair.depth_m, grid);
+    for (int k = 0; k < f.rows; ++k, ++r) {
+      std::copy(f.ptr<float>(k), f.ptr<float>(k) + f.cols, x.row(r).data());
+      y[r] = labels[static_cast<std::size_t>(k)];
+    }
+  }
+  // Patches without a label (sky) are dropped; the last fifth holds out for the LUT.
+  std::vector<Eigen::Index> keep;
+  for (Eigen::Index i = 0; i < y.size(); ++i) {
+    if (std::isfinite(y[i]) && y[i] > 0) keep.push_back(i);
+  }
+  const auto n = static_cast<Eigen::Index>(keep.size());
+  const Eigen::Index n_train = n * 4 / 5;
+  perception::RowMatrixXf xt(n_train, x.cols()), xv(n - n_train, x.cols());
+  Eigen::VectorXf yt(n_train), yv(n - n_train);
+  for (Eigen::Index i = 0; i < n; ++i) {
+    const Eigen::Index k = keep[static_cast<std::size_t>(i)];
+    if (i < n_train) {
+      xt.row(i) = x.row(k), yt[i] = y[k];
+    } else {
+      xv.row(i - n_train) = x.row(k), yv[i - n_train] = y[k];
+    }
+  }
+  perception::FeatureLayout layout;
+  layout.width_px = 320, layout.height_px = 240, layout.patch_px = grid.patch_px();
+  for (const auto& g : ex.layout()) layout.groups.push_back(g);
+  perception::DepthModelOptions o;
+  o.regressor.kind = perception::RegressorKind::kCls;
+  const auto model =
+      perception::DepthModel::train(layout, xt, yt, xv, yv, o, bench::bench_tree_classifier());
+  const auto path = std::filesystem::temp_directory_path() / ("thicket_bench_" + name + ".yml");
+  model.save(path.string());
+  return path.string();
+}
+
+const std::string& model_path(int which) {
+  static const std::string all = bench_model(perception::feature_group_names(), "all");
+  static const std::string prefix = bench_model(kPrefix, "prefix");
+  return which == 0 ? all : prefix;
+}
+
+experiment::EpisodeSummary fly(int which, int threads) {
+  experiment::Settings s;
+  s.flight.distance_m = 100;
+  experiment::EpisodeSpec spec;
+  spec.scenario = experiment::Scenario::kWholeSystem;
+  spec.model_path = model_path(which);
+  spec.seed = 1;
+  spec.depth_examples = false;
+  const core::OpenCvThreads t(threads <= 1 ? 0 : threads);
+  auto setup = experiment::build_episode(s, experiment::resolve_spec(spec));
+  const auto flight = experiment::fly_episode(*setup);
+  return experiment::summarize_episode(*setup, flight);
+}
+
+double baseline_rtf() {
+  static const double rtf = fly(0, 1).realtime_factor;
+  return rtf;
+}
+
+void BM_WholeSystem(benchmark::State& state) {
+  const int which = static_cast<int>(state.range(0)), threads = static_cast<int>(state.range(1));
+  model_path(which);
+  const double base = baseline_rtf();
+  experiment::EpisodeSummary last;
+  for (auto _ : state) last = fly(which, threads);
+  state.counters["realtime_factor"] = last.realtime_factor;
+  state.counters["perception_ms_p50"] = last.perception_ms_p50;
+  state.counters["speedup"] = last.realtime_factor / base;
+  state.counters["interventions"] = last.interventions;
+}
+BENCHMARK(BM_WholeSystem)
+    ->ArgsProduct({{0, 1}, {1, 2}})
+    ->ArgNames({"model", "threads"})
+    ->Unit(benchmark::kSecond)
+    ->Iterations(1)
+    ->UseRealTime();
+
+}  // namespace
