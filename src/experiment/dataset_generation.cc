@@ -3,6 +3,7 @@
 #include <atomic>
 #include <cmath>
 #include <exception>
+#include <memory>
 #include <mutex>
 #include <opencv2/core/utility.hpp>
 #include <opencv2/imgcodecs.hpp>
@@ -110,9 +111,12 @@ fs::path generate_dataset(const Settings& s, int frames, const std::string& labe
   m.seed = seed;
   m.frame_info.resize(static_cast<std::size_t>(frames));
   cv::Mat label_rows(frames, patches, CV_32F), truth_rows(frames, patches, CV_32F);
-  std::vector<cv::Mat> group_rows;
-  for (const auto& slice : probe.layout()) {
-    group_rows.emplace_back(frames * patches, slice.dims, CV_32F);
+  // Features go to their files frame by frame (positional writes), never whole in memory.
+  std::vector<std::unique_ptr<core::FloatMatrixWriter>> group_files;
+  for (std::size_t g = 0; g < cached.size(); ++g) {
+    group_files.push_back(std::make_unique<core::FloatMatrixWriter>(
+        feature_path(dir, cached[g]).string(), static_cast<std::int64_t>(frames) * patches,
+        probe.layout()[g].dims));
   }
 
   say("rendering " + std::to_string(frames) + " frame pairs in " + std::to_string(worlds) +
@@ -175,10 +179,11 @@ fs::path generate_dataset(const Settings& s, int frames, const std::string& labe
         std::copy(lab.begin(), lab.end(), label_rows.ptr<float>(f));
         const cv::Mat feats =
             extractor.compute(perception::make_feature_frame(prev.bgr, cur.bgr), grid);
-        for (std::size_t g = 0; g < group_rows.size(); ++g) {
+        for (std::size_t g = 0; g < group_files.size(); ++g) {
           const auto& slice = extractor.layout()[g];
-          feats.colRange(slice.offset, slice.offset + slice.dims)
-              .copyTo(group_rows[g].rowRange(f * patches, (f + 1) * patches));
+          const cv::Mat part = feats.colRange(slice.offset, slice.offset + slice.dims).clone();
+          group_files[g]->write_rows(static_cast<std::int64_t>(f) * patches, patches,
+                                     part.ptr<float>());
         }
         m.frame_info[static_cast<std::size_t>(f)] = {w, density, illumination, poses[i].speed_m_s};
         std::lock_guard<std::mutex> lock(progress_mu);
@@ -206,7 +211,8 @@ fs::path generate_dataset(const Settings& s, int frames, const std::string& labe
   images.clear();
   masks.clear();
   const perception::TreeFeatures tree_group(tree);
-  cv::Mat tree_rows(frames * patches, tree_group.dims(), CV_32F);
+  core::FloatMatrixWriter tree_file(feature_path(dir, "tree").string(),
+                                    static_cast<std::int64_t>(frames) * patches, tree_group.dims());
   {
     core::Progress progress("tree features", static_cast<std::size_t>(frames), log.progress);
     parallel_items(frames, [&](int f) {
@@ -214,18 +220,19 @@ fs::path generate_dataset(const Settings& s, int frames, const std::string& labe
       const cv::Mat cur = core::read_color_image(image_path(dir, f, "").string());
       cv::Mat block;
       tree_group.compute(perception::make_feature_frame(prev, cur), grid, block);
-      block.copyTo(tree_rows.rowRange(f * patches, (f + 1) * patches));
+      const cv::Mat rows = block.isContinuous() ? block : block.clone();
+      tree_file.write_rows(static_cast<std::int64_t>(f) * patches, patches, rows.ptr<float>());
       std::lock_guard<std::mutex> lock(progress_mu);
       progress.advance();
     });
   }
 
-  for (std::size_t g = 0; g < group_rows.size(); ++g) {
-    core::write_float_matrix(feature_path(dir, cached[g]).string(), group_rows[g]);
-    m.groups.push_back({cached[g], 0, group_rows[g].cols});
+  for (std::size_t g = 0; g < group_files.size(); ++g) {
+    group_files[g]->close();
+    m.groups.push_back({cached[g], 0, probe.layout()[g].dims});
   }
-  core::write_float_matrix(feature_path(dir, "tree").string(), tree_rows);
-  m.groups.push_back({"tree", 0, tree_rows.cols});
+  tree_file.close();
+  m.groups.push_back({"tree", 0, tree_group.dims()});
   core::write_float_matrix((dir / "labels.bin").string(), label_rows);
   core::write_float_matrix((dir / "labels_groundtruth.bin").string(), truth_rows);
   tree->write_file((dir / "tree_classifier.yml").string(), "tree_classifier");

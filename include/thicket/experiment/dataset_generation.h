@@ -20,7 +20,9 @@ struct DatasetLog {
 
 // `frames` frame pairs with `labels` ("groundtruth" or "stereo") labels into `out_dir` (built
 // aside and renamed into place), seeded by `seed`, on OpenCV's thread count; returns the
-// folder. core::InputError on bad arguments or settings (sim.dataset.*).
+// folder. Features go to their files frame by frame (core::FloatMatrixWriter): memory does
+// not grow with `frames` but for the labels (a float per patch). core::InputError on bad
+// arguments or settings (sim.dataset.*).
 std::filesystem::path generate_dataset(const Settings& s, int frames, const std::string& labels,
                                        std::uint64_t seed, const std::filesystem::path& out_dir,
                                        const DatasetLog& log = {});
