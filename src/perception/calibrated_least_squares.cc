@@ -72,7 +72,8 @@ void fit_link(const Eigen::VectorXd& yhat, const Eigen::VectorXd& y, int degree,
 }
 
 struct Split {
-  FeatureRows x_train, x_val;
+  const RowSource& x_train;
+  const RowSource& x_val;
   TargetVector y_train, y_val;
 };
 
@@ -93,7 +94,7 @@ double CalibratedLeastSquares::apply_link(const Stage& st, double yhat) {
   return u == e ? p : p + dp * (u - e);
 }
 
-FitReport CalibratedLeastSquares::do_fit(FeatureRows x, TargetVector y, FeatureRows x_val,
+FitReport CalibratedLeastSquares::do_fit(const RowSource& x, TargetVector y, const RowSource& x_val,
                                          TargetVector y_val,
                                          const IterationCallback& on_iteration) {
   const ClsOptions& o = opts_;
@@ -115,8 +116,8 @@ FitReport CalibratedLeastSquares::do_fit(FeatureRows x, TargetVector y, FeatureR
       carved = true;
     }
   }
-  const Split sp = carved ? Split{x.topRows(n_train), x.bottomRows(x.rows() - n_train),
-                                  y.head(n_train), y.tail(x.rows() - n_train)}
+  const RowRange head(x, 0, n_train), tail(x, n_train, x.rows());
+  const Split sp = carved ? Split{head, tail, y.head(n_train), y.tail(x.rows() - n_train)}
                           : Split{x, x_val, y, y_val};
   const bool has_val = sp.x_val.rows() > 0;
   const Eigen::Index d = x.cols();
@@ -182,7 +183,7 @@ FitReport CalibratedLeastSquares::do_fit(FeatureRows x, TargetVector y, FeatureR
       report.stop_reason = "max_iterations reached";
       break;
     }
-    rhs = detail::normal_rhs(s, sp.x_train, yd - yhat);
+    rhs = detail::normal_rhs(s, sp.x_train, yd, yhat);
   }
   if (best_t == 0) throw core::InputError("cls regressor: the first stage has no finite loss");
   stages.resize(best_t);
@@ -207,7 +208,7 @@ void CalibratedLeastSquares::cache() {
 Eigen::VectorXf CalibratedLeastSquares::do_predict(FeatureRows x) const {
   Eigen::VectorXf out(x.rows());
   RowMatrixXf zw;
-  detail::for_each_block(standardizer_, x, [&](Eigen::Index r0, const RowMatrixXf& z) {
+  detail::for_each_block(standardizer_, MatrixRows(x), [&](Eigen::Index r0, const RowMatrixXf& z) {
     zw.noalias() = z * weights_f_;
     for (Eigen::Index i = 0; i < z.rows(); ++i) {
       double v = 0.0;

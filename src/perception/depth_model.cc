@@ -56,6 +56,15 @@ DepthModel DepthModel::train(const FeatureLayout& layout, FeatureRows x_train,
                              TargetVector depth_val_m, const DepthModelOptions& opts,
                              std::shared_ptr<const TreePixelClassifier> tree_classifier,
                              FitReport* report, const IterationCallback& on_iteration) {
+  return train(layout, MatrixRows(x_train), depth_train_m, MatrixRows(x_val), depth_val_m, opts,
+               std::move(tree_classifier), report, on_iteration);
+}
+
+DepthModel DepthModel::train(const FeatureLayout& layout, const RowSource& x_train,
+                             TargetVector depth_train_m, const RowSource& x_val,
+                             TargetVector depth_val_m, const DepthModelOptions& opts,
+                             std::shared_ptr<const TreePixelClassifier> tree_classifier,
+                             FitReport* report, const IterationCallback& on_iteration) {
   core::validate(opts, "perception.depth");
   if (x_train.cols() != layout.dims()) {
     throw core::InputError("depth model: " + std::to_string(x_train.cols()) +
@@ -80,16 +89,28 @@ DepthModel DepthModel::train(const FeatureLayout& layout, FeatureRows x_train,
   return m;
 }
 
+namespace {
+
+Eigen::VectorXf clamp_depth(Eigen::VectorXf y, DepthTarget target, double lo_m, double hi_m) {
+  if (target == DepthTarget::kLog) y = y.array().exp().matrix();
+  return y.array().max(static_cast<float>(lo_m)).min(static_cast<float>(hi_m)).matrix();
+}
+
+}  // namespace
+
 Eigen::VectorXf DepthModel::predict_rows(FeatureRows x) const {
-  Eigen::VectorXf y = regressor_->predict(x);
-  if (target_ == DepthTarget::kLog) y = y.array().exp().matrix();
-  return y.array()
-      .max(static_cast<float>(min_depth_m_))
-      .min(static_cast<float>(max_depth_m_))
-      .matrix();
+  return clamp_depth(regressor_->predict(x), target_, min_depth_m_, max_depth_m_);
+}
+
+Eigen::VectorXf DepthModel::predict_rows(const RowSource& x) const {
+  return clamp_depth(regressor_->predict(x), target_, min_depth_m_, max_depth_m_);
 }
 
 Interpretations DepthModel::interpret_rows(FeatureRows x) const {
+  return lut_.interpret(predict_rows(x));
+}
+
+Interpretations DepthModel::interpret_rows(const RowSource& x) const {
   return lut_.interpret(predict_rows(x));
 }
 

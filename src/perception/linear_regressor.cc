@@ -19,7 +19,7 @@ LinearRegressor::LinearRegressor(const RidgeOptions& opts) : opts_(opts) {
   core::validate(opts_, "perception.depth.regressor.linear");
 }
 
-FitReport LinearRegressor::do_fit(FeatureRows x, TargetVector y, FeatureRows x_val,
+FitReport LinearRegressor::do_fit(const RowSource& x, TargetVector y, const RowSource& x_val,
                                   TargetVector y_val, const IterationCallback& on_iteration) {
   const auto t0 = std::chrono::steady_clock::now();
   Standardizer s = Standardizer::fit(x);
@@ -63,7 +63,7 @@ FitReport LinearRegressor::do_fit(FeatureRows x, TargetVector y, FeatureRows x_v
 
 Eigen::VectorXf LinearRegressor::do_predict(FeatureRows x) const {
   Eigen::VectorXd out = Eigen::VectorXd::Zero(x.rows());
-  detail::add_linear(standardizer_, x, w_f_, c_, out);
+  detail::add_linear(standardizer_, MatrixRows(x), w_f_, c_, out);
   return out.cast<float>();
 }
 

@@ -7,21 +7,20 @@
 #include <opencv2/core.hpp>
 #include <string>
 
+#include "thicket/perception/row_source.h"
 #include "thicket/perception/standardizer.h"
 
 namespace thicket::perception::detail {
 
-inline constexpr int kBlockRows = 2048;  // rows standardised at a time (fits in cache)
-
-// Calls f(first_row, z) for consecutive blocks of standardised rows of x.
+// Calls f(first_row, z) for consecutive blocks of standardised rows of a source.
 template <class F>
-void for_each_block(const Standardizer& s, FeatureRows x, F&& f) {
+void for_each_block(const Standardizer& s, const RowSource& x, F&& f) {
   RowMatrixXf z;
-  for (Eigen::Index r0 = 0; r0 < x.rows(); r0 += kBlockRows) {
-    const Eigen::Index n = std::min<Eigen::Index>(kBlockRows, x.rows() - r0);
-    s.transform(x.middleRows(r0, n), z);
-    f(r0, z);
-  }
+  x.for_each_block([&](Eigen::Index r0, FeatureRows block) {
+    if (block.rows() == 0) return;
+    s.transform(block, z);
+    f(r0, static_cast<const RowMatrixXf&>(z));
+  });
 }
 
 // Normal equations of ridge least squares on standardised features plus an unpenalised
@@ -31,16 +30,18 @@ struct NormalEquations {
   Eigen::VectorXd first_rhs;  // rhs() of the target passed to build (same pass)
 };
 
-// lambda below 1e-10 is raised to 1e-10.
-NormalEquations build_normal_equations(const Standardizer& s, FeatureRows x,
+// lambda below 1e-10 is raised to 1e-10. One pass over x.
+NormalEquations build_normal_equations(const Standardizer& s, const RowSource& x,
                                        const Eigen::VectorXd& target, double lambda);
 
-// [z^T r; sum r]. The product is float within a block of rows (the residual r is what it
-// is, no cancellation follows), summed over blocks in double.
-Eigen::VectorXd normal_rhs(const Standardizer& s, FeatureRows x, const Eigen::VectorXd& r);
+// [z^T r; sum r] of the residual r = target - yhat. The product is float within a block of
+// rows (the residual is what it is, no cancellation follows), summed over blocks in double.
+// One pass over x.
+Eigen::VectorXd normal_rhs(const Standardizer& s, const RowSource& x, const Eigen::VectorXd& target,
+                           const Eigen::VectorXd& yhat);
 
-// yhat += c + z w.
-void add_linear(const Standardizer& s, FeatureRows x, const Eigen::VectorXf& w, double c,
+// yhat += c + z w. One pass over x.
+void add_linear(const Standardizer& s, const RowSource& x, const Eigen::VectorXf& w, double c,
                 Eigen::VectorXd& yhat);
 
 double rmse(const Eigen::VectorXd& yhat, TargetVector y);

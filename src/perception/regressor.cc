@@ -25,10 +25,47 @@ void check_finite(const M& m, const std::string& what) {
   }
 }
 
+// The first non-finite value of the rows of a source, named by `what`.
+void check_finite(const RowSource& x, const std::string& what) {
+  x.for_each_block([&](Eigen::Index r0, FeatureRows block) {
+    if (block.allFinite()) return;
+    for (Eigen::Index r = 0; r < block.rows(); ++r) {
+      for (Eigen::Index c = 0; c < block.cols(); ++c) {
+        if (!std::isfinite(block(r, c))) {
+          throw core::InputError(what + ": row " + std::to_string(r0 + r) + " column " +
+                                 std::to_string(c) + " is not finite");
+        }
+      }
+    }
+  });
+}
+
 }  // namespace
 
 FitReport Regressor::fit(FeatureRows x, TargetVector y, FeatureRows x_val, TargetVector y_val,
                          const IterationCallback& on_iteration) {
+  const std::string what = type() + " regressor";
+  check_finite(x, what + " training features");
+  check_finite(x_val, what + " validation features");
+  return fit_checked(MatrixRows(x), y, MatrixRows(x_val), y_val, on_iteration);
+}
+
+FitReport Regressor::fit(FeatureRows x, TargetVector y, const IterationCallback& on_iteration) {
+  const RowMatrixXf no_rows(0, x.cols());
+  const Eigen::VectorXf no_targets(0);
+  return fit(x, y, no_rows, no_targets, on_iteration);
+}
+
+FitReport Regressor::fit(const RowSource& x, TargetVector y, const RowSource& x_val,
+                         TargetVector y_val, const IterationCallback& on_iteration) {
+  const std::string what = type() + " regressor";
+  check_finite(x, what + " training features");
+  check_finite(x_val, what + " validation features");
+  return fit_checked(x, y, x_val, y_val, on_iteration);
+}
+
+FitReport Regressor::fit_checked(const RowSource& x, TargetVector y, const RowSource& x_val,
+                                 TargetVector y_val, const IterationCallback& on_iteration) {
   const std::string what = type() + " regressor";
   if (x.rows() < 2 || x.cols() < 1) {
     throw core::InputError(what + ": need at least 2 training rows and 1 feature, got " +
@@ -46,20 +83,12 @@ FitReport Regressor::fit(FeatureRows x, TargetVector y, FeatureRows x_val, Targe
     throw core::InputError(what + ": " + std::to_string(y_val.size()) + " targets for " +
                            std::to_string(x_val.rows()) + " validation rows");
   }
-  check_finite(x, what + " training features");
   check_finite(y, what + " training targets");
-  check_finite(x_val, what + " validation features");
   check_finite(y_val, what + " validation targets");
   const auto t0 = std::chrono::steady_clock::now();
   FitReport report = do_fit(x, y, x_val, y_val, on_iteration);
   report.total_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return report;
-}
-
-FitReport Regressor::fit(FeatureRows x, TargetVector y, const IterationCallback& on_iteration) {
-  const RowMatrixXf no_rows(0, x.cols());
-  const Eigen::VectorXf no_targets(0);
-  return fit(x, y, no_rows, no_targets, on_iteration);
 }
 
 Eigen::VectorXf Regressor::predict(FeatureRows x) const {
@@ -71,6 +100,19 @@ Eigen::VectorXf Regressor::predict(FeatureRows x) const {
   return do_predict(x);
 }
 
+Eigen::VectorXf Regressor::predict(const RowSource& x) const {
+  if (!fitted()) throw core::InputError(type() + " regressor: predict before fit or read");
+  if (x.rows() > 0 && x.cols() != feature_count()) {
+    throw core::InputError(type() + " regressor: expected " + std::to_string(feature_count()) +
+                           " features per row, got " + std::to_string(x.cols()));
+  }
+  Eigen::VectorXf out(x.rows());
+  x.for_each_block([&](Eigen::Index r0, FeatureRows block) {
+    if (block.rows() > 0) out.segment(r0, block.rows()) = do_predict(block);
+  });
+  return out;
+}
+
 std::string regressor_type(const cv::FileNode& node) {
   detail::require_map(node, "regressor");
   return detail::read_string(node, "type", "regressor");
@@ -78,7 +120,7 @@ std::string regressor_type(const cv::FileNode& node) {
 
 namespace detail {
 
-NormalEquations build_normal_equations(const Standardizer& s, FeatureRows x,
+NormalEquations build_normal_equations(const Standardizer& s, const RowSource& x,
                                        const Eigen::VectorXd& target, double lambda) {
   const Eigen::Index d = s.feature_count();
   const double n = static_cast<double>(x.rows());
@@ -113,21 +155,22 @@ NormalEquations build_normal_equations(const Standardizer& s, FeatureRows x,
   return eq;
 }
 
-Eigen::VectorXd normal_rhs(const Standardizer& s, FeatureRows x, const Eigen::VectorXd& r) {
+Eigen::VectorXd normal_rhs(const Standardizer& s, const RowSource& x, const Eigen::VectorXd& target,
+                           const Eigen::VectorXd& yhat) {
   const Eigen::Index d = s.feature_count();
   Eigen::VectorXd zt_r = Eigen::VectorXd::Zero(d);
   Eigen::VectorXf r_f, part;
   for_each_block(s, x, [&](Eigen::Index r0, const RowMatrixXf& z) {
-    r_f = r.segment(r0, z.rows()).cast<float>();
+    r_f = (target.segment(r0, z.rows()) - yhat.segment(r0, z.rows())).cast<float>();
     part.noalias() = z.transpose() * r_f;
     zt_r += part.cast<double>();
   });
   Eigen::VectorXd rhs(d + 1);
-  rhs << zt_r, r.sum();
+  rhs << zt_r, (target - yhat).sum();
   return rhs;
 }
 
-void add_linear(const Standardizer& s, FeatureRows x, const Eigen::VectorXf& w, double c,
+void add_linear(const Standardizer& s, const RowSource& x, const Eigen::VectorXf& w, double c,
                 Eigen::VectorXd& yhat) {
   Eigen::VectorXf part;
   for_each_block(s, x, [&](Eigen::Index r0, const RowMatrixXf& z) {

@@ -5,16 +5,18 @@
 
 #include "regression_internal.h"
 #include "thicket/core/errors.h"
+#include "thicket/perception/row_source.h"
 
 namespace thicket::perception {
 
 namespace {
 
-[[noreturn]] void throw_non_finite(FeatureRows x) {
+// The first non-finite value of a block whose first row is row r0 of the source.
+[[noreturn]] void throw_non_finite(Eigen::Index r0, FeatureRows x) {
   for (Eigen::Index r = 0; r < x.rows(); ++r) {
     for (Eigen::Index c = 0; c < x.cols(); ++c) {
       if (!std::isfinite(x(r, c))) {
-        throw core::InputError("features: row " + std::to_string(r) + " column " +
+        throw core::InputError("features: row " + std::to_string(r0 + r) + " column " +
                                std::to_string(c) + " is not finite");
       }
     }
@@ -41,26 +43,51 @@ TargetMap target_vector(const cv::Mat& m) {
   return {m.ptr<float>(), static_cast<Eigen::Index>(m.total())};
 }
 
-Standardizer Standardizer::fit(FeatureRows x) {
+Standardizer Standardizer::fit(FeatureRows x) { return fit(MatrixRows(x)); }
+
+Standardizer Standardizer::fit(const RowSource& x) {
   if (x.rows() == 0 || x.cols() == 0) {
     throw core::InputError("features: need at least one row and one column, got " +
                            std::to_string(x.rows()) + " x " + std::to_string(x.cols()));
   }
   const Eigen::Index d = x.cols();
-  Eigen::RowVectorXd sum = Eigen::RowVectorXd::Zero(d);
-  for (Eigen::Index r = 0; r < x.rows(); ++r) sum += x.row(r).cast<double>();
-  if (!sum.allFinite()) throw_non_finite(x);
-  const Eigen::RowVectorXd mean = sum / static_cast<double>(x.rows());
-  Eigen::RowVectorXd sq = Eigen::RowVectorXd::Zero(d);
-  for (Eigen::Index r = 0; r < x.rows(); ++r) {
-    sq += (x.row(r).cast<double>() - mean).array().square().matrix();
+  Eigen::RowVectorXd mean = Eigen::RowVectorXd::Zero(d);
+  Eigen::RowVectorXd m2 = Eigen::RowVectorXd::Zero(d);  // sum of squared deviations
+  Eigen::RowVectorXd block_mean(d), block_m2(d);
+  double n = 0.0;
+  x.for_each_block([&](Eigen::Index r0, FeatureRows b) {
+    if (b.rows() == 0) return;
+    if (b.cols() != d) {
+      throw core::InputError("features: a block of " + std::to_string(b.cols()) +
+                             " columns in rows of " + std::to_string(d));
+    }
+    if (!b.allFinite()) throw_non_finite(r0, b);
+    const double nb = static_cast<double>(b.rows());
+    block_mean.setZero();
+    for (Eigen::Index r = 0; r < b.rows(); ++r) block_mean += b.row(r).cast<double>();
+    block_mean /= nb;
+    block_m2.setZero();
+    for (Eigen::Index r = 0; r < b.rows(); ++r) {
+      block_m2 += (b.row(r).cast<double>() - block_mean).array().square().matrix();
+    }
+    const double total = n + nb;
+    const Eigen::RowVectorXd delta = block_mean - mean;
+    mean += delta * (nb / total);
+    m2 += block_m2 + delta.array().square().matrix() * (n * nb / total);
+    n = total;
+  });
+  if (n != static_cast<double>(x.rows())) {
+    throw core::InputError("features: the source gave " + std::to_string(n) + " rows of " +
+                           std::to_string(x.rows()));
   }
-  if (!sq.allFinite()) throw_non_finite(x);
+  if (!mean.allFinite() || !m2.allFinite()) {
+    throw core::InputError("features: a sum overflowed (values too large)");
+  }
   Standardizer s;
   s.mean_ = mean.transpose();
   s.scale_.resize(d);
   for (Eigen::Index c = 0; c < d; ++c) {
-    const double sd = std::sqrt(sq[c] / static_cast<double>(x.rows()));
+    const double sd = std::sqrt(m2[c] / n);
     s.scale_[c] = (sd == 0.0 || sd <= 1e-6 * std::abs(mean[c])) ? 1.0 : sd;
   }
   s.cache();

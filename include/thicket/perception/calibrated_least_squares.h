@@ -76,7 +76,7 @@ class CalibratedLeastSquares final : public Regressor {
   void read(const cv::FileNode& node) override;
 
  protected:
-  FitReport do_fit(FeatureRows x, TargetVector y, FeatureRows x_val, TargetVector y_val,
+  FitReport do_fit(const RowSource& x, TargetVector y, const RowSource& x_val, TargetVector y_val,
                    const IterationCallback& on_iteration) override;
   Eigen::VectorXf do_predict(FeatureRows x) const override;
 

@@ -14,6 +14,7 @@
 #include "thicket/perception/error_lut.h"
 #include "thicket/perception/feature_set.h"
 #include "thicket/perception/regressor_factory.h"
+#include "thicket/perception/row_source.h"
 
 namespace thicket::core {
 class ConfigSchema;
@@ -64,10 +65,19 @@ class DepthModel {
                           const DepthModelOptions& opts,
                           std::shared_ptr<const TreePixelClassifier> tree_classifier,
                           FitReport* report = nullptr, const IterationCallback& on_iteration = {});
+  // The same from sources of rows (Regressor::fit on sources: memory does not grow with the
+  // features of the rows; the LUT needs only the held-out predictions).
+  static DepthModel train(const FeatureLayout& layout, const RowSource& x_train,
+                          TargetVector depth_train_m, const RowSource& x_val,
+                          TargetVector depth_val_m, const DepthModelOptions& opts,
+                          std::shared_ptr<const TreePixelClassifier> tree_classifier,
+                          FitReport* report = nullptr, const IterationCallback& on_iteration = {});
 
   // Nominal depth (metres, clamped) of feature rows.
   Eigen::VectorXf predict_rows(FeatureRows x) const;
+  Eigen::VectorXf predict_rows(const RowSource& x) const;  // block by block
   Interpretations interpret_rows(FeatureRows x) const;
+  Interpretations interpret_rows(const RowSource& x) const;
 
   const FeatureLayout& layout() const { return layout_; }
   const Regressor& regressor() const { return *regressor_; }

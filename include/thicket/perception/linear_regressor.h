@@ -42,7 +42,7 @@ class LinearRegressor final : public Regressor {
 
  protected:
   // The validation rows, if any, are only scored; the fit uses every training row.
-  FitReport do_fit(FeatureRows x, TargetVector y, FeatureRows x_val, TargetVector y_val,
+  FitReport do_fit(const RowSource& x, TargetVector y, const RowSource& x_val, TargetVector y_val,
                    const IterationCallback& on_iteration) override;
   Eigen::VectorXf do_predict(FeatureRows x) const override;
 

@@ -13,6 +13,7 @@
 #include <string>
 #include <vector>
 
+#include "thicket/perception/row_source.h"
 #include "thicket/perception/standardizer.h"
 
 namespace thicket::perception {
@@ -57,6 +58,13 @@ class Regressor {
   FitReport fit(FeatureRows x, TargetVector y, FeatureRows x_val, TargetVector y_val,
                 const IterationCallback& on_iteration = {});
   FitReport fit(FeatureRows x, TargetVector y, const IterationCallback& on_iteration = {});
+  // The same fit from sources of rows, which it passes over a few times (the standardisation,
+  // the normal equations, then per iteration the predictions of x and x_val and, for CLS, the
+  // next right-hand side), holding only blocks of rows and per-row vectors of predictions:
+  // memory does not grow with the features of the rows. Equal to the in-memory fit up to the
+  // order of float sums. The finiteness check is one more pass over both sources.
+  FitReport fit(const RowSource& x, TargetVector y, const RowSource& x_val, TargetVector y_val,
+                const IterationCallback& on_iteration = {});
 
   bool fitted() const { return feature_count() > 0; }
   // Columns the model was fitted on (0 before fit or read).
@@ -66,6 +74,7 @@ class Regressor {
   // One prediction per row. Throws core::InputError before fit, or when the column count
   // differs from feature_count() ("expected N features, got M").
   Eigen::VectorXf predict(FeatureRows x) const;
+  Eigen::VectorXf predict(const RowSource& x) const;  // block by block
 
   // A map `name` in the open FileStorage: type, format_version, feature_count, the
   // standardisation and the type's parameters.
@@ -75,12 +84,18 @@ class Regressor {
   virtual void read(const cv::FileNode& node) = 0;
 
  protected:
-  virtual FitReport do_fit(FeatureRows x, TargetVector y, FeatureRows x_val, TargetVector y_val,
-                           const IterationCallback& on_iteration) = 0;
+  // Called with checked input (sizes, finite values).
+  virtual FitReport do_fit(const RowSource& x, TargetVector y, const RowSource& x_val,
+                           TargetVector y_val, const IterationCallback& on_iteration) = 0;
   // Called with rows already checked against feature_count().
   virtual Eigen::VectorXf do_predict(FeatureRows x) const = 0;
 
   Standardizer standardizer_;
+
+ private:
+  // Checks everything but the finiteness of the features, then fits.
+  FitReport fit_checked(const RowSource& x, TargetVector y, const RowSource& x_val,
+                        TargetVector y_val, const IterationCallback& on_iteration);
 };
 
 // The `type` key of a model map written by Regressor::write (core::InputError when absent).

@@ -19,6 +19,8 @@ using TargetVector = Eigen::Ref<const Eigen::VectorXf>;
 using FeatureMap = Eigen::Map<const RowMatrixXf, 0, Eigen::OuterStride<>>;
 using TargetMap = Eigen::Map<const Eigen::VectorXf>;
 
+class RowSource;  // row_source.h
+
 // A view (no copy) of a CV_32FC1 matrix whose rows are samples, ROIs included; the matrix
 // must outlive the view. core::InputError for another type.
 FeatureMap feature_rows(const cv::Mat& m);
@@ -29,11 +31,14 @@ class Standardizer {
  public:
   Standardizer() = default;
 
-  // Mean and population standard deviation of every column, accumulated in double over two
-  // passes. A column whose deviation is zero or below float resolution of its mean
-  // (std <= 1e-6 |mean|) is constant: its scale is 1, so it standardises to 0.
-  // Throws core::InputError for no rows, no columns or a non-finite value.
+  // Mean and population standard deviation of every column, in double: per block of rows
+  // its mean and sum of squared deviations (two passes over the block), blocks merged by
+  // Chan, Golub and LeVeque's pairwise update, so one pass over a source suffices. A column
+  // whose deviation is zero or below float resolution of its mean (std <= 1e-6 |mean|) is
+  // constant: its scale is 1, so it standardises to 0.
+  // Throws core::InputError for no rows, no columns or a non-finite value (naming its row).
   static Standardizer fit(FeatureRows x);
+  static Standardizer fit(const RowSource& x);
 
   bool empty() const { return mean_.size() == 0; }
   int feature_count() const { return static_cast<int>(mean_.size()); }
