@@ -11,9 +11,11 @@
 #include "thicket/core/enum_names.h"
 #include "thicket/core/errors.h"
 #include "thicket/core/image_io.h"
+#include "thicket/core/matrix_io.h"
 #include "thicket/core/output.h"
 #include "thicket/core/progress.h"
 #include "thicket/experiment/dataset.h"
+#include "thicket/experiment/dataset_rows.h"
 #include "thicket/experiment/selection_folder.h"
 #include "thicket/experiment/training_split.h"
 #include "thicket/perception/depth_metrics.h"
@@ -23,7 +25,6 @@
 namespace thicket::experiment {
 namespace fs = std::filesystem;
 using nlohmann::json;
-using perception::RowMatrixXf;
 
 namespace {
 
@@ -74,11 +75,14 @@ DepthTraining train_depth_model(const Settings& s, const std::string& data,
     }
     opts.regressor.kind = core::enum_from_name<perception::RegressorKind>(regressor, "--regressor");
   }
-  say("loading " + std::to_string(m.frames) + " frames of " + data);
-  const cv::Mat x = load_features(data, m, names);
+  say("streaming " + std::to_string(m.frames) + " frames of " + data + " from its feature files");
   const cv::Mat y = load_labels(data, m, "labels.bin");
-  const Split split = split_rows(x, y, m.patches(), held_out_frames(m));
-  if (split.x_train.rows() == 0 || split.x_val.rows() == 0) {
+  const std::vector<bool> held_out = held_out_frames(m);
+  std::vector<bool> trained(held_out.size());
+  for (std::size_t f = 0; f < held_out.size(); ++f) trained[f] = !held_out[f];
+  const auto groups = dataset_groups(data, m, names);
+  const DatasetRows x_train(m, groups, y, trained), x_val(m, groups, y, held_out);
+  if (x_train.rows() == 0 || x_val.rows() == 0) {
     throw core::InputError(data + ": too few labelled patches to train and hold out");
   }
   std::shared_ptr<const perception::TreePixelClassifier> tree;
@@ -87,13 +91,13 @@ DepthTraining train_depth_model(const Settings& s, const std::string& data,
     tree = std::make_shared<const perception::TreePixelClassifier>(
         perception::TreePixelClassifier::read_file(path, "tree_classifier"));
   }
-  say("fitting " + core::enum_name(opts.regressor.kind) + " on " +
-      std::to_string(split.x_train.rows()) + " patches x " + std::to_string(x.cols) +
-      " features, holding out " + std::to_string(split.x_val.rows()));
+  say("fitting " + core::enum_name(opts.regressor.kind) + " on " + std::to_string(x_train.rows()) +
+      " patches x " + std::to_string(x_train.cols()) + " features, holding out " +
+      std::to_string(x_val.rows()));
   perception::FitReport report;
   const auto model = perception::DepthModel::train(
-      layout_of(m, names), split.x_train, split.y_train, split.x_val, split.y_val, opts, tree,
-      &report, [&](const perception::IterationLoss& it) {
+      layout_of(m, names), x_train, x_train.targets(), x_val, x_val.targets(), opts, tree, &report,
+      [&](const perception::IterationLoss& it) {
         say("  iteration " + std::to_string(it.iteration) + ": train rmse " +
             fmt(it.train_rmse, 4) + ", held-out rmse " + fmt(it.validation_rmse, 4) + " (" +
             core::enum_name(opts.target) + ")");
@@ -101,7 +105,7 @@ DepthTraining train_depth_model(const Settings& s, const std::string& data,
   core::StagedOutput staged(out.has_parent_path() ? out.parent_path() : fs::path("."));
   model.save(staged.stage(out.filename().string()).string());
   staged.commit();
-  const auto held = perception::depth_metrics(model.predict_rows(split.x_val), split.y_val);
+  const auto held = perception::depth_metrics(model.predict_rows(x_val), x_val.targets());
   return {report, held};
 }
 
@@ -118,10 +122,11 @@ DepthEvaluation evaluate_depth_model(const std::string& model_path, const std::s
                            std::to_string(l.patch_px));
   }
   const auto names = l.names();
-  std::vector<cv::Mat> blocks;
+  std::vector<DatasetGroup> groups;
   for (const auto& g : l.groups) {
     if (g.name == "tree" && tree_fingerprint(*model.tree_classifier()) != m.tree_fingerprint) {
-      // The set's tree features come from another classifier: compute the model's.
+      // The set's tree features come from another classifier: compute the model's (a few
+      // columns, held in memory; the other groups stream from their files).
       const perception::TreeFeatures group(model.tree_classifier());
       const perception::PatchGrid grid(m.width_px, m.height_px, {m.patch_px});
       cv::Mat rows(m.frames * m.patches(), group.dims(), CV_32F);
@@ -135,22 +140,24 @@ DepthEvaluation evaluate_depth_model(const std::string& model_path, const std::s
         block.copyTo(rows.rowRange(f * m.patches(), (f + 1) * m.patches()));
         progress.advance();
       }
-      blocks.push_back(rows);
+      groups.push_back({g.name, {}, rows});
     } else {
-      blocks.push_back(load_features(data, m, {g.name}));
+      groups.push_back(dataset_groups(data, m, {g.name}).front());
     }
-    if (blocks.back().cols != g.dims) {
-      throw core::InputError(data + ": group " + g.name + " has " +
-                             std::to_string(blocks.back().cols) + " features, " + model_path +
-                             " was trained with " + std::to_string(g.dims));
+    const int dims =
+        groups.back().rows.empty()
+            ? static_cast<int>(core::FloatMatrixReader(groups.back().file.string()).cols())
+            : groups.back().rows.cols;
+    if (dims != g.dims) {
+      throw core::InputError(data + ": group " + g.name + " has " + std::to_string(dims) +
+                             " features, " + model_path + " was trained with " +
+                             std::to_string(g.dims));
     }
   }
-  cv::Mat x;
-  cv::hconcat(blocks, x);
   const cv::Mat y = load_labels(data, m, "labels_groundtruth.bin");
-  const Split all = split_rows(x, y, m.patches(), std::vector<bool>(m.frames, false));
-  if (all.x_train.rows() == 0) throw core::InputError(data + ": no labelled patch");
-  const auto in = model.interpret_rows(all.x_train);
+  const DatasetRows all(m, groups, y, std::vector<bool>(m.frames, true));
+  if (all.rows() == 0) throw core::InputError(data + ": no labelled patch");
+  const auto in = model.interpret_rows(all);
   perception::DepthMetricOptions mo;
   mo.max_depth_m = m.max_depth_m;
   json j;
@@ -158,12 +165,12 @@ DepthEvaluation evaluate_depth_model(const std::string& model_path, const std::s
   j["data"] = data;
   j["regressor"] = model.regressor().type();
   j["groups"] = names;
-  j["patches"] = all.x_train.rows();
+  j["patches"] = all.rows();
   const std::pair<const char*, const Eigen::VectorXf*> interpretations[] = {
       {"nominal", &in.nominal}, {"near", &in.near}, {"far", &in.far}};
   DepthEvaluation result;
   for (const auto& [name, v] : interpretations) {
-    const auto d = perception::depth_metrics(*v, all.y_train, mo);
+    const auto d = perception::depth_metrics(*v, all.targets(), mo);
     j[name] = metrics_json(d);
     result.interpretations.emplace_back(name, d);
   }
