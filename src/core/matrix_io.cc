@@ -109,7 +109,8 @@ FloatMatrixWriter::~FloatMatrixWriter() {
 
 void FloatMatrixWriter::fail(const std::string& what) {
   const int err = errno;
-  throw InputError(path_ + ": " + what + (err ? std::string(" (") + std::strerror(err) + ")" : ""));
+  throw InputError(user_path(path_).string() + ": " + what +
+                   (err ? std::string(" (") + std::strerror(err) + ")" : ""));
 }
 
 void FloatMatrixWriter::write_rows(std::int64_t first, std::int64_t count, const float* src) {
