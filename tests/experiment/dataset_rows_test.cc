@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 #include <unistd.h>
 
+#include <cmath>
 #include <filesystem>
 
 #include "thicket/core/errors.h"
@@ -47,13 +48,20 @@ std::vector<bool> negated(const std::vector<bool>& v) {
 
 TEST_F(DatasetRowsTest, HoldTheRowsOfSplitRowsWhateverTheBlocks) {
   const DatasetManifest m = read_manifest(data_);
-  const cv::Mat y = load_labels(data_, m, "labels.bin");
+  cv::Mat y = load_labels(data_, m, "labels.bin").clone();
+  // Unusable labels (stereo leaves NaN where it finds no match) drop their rows: a few in
+  // training frames, one in a held-out frame.
   const auto held = held_out_frames(m);
+  int held_row = 0;
+  while (!held[static_cast<std::size_t>(held_row / m.patches())]) ++held_row;
+  for (const int r : {0, 7, 301, 2999, held_row + 5}) y.at<float>(r) = std::nanf("");
+  y.at<float>(1234) = 0.0f;
   for (const std::vector<std::string>& names :
        {std::vector<std::string>{"flow", "radon", "structure_tensor", "laws", "hog", "tree"},
         std::vector<std::string>{"hog", "flow"}}) {
     const Split ref = split_rows(load_features(data_, m, names), y, m.patches(), held);
     ASSERT_GT(ref.x_val.rows(), 0);
+    ASSERT_EQ(ref.x_train.rows() + ref.x_val.rows(), m.frames * m.patches() - 6);
     for (const int block_frames : {1, 5, 100}) {
       const auto groups = dataset_groups(data_, m, names);
       const DatasetRows train(m, groups, y, negated(held), block_frames);
