@@ -23,7 +23,9 @@ struct DepthTraining {
 };
 
 // A depth model on the set's `groups` (comma list, "" all) with `regressor` ("" takes
-// perception.depth.regressor.kind) saved to `out`. core::InputError for a bad set or argument.
+// perception.depth.regressor.kind) saved to `out`. The features stream from the set's files
+// (dataset_rows.h): memory holds a block of rows and a few numbers per patch, whatever the
+// number of frames. core::InputError for a bad set or argument.
 DepthTraining train_depth_model(const Settings& s, const std::string& data,
                                 const std::string& regressor, const std::string& groups,
                                 const std::filesystem::path& out,
@@ -33,7 +35,8 @@ struct DepthEvaluation {
   std::vector<std::pair<std::string, perception::DepthMetrics>> interpretations;  // nominal..
 };
 
-// The model's metrics on every labelled patch of the set, written to `out` (metrics.json).
+// The model's metrics on every labelled patch of the set, written to `out` (metrics.json);
+// the features stream as in train_depth_model.
 DepthEvaluation evaluate_depth_model(const std::string& model_path, const std::string& data,
                                      const std::filesystem::path& out, bool show_progress);
 
