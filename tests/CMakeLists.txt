@@ -28,8 +28,8 @@ thicket_tests(apps thicket_app)
 thicket_tests(fuzz thicket_fuzz_harnesses)
 
 # The command-line tests run the real binary. Each file keeps its own scratch and plan
-# helpers under the same names, so they compile one by one.
-set_target_properties(apps_tests PROPERTIES UNITY_BUILD OFF)
+# helpers under the same names, in a namespace of its own (tests/apps/cli_run.h).
+set_target_properties(apps_tests PROPERTIES UNITY_BUILD_UNIQUE_ID THICKET_UNITY_ID)
 add_dependencies(apps_tests thicket)
 target_compile_definitions(apps_tests PRIVATE THICKET_BIN="$<TARGET_FILE:thicket>")
 

@@ -12,6 +12,7 @@
 
 namespace thicket::app {
 namespace {
+namespace THICKET_UNITY_ID {  // this file's own helpers, in a unity build too
 
 namespace fs = std::filesystem;
 
@@ -152,5 +153,6 @@ TEST(BadInputCli, PlanIsCheckedWholeBeforeAnyFlight) {
   EXPECT_FALSE(fs::exists(out / "runs")) << "flew before the whole plan was checked";
 }
 
+}  // namespace THICKET_UNITY_ID
 }  // namespace
 }  // namespace thicket::app

@@ -12,6 +12,13 @@
 #include <stdexcept>
 #include <string>
 
+// Each test file keeps its helpers (scratch, write, kSmoke, ...) under the same names in
+// namespace THICKET_UNITY_ID inside its anonymous namespace: in a unity build CMake defines it
+// per file (UNITY_BUILD_UNIQUE_ID), else one name serves.
+#ifndef THICKET_UNITY_ID
+#define THICKET_UNITY_ID file
+#endif
+
 namespace thicket::app::cli {
 
 struct Outcome {

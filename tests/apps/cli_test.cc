@@ -18,6 +18,7 @@ using experiment::config_sections;
 using experiment::dump_config;
 using experiment::Settings;
 namespace {
+namespace THICKET_UNITY_ID {  // this file's own helpers, in a unity build too
 
 namespace fs = std::filesystem;
 
@@ -262,5 +263,6 @@ TEST(Cli, StemMapsWithMultiStemTreesLoadWithAWarningOrRefuseWhenStrict) {
   EXPECT_NE(r.output.find(csv + ":4: two trees at one position"), std::string::npos) << r.output;
 }
 
+}  // namespace THICKET_UNITY_ID
 }  // namespace
 }  // namespace thicket::app

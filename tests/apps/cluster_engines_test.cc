@@ -32,6 +32,7 @@
 
 namespace thicket::app {
 namespace {
+namespace THICKET_UNITY_ID {  // this file's own helpers, in a unity build too
 
 namespace fs = std::filesystem;
 using nlohmann::json;
@@ -273,5 +274,6 @@ TEST(GnuParallel, TwoShardsMergedGiveTheLocalResults) {
   expect_same_results(local_reference("thicket_cluster_engines_test"), out);
 }
 
+}  // namespace THICKET_UNITY_ID
 }  // namespace
 }  // namespace thicket::app

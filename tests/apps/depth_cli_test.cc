@@ -14,6 +14,7 @@
 
 namespace thicket::app {
 namespace {
+namespace THICKET_UNITY_ID {  // this file's own helpers, in a unity build too
 
 namespace fs = std::filesystem;
 
@@ -150,5 +151,6 @@ TEST(DepthCli, BadInputExitsTwoAndLeavesOtherFoldersAlone) {
   EXPECT_NE(groups.output.find("'sonar'"), std::string::npos) << groups.output;
 }
 
+}  // namespace THICKET_UNITY_ID
 }  // namespace
 }  // namespace thicket::app

@@ -21,6 +21,7 @@
 
 namespace thicket::app {
 namespace {
+namespace THICKET_UNITY_ID {  // this file's own helpers, in a unity build too
 
 namespace fs = std::filesystem;
 using cli::csv_without_timing;
@@ -230,5 +231,6 @@ TEST(ExperimentShards, BadShardFlagsExitTwo) {
   }
 }
 
+}  // namespace THICKET_UNITY_ID
 }  // namespace
 }  // namespace thicket::app

@@ -14,6 +14,7 @@
 
 namespace thicket::app {
 namespace {
+namespace THICKET_UNITY_ID {  // this file's own helpers, in a unity build too
 
 namespace fs = std::filesystem;
 using cli::csv_without_timing;
@@ -197,5 +198,6 @@ TEST(ExperimentCli, WithoutMatplotlibTheTablesAreStillWritten) {
   EXPECT_FALSE(fs::exists(out / "plot_failures.png"));
 }
 
+}  // namespace THICKET_UNITY_ID
 }  // namespace
 }  // namespace thicket::app

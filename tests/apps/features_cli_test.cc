@@ -16,6 +16,7 @@
 
 namespace thicket::app {
 namespace {
+namespace THICKET_UNITY_ID {  // this file's own helpers, in a unity build too
 
 namespace fs = std::filesystem;
 using nlohmann::json;
@@ -199,5 +200,6 @@ TEST(FeaturesCli, BadInputExits2) {
   EXPECT_NE(negative.output.find("budget-ms"), std::string::npos) << negative.output;
 }
 
+}  // namespace THICKET_UNITY_ID
 }  // namespace
 }  // namespace thicket::app

@@ -11,6 +11,7 @@
 
 namespace thicket::app {
 namespace {
+namespace THICKET_UNITY_ID {  // this file's own helpers, in a unity build too
 
 namespace fs = std::filesystem;
 
@@ -73,5 +74,6 @@ TEST(FlyCli, BadInputExitsTwo) {
   EXPECT_FALSE(fs::exists(out / "summary.json"));
 }
 
+}  // namespace THICKET_UNITY_ID
 }  // namespace
 }  // namespace thicket::app

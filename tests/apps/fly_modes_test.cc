@@ -13,6 +13,7 @@
 
 namespace thicket::app {
 namespace {
+namespace THICKET_UNITY_ID {  // this file's own helpers, in a unity build too
 
 namespace fs = std::filesystem;
 
@@ -227,5 +228,6 @@ TEST(FlyModes, BadModesExitTwoNamingTheFlag) {
   EXPECT_FALSE(fs::exists(out));
 }
 
+}  // namespace THICKET_UNITY_ID
 }  // namespace
 }  // namespace thicket::app

@@ -21,6 +21,7 @@
 
 namespace thicket::app {
 namespace {
+namespace THICKET_UNITY_ID {  // this file's own helpers, in a unity build too
 
 namespace fs = std::filesystem;
 using cli::Outcome;
@@ -182,5 +183,6 @@ TEST(FullDiskCli, FeaturesTimeLeavesTheDataSetAsItWas) {
   expect_clean_failure("depth_train", "depth train --data " + data.string() + " --out OUT", 4096);
 }
 
+}  // namespace THICKET_UNITY_ID
 }  // namespace
 }  // namespace thicket::app

@@ -14,6 +14,7 @@
 
 namespace thicket::app {
 namespace {
+namespace THICKET_UNITY_ID {  // this file's own helpers, in a unity build too
 
 namespace fs = std::filesystem;
 
@@ -105,5 +106,6 @@ TEST(LibraryCli, BadValuesExitTwoAndWriteNothing) {
   EXPECT_TRUE(fs::is_empty(dir));
 }
 
+}  // namespace THICKET_UNITY_ID
 }  // namespace
 }  // namespace thicket::app

@@ -14,6 +14,7 @@
 
 namespace thicket::app {
 namespace {
+namespace THICKET_UNITY_ID {  // this file's own helpers, in a unity build too
 
 namespace fs = std::filesystem;
 
@@ -112,5 +113,6 @@ TEST(OdometryCli, AFigure8OverTheRealAerialTileTracks) {
   EXPECT_LT(j.at("updates_rejected_pct").get<double>(), 10.0);
 }
 
+}  // namespace THICKET_UNITY_ID
 }  // namespace
 }  // namespace thicket::app

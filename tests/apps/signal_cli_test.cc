@@ -17,6 +17,7 @@
 
 namespace thicket::app {
 namespace {
+namespace THICKET_UNITY_ID {  // this file's own helpers, in a unity build too
 
 namespace fs = std::filesystem;
 
@@ -91,5 +92,6 @@ TEST(SignalCli, KilledExperimentEndsItsPlotter) {
   fs::remove_all(dir);
 }
 
+}  // namespace THICKET_UNITY_ID
 }  // namespace
 }  // namespace thicket::app

@@ -18,6 +18,7 @@
 
 namespace thicket::app {
 namespace {
+namespace THICKET_UNITY_ID {  // this file's own helpers, in a unity build too
 
 namespace fs = std::filesystem;
 
@@ -223,5 +224,6 @@ TEST(StereoFlowCli, BadInputExitsTwoNamingTheFileAndWritesNothing) {
   expect_rejected(flow_args + (dir / "small.flo").string(), (dir / "small.flo").string());
 }
 
+}  // namespace THICKET_UNITY_ID
 }  // namespace
 }  // namespace thicket::app
