@@ -6,6 +6,8 @@
 #include <memory>
 #include <vector>
 
+#include "thicket/perception/depth_model.h"
+#include "thicket/perception/patch_labels.h"
 #include "thicket/perception/tree_classifier.h"
 #include "thicket/render/renderer.h"
 #include "thicket/sim/training_flight.h"
@@ -51,6 +53,29 @@ inline std::shared_ptr<const perception::TreePixelClassifier> bench_tree_classif
         perception::TreePixelClassifier::train(images, masks, {}, 5));
   }();
   return tree;
+}
+
+// A CLS depth model of `groups` trained on the bench's frames (the first three quarters of
+// the patches; the rest holds out for the error table). Its weights do not change its cost.
+inline perception::DepthModel bench_depth_model(const std::vector<std::string>& groups) {
+  const perception::FeatureExtractor ex(groups, {}, bench_tree_classifier());
+  const perception::PatchGrid grid(320, 240);
+  perception::RowMatrixXf x(static_cast<Eigen::Index>(bench_pairs().size()) * grid.patch_count(),
+                            ex.dims());
+  Eigen::VectorXf y(x.rows());
+  Eigen::Index r = 0;
+  for (const auto& pair : bench_pairs()) {
+    const cv::Mat f = ex.compute(perception::make_feature_frame(pair.prev, pair.cur), grid);
+    const auto labels = perception::patch_depth_labels(pair.depth_m, grid);
+    for (int k = 0; k < f.rows; ++k, ++r) {
+      std::copy(f.ptr<float>(k), f.ptr<float>(k) + f.cols, x.row(r).data());
+      y[r] = labels[static_cast<std::size_t>(k)];
+    }
+  }
+  const perception::FeatureLayout layout{320, 240, grid.patch_px(), ex.layout()};
+  const Eigen::Index n = x.rows() * 3 / 4;
+  return perception::DepthModel::train(layout, x.topRows(n), y.head(n), x.bottomRows(x.rows() - n),
+                                       y.tail(x.rows() - n), {}, bench_tree_classifier());
 }
 
 }  // namespace thicket::bench

@@ -34,29 +34,8 @@ void BM_Feature(benchmark::State& state, const std::string& name) {
 // A CLS model trained on the bench's own frames: its weights do not change the cost, which is
 // features, one dot product per stage and patch, the links and the LUT.
 const perception::DepthPredictor& predictor() {
-  static const perception::DepthPredictor p = [] {
-    const auto& names = perception::feature_group_names();
-    const perception::FeatureExtractor ex(names, {}, bench::bench_tree_classifier());
-    const perception::PatchGrid grid(320, 240);
-    perception::RowMatrixXf x(
-        static_cast<Eigen::Index>(bench::bench_pairs().size()) * grid.patch_count(), ex.dims());
-    Eigen::VectorXf y(x.rows());
-    Eigen::Index r = 0;
-    for (const auto& pair : bench::bench_pairs()) {
-      const cv::Mat f = ex.compute(perception::make_feature_frame(pair.prev, pair.cur), grid);
-      const auto labels = perception::patch_depth_labels(pair.depth_m, grid);
-      for (int k = 0; k < f.rows; ++k, ++r) {
-        std::copy(f.ptr<float>(k), f.ptr<float>(k) + f.cols, x.row(r).data());
-        y[r] = labels[static_cast<std::size_t>(k)];
-      }
-    }
-    perception::FeatureLayout layout{320, 240, 16, ex.layout()};
-    const Eigen::Index half = x.rows() * 3 / 4;
-    auto model = perception::DepthModel::train(
-        layout, x.topRows(half), y.head(half), x.bottomRows(x.rows() - half),
-        y.tail(x.rows() - half), {}, bench::bench_tree_classifier());
-    return perception::DepthPredictor(std::move(model), {});
-  }();
+  static const perception::DepthPredictor p(
+      bench::bench_depth_model(perception::feature_group_names()), {});
   return p;
 }
 

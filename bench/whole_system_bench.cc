@@ -15,8 +15,6 @@
 #include "thicket/core/opencv_threads.h"
 #include "thicket/experiment/episode.h"
 #include "thicket/experiment/settings.h"
-#include "thicket/perception/depth_model.h"
-#include "thicket/perception/patch_labels.h"
 
 namespace {
 
@@ -24,49 +22,10 @@ using namespace thicket;
 
 const std::vector<std::string> kPrefix{"hog", "laws", "structure_tensor", "radon", "tree"};
 
-// A CLS model of the groups on the bench's frames, saved where the episode reads it.
+// The bench's CLS model of the groups, saved where the episode reads it.
 std::string bench_model(const std::vector<std::string>& groups, const std::string& name) {
-  const auto& pairs = bench::bench_pairs();
-  const perception::FeatureExtractor ex(groups, {}, bench::bench_tree_classifier());
-  const perception::PatchGrid grid(320, 240);
-  perception::RowMatrixXf x(static_cast<Eigen::Index>(pairs.size()) * grid.patch_count(),
-                            ex.dims());
-  Eigen::VectorXf y(x.rows());
-  Eigen::Index r = 0;
-  for (const auto& pair : pairs) {
-    const cv::Mat f = ex.compute(perception::make_feature_frame(pair.prev, pair.cur), grid);
-    const auto labels = perception::patch_depth_labels(pair.depth_m, grid);
-    for (int k = 0; k < f.rows; ++k, ++r) {
-      std::copy(f.ptr<float>(k), f.ptr<float>(k) + f.cols, x.row(r).data());
-      y[r] = labels[static_cast<std::size_t>(k)];
-    }
-  }
-  // Patches without a label (sky) are dropped; the last fifth holds out for the LUT.
-  std::vector<Eigen::Index> keep;
-  for (Eigen::Index i = 0; i < y.size(); ++i) {
-    if (std::isfinite(y[i]) && y[i] > 0) keep.push_back(i);
-  }
-  const auto n = static_cast<Eigen::Index>(keep.size());
-  const Eigen::Index n_train = n * 4 / 5;
-  perception::RowMatrixXf xt(n_train, x.cols()), xv(n - n_train, x.cols());
-  Eigen::VectorXf yt(n_train), yv(n - n_train);
-  for (Eigen::Index i = 0; i < n; ++i) {
-    const Eigen::Index k = keep[static_cast<std::size_t>(i)];
-    if (i < n_train) {
-      xt.row(i) = x.row(k), yt[i] = y[k];
-    } else {
-      xv.row(i - n_train) = x.row(k), yv[i - n_train] = y[k];
-    }
-  }
-  perception::FeatureLayout layout;
-  layout.width_px = 320, layout.height_px = 240, layout.patch_px = grid.patch_px();
-  for (const auto& g : ex.layout()) layout.groups.push_back(g);
-  perception::DepthModelOptions o;
-  o.regressor.kind = perception::RegressorKind::kCls;
-  const auto model =
-      perception::DepthModel::train(layout, xt, yt, xv, yv, o, bench::bench_tree_classifier());
   const auto path = std::filesystem::temp_directory_path() / ("thicket_bench_" + name + ".yml");
-  model.save(path.string());
+  bench::bench_depth_model(groups).save(path.string());
   return path.string();
 }
 

@@ -318,27 +318,26 @@ TEST(RosFlight, OnAVehicleMissingInputsAreNamedAndTheCommandHolds) {
 // The launch files parse, with their arguments reaching the node's parameters and remaps.
 TEST(RosLaunch, BothLaunchFilesResolveTheirArguments) {
   const fs::path d = folder("launch");
-  const std::string env = std::string("ROS_PACKAGE_PATH=") + THICKET_ROS_PACKAGE_PATH + " ";
-  ASSERT_EQ(std::system((env +
-                         "roslaunch --dump-params thicket_ros sim_flight.launch "
-                         "perception:=monocular pose:=groundtruth > " +
-                         (d / "sim.txt").string() + " 2>&1")
-                            .c_str()),
-            0)
-      << slurp(d / "sim.txt");
-  const std::string sim = slurp(d / "sim.txt");
+  // The output of `roslaunch ARGS` (in the package path), which must exit 0.
+  const auto roslaunch = [&](const std::string& args, const std::string& name) {
+    const fs::path out = d / name;
+    const std::string env = std::string("ROS_PACKAGE_PATH=") + THICKET_ROS_PACKAGE_PATH + " ";
+    const int code =
+        std::system((env + "roslaunch " + args + " > " + out.string() + " 2>&1").c_str());
+    EXPECT_EQ(code, 0) << slurp(out);
+    return slurp(out);
+  };
+  const std::string sim = roslaunch(
+      "--dump-params thicket_ros sim_flight.launch perception:=monocular pose:=groundtruth",
+      "sim.txt");
   EXPECT_NE(sim.find("/thicket_flight_node/lockstep: true"), std::string::npos) << sim;
   EXPECT_NE(sim.find("/thicket_flight_node/perception: monocular"), std::string::npos) << sim;
   EXPECT_NE(sim.find("/thicket_flight_node/pose: external"), std::string::npos) << sim;
   EXPECT_NE(sim.find("/use_sim_time: true"), std::string::npos) << sim;
-  ASSERT_EQ(std::system((env +
-                         "roslaunch --args thicket_flight_node thicket_ros flight.launch "
-                         "cmd_vel:=/mavros/setpoint_velocity/cmd_vel front:=/usb_cam > " +
-                         (d / "vehicle.txt").string() + " 2>&1")
-                            .c_str()),
-            0)
-      << slurp(d / "vehicle.txt");
-  const std::string vehicle = slurp(d / "vehicle.txt");
+  const std::string vehicle = roslaunch(
+      "--args thicket_flight_node thicket_ros flight.launch "
+      "cmd_vel:=/mavros/setpoint_velocity/cmd_vel front:=/usb_cam",
+      "vehicle.txt");
   EXPECT_NE(vehicle.find("cmd_vel:=/mavros/setpoint_velocity/cmd_vel"), std::string::npos)
       << vehicle;
   EXPECT_NE(vehicle.find("front/image_raw:=/usb_cam/image_raw"), std::string::npos) << vehicle;

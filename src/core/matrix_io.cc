@@ -9,6 +9,7 @@
 #include <filesystem>
 #include <fstream>
 
+#include "fd_write.h"
 #include "thicket/core/errors.h"
 #include "thicket/core/output.h"
 
@@ -94,13 +95,7 @@ FloatMatrixWriter::FloatMatrixWriter(const std::string& path, std::int64_t rows,
   const std::int64_t dims[2] = {rows, cols};
   std::memcpy(header, kMagic, sizeof kMagic);
   std::memcpy(header + sizeof kMagic, dims, sizeof dims);
-  std::size_t done = 0;
-  while (done < sizeof header) {
-    const ssize_t n = ::pwrite(fd_, header + done, sizeof header - done, static_cast<off_t>(done));
-    if (n < 0 && errno == EINTR) continue;
-    if (n <= 0) fail("write failed");
-    done += static_cast<std::size_t>(n);
-  }
+  if (!detail::write_fully(fd_, header, sizeof header, 0)) fail("write failed");
 }
 
 FloatMatrixWriter::~FloatMatrixWriter() {
@@ -123,17 +118,7 @@ void FloatMatrixWriter::write_rows(std::int64_t first, std::int64_t count, const
   const std::size_t total = static_cast<std::size_t>(count * cols_) * sizeof(float);
   const auto at = static_cast<off_t>(sizeof kMagic + 2 * sizeof(std::int64_t) +
                                      static_cast<std::size_t>(first * cols_) * sizeof(float));
-  std::size_t done = 0;
-  while (done < total) {
-    const ssize_t n = ::pwrite(fd_, bytes + done, total - done, at + static_cast<off_t>(done));
-    if (n < 0 && errno == EINTR) continue;
-    if (n < 0) fail("write failed");
-    if (n == 0) {
-      errno = ENOSPC;
-      fail("write failed");
-    }
-    done += static_cast<std::size_t>(n);
-  }
+  if (!detail::write_fully(fd_, bytes, total, at)) fail("write failed");
   written_ += count;
 }
 

@@ -13,6 +13,7 @@
 #include <set>
 #include <thread>
 
+#include "fd_write.h"
 #include "thicket/core/errors.h"
 #include "thicket/core/process_tag.h"
 
@@ -117,17 +118,7 @@ void DurableFile::write(std::string_view bytes) {
 }
 
 void DurableFile::write_all(std::string_view bytes) {
-  std::size_t done = 0;
-  while (done < bytes.size()) {
-    const ssize_t n = ::write(fd_, bytes.data() + done, bytes.size() - done);
-    if (n < 0 && errno == EINTR) continue;
-    if (n < 0) fail("write failed");
-    if (n == 0) {
-      errno = ENOSPC;
-      fail("write failed");
-    }
-    done += static_cast<std::size_t>(n);
-  }
+  if (!detail::write_fully(fd_, bytes.data(), bytes.size())) fail("write failed");
 }
 
 void DurableFile::flush() {

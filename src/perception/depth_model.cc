@@ -211,7 +211,8 @@ DepthModel DepthModel::load(const std::string& path) {
 DepthPredictor::DepthPredictor(DepthModel model, const FeatureOptions& opts)
     : model_(std::move(model)),
       grid_(model_.layout().width_px, model_.layout().height_px, {model_.layout().patch_px}),
-      extractor_(model_.layout().names(), opts, model_.tree_classifier()) {
+      extractor_(model_.layout().names(), opts, model_.tree_classifier()),
+      needs_pairs_(extractor_.uses_previous_frame()) {
   for (std::size_t i = 0; i < extractor_.layout().size(); ++i) {
     const auto& want = model_.layout().groups[i];
     const auto& got = extractor_.layout()[i];

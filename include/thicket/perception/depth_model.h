@@ -111,7 +111,7 @@ class DepthPredictor {
   DepthMaps predict(const cv::Mat& prev_bgr, const cv::Mat& bgr,
                     std::vector<double>* group_ms = nullptr) const;
   // Whether the model's groups read the previous frame (flow): then predict needs a pair.
-  bool needs_frame_pairs() const { return extractor_.uses_previous_frame(); }
+  bool needs_frame_pairs() const { return needs_pairs_; }
   cv::Mat features(const FeatureFrame& frame, std::vector<double>* group_ms = nullptr) const;
 
   const DepthModel& model() const { return model_; }
@@ -121,6 +121,7 @@ class DepthPredictor {
   DepthModel model_;
   PatchGrid grid_;
   FeatureExtractor extractor_;
+  bool needs_pairs_;  // extractor_.uses_previous_frame(), asked once
 };
 
 }  // namespace thicket::perception
