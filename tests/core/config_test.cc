@@ -6,6 +6,7 @@
 #include <fstream>
 
 #include "thicket/core/errors.h"
+#include "../support/scratch_dir.h"
 
 namespace thicket::core {
 namespace {
@@ -22,7 +23,7 @@ struct Opts {
 struct Fixture : ::testing::Test {
   Opts o;
   ConfigSchema s;
-  std::filesystem::path dir = std::filesystem::temp_directory_path() / "thicket_config_test";
+  std::filesystem::path dir = test::scratch_dir();
   void SetUp() override {
     s.add("a.radius_m", &o.radius_m, "m", "a radius").min(0, true);
     s.add("a.count", &o.count, "", "a count").min(1).max(10);

@@ -12,6 +12,7 @@
 
 #include "thicket/core/errors.h"
 #include "thicket/core/image_io.h"
+#include "../support/scratch_dir.h"
 
 namespace thicket::core {
 namespace {
@@ -19,9 +20,7 @@ namespace {
 namespace fs = std::filesystem;
 
 fs::path scratch_file(const std::string& name) {
-  const fs::path dir = fs::temp_directory_path() / "thicket_flow_io_test";
-  fs::create_directories(dir);
-  return dir / name;
+  return test::scratch_dir() / name;
 }
 
 cv::Mat ramp_flow(int w, int h) {

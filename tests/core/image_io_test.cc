@@ -9,6 +9,7 @@
 
 #include "thicket/core/errors.h"
 #include "thicket/core/output.h"
+#include "../support/scratch_dir.h"
 
 namespace thicket::core {
 namespace {
@@ -20,7 +21,7 @@ TEST(Pfm, RoundTripKeepsValuesAndRowOrder) {
   for (int r = 0; r < 7; ++r)
     for (int c = 0; c < 5; ++c) img.at<float>(r, c) = static_cast<float>(r * 10 + c) + 0.5f;
   img.at<float>(0, 0) = std::numeric_limits<float>::infinity();
-  const auto path = (fs::temp_directory_path() / "thicket_rt.pfm").string();
+  const auto path = (test::scratch_dir() / "rt.pfm").string();
   write_pfm(path, img);
   const cv::Mat back = read_pfm(path);
   ASSERT_EQ(back.size(), img.size());
@@ -31,7 +32,7 @@ TEST(Pfm, RoundTripKeepsValuesAndRowOrder) {
 
 TEST(Pfm, WritesTheLittleEndianGreyHeaderAndBottomRowFirst) {
   const cv::Mat img = (cv::Mat_<float>(2, 3) << 1, 2, 3, 4, 5, -6.5f);
-  const auto path = (fs::temp_directory_path() / "thicket_header.pfm").string();
+  const auto path = (test::scratch_dir() / "header.pfm").string();
   write_pfm(path, img);
   std::ifstream in(path, std::ios::binary);
   const std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
@@ -64,14 +65,14 @@ TEST(Pfm, ReadsMiddleburyGroundTruth) {
 }
 
 TEST(Pfm, BadFilesAreInputErrors) {
-  const auto path = (fs::temp_directory_path() / "thicket_bad.pfm").string();
+  const auto path = (test::scratch_dir() / "bad.pfm").string();
   std::ofstream(path) << "P6\n3 3\n255\n";
   EXPECT_THROW(read_pfm(path), InputError);
   EXPECT_THROW(read_pfm("/nonexistent/x.pfm"), InputError);
 }
 
 TEST(StagedOutput, NothingLandsUntilCommit) {
-  const fs::path dir = fs::temp_directory_path() / "thicket_staged";
+  const fs::path dir = test::scratch_dir() / "staged";
   fs::remove_all(dir);
   {
     StagedOutput out(dir);

@@ -13,6 +13,7 @@
 #include "thicket/core/output.h"
 #include "thicket/core/process_tag.h"
 #include "thicket/core/yaml_file.h"
+#include "../support/scratch_dir.h"
 
 namespace thicket::core {
 namespace {
@@ -20,9 +21,7 @@ namespace {
 namespace fs = std::filesystem;
 
 fs::path scratch(const std::string& name) {
-  const fs::path dir = fs::temp_directory_path() / "thicket_robust_io_test";
-  fs::create_directories(dir);
-  return dir / name;
+  return test::scratch_dir() / name;
 }
 
 // The PID of a child that has ended and been reaped: a PID of no process (-1 on failure).

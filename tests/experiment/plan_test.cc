@@ -8,6 +8,7 @@
 #include <nlohmann/json.hpp>
 
 #include "thicket/core/errors.h"
+#include "../support/scratch_dir.h"
 
 namespace thicket::experiment {
 namespace {
@@ -16,7 +17,7 @@ namespace fs = std::filesystem;
 using nlohmann::json;
 
 fs::path scratch(const std::string& name) {
-  const fs::path p = fs::temp_directory_path() / "thicket_plan_test" / name;
+  const fs::path p = test::scratch_dir() / name;
   fs::remove_all(p);
   fs::create_directories(p.parent_path());
   return p;

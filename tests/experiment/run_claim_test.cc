@@ -10,6 +10,7 @@
 #include <fstream>
 
 #include "thicket/core/process_tag.h"
+#include "../support/scratch_dir.h"
 
 namespace thicket::experiment {
 namespace {
@@ -17,7 +18,7 @@ namespace {
 namespace fs = std::filesystem;
 
 fs::path fresh(const std::string& name) {
-  const fs::path p = fs::temp_directory_path() / "thicket_run_claim_test" / name;
+  const fs::path p = test::scratch_dir() / name;
   fs::remove_all(p);
   fs::create_directories(p);
   return p;

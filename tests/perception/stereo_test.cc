@@ -19,6 +19,7 @@
 #include "thicket/core/image_io.h"
 #include "thicket/perception/flow_metrics.h"
 #include "thicket/perception/optical_flow.h"
+#include "../support/scratch_dir.h"
 
 namespace thicket::perception {
 namespace {
@@ -27,9 +28,7 @@ namespace fs = std::filesystem;
 constexpr float kInf = std::numeric_limits<float>::infinity();
 
 fs::path write_calib(const std::string& name, const std::string& text) {
-  const fs::path dir = fs::temp_directory_path() / "thicket_stereo_test";
-  fs::create_directories(dir);
-  const fs::path p = dir / name;
+  const fs::path p = test::scratch_dir() / name;
   std::ofstream(p) << text;
   return p;
 }

@@ -11,6 +11,7 @@
 #include <set>
 
 #include "thicket/core/errors.h"
+#include "../support/scratch_dir.h"
 
 namespace thicket::planning {
 namespace {
@@ -128,7 +129,7 @@ TEST(TrajectoryLibrary, YamlRoundTrip) {
   o.select = 10;
   o.length_m = 4;
   const TrajectoryLibrary lib = TrajectoryLibrary::build(o);
-  const fs::path dir = fs::temp_directory_path() / "thicket_trajectory_library_test";
+  const fs::path dir = test::scratch_dir();
   fs::create_directories(dir);
   const std::string path = (dir / "lib.yml").string();
   lib.write_yaml(path);
@@ -150,7 +151,7 @@ TEST(TrajectoryLibrary, YamlRoundTrip) {
 }
 
 TEST(TrajectoryLibrary, ReadRejectsMalformedFilesNamingThem) {
-  const fs::path dir = fs::temp_directory_path() / "thicket_trajectory_library_test";
+  const fs::path dir = test::scratch_dir();
   fs::create_directories(dir);
   const auto expect_error = [&](const std::string& name, const std::string& text,
                                 const std::string& words) {

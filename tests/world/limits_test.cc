@@ -13,6 +13,7 @@
 #include "thicket/world/point_cloud.h"
 #include "thicket/world/stem_map.h"
 #include "thicket/world/world_file.h"
+#include "../support/scratch_dir.h"
 
 namespace thicket::world {
 namespace {
@@ -20,9 +21,7 @@ namespace {
 namespace fs = std::filesystem;
 
 fs::path limits_scratch(const std::string& name) {
-  const fs::path dir = fs::temp_directory_path() / "thicket_limits_test";
-  fs::create_directories(dir);
-  return dir / name;
+  return test::scratch_dir() / name;
 }
 
 std::string csv_error(const std::string& text) {

@@ -12,6 +12,7 @@
 
 #include "thicket/core/config.h"
 #include "thicket/core/errors.h"
+#include "../support/scratch_dir.h"
 
 namespace thicket::world {
 namespace {
@@ -19,9 +20,7 @@ namespace {
 namespace fs = std::filesystem;
 
 fs::path scratch(const std::string& name) {
-  const fs::path dir = fs::temp_directory_path() / "thicket_point_cloud_test";
-  fs::create_directories(dir);
-  return dir / name;
+  return test::scratch_dir() / name;
 }
 
 std::vector<Vec3> random_points(int n, double half_side_m, std::uint64_t seed) {
