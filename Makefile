@@ -44,14 +44,17 @@ build-app: configure
 # the feature selection (docs/results.md, "Budgeted feature selection": the OMP order hog,
 # laws, structure_tensor, radon, tree reaches the held-out error of all six groups in a
 # quarter of their time; flow, three quarters of it, buys nothing). MODEL_GROUPS=all for
-# every group. A model of other groups (MODEL.groups says which) is trained again.
+# every group. A model of other groups (MODEL.groups says which) is trained again; the data
+# set caches only MODEL_GROUPS (data.groups says which; a set without it holds them all).
 MODEL_GROUPS ?= hog,laws,structure_tensor,radon,tree
 model: build-app
 	@if [ ! -f $(MODEL) ] || [ "$$(cat $(MODEL).groups 2>/dev/null)" != "$(MODEL_GROUPS)" ]; then \
 	  echo "make: no depth model of $(MODEL_GROUPS) at $(MODEL): training one (a few minutes)"; \
-	  if [ ! -f $(OUT)/model/data/manifest.json ]; then \
-	    $(BUILD)/apps/thicket --seed 101 dataset generate --frames 1500 --out $(OUT)/model/data \
-	      || exit 1; \
+	  if [ ! -f $(OUT)/model/data/manifest.json ] || { [ -f $(OUT)/model/data.groups ] && \
+	      [ "$$(cat $(OUT)/model/data.groups)" != "$(MODEL_GROUPS)" ]; }; then \
+	    rm -rf $(OUT)/model/data $(OUT)/model/data.groups; \
+	    $(BUILD)/apps/thicket --seed 101 dataset generate --frames 1500 --groups $(MODEL_GROUPS) \
+	      --out $(OUT)/model/data && echo "$(MODEL_GROUPS)" > $(OUT)/model/data.groups || exit 1; \
 	  fi; \
 	  $(BUILD)/apps/thicket depth train --data $(OUT)/model/data --regressor cls \
 	    --groups $(MODEL_GROUPS) --out $(MODEL) && echo "$(MODEL_GROUPS)" > $(MODEL).groups; \

@@ -240,19 +240,25 @@ int main(int argc, char** argv) {
                            "condition, seed, estimated cost in s, tab-separated");
 
   int frames = 100;
-  std::string labels = "groundtruth";
+  std::string labels = "groundtruth", dataset_groups = "all";
   auto* dataset_cmd = app.add_subcommand("dataset", "Training data for the depth predictor");
   dataset_cmd->require_subcommand(1);
   auto* dataset_generate = dataset_cmd->add_subcommand(
       "generate",
       "Render frame pairs along training flights through generated forests (densities and\n"
       "illuminations cycled, sim.dataset.*), label each patch with its depth and cache the\n"
-      "features of every group into --out DIR (see docs/cli.md for the layout)");
+      "features of --groups into --out DIR (see docs/cli.md for the layout)");
   dataset_generate->add_option("--frames", frames, "Frame pairs to render")->capture_default_str();
   dataset_generate
       ->add_option("--labels", labels,
                    "groundtruth (simulator depth) or stereo (SGBM on the rendered "
                    "stereo pair, as the paper's Bumblebee)")
+      ->capture_default_str();
+  dataset_generate
+      ->add_option("--groups", dataset_groups,
+                   "Feature groups to cache: all, or a comma list of flow, radon, "
+                   "structure_tensor, laws, hog, tree (a model of a budgeted prefix needs only "
+                   "its groups; without flow, generation is about twice as fast)")
       ->capture_default_str();
 
   std::string data, model, regressor, groups = "all", prev_image, image;
@@ -377,7 +383,7 @@ int main(int argc, char** argv) {
     } else if (demo->parsed()) {
       app::cmd_demo(settings, common);
     } else if (dataset_generate->parsed()) {
-      app::cmd_dataset_generate(settings, common, frames, labels);
+      app::cmd_dataset_generate(settings, common, frames, labels, dataset_groups);
     } else if (depth_train->parsed()) {
       app::cmd_depth_train(settings, common, data, regressor, groups);
     } else if (depth_eval->parsed()) {

@@ -1,8 +1,10 @@
 #include "thicket/experiment/dataset_generation.h"
 
+#include <algorithm>
 #include <atomic>
 #include <cmath>
 #include <exception>
+#include <functional>
 #include <memory>
 #include <mutex>
 #include <opencv2/core/utility.hpp>
@@ -17,6 +19,7 @@
 #include "thicket/core/parallel.h"
 #include "thicket/core/progress.h"
 #include "thicket/experiment/dataset.h"
+#include "thicket/perception/feature_set.h"
 #include "thicket/perception/patch_labels.h"
 #include "thicket/perception/stereo.h"
 #include "thicket/perception/tree_features.h"
@@ -62,10 +65,32 @@ cv::Mat stereo_depth(const render::StereoFrame& pair, const core::PinholeCamera&
                                         perception::NoMatch::kNaN);
 }
 
+// The pixel classifier of the tree group, trained on the class masks of
+// sim.dataset.tree_training_frames frames spread evenly over the set.
+std::shared_ptr<const perception::TreePixelClassifier> train_tree_classifier(
+    const Settings& s, const fs::path& dir, int frames,
+    const std::function<void(const std::string&)>& say) {
+  const int tree_frames = std::min(frames, s.dataset.tree_training_frames);
+  std::vector<cv::Mat> images, masks;
+  for (int k = 0; k < tree_frames; ++k) {
+    const int f = static_cast<int>(static_cast<long>(k) * frames / tree_frames);
+    images.push_back(core::read_color_image(image_path(dir, f, "").string()));
+    const cv::Mat classes =
+        cv::imread(image_path(dir, f, "_classes").string(), cv::IMREAD_UNCHANGED);
+    masks.push_back(classes <= static_cast<int>(render::PixelClass::kBranch));
+  }
+  say("training the tree classifier on " + std::to_string(tree_frames) + " frames");
+  return std::make_shared<const perception::TreePixelClassifier>(
+      perception::TreePixelClassifier::train(
+          images, masks, s.tree_classifier,
+          static_cast<std::uint64_t>(s.dataset.tree_training_seed)));
+}
+
 }  // namespace
 
 fs::path generate_dataset(const Settings& s, int frames, const std::string& labels,
-                          std::uint64_t seed, const fs::path& out_dir, const DatasetLog& log) {
+                          const std::vector<std::string>& groups, std::uint64_t seed,
+                          const fs::path& out_dir, const DatasetLog& log) {
   const auto say = [&](const std::string& line) {
     if (log.say) log.say(line);
   };
@@ -95,8 +120,22 @@ fs::path generate_dataset(const Settings& s, int frames, const std::string& labe
   const core::PinholeCamera cam(s.front_camera);
   const perception::PatchGrid grid(cam.width(), cam.height(), s.stack.depth_grid);
   const int patches = grid.patch_count();
-  const std::vector<std::string> cached{"flow", "radon", "structure_tensor", "laws", "hog"};
-  const perception::FeatureExtractor probe(cached, s.features);
+  // The groups asked for, in the canonical order; the tree group comes after the others
+  // (its classifier is trained on the rendered frames first).
+  std::vector<std::string> cached;
+  for (const auto& name : perception::feature_group_names()) {
+    if (name != "tree" && std::find(groups.begin(), groups.end(), name) != groups.end()) {
+      cached.push_back(name);
+    }
+  }
+  const bool with_tree = std::find(groups.begin(), groups.end(), "tree") != groups.end();
+  if (cached.empty() && !with_tree) throw core::InputError("--groups: no feature group given");
+  // No extractor when the tree group is the only one.
+  const auto make_extractor = [&] {
+    return cached.empty() ? nullptr
+                          : std::make_unique<perception::FeatureExtractor>(cached, s.features);
+  };
+  const auto probe = make_extractor();
 
   const int per_world = s.dataset.frames_per_world;
   const int worlds = (frames + per_world - 1) / per_world;
@@ -116,7 +155,7 @@ fs::path generate_dataset(const Settings& s, int frames, const std::string& labe
   for (std::size_t g = 0; g < cached.size(); ++g) {
     group_files.push_back(std::make_unique<core::FloatMatrixWriter>(
         feature_path(dir, cached[g]).string(), static_cast<std::int64_t>(frames) * patches,
-        probe.layout()[g].dims));
+        probe->layout()[g].dims));
   }
 
   say("rendering " + std::to_string(frames) + " frame pairs in " + std::to_string(worlds) +
@@ -148,7 +187,7 @@ fs::path generate_dataset(const Settings& s, int frames, const std::string& labe
       auto ropts = s.render;
       ropts.illumination = illumination;
       const render::Renderer renderer(ropts);
-      const perception::FeatureExtractor extractor(cached, s.features);
+      const auto extractor = make_extractor();
       core::Rng rng(seed_w ^ 0x5eed);
       const int first = w * per_world;
       const int n = std::min(per_world, frames - first);
@@ -178,9 +217,10 @@ fs::path generate_dataset(const Settings& s, int frames, const std::string& labe
         std::copy(truth.begin(), truth.end(), truth_rows.ptr<float>(f));
         std::copy(lab.begin(), lab.end(), label_rows.ptr<float>(f));
         const cv::Mat feats =
-            extractor.compute(perception::make_feature_frame(prev.bgr, cur.bgr), grid);
+            extractor ? extractor->compute(perception::make_feature_frame(prev.bgr, cur.bgr), grid)
+                      : cv::Mat();
         for (std::size_t g = 0; g < group_files.size(); ++g) {
-          const auto& slice = extractor.layout()[g];
+          const auto& slice = extractor->layout()[g];
           const cv::Mat part = feats.colRange(slice.offset, slice.offset + slice.dims).clone();
           group_files[g]->write_rows(static_cast<std::int64_t>(f) * patches, patches,
                                      part.ptr<float>());
@@ -192,51 +232,36 @@ fs::path generate_dataset(const Settings& s, int frames, const std::string& labe
     });
   }
 
-  // The tree classifier learns wood (trunk and branch) from class masks of evenly spread
-  // frames; its features are then computed for every frame.
-  const int tree_frames = std::min(frames, s.dataset.tree_training_frames);
-  std::vector<cv::Mat> images, masks;
-  for (int k = 0; k < tree_frames; ++k) {
-    const int f = static_cast<int>(static_cast<long>(k) * frames / tree_frames);
-    images.push_back(core::read_color_image(image_path(dir, f, "").string()));
-    const cv::Mat classes =
-        cv::imread(image_path(dir, f, "_classes").string(), cv::IMREAD_UNCHANGED);
-    masks.push_back(classes <= static_cast<int>(render::PixelClass::kBranch));
+  for (std::size_t g = 0; g < group_files.size(); ++g) {
+    group_files[g]->close();
+    m.groups.push_back({cached[g], 0, probe->layout()[g].dims});
   }
-  say("training the tree classifier on " + std::to_string(tree_frames) + " frames");
-  auto tree = std::make_shared<const perception::TreePixelClassifier>(
-      perception::TreePixelClassifier::train(
-          images, masks, s.tree_classifier,
-          static_cast<std::uint64_t>(s.dataset.tree_training_seed)));
-  images.clear();
-  masks.clear();
-  const perception::TreeFeatures tree_group(tree);
-  core::FloatMatrixWriter tree_file(feature_path(dir, "tree").string(),
-                                    static_cast<std::int64_t>(frames) * patches, tree_group.dims());
-  {
+  if (with_tree) {
+    // The tree classifier learns wood (trunk and branch) from class masks of evenly spread
+    // frames; its features are then computed for every frame.
+    const auto tree = train_tree_classifier(s, dir, frames, say);
+    const perception::TreeFeatures tree_group(tree);
+    core::FloatMatrixWriter tree_file(feature_path(dir, "tree").string(),
+                                      static_cast<std::int64_t>(frames) * patches,
+                                      tree_group.dims());
     core::Progress progress("tree features", static_cast<std::size_t>(frames), log.progress);
     parallel_items(frames, [&](int f) {
-      const cv::Mat prev = core::read_color_image(image_path(dir, f, "_prev").string());
+      // The tree group looks at the current frame only.
       const cv::Mat cur = core::read_color_image(image_path(dir, f, "").string());
       cv::Mat block;
-      tree_group.compute(perception::make_feature_frame(prev, cur), grid, block);
+      tree_group.compute(perception::make_feature_frame(cur), grid, block);
       const cv::Mat rows = block.isContinuous() ? block : block.clone();
       tree_file.write_rows(static_cast<std::int64_t>(f) * patches, patches, rows.ptr<float>());
       std::lock_guard<std::mutex> lock(progress_mu);
       progress.advance();
     });
+    tree_file.close();
+    m.groups.push_back({"tree", 0, tree_group.dims()});
+    tree->write_file((dir / "tree_classifier.yml").string(), "tree_classifier");
+    m.tree_fingerprint = tree_fingerprint(*tree);
   }
-
-  for (std::size_t g = 0; g < group_files.size(); ++g) {
-    group_files[g]->close();
-    m.groups.push_back({cached[g], 0, probe.layout()[g].dims});
-  }
-  tree_file.close();
-  m.groups.push_back({"tree", 0, tree_group.dims()});
   core::write_float_matrix((dir / "labels.bin").string(), label_rows);
   core::write_float_matrix((dir / "labels_groundtruth.bin").string(), truth_rows);
-  tree->write_file((dir / "tree_classifier.yml").string(), "tree_classifier");
-  m.tree_fingerprint = tree_fingerprint(*tree);
   write_manifest(dir / "manifest.json", m);
   folder.commit();
   const int labelled = cv::countNonZero(label_rows == label_rows);  // NaN != NaN

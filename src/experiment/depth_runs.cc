@@ -133,10 +133,9 @@ DepthEvaluation evaluate_depth_model(const std::string& model_path, const std::s
       core::Progress progress("tree features (model's classifier)",
                               static_cast<std::size_t>(m.frames), show_progress);
       for (int f = 0; f < m.frames; ++f) {
-        const cv::Mat prev = core::read_color_image(image_path(data, f, "_prev").string());
         const cv::Mat cur = core::read_color_image(image_path(data, f, "").string());
         cv::Mat block;
-        group.compute(perception::make_feature_frame(prev, cur), grid, block);
+        group.compute(perception::make_feature_frame(cur), grid, block);  // one frame
         block.copyTo(rows.rowRange(f * m.patches(), (f + 1) * m.patches()));
         progress.advance();
       }

@@ -8,6 +8,7 @@
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <opencv2/imgcodecs.hpp>
+#include <vector>
 
 #include "cli_run.h"
 #include "thicket/core/matrix_io.h"
@@ -95,6 +96,38 @@ TEST(DepthCli, GenerateTrainEvalPredict) {
   EXPECT_EQ(wrong.code, 2);
   EXPECT_NE(wrong.output.find("320x240"), std::string::npos) << wrong.output;
   EXPECT_FALSE(fs::exists(bad_out / "nominal.pfm"));
+}
+
+TEST(DepthCli, GenerateCachesOnlyTheGroupsAskedForAndTheSameValues) {
+  const fs::path all = scratch("groups_all"), some = scratch("groups_some");
+  const std::string gen = kSmall + "--seed 6 dataset generate --frames 12 --out ";
+  ASSERT_EQ(run(gen + all.string()).code, 0);
+  const Outcome g = run(gen + some.string() + " --groups tree,hog");
+  ASSERT_EQ(g.code, 0) << g.output;
+  const auto manifest = nlohmann::json::parse(std::ifstream(some / "manifest.json"));
+  std::vector<std::string> names;
+  for (const auto& group : manifest.at("groups")) names.push_back(group.at("name"));
+  EXPECT_EQ(names, (std::vector<std::string>{"hog", "tree"}));  // the canonical order
+  EXPECT_FALSE(fs::exists(some / "features/flow.bin"));
+  EXPECT_FALSE(fs::exists(some / "features/radon.bin"));
+  // The same frames and the same values as in the set of every group.
+  for (const std::string f : {"labels.bin", "features/hog.bin", "features/tree.bin",
+                              "images/000011.png", "images/000011_prev.png"}) {
+    EXPECT_TRUE(same_bytes(all / f, some / f)) << f;
+  }
+  const Outcome train = run("--quiet depth train --data " + some.string() +
+                            " --groups hog,tree --out " + scratch("some.yml").string());
+  EXPECT_EQ(train.code, 0) << train.output;
+  const fs::path none = scratch("none.yml"), bad_set = scratch("groups_bad");
+  const Outcome missing = run("--quiet depth train --data " + some.string() +
+                              " --groups hog,flow --out " + none.string());
+  EXPECT_EQ(missing.code, 2);
+  EXPECT_NE(missing.output.find("holds no 'flow' features"), std::string::npos) << missing.output;
+  EXPECT_FALSE(fs::exists(none));
+  const Outcome bad = run(gen + bad_set.string() + " --groups hog,bark");
+  EXPECT_EQ(bad.code, 2);
+  EXPECT_NE(bad.output.find("feature group 'bark'"), std::string::npos) << bad.output;
+  EXPECT_FALSE(fs::exists(bad_set));
 }
 
 TEST(DepthCli, StereoLabelsFollowTheTruthWhereTheyExist) {
