@@ -15,6 +15,7 @@
 #include "thicket/experiment/settings.h"
 #include "thicket/experiment/training_split.h"
 #include "thicket/perception/depth_metrics.h"
+#include "thicket/perception/feature_set.h"
 #include "thicket/perception/tree_classifier.h"
 
 namespace thicket::experiment {
@@ -32,7 +33,8 @@ class DatasetRowsTest : public ::testing::Test {
     fs::create_directories(root_);
     Settings s;
     s.dataset.frames_per_world = 6;  // 4 forests, 4 strata: one held-out frame in each
-    data_ = generate_dataset(s, 24, "groundtruth", 4, root_ / "data");
+    data_ = generate_dataset(s, 24, "groundtruth", perception::feature_group_names(), 4,
+                             root_ / "data");
   }
   static void TearDownTestSuite() { fs::remove_all(root_); }
 
