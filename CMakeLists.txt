@@ -39,7 +39,9 @@ if(THICKET_UNITY_BUILD)
   set(CMAKE_UNITY_BUILD_BATCH_SIZE ${THICKET_UNITY_BATCH})
 endif()
 
-find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc imgcodecs video calib3d ml)
+find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc video calib3d ml)
+find_package(PNG REQUIRED)   # image files: not OpenCV's imgcodecs (src/core/image_codec.cc)
+find_package(JPEG REQUIRED)
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(yaml-cpp REQUIRED)
 find_package(CLI11 REQUIRED)
@@ -66,8 +68,8 @@ function(thicket_module name)
           ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR} LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
 endfunction()
 
-thicket_module(core DEPS Eigen3::Eigen opencv_core opencv_imgproc opencv_imgcodecs opencv_video
-               PRIVATE_DEPS yaml-cpp)
+thicket_module(core DEPS Eigen3::Eigen opencv_core opencv_imgproc opencv_video
+               PRIVATE_DEPS yaml-cpp PNG::PNG JPEG::JPEG)
 thicket_module(world DEPS thicket::core PRIVATE_DEPS yaml-cpp)
 thicket_module(perception DEPS thicket::core opencv_video opencv_calib3d opencv_ml)
 thicket_module(render DEPS thicket::core thicket::world)

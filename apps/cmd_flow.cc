@@ -5,12 +5,12 @@
 #include <fstream>
 #include <iomanip>
 #include <nlohmann/json.hpp>
-#include <opencv2/imgcodecs.hpp>
 #include <sstream>
 
 #include "commands.h"
 #include "thicket/core/errors.h"
 #include "thicket/core/flow_io.h"
+#include "thicket/core/image_io.h"
 #include "thicket/core/output.h"
 #include "thicket/perception/flow_metrics.h"
 #include "thicket/perception/optical_flow.h"
@@ -22,9 +22,7 @@ namespace {
 
 cv::Mat read_grey(const std::string& path, const std::string& what) {
   if (!fs::is_regular_file(path)) throw core::InputError(path + ": no such file (" + what + ")");
-  cv::Mat image = cv::imread(path, cv::IMREAD_GRAYSCALE);
-  if (image.empty()) throw core::InputError(path + ": cannot read as an image (" + what + ")");
-  return image;
+  return core::read_image(path, core::ImageMode::kGrey);
 }
 
 std::string size_text(const cv::Mat& m) {

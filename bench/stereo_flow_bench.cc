@@ -7,9 +7,9 @@
 #include <cstdlib>
 #include <filesystem>
 #include <opencv2/core/utility.hpp>
-#include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
+#include "thicket/core/image_io.h"
 #include "thicket/perception/optical_flow.h"
 #include "thicket/perception/stereo.h"
 
@@ -37,8 +37,8 @@ cv::Mat texture(int width, int height, int seed) {
 void BM_StereoSGBM_Motorcycle(benchmark::State& state) {
   cv::setNumThreads(1);
   const fs::path dir = data_dir() / "middlebury-motorcycle";
-  const cv::Mat left = cv::imread((dir / "im0.png").string());
-  const cv::Mat right = cv::imread((dir / "im1.png").string());
+  const cv::Mat left = thicket::core::read_color_image((dir / "im0.png").string());
+  const cv::Mat right = thicket::core::read_color_image((dir / "im1.png").string());
   if (left.empty() || right.empty()) {
     state.SkipWithError("no middlebury-motorcycle (set THICKET_DATA_DIR)");
     return;
@@ -79,8 +79,10 @@ BENCHMARK_CAPTURE(BM_StereoSGBM, 320x240, false)->Unit(benchmark::kMillisecond);
 // Sintel alley_1 frames scaled to 320x240 when present, else a shifted synthetic texture.
 std::pair<cv::Mat, cv::Mat> qvga_frames() {
   const fs::path dir = data_dir() / "sintel-alley1";
-  cv::Mat a = cv::imread((dir / "frame_0002.png").string(), cv::IMREAD_GRAYSCALE);
-  cv::Mat b = cv::imread((dir / "frame_0003.png").string(), cv::IMREAD_GRAYSCALE);
+  cv::Mat a =
+      thicket::core::read_image((dir / "frame_0002.png").string(), thicket::core::ImageMode::kGrey);
+  cv::Mat b =
+      thicket::core::read_image((dir / "frame_0003.png").string(), thicket::core::ImageMode::kGrey);
   if (a.empty() || b.empty()) {
     cv::Mat wide;
     cv::cvtColor(texture(324, 242, 2), wide, cv::COLOR_BGR2GRAY);

@@ -7,36 +7,46 @@ if(EXISTS /usr/bin/python3)
   set(PYTHON_EXECUTABLE /usr/bin/python3)
 endif()
 find_package(GTest REQUIRED)
-set(THICKET_ROS_PACKAGES roscpp rosbag rosbag_storage cv_bridge sensor_msgs nav_msgs
+# cv_bridge (and with it OpenCV's imgcodecs, GDAL and 130 more shared libraries) only for the
+# flight node, which converts images of any encoding; the simulator's side fills its images
+# itself, so that `thicket` starts in a fraction of the time.
+set(THICKET_ROS_PACKAGES roscpp rosbag rosbag_storage sensor_msgs nav_msgs
     geometry_msgs visualization_msgs diagnostic_msgs rosgraph_msgs std_msgs)
 set(ros_includes "")
 set(ros_libraries "")
-foreach(pkg ${THICKET_ROS_PACKAGES})
+foreach(pkg ${THICKET_ROS_PACKAGES} cv_bridge)
   find_package(${pkg} REQUIRED CONFIG)
   list(APPEND ros_includes ${${pkg}_INCLUDE_DIRS})
+endforeach()
+foreach(pkg ${THICKET_ROS_PACKAGES})
   list(APPEND ros_libraries ${${pkg}_LIBRARIES})
 endforeach()
 list(REMOVE_DUPLICATES ros_includes)
 
-# The adapter: conversions, the lockstep protocol, the flight node, the simulator's link and
-# the bag recorder.
-add_library(thicket_ros STATIC
-  src/conversions.cc src/camera_fit.cc src/flight_node.cc src/node_config.cc
-  src/ros_link.cc src/bag_recorder.cc)
-set_target_properties(thicket_ros PROPERTIES CXX_STANDARD 17 CXX_STANDARD_REQUIRED ON
-                      POSITION_INDEPENDENT_CODE ON)
-target_include_directories(thicket_ros PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
-                           PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
-target_include_directories(thicket_ros SYSTEM PRIVATE ${ros_includes})
+# The adapter, in two parts: thicket_ros (conversions, the lockstep protocol, the simulator's
+# link and the bag recorder: what `thicket` links) and thicket_ros_node (the flight node).
+add_library(thicket_ros STATIC src/conversions.cc src/ros_link.cc src/bag_recorder.cc)
+add_library(thicket_ros_node STATIC
+  src/image_in.cc src/camera_fit.cc src/flight_node.cc src/node_config.cc)
+foreach(lib thicket_ros thicket_ros_node)
+  set_target_properties(${lib} PROPERTIES CXX_STANDARD 17 CXX_STANDARD_REQUIRED ON
+                        POSITION_INDEPENDENT_CODE ON)
+  target_include_directories(${lib} PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
+                             PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
+  target_include_directories(${lib} SYSTEM PRIVATE ${ros_includes})
+  target_compile_options(${lib} PRIVATE -Wno-deprecated-declarations)
+endforeach()
 target_link_libraries(thicket_ros PUBLIC thicket::stack thicket::sim PRIVATE ${ros_libraries}
                       yaml-cpp thicket_warnings)
-target_compile_options(thicket_ros PRIVATE -Wno-deprecated-declarations)
+target_link_libraries(thicket_ros_node PUBLIC thicket_ros PRIVATE ${ros_libraries}
+                      ${cv_bridge_LIBRARIES} yaml-cpp thicket_warnings)
 
 add_executable(thicket_flight_node src/flight_node_main.cc)
 set_target_properties(thicket_flight_node PROPERTIES CXX_STANDARD 17 CXX_STANDARD_REQUIRED ON)
 target_include_directories(thicket_flight_node SYSTEM PRIVATE ${ros_includes})
 target_include_directories(thicket_flight_node PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
-target_link_libraries(thicket_flight_node PRIVATE thicket_ros ${ros_libraries} thicket_warnings)
+target_link_libraries(thicket_flight_node PRIVATE thicket_ros_node ${ros_libraries}
+                      thicket_warnings)
 
 if(THICKET_BUILD_TESTS)
   find_package(topic_tools REQUIRED CONFIG)
@@ -49,7 +59,7 @@ if(THICKET_BUILD_TESTS)
     target_include_directories(${t} SYSTEM PRIVATE ${ros_includes} ${topic_tools_INCLUDE_DIRS})
     target_include_directories(${t} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src
                                ${CMAKE_SOURCE_DIR}/tests)
-    target_link_libraries(${t} PRIVATE thicket_ros ${ros_libraries} ${topic_tools_LIBRARIES}
+    target_link_libraries(${t} PRIVATE thicket_ros_node ${ros_libraries} ${topic_tools_LIBRARIES}
                           nlohmann_json::nlohmann_json GTest::gtest_main thicket_warnings)
     target_compile_options(${t} PRIVATE -Wno-deprecated-declarations)
   endforeach()

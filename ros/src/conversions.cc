@@ -1,13 +1,15 @@
 #include "conversions.h"
 
-#include <cv_bridge/cv_bridge.h>
 #include <sensor_msgs/image_encodings.h>
 #include <sensor_msgs/point_cloud2_iterator.h>
 
 #include <Eigen/Geometry>
 #include <algorithm>
+#include <boost/make_shared.hpp>
 #include <cmath>
+#include <cstdint>
 #include <cstdio>
+#include <cstring>
 #include <limits>
 
 #include "thicket/core/errors.h"
@@ -52,29 +54,22 @@ sensor_msgs::ImagePtr image_msg(const cv::Mat& image, const ros::Time& t,
   const char* encoding = image.type() == CV_32FC1  ? enc::TYPE_32FC1.c_str()
                          : image.type() == CV_8UC1 ? enc::MONO8.c_str()
                                                    : enc::BGR8.c_str();
-  return cv_bridge::CvImage(h, encoding, image).toImageMsg();
-}
-
-cv::Mat image_of(const sensor_msgs::Image& msg, bool depth, const std::string& what) {
-  try {
-    if (depth) {
-      if (msg.encoding == enc::TYPE_16UC1) {  // millimetres (REP 118)
-        cv::Mat mm = cv_bridge::toCvCopy(msg)->image, m;
-        mm.convertTo(m, CV_32F, 1e-3);
-        m.setTo(std::numeric_limits<float>::quiet_NaN(), mm == 0);
-        return m;
-      }
-      if (msg.encoding != enc::TYPE_32FC1) {
-        throw core::InputError(what + ": depth encoding " + msg.encoding +
-                               " (32FC1 metres or 16UC1 millimetres)");
-      }
-      return cv_bridge::toCvCopy(msg)->image;
-    }
-    const bool grey = msg.encoding == enc::MONO8 || msg.encoding == enc::MONO16;
-    return cv_bridge::toCvCopy(msg, grey ? enc::MONO8 : enc::BGR8)->image;
-  } catch (const cv_bridge::Exception& e) {
-    throw core::InputError(what + ": cannot read encoding " + msg.encoding + " (" + e.what() + ")");
+  // What cv_bridge::CvImage::toImageMsg fills, without cv_bridge: it brings OpenCV's
+  // imgcodecs and 130 shared libraries into every start of the simulator.
+  auto msg = boost::make_shared<sensor_msgs::Image>();
+  msg->header = h;
+  msg->height = static_cast<std::uint32_t>(image.rows);
+  msg->width = static_cast<std::uint32_t>(image.cols);
+  msg->encoding = encoding;
+  msg->is_bigendian = 0;
+  const std::size_t row_bytes = static_cast<std::size_t>(image.cols) * image.elemSize();
+  msg->step = static_cast<std::uint32_t>(row_bytes);
+  msg->data.resize(row_bytes * static_cast<std::size_t>(image.rows));
+  for (int r = 0; r < image.rows; ++r) {
+    std::memcpy(msg->data.data() + static_cast<std::size_t>(r) * row_bytes, image.ptr(r),
+                row_bytes);
   }
+  return msg;
 }
 
 sensor_msgs::Imu imu_msg(const core::ImuSample& s, const ros::Time& t) {

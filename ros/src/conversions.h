@@ -1,7 +1,8 @@
 // thicket's sensor, command and status types to and from ROS messages (sensor_msgs,
 // geometry_msgs, nav_msgs, diagnostic_msgs). Stamps go through whole nanoseconds
 // (core::to_nanoseconds), so a stamp read back equals core::canonical_time of the one sent.
-// Images: 8-bit BGR or grey as bgr8 / mono8, depth as 32FC1 (metres), through cv_bridge.
+// Images: 8-bit BGR or grey as bgr8 / mono8, depth as 32FC1 (metres); images received go
+// through cv_bridge (image_in.cc, the flight node only).
 #pragma once
 
 #include <diagnostic_msgs/DiagnosticStatus.h>

@@ -6,7 +6,6 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
-#include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 #include <sstream>
 #include <vector>
@@ -102,24 +101,6 @@ cv::Mat read_pfm(const std::string& path) {
     }
     std::memcpy(image.ptr<float>(r), row.data(), row.size());
   }
-  return image;
-}
-
-void write_image(const std::string& path, const cv::Mat& image, const std::string& ext) {
-  std::vector<uchar> bytes;
-  bool encoded = false;
-  try {
-    encoded = cv::imencode(ext, image, bytes);
-  } catch (const cv::Exception&) {
-    encoded = false;
-  }
-  if (!encoded) throw InputError(path + ": cannot encode an image as '" + ext + "' (use .png)");
-  write_file(path, std::string_view(reinterpret_cast<const char*>(bytes.data()), bytes.size()));
-}
-
-cv::Mat read_color_image(const std::string& path) {
-  cv::Mat image = cv::imread(path, cv::IMREAD_COLOR);
-  if (image.empty()) throw InputError(path + ": cannot read as an image");
   return image;
 }
 

@@ -8,7 +8,6 @@
 #include <memory>
 #include <mutex>
 #include <opencv2/core/utility.hpp>
-#include <opencv2/imgcodecs.hpp>
 #include <sstream>
 
 #include "thicket/core/errors.h"
@@ -51,8 +50,7 @@ void parallel_items(int n, const Body& body) {
                      [&](std::size_t i) { body(static_cast<int>(i)); });
 }
 
-// Encoded in memory and written by core::write_file: cv::imwrite does not report every
-// failed write.
+// Encoded in memory and written by core::write_file, which reports every failed write.
 void write_png(const fs::path& path, const cv::Mat& image) {
   core::write_image(path.string(), image, ".png");
 }
@@ -75,8 +73,8 @@ std::shared_ptr<const perception::TreePixelClassifier> train_tree_classifier(
   for (int k = 0; k < tree_frames; ++k) {
     const int f = static_cast<int>(static_cast<long>(k) * frames / tree_frames);
     images.push_back(core::read_color_image(image_path(dir, f, "").string()));
-    const cv::Mat classes =
-        cv::imread(image_path(dir, f, "_classes").string(), cv::IMREAD_UNCHANGED);
+    const cv::Mat classes = core::read_image(image_path(dir, f, "_classes").string(),
+                                                      core::ImageMode::kUnchanged);
     masks.push_back(classes <= static_cast<int>(render::PixelClass::kBranch));
   }
   say("training the tree classifier on " + std::to_string(tree_frames) + " frames");

@@ -5,10 +5,10 @@
 
 #include <filesystem>
 #include <fstream>
-#include <opencv2/imgcodecs.hpp>
 #include <sstream>
 
 #include "cli_run.h"
+#include "thicket/core/image_io.h"
 
 namespace thicket::app {
 namespace {
@@ -105,8 +105,10 @@ TEST(BadInputCli, ImportDoesNotOverwriteItsInput) {
 
 TEST(BadInputCli, StereoCalibNdispHasTheConfigLimit) {
   const fs::path dir = cli::scratch_dir_in("thicket_bad_input_cli", "stereo");
-  cv::imwrite((dir / "l.png").string(), cv::Mat(48, 64, CV_8UC3, cv::Scalar(90, 90, 90)));
-  cv::imwrite((dir / "r.png").string(), cv::Mat(48, 64, CV_8UC3, cv::Scalar(90, 90, 90)));
+  core::write_image((dir / "l.png").string(),
+                             cv::Mat(48, 64, CV_8UC3, cv::Scalar(90, 90, 90)));
+  core::write_image((dir / "r.png").string(),
+                             cv::Mat(48, 64, CV_8UC3, cv::Scalar(90, 90, 90)));
   const std::string calib =
       write(dir / "calib.txt",
             "cam0=[50 0 32; 0 50 24; 0 0 1]\ndoffs=0\nbaseline=100\nwidth=64\nheight=48\n"

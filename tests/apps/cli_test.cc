@@ -5,7 +5,6 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
-#include <opencv2/imgcodecs.hpp>
 #include <sstream>
 
 #include "cli_run.h"
@@ -115,7 +114,7 @@ TEST(Cli, GenerateShowRenderWriteTheirOutputs) {
 
   r = run("world show --world " + world + " --out " + (dir / "map.png").string());
   ASSERT_EQ(r.code, 0) << r.output;
-  EXPECT_FALSE(cv::imread((dir / "map.png").string()).empty());
+  EXPECT_FALSE(core::read_color_image((dir / "map.png").string()).empty());
 
   const fs::path out = dir / "front";
   r = run("render --world " + world +
@@ -139,8 +138,8 @@ TEST(Cli, GenerateShowRenderWriteTheirOutputs) {
                 " --illumination low-sun --quiet --out " + again.string())
                 .code,
             0);
-  EXPECT_EQ(cv::norm(cv::imread((out / "rgb.png").string()),
-                     cv::imread((again / "rgb.png").string()), cv::NORM_L1),
+  EXPECT_EQ(cv::norm(core::read_color_image((out / "rgb.png").string()),
+                     core::read_color_image((again / "rgb.png").string()), cv::NORM_L1),
             0);
 }
 

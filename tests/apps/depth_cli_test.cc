@@ -7,10 +7,10 @@
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
-#include <opencv2/imgcodecs.hpp>
 #include <vector>
 
 #include "cli_run.h"
+#include "thicket/core/image_io.h"
 #include "thicket/core/matrix_io.h"
 
 namespace thicket::app {
@@ -89,7 +89,7 @@ TEST(DepthCli, GenerateTrainEvalPredict) {
   }
   // A model used on an image of another size fails clearly and writes nothing.
   const fs::path small = scratch("small.png"), bad_out = scratch("bad_pred");
-  cv::imwrite(small.string(), cv::Mat(120, 160, CV_8UC3, cv::Scalar(40, 90, 60)));
+  core::write_image(small.string(), cv::Mat(120, 160, CV_8UC3, cv::Scalar(40, 90, 60)));
   const Outcome wrong =
       run("depth predict --model " + model.string() + " --prev " + small.string() + " --image " +
           small.string() + " --out " + bad_out.string());

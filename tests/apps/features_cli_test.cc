@@ -8,10 +8,10 @@
 #include <fstream>
 #include <map>
 #include <nlohmann/json.hpp>
-#include <opencv2/imgcodecs.hpp>
 #include <set>
 
 #include "cli_run.h"
+#include "thicket/core/image_io.h"
 #include "thicket/perception/depth_model.h"
 
 namespace thicket::app {
@@ -114,7 +114,7 @@ TEST(FeaturesCli, SelectNeedsCostsThenTimeAndSelectWriteASequence) {
     // With every group the greedy set is the best set.
     EXPECT_NEAR(opt["budgets"].back()["ratio"].get<double>(), 1.0, 1e-9);
     EXPECT_NEAR(opt["budgets"].back()["budget_ms"].get<double>(), cumulative, 1e-9 * cumulative);
-    const cv::Mat png = cv::imread((out / "sequence.png").string());
+    const cv::Mat png = core::read_color_image((out / "sequence.png").string());
     EXPECT_EQ(png.cols, 900);
     EXPECT_EQ(png.rows, 560);
   }

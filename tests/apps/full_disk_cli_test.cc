@@ -12,12 +12,12 @@
 #include <filesystem>
 #include <fstream>
 #include <opencv2/core.hpp>
-#include <opencv2/imgcodecs.hpp>
 #include <set>
 #include <string>
 
 #include "cli_run.h"
 #include "thicket/core/flow_io.h"
+#include "thicket/core/image_io.h"
 
 namespace thicket::app {
 namespace {
@@ -71,8 +71,8 @@ const Inputs& inputs() {
     cv::RNG rng(3);
     rng.fill(wide, cv::RNG::UNIFORM, 0, 256);
     i.left = i.dir / "left.png", i.right = i.dir / "right.png";
-    cv::imwrite(i.left.string(), wide.colRange(0, 64));
-    cv::imwrite(i.right.string(), wide.colRange(4, 68));
+    core::write_image(i.left.string(), wide.colRange(0, 64));
+    core::write_image(i.right.string(), wide.colRange(4, 68));
     i.prev = i.left, i.next = i.right;
     i.calib = i.dir / "calib.txt";
     std::ofstream(i.calib) << "cam0=[50 0 32; 0 50 24; 0 0 1]\ndoffs=0\nbaseline=100\nwidth=64\n"

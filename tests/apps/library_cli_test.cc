@@ -6,10 +6,10 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
-#include <opencv2/imgcodecs.hpp>
 #include <sstream>
 
 #include "cli_run.h"
+#include "thicket/core/image_io.h"
 #include "thicket/planning/trajectory_library.h"
 
 namespace thicket::app {
@@ -36,7 +36,7 @@ TEST(LibraryCli, BuildWritesLibraryFanAndDispersion) {
   ASSERT_EQ(back.size(), 78u);
   EXPECT_NEAR(back[0].length_m(), 5.0, 1e-9);
   EXPECT_EQ(back[0].candidate, 1200);
-  const cv::Mat png = cv::imread((dir / "library.png").string());
+  const cv::Mat png = core::read_color_image((dir / "library.png").string());
   ASSERT_FALSE(png.empty());
   EXPECT_GT(png.cols, 200);
   std::ifstream csv(dir / "library_dispersion.csv");

@@ -7,10 +7,10 @@
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
-#include <opencv2/imgcodecs.hpp>
 #include <sstream>
 
 #include "cli_run.h"
+#include "thicket/core/image_io.h"
 
 namespace thicket::app {
 namespace {
@@ -61,7 +61,7 @@ TEST(OdometryCli, ALineOverProceduralGroundWritesTheMetricsTrackAndPlot) {
               100.0 - j.at("updates_rejected_pct").get<double>(), 1e-9);
   EXPECT_LE(j.at("features_ok_pct").get<double>(), j.at("measured_pct").get<double>());
   EXPECT_GT(j.at("update_ms_p50").get<double>(), 0.0);
-  const cv::Mat png = cv::imread((out / "tracks.png").string());
+  const cv::Mat png = core::read_color_image((out / "tracks.png").string());
   EXPECT_EQ(png.cols, 800);
   std::ifstream csv(out / "track.csv");
   std::string header;

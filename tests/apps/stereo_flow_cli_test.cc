@@ -9,7 +9,6 @@
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
-#include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
 #include "cli_run.h"
@@ -36,8 +35,9 @@ void write_pair(const fs::path& dir, int width, int height, int shift_px) {
   cv::RNG rng(3);
   rng.fill(wide, cv::RNG::UNIFORM, 0, 256);
   cv::GaussianBlur(wide, wide, cv::Size(3, 3), 0.7);
-  cv::imwrite((dir / "left.png").string(), wide.colRange(0, width));
-  cv::imwrite((dir / "right.png").string(), wide.colRange(shift_px, shift_px + width));
+  core::write_image((dir / "left.png").string(), wide.colRange(0, width));
+  core::write_image((dir / "right.png").string(),
+                             wide.colRange(shift_px, shift_px + width));
 }
 
 std::string calib_text(int width, int height) {
@@ -108,15 +108,15 @@ TEST(StereoFlowCli, FlowEvalOnASyntheticShift) {
   rng.fill(wide, cv::RNG::UNIFORM, 0, 256);
   cv::GaussianBlur(wide, wide, cv::Size(0, 0), 2.0);
   // next(x - 3, y) = prev(x, y): the flow is (-3, 0).
-  cv::imwrite((dir / "prev.png").string(), wide.colRange(0, 160));
-  cv::imwrite((dir / "next.png").string(), wide.colRange(3, 163));
+  core::write_image((dir / "prev.png").string(), wide.colRange(0, 160));
+  core::write_image((dir / "next.png").string(), wide.colRange(3, 163));
   core::write_flo((dir / "gt.flo").string(), cv::Mat(120, 160, CV_32FC2, cv::Scalar(-3.0f, 0.0f)));
   cv::Mat invalid(120, 160, CV_8UC1, cv::Scalar(0));
   invalid.colRange(0, 16).setTo(255);  // borders, where the flow is not defined
   invalid.colRange(144, 160).setTo(255);
   invalid.rowRange(0, 16).setTo(255);
   invalid.rowRange(104, 120).setTo(255);
-  cv::imwrite((dir / "invalid.png").string(), invalid);
+  core::write_image((dir / "invalid.png").string(), invalid);
   for (const std::string method : {"farneback", "dis"}) {
     const fs::path metrics = dir / (method + ".json");
     const Outcome r =

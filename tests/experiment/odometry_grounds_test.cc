@@ -9,12 +9,12 @@
 #include <cctype>
 #include <cmath>
 #include <filesystem>
-#include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 #include <ostream>
 #include <string>
 #include <vector>
 
+#include "thicket/core/image_io.h"
 #include "thicket/experiment/odometry_eval.h"
 
 namespace thicket::experiment {
@@ -44,7 +44,7 @@ std::string label(const Ground& g) {
 void write_once(const cv::Mat& img, const fs::path& out) {
   fs::create_directories(kScratch);
   const fs::path tmp = out.string() + ".tmp-" + std::to_string(::getpid()) + ".png";
-  ASSERT_TRUE(cv::imwrite(tmp.string(), img)) << tmp;
+  core::write_image(tmp.string(), img);
   fs::rename(tmp, out);
 }
 
@@ -57,7 +57,7 @@ std::string ground_file(const std::string& name) {
     if (!fs::exists(osbs)) return "";
     const fs::path out = kScratch / (name + ".png");
     if (!fs::exists(out)) {
-      const cv::Mat tile = cv::imread(osbs.string());
+      const cv::Mat tile = core::read_color_image(osbs.string());
       cv::Mat img;
       if (name == "blurred") {
         cv::GaussianBlur(tile, img, cv::Size(0, 0), 3.0);  // 0.3 m of blur at 0.1 m/px

@@ -8,18 +8,17 @@
 #include <filesystem>
 #include <fstream>
 #include <limits>
-#include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 #include <sstream>
 #include <vector>
 
+#include "../support/scratch_dir.h"
 #include "thicket/core/config.h"
 #include "thicket/core/errors.h"
 #include "thicket/core/flow_io.h"
 #include "thicket/core/image_io.h"
 #include "thicket/perception/flow_metrics.h"
 #include "thicket/perception/optical_flow.h"
-#include "../support/scratch_dir.h"
 
 namespace thicket::perception {
 namespace {
@@ -251,9 +250,9 @@ fs::path data_dir(const std::string& name) { return fs::path(THICKET_DATA_DIR) /
 StereoMetrics run_middlebury(const fs::path& dir, const StereoOptions& base, bool imread_grey,
                              cv::Mat* disparity = nullptr) {
   const auto calib = read_middlebury_calib((dir / "calib.txt").string());
-  const int flag = imread_grey ? cv::IMREAD_GRAYSCALE : cv::IMREAD_COLOR;
-  const cv::Mat left = cv::imread((dir / "im0.png").string(), flag);
-  const cv::Mat right = cv::imread((dir / "im1.png").string(), flag);
+  const auto flag = imread_grey ? core::ImageMode::kGrey : core::ImageMode::kColor;
+  const cv::Mat left = core::read_image((dir / "im0.png").string(), flag);
+  const cv::Mat right = core::read_image((dir / "im1.png").string(), flag);
   StereoOptions o = base;
   o.num_disparities = disparity_range(base, &calib);
   const cv::Mat d = compute_disparity(left, right, o);
@@ -342,9 +341,12 @@ TEST(EndPointError, KnownOffsetsMasksAndUnknownTruth) {
 }
 
 FlowErrorStats run_sintel(const fs::path& dir, const std::string& method) {
-  const cv::Mat a = cv::imread((dir / "frame_0002.png").string(), cv::IMREAD_GRAYSCALE);
-  const cv::Mat b = cv::imread((dir / "frame_0003.png").string(), cv::IMREAD_GRAYSCALE);
-  const cv::Mat invalid = cv::imread((dir / "invalid_0002.png").string(), cv::IMREAD_GRAYSCALE);
+  const cv::Mat a =
+      core::read_image((dir / "frame_0002.png").string(), core::ImageMode::kGrey);
+  const cv::Mat b =
+      core::read_image((dir / "frame_0003.png").string(), core::ImageMode::kGrey);
+  const cv::Mat invalid = core::read_image((dir / "invalid_0002.png").string(),
+                                                    core::ImageMode::kGrey);
   FlowOptions o;
   o.method = core::enum_from_name<FlowMethod>(method, "method");
   return end_point_error(compute_flow(a, b, o),
@@ -360,7 +362,8 @@ TEST(FlowRealData, SintelAlley1MatchesTheReadmeReferences) {
   EXPECT_NEAR(dis.epe_px, 0.34, 0.05 * 0.34);
   // Zero flow, the README's 2.98 px, checks the reader and the mask together.
   const cv::Mat gt = core::read_flo((dir / "flow_0002_0003.flo").string());
-  const cv::Mat invalid = cv::imread((dir / "invalid_0002.png").string(), cv::IMREAD_GRAYSCALE);
+  const cv::Mat invalid = core::read_image((dir / "invalid_0002.png").string(),
+                                                    core::ImageMode::kGrey);
   EXPECT_NEAR(end_point_error(cv::Mat::zeros(gt.size(), CV_32FC2), gt, invalid).epe_px, 2.98, 0.01);
 }
 

@@ -1,4 +1,5 @@
-// Image files: PFM (float, the Portable Float Map of Middlebury) and PNG via OpenCV.
+// Image files: PFM (float, the Portable Float Map of Middlebury), PNG (libpng) and JPEG
+// (libjpeg), read as OpenCV's imread reads them.
 #pragma once
 
 #include <opencv2/core.hpp>
@@ -10,9 +11,18 @@ namespace thicket::core {
 void write_pfm(const std::string& path, const cv::Mat& image);
 // Reads a greyscale PFM (either endianness) as CV_32FC1, top row first.
 cv::Mat read_pfm(const std::string& path);
-// Writes any image OpenCV can encode; throws InputError when it cannot.
+// Writes an 8- or 16-bit image of 1 (grey), 3 (BGR) or 4 (BGRA) channels as PNG, durably
+// (write_file); `ext` must be ".png". Throws InputError naming the file when it cannot.
 void write_image(const std::string& path, const cv::Mat& image, const std::string& ext = ".png");
-// Reads a colour image (BGR); throws InputError naming the file when it cannot.
+
+enum class ImageMode {
+  kColor,     // CV_8UC3 BGR: grey expanded, alpha dropped, 16 bits cut to 8
+  kGrey,      // CV_8UC1: colour weighted 0.299 R + 0.587 G + 0.114 B
+  kUnchanged  // as stored: 1, 3 (BGR) or 4 (BGRA) channels; PNG keeps 16 bits
+};
+// Reads a PNG or JPEG file; throws InputError naming the file when it cannot.
+cv::Mat read_image(const std::string& path, ImageMode mode);
+// read_image(path, ImageMode::kColor).
 cv::Mat read_color_image(const std::string& path);
 
 // Colour-maps a depth image (metres, +inf = none) for people: near is warm, far is cold.
