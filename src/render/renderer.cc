@@ -4,7 +4,10 @@
 #include <cmath>
 #include <cstdint>
 #include <opencv2/core/utility.hpp>
+#include <list>
+#include <mutex>
 #include <optional>
+#include <sstream>
 #include <vector>
 
 #include "flat_ground.h"
@@ -52,11 +55,36 @@ cv::Mat colorize_classes(const cv::Mat& classes) {
 
 namespace {
 
-GroundTexture make_ground(const RenderOptions& o, const Illumination& light) {
+// The ground texture of `o` and `light`, built once per process for each key and kept for
+// the last kCachedGrounds keys (a texture is about 6 MB).
+std::shared_ptr<const GroundTexture> make_ground(const RenderOptions& o,
+                                                 const Illumination& light) {
+  constexpr std::size_t kCachedGrounds = 8;
   const auto seed = static_cast<std::uint32_t>(o.texture_seed);
-  if (!o.ground_image.empty())
-    return GroundTexture::from_image(o.ground_image, o.ground_image_gsd_m, seed);
-  return GroundTexture::procedural(light, seed);
+  std::ostringstream key;
+  key.precision(17);
+  if (!o.ground_image.empty()) {
+    key << "image " << o.ground_image << ' ' << o.ground_image_gsd_m << ' ' << seed;
+  } else {
+    key << "procedural " << light.ground_a_rgb.transpose() << ' '
+        << light.ground_b_rgb.transpose() << ' ' << seed;
+  }
+  static std::mutex mu;
+  static std::list<std::pair<std::string, std::shared_ptr<const GroundTexture>>> cache;
+  std::lock_guard<std::mutex> lock(mu);  // one texture is baked at a time
+  for (auto it = cache.begin(); it != cache.end(); ++it) {
+    if (it->first == key.str()) {
+      cache.splice(cache.begin(), cache, it);  // most recently used first
+      return cache.front().second;
+    }
+  }
+  auto made = std::make_shared<const GroundTexture>(
+      o.ground_image.empty()
+          ? GroundTexture::procedural(light, seed)
+          : GroundTexture::from_image(o.ground_image, o.ground_image_gsd_m, seed));
+  cache.emplace_front(key.str(), made);
+  if (cache.size() > kCachedGrounds) cache.pop_back();
+  return made;
 }
 
 }  // namespace
@@ -113,7 +141,7 @@ Frame Renderer::render(const world::Forest& forest, const core::PinholeCamera& c
   // them in turn here); each stripe has its own flat-ground stepper and row buffers.
   auto render_bands = [&](const cv::Range& bands) {
     std::optional<detail::FlatGround> flat;
-    if (flat_ground_below) flat.emplace(ground_, haze, light_, K, T_world_camera, range);
+    if (flat_ground_below) flat.emplace(*ground_, haze, light_, K, T_world_camera, range);
     // One pixel in general: the ground, then the spans nearest first.
     auto trace = [&](int u, int v, const Span* spans, const Span* spans_end, cv::Vec3b* bgr,
                      float* depth, uchar* cls) {
@@ -153,7 +181,7 @@ Frame Renderer::render(const world::Forest& forest, const core::PinholeCamera& c
       depth[u] = static_cast<float>(t_best * inv_norm);
       if (best == -1) {
         const Vec3 albedo =
-            ground_.albedo(p.x(), p.y(), t_best * inv_fx / std::max(0.1, std::abs(d.dot(normal))));
+            ground_->albedo(p.x(), p.y(), t_best * inv_fx / std::max(0.1, std::abs(d.dot(normal))));
         cls[u] = static_cast<uchar>(PixelClass::kGround);
         const double lambert = std::max(0.0, normal.dot(sun));
         bgr[u] = detail::to_bgr8(haze.apply(

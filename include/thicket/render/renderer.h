@@ -8,6 +8,7 @@
 // pixels no primitive covers are ground or sky, shaded in runs with SIMD.
 #pragma once
 
+#include <memory>
 #include <opencv2/core.hpp>
 #include <string>
 
@@ -73,7 +74,9 @@ class Renderer {
  private:
   const RenderOptions opts_;
   const Illumination light_;
-  const GroundTexture ground_;
+  // Shared by the renderers of equal ground options in this process (the front and downward
+  // cameras of a flight, the forests of a data set): baking one costs a few hundred ms.
+  const std::shared_ptr<const GroundTexture> ground_;
 };
 
 }  // namespace thicket::render
