@@ -5,13 +5,14 @@
 
 namespace thicket::app {
 
-void cmd_dataset_generate(const Settings& s, const Common& c, int frames,
-                          const std::string& labels, const std::string& groups) {
+void cmd_dataset_generate(const Settings& s, const Common& c, int frames, const std::string& labels,
+                          const std::string& groups) {
   const auto names = perception::parse_feature_groups(groups);  // before anything is rendered
   experiment::DatasetLog log;
   log.say = [&](const std::string& line) { say(c, line); };
   log.progress = !c.quiet;
-  experiment::generate_dataset(s, frames, labels, names, c.seed, c.out.empty() ? "dataset" : c.out, log);
+  experiment::generate_dataset(s, frames, labels, names, c.seed, c.out.empty() ? "dataset" : c.out,
+                               log);
 }
 
 }  // namespace thicket::app

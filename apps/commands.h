@@ -108,8 +108,8 @@ struct ExperimentArgs {
 void cmd_experiment(const Settings& s, const Common& c, const ExperimentArgs& a);
 
 // Frame pairs, labels and cached features of `frames` training flights into the folder c.out.
-void cmd_dataset_generate(const Settings& s, const Common& c, int frames,
-                          const std::string& labels, const std::string& groups);
+void cmd_dataset_generate(const Settings& s, const Common& c, int frames, const std::string& labels,
+                          const std::string& groups);
 // A depth model (model.yml) from a data set; regressor "" takes perception.depth.regressor.kind.
 void cmd_depth_train(const Settings& s, const Common& c, const std::string& data,
                      const std::string& regressor, const std::string& groups);

@@ -80,6 +80,20 @@ void stop(pid_t pid) {
   if (wait_exit(pid, 10) == -1) ADD_FAILURE() << "process " << pid << " did not stop";
 }
 
+// roscore at the end of the program: a SIGINT that reaches it while roslaunch is still
+// starting rosout (after a test of a tenth of a second) can go unanswered, so SIGTERM follows
+// after 3 s (and wait_exit's SIGKILL after 3 more). The nodes under test use stop().
+void stop_roscore(pid_t pid) {
+  kill(-pid, SIGINT);
+  const auto until = std::chrono::steady_clock::now() + std::chrono::seconds(3);
+  while (std::chrono::steady_clock::now() < until) {
+    if (waitpid(pid, nullptr, WNOHANG) == pid) return;
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+  kill(-pid, SIGTERM);
+  wait_exit(pid, 3);
+}
+
 std::string slurp(const fs::path& p) {
   std::ifstream in(p);
   return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
@@ -109,7 +123,7 @@ class Ros : public ::testing::Environment {
   }
   void TearDown() override {
     ros::shutdown();
-    if (roscore > 0) stop(roscore);
+    if (roscore > 0) stop_roscore(roscore);
     std::error_code ec;
     fs::remove_all(dir, ec);
   }

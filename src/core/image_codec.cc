@@ -64,31 +64,21 @@ void png_read_memory(png_structp png, png_bytep out, png_size_t n) {
   in->at += n;
 }
 
-cv::Mat decode_png(const std::string& bytes, const std::string& path, ImageMode mode) {
-  std::string error;
-  png_structp png =
-      png_create_read_struct(PNG_LIBPNG_VER_STRING, &error, png_error_jump, png_warning_ignore);
-  png_infop info = png ? png_create_info_struct(png) : nullptr;
-  if (!info) {
-    png_destroy_read_struct(&png, nullptr, nullptr);
-    throw InputError(path + ": cannot start a PNG reader");
-  }
-  PngInput input{&bytes, 0};
-  cv::Mat image;
-  std::vector<png_bytep> rows;
-  if (setjmp(png_jmpbuf(png))) {
-    png_destroy_read_struct(&png, &info, nullptr);
-    throw InputError(path + ": cannot read as a PNG image (" + error + ")");
-  }
-  png_set_read_fn(png, &input, png_read_memory);
+// What decode_png's reader gives once its transforms are set.
+struct PngLayout {
+  png_uint_32 width = 0, height = 0;
+  int depth = 8;  // 8 or 16 bits a channel
+  int channels = 0;
+};
+
+// The libpng calls that may jump back (png_error) run in frames that own no C++ object, so
+// that the jump skips no destructor and leaves no object of indeterminate value behind.
+bool png_prepare(png_structp png, png_infop info, PngInput* input, ImageMode mode, PngLayout* out) {
+  if (setjmp(png_jmpbuf(png))) return false;
+  png_set_read_fn(png, input, png_read_memory);
   png_read_info(png, info);
-  const png_uint_32 w = png_get_image_width(png, info), h = png_get_image_height(png, info);
   const int depth = png_get_bit_depth(png, info);
   const int type = png_get_color_type(png, info);
-  if (!size_fits(w, h)) {
-    png_destroy_read_struct(&png, &info, nullptr);
-    throw size_error(path, w, h);
-  }
   const bool file_colour = (type & PNG_COLOR_MASK_COLOR) != 0;
   const bool file_alpha =
       (type & PNG_COLOR_MASK_ALPHA) != 0 || png_get_valid(png, info, PNG_INFO_tRNS) != 0;
@@ -114,19 +104,77 @@ cv::Mat decode_png(const std::string& bytes, const std::string& path, ImageMode 
   if (colour) png_set_bgr(png);
   png_set_interlace_handling(png);
   png_read_update_info(png, info);
-  const int channels = (colour ? 3 : 1) + (alpha ? 1 : 0);
-  if (static_cast<int>(png_get_channels(png, info)) != channels) {
-    png_destroy_read_struct(&png, &info, nullptr);
-    throw InputError(path + ": unexpected PNG channel layout");
-  }
-  image.create(static_cast<int>(h), static_cast<int>(w),
-               CV_MAKETYPE(keep_16 ? CV_16U : CV_8U, channels));
-  rows.resize(h);
-  for (png_uint_32 r = 0; r < h; ++r) rows[r] = image.ptr<png_byte>(static_cast<int>(r));
-  png_read_image(png, rows.data());
+  out->width = png_get_image_width(png, info);
+  out->height = png_get_image_height(png, info);
+  out->depth = keep_16 ? 16 : 8;
+  out->channels = (colour ? 3 : 1) + (alpha ? 1 : 0);
+  if (static_cast<int>(png_get_channels(png, info)) != out->channels) out->channels = -1;
+  return true;
+}
+
+bool png_read_rows(png_structp png, png_bytepp rows) {
+  if (setjmp(png_jmpbuf(png))) return false;
+  png_read_image(png, rows);
   png_read_end(png, nullptr);
+  return true;
+}
+
+cv::Mat decode_png(const std::string& bytes, const std::string& path, ImageMode mode) {
+  std::string error;
+  png_structp png =
+      png_create_read_struct(PNG_LIBPNG_VER_STRING, &error, png_error_jump, png_warning_ignore);
+  png_infop info = png ? png_create_info_struct(png) : nullptr;
+  if (!info) {
+    png_destroy_read_struct(&png, nullptr, nullptr);
+    throw InputError(path + ": cannot start a PNG reader");
+  }
+  const auto fail = [&](const InputError& e) {
+    png_destroy_read_struct(&png, &info, nullptr);
+    return e;
+  };
+  const auto unreadable = [&] {
+    return InputError(path + ": cannot read as a PNG image (" + error + ")");
+  };
+  PngInput input{&bytes, 0};
+  PngLayout layout;
+  if (!png_prepare(png, info, &input, mode, &layout)) throw fail(unreadable());
+  if (!size_fits(layout.width, layout.height)) {
+    throw fail(size_error(path, layout.width, layout.height));
+  }
+  if (layout.channels < 0) throw fail(InputError(path + ": unexpected PNG channel layout"));
+  cv::Mat image(static_cast<int>(layout.height), static_cast<int>(layout.width),
+                CV_MAKETYPE(layout.depth == 16 ? CV_16U : CV_8U, layout.channels));
+  std::vector<png_bytep> rows(layout.height);
+  for (png_uint_32 r = 0; r < layout.height; ++r) {
+    rows[r] = image.ptr<png_byte>(static_cast<int>(r));
+  }
+  if (!png_read_rows(png, rows.data())) throw fail(unreadable());
   png_destroy_read_struct(&png, &info, nullptr);
   return image;
+}
+
+// The header and rows of an image already checked by encode_png; false when libpng failed.
+bool png_write_all(png_structp png, png_infop info, std::string* out, png_uint_32 width,
+                   png_uint_32 height, int depth_bits, int type, bool bgr, png_bytepp rows) {
+  if (setjmp(png_jmpbuf(png))) return false;
+  png_set_write_fn(
+      png, out,
+      [](png_structp p, png_bytep data, png_size_t n) {
+        static_cast<std::string*>(png_get_io_ptr(p))->append(reinterpret_cast<char*>(data), n);
+      },
+      nullptr);
+  png_set_IHDR(png, info, width, height, depth_bits, type, PNG_INTERLACE_NONE,
+               PNG_COMPRESSION_TYPE_DEFAULT, PNG_FILTER_TYPE_DEFAULT);
+  // OpenCV's settings for speed: the Sub filter, zlib level 1, run-length strategy.
+  png_set_filter(png, PNG_FILTER_TYPE_BASE, PNG_FILTER_SUB);
+  png_set_compression_level(png, 1);
+  png_set_compression_strategy(png, 3 /* Z_RLE */);
+  png_write_info(png, info);
+  if (bgr) png_set_bgr(png);
+  if (depth_bits == 16) png_set_swap(png);
+  png_write_image(png, rows);
+  png_write_end(png, nullptr);
+  return true;
 }
 
 std::string encode_png(const cv::Mat& image, const std::string& path) {
@@ -146,35 +194,17 @@ std::string encode_png(const cv::Mat& image, const std::string& path) {
     throw InputError(path + ": cannot start a PNG writer");
   }
   std::vector<png_bytep> rows(static_cast<std::size_t>(image.rows));
-  if (setjmp(png_jmpbuf(png))) {
-    png_destroy_write_struct(&png, &info);
-    throw InputError(path + ": cannot encode as PNG (" + error + ")");
-  }
-  png_set_write_fn(
-      png, &out,
-      [](png_structp p, png_bytep data, png_size_t n) {
-        static_cast<std::string*>(png_get_io_ptr(p))->append(reinterpret_cast<char*>(data), n);
-      },
-      nullptr);
-  const int type = channels == 1   ? PNG_COLOR_TYPE_GRAY
-                   : channels == 3 ? PNG_COLOR_TYPE_RGB
-                                   : PNG_COLOR_TYPE_RGB_ALPHA;
-  png_set_IHDR(png, info, static_cast<png_uint_32>(image.cols),
-               static_cast<png_uint_32>(image.rows), depth == CV_16U ? 16 : 8, type,
-               PNG_INTERLACE_NONE, PNG_COMPRESSION_TYPE_DEFAULT, PNG_FILTER_TYPE_DEFAULT);
-  // OpenCV's settings for speed: the Sub filter, zlib level 1, run-length strategy.
-  png_set_filter(png, PNG_FILTER_TYPE_BASE, PNG_FILTER_SUB);
-  png_set_compression_level(png, 1);
-  png_set_compression_strategy(png, 3 /* Z_RLE */);
-  png_write_info(png, info);
-  if (channels >= 3) png_set_bgr(png);
-  if (depth == CV_16U) png_set_swap(png);
   for (int r = 0; r < image.rows; ++r) {
     rows[static_cast<std::size_t>(r)] = const_cast<png_bytep>(image.ptr<png_byte>(r));
   }
-  png_write_image(png, rows.data());
-  png_write_end(png, nullptr);
+  const int type = channels == 1   ? PNG_COLOR_TYPE_GRAY
+                   : channels == 3 ? PNG_COLOR_TYPE_RGB
+                                   : PNG_COLOR_TYPE_RGB_ALPHA;
+  const bool ok = png_write_all(png, info, &out, static_cast<png_uint_32>(image.cols),
+                                static_cast<png_uint_32>(image.rows), depth == CV_16U ? 16 : 8,
+                                type, channels >= 3, rows.data());
   png_destroy_write_struct(&png, &info);
+  if (!ok) throw InputError(path + ": cannot encode as PNG (" + error + ")");
   return out;
 }
 
@@ -194,41 +224,56 @@ void jpeg_error_jump(j_common_ptr c) {
 
 void jpeg_warning_ignore(j_common_ptr, int) {}
 
+// The libjpeg calls that may jump back (error_exit), in frames that own no C++ object.
+// jpeg_header leaves the decompressor started with its output size and colour space set.
+bool jpeg_header(jpeg_decompress_struct* d, JpegError* err, const std::string* bytes,
+                 ImageMode mode, bool* cmyk) {
+  if (setjmp(err->jump)) return false;
+  jpeg_create_decompress(d);
+  jpeg_mem_src(d, reinterpret_cast<const unsigned char*>(bytes->data()),
+               static_cast<unsigned long>(bytes->size()));
+  jpeg_read_header(d, TRUE);
+  *cmyk = d->jpeg_color_space == JCS_CMYK || d->jpeg_color_space == JCS_YCCK;
+  if (*cmyk || !size_fits(d->image_width, d->image_height)) return true;
+  const bool file_grey = d->jpeg_color_space == JCS_GRAYSCALE;
+  const bool grey = mode == ImageMode::kGrey || (mode == ImageMode::kUnchanged && file_grey);
+  d->out_color_space = grey ? JCS_GRAYSCALE : JCS_EXT_BGR;
+  jpeg_start_decompress(d);
+  return true;
+}
+
+bool jpeg_rows(jpeg_decompress_struct* d, JpegError* err, unsigned char* data, std::size_t step) {
+  if (setjmp(err->jump)) return false;
+  while (d->output_scanline < d->output_height) {
+    JSAMPROW row = data + step * d->output_scanline;
+    jpeg_read_scanlines(d, &row, 1);
+  }
+  jpeg_finish_decompress(d);
+  return true;
+}
+
 cv::Mat decode_jpeg(const std::string& bytes, const std::string& path, ImageMode mode) {
   jpeg_decompress_struct d{};
   JpegError err{};
   d.err = jpeg_std_error(&err.mgr);
   err.mgr.error_exit = jpeg_error_jump;
   err.mgr.emit_message = jpeg_warning_ignore;
-  cv::Mat image;
-  if (setjmp(err.jump)) {
+  const auto fail = [&](const InputError& e) {
     jpeg_destroy_decompress(&d);
-    throw InputError(path + ": cannot read as a JPEG image (" + std::string(err.message) + ")");
-  }
-  jpeg_create_decompress(&d);
-  jpeg_mem_src(&d, reinterpret_cast<const unsigned char*>(bytes.data()),
-               static_cast<unsigned long>(bytes.size()));
-  jpeg_read_header(&d, TRUE);
+    return e;
+  };
+  const auto unreadable = [&] {
+    return InputError(path + ": cannot read as a JPEG image (" + std::string(err.message) + ")");
+  };
+  bool cmyk = false;
+  if (!jpeg_header(&d, &err, &bytes, mode, &cmyk)) throw fail(unreadable());
+  if (cmyk) throw fail(InputError(path + ": a CMYK JPEG; expected colour or grey"));
   if (!size_fits(d.image_width, d.image_height)) {
-    const auto w = d.image_width, h = d.image_height;
-    jpeg_destroy_decompress(&d);
-    throw size_error(path, w, h);
+    throw fail(size_error(path, d.image_width, d.image_height));
   }
-  const bool file_grey = d.jpeg_color_space == JCS_GRAYSCALE;
-  if (d.jpeg_color_space == JCS_CMYK || d.jpeg_color_space == JCS_YCCK) {
-    jpeg_destroy_decompress(&d);
-    throw InputError(path + ": a CMYK JPEG; expected colour or grey");
-  }
-  const bool grey = mode == ImageMode::kGrey || (mode == ImageMode::kUnchanged && file_grey);
-  d.out_color_space = grey ? JCS_GRAYSCALE : JCS_EXT_BGR;
-  jpeg_start_decompress(&d);
-  image.create(static_cast<int>(d.output_height), static_cast<int>(d.output_width),
-               grey ? CV_8UC1 : CV_8UC3);
-  while (d.output_scanline < d.output_height) {
-    JSAMPROW row = image.ptr<JSAMPLE>(static_cast<int>(d.output_scanline));
-    jpeg_read_scanlines(&d, &row, 1);
-  }
-  jpeg_finish_decompress(&d);
+  cv::Mat image(static_cast<int>(d.output_height), static_cast<int>(d.output_width),
+                d.output_components == 1 ? CV_8UC1 : CV_8UC3);
+  if (!jpeg_rows(&d, &err, image.ptr<unsigned char>(), image.step)) throw fail(unreadable());
   jpeg_destroy_decompress(&d);
   return image;
 }

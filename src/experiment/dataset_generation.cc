@@ -73,8 +73,8 @@ std::shared_ptr<const perception::TreePixelClassifier> train_tree_classifier(
   for (int k = 0; k < tree_frames; ++k) {
     const int f = static_cast<int>(static_cast<long>(k) * frames / tree_frames);
     images.push_back(core::read_color_image(image_path(dir, f, "").string()));
-    const cv::Mat classes = core::read_image(image_path(dir, f, "_classes").string(),
-                                                      core::ImageMode::kUnchanged);
+    const cv::Mat classes =
+        core::read_image(image_path(dir, f, "_classes").string(), core::ImageMode::kUnchanged);
     masks.push_back(classes <= static_cast<int>(render::PixelClass::kBranch));
   }
   say("training the tree classifier on " + std::to_string(tree_frames) + " frames");

@@ -131,8 +131,9 @@ FeatureTimes time_feature_groups(const Settings& s, const std::string& data, int
   if (frames < 1) throw core::InputError("--frames must be >= 1");
   if (repeats < 1) throw core::InputError("--repeats must be >= 1");
   frames = std::min(frames, m.frames);
-  const bool with_tree = std::any_of(m.groups.begin(), m.groups.end(),
-                                     [](const perception::GroupSlice& g) { return g.name == "tree"; });
+  const bool with_tree =
+      std::any_of(m.groups.begin(), m.groups.end(),
+                  [](const perception::GroupSlice& g) { return g.name == "tree"; });
   const auto tree = with_tree ? read_tree(data) : nullptr;
   std::vector<std::unique_ptr<perception::FeatureGroup>> groups;
   for (const auto& g : m.groups) {

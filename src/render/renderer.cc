@@ -3,9 +3,9 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
-#include <opencv2/core/utility.hpp>
 #include <list>
 #include <mutex>
+#include <opencv2/core/utility.hpp>
 #include <optional>
 #include <sstream>
 #include <vector>
@@ -66,8 +66,8 @@ std::shared_ptr<const GroundTexture> make_ground(const RenderOptions& o,
   if (!o.ground_image.empty()) {
     key << "image " << o.ground_image << ' ' << o.ground_image_gsd_m << ' ' << seed;
   } else {
-    key << "procedural " << light.ground_a_rgb.transpose() << ' '
-        << light.ground_b_rgb.transpose() << ' ' << seed;
+    key << "procedural " << light.ground_a_rgb.transpose() << ' ' << light.ground_b_rgb.transpose()
+        << ' ' << seed;
   }
   static std::mutex mu;
   static std::list<std::pair<std::string, std::shared_ptr<const GroundTexture>>> cache;

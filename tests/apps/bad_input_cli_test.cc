@@ -105,10 +105,8 @@ TEST(BadInputCli, ImportDoesNotOverwriteItsInput) {
 
 TEST(BadInputCli, StereoCalibNdispHasTheConfigLimit) {
   const fs::path dir = cli::scratch_dir_in("thicket_bad_input_cli", "stereo");
-  core::write_image((dir / "l.png").string(),
-                             cv::Mat(48, 64, CV_8UC3, cv::Scalar(90, 90, 90)));
-  core::write_image((dir / "r.png").string(),
-                             cv::Mat(48, 64, CV_8UC3, cv::Scalar(90, 90, 90)));
+  core::write_image((dir / "l.png").string(), cv::Mat(48, 64, CV_8UC3, cv::Scalar(90, 90, 90)));
+  core::write_image((dir / "r.png").string(), cv::Mat(48, 64, CV_8UC3, cv::Scalar(90, 90, 90)));
   const std::string calib =
       write(dir / "calib.txt",
             "cam0=[50 0 32; 0 50 24; 0 0 1]\ndoffs=0\nbaseline=100\nwidth=64\nheight=48\n"

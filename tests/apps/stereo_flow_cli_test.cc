@@ -36,8 +36,7 @@ void write_pair(const fs::path& dir, int width, int height, int shift_px) {
   rng.fill(wide, cv::RNG::UNIFORM, 0, 256);
   cv::GaussianBlur(wide, wide, cv::Size(3, 3), 0.7);
   core::write_image((dir / "left.png").string(), wide.colRange(0, width));
-  core::write_image((dir / "right.png").string(),
-                             wide.colRange(shift_px, shift_px + width));
+  core::write_image((dir / "right.png").string(), wide.colRange(shift_px, shift_px + width));
 }
 
 std::string calib_text(int width, int height) {

@@ -5,8 +5,8 @@
 #include <filesystem>
 #include <fstream>
 
-#include "thicket/core/errors.h"
 #include "../support/scratch_dir.h"
+#include "thicket/core/errors.h"
 
 namespace thicket::core {
 namespace {

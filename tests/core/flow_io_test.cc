@@ -10,18 +10,16 @@
 #include <fstream>
 #include <string>
 
+#include "../support/scratch_dir.h"
 #include "thicket/core/errors.h"
 #include "thicket/core/image_io.h"
-#include "../support/scratch_dir.h"
 
 namespace thicket::core {
 namespace {
 
 namespace fs = std::filesystem;
 
-fs::path scratch_file(const std::string& name) {
-  return test::scratch_dir() / name;
-}
+fs::path scratch_file(const std::string& name) { return test::scratch_dir() / name; }
 
 cv::Mat ramp_flow(int w, int h) {
   cv::Mat f(h, w, CV_32FC2);

@@ -39,8 +39,7 @@ std::string error_of(const std::function<void()>& f) {
 TEST(ImageCodec, PngRoundTripsAreExactForEveryWrittenType) {
   for (const int type : {CV_8UC1, CV_8UC3, CV_8UC4, CV_16UC1, CV_16UC3}) {
     const cv::Mat m = random_image(37, 53, type, static_cast<unsigned>(type));
-    const std::string p =
-        (test::scratch_dir() / (std::to_string(type).append(".png"))).string();
+    const std::string p = (test::scratch_dir() / (std::to_string(type).append(".png"))).string();
     write_image(p, m);
     EXPECT_TRUE(same(read_image(p, ImageMode::kUnchanged), m)) << type;
   }

@@ -7,9 +7,9 @@
 #include <filesystem>
 #include <fstream>
 
+#include "../support/scratch_dir.h"
 #include "thicket/core/errors.h"
 #include "thicket/core/output.h"
-#include "../support/scratch_dir.h"
 
 namespace thicket::core {
 namespace {

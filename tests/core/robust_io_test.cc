@@ -7,22 +7,20 @@
 #include <filesystem>
 #include <fstream>
 
+#include "../support/scratch_dir.h"
 #include "thicket/core/errors.h"
 #include "thicket/core/image_io.h"
 #include "thicket/core/matrix_io.h"
 #include "thicket/core/output.h"
 #include "thicket/core/process_tag.h"
 #include "thicket/core/yaml_file.h"
-#include "../support/scratch_dir.h"
 
 namespace thicket::core {
 namespace {
 
 namespace fs = std::filesystem;
 
-fs::path scratch(const std::string& name) {
-  return test::scratch_dir() / name;
-}
+fs::path scratch(const std::string& name) { return test::scratch_dir() / name; }
 
 // The PID of a child that has ended and been reaped: a PID of no process (-1 on failure).
 pid_t pid_of_no_process() {

@@ -7,8 +7,8 @@
 #include <fstream>
 #include <nlohmann/json.hpp>
 
-#include "thicket/core/errors.h"
 #include "../support/scratch_dir.h"
+#include "thicket/core/errors.h"
 
 namespace thicket::experiment {
 namespace {

@@ -9,8 +9,8 @@
 #include <filesystem>
 #include <fstream>
 
-#include "thicket/core/process_tag.h"
 #include "../support/scratch_dir.h"
+#include "thicket/core/process_tag.h"
 
 namespace thicket::experiment {
 namespace {

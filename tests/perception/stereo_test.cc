@@ -341,12 +341,10 @@ TEST(EndPointError, KnownOffsetsMasksAndUnknownTruth) {
 }
 
 FlowErrorStats run_sintel(const fs::path& dir, const std::string& method) {
-  const cv::Mat a =
-      core::read_image((dir / "frame_0002.png").string(), core::ImageMode::kGrey);
-  const cv::Mat b =
-      core::read_image((dir / "frame_0003.png").string(), core::ImageMode::kGrey);
-  const cv::Mat invalid = core::read_image((dir / "invalid_0002.png").string(),
-                                                    core::ImageMode::kGrey);
+  const cv::Mat a = core::read_image((dir / "frame_0002.png").string(), core::ImageMode::kGrey);
+  const cv::Mat b = core::read_image((dir / "frame_0003.png").string(), core::ImageMode::kGrey);
+  const cv::Mat invalid =
+      core::read_image((dir / "invalid_0002.png").string(), core::ImageMode::kGrey);
   FlowOptions o;
   o.method = core::enum_from_name<FlowMethod>(method, "method");
   return end_point_error(compute_flow(a, b, o),
@@ -362,8 +360,8 @@ TEST(FlowRealData, SintelAlley1MatchesTheReadmeReferences) {
   EXPECT_NEAR(dis.epe_px, 0.34, 0.05 * 0.34);
   // Zero flow, the README's 2.98 px, checks the reader and the mask together.
   const cv::Mat gt = core::read_flo((dir / "flow_0002_0003.flo").string());
-  const cv::Mat invalid = core::read_image((dir / "invalid_0002.png").string(),
-                                                    core::ImageMode::kGrey);
+  const cv::Mat invalid =
+      core::read_image((dir / "invalid_0002.png").string(), core::ImageMode::kGrey);
   EXPECT_NEAR(end_point_error(cv::Mat::zeros(gt.size(), CV_32FC2), gt, invalid).epe_px, 2.98, 0.01);
 }
 

@@ -10,8 +10,8 @@
 #include <fstream>
 #include <set>
 
-#include "thicket/core/errors.h"
 #include "../support/scratch_dir.h"
+#include "thicket/core/errors.h"
 
 namespace thicket::planning {
 namespace {

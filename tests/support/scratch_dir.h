@@ -13,8 +13,8 @@ namespace thicket::test {
 // <tmp>/thicket_tests/<Suite>.<Test>.<pid>, created (emptied first) on the test's first call.
 inline std::filesystem::path scratch_dir() {
   const ::testing::TestInfo* info = ::testing::UnitTest::GetInstance()->current_test_info();
-  const std::string name = info ? std::string(info->test_suite_name()) + "." + info->name()
-                                : std::string("no_test");
+  const std::string name =
+      info ? std::string(info->test_suite_name()) + "." + info->name() : std::string("no_test");
   std::string safe;
   for (const char c : name) safe += (c == '/' ? '_' : c);
   const std::filesystem::path dir = std::filesystem::temp_directory_path() / "thicket_tests" /

@@ -8,21 +8,19 @@
 #include <fstream>
 #include <random>
 
+#include "../support/scratch_dir.h"
 #include "thicket/core/config.h"
 #include "thicket/core/errors.h"
 #include "thicket/world/point_cloud.h"
 #include "thicket/world/stem_map.h"
 #include "thicket/world/world_file.h"
-#include "../support/scratch_dir.h"
 
 namespace thicket::world {
 namespace {
 
 namespace fs = std::filesystem;
 
-fs::path limits_scratch(const std::string& name) {
-  return test::scratch_dir() / name;
-}
+fs::path limits_scratch(const std::string& name) { return test::scratch_dir() / name; }
 
 std::string csv_error(const std::string& text) {
   try {

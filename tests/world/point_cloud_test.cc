@@ -10,18 +10,16 @@
 #include <random>
 #include <set>
 
+#include "../support/scratch_dir.h"
 #include "thicket/core/config.h"
 #include "thicket/core/errors.h"
-#include "../support/scratch_dir.h"
 
 namespace thicket::world {
 namespace {
 
 namespace fs = std::filesystem;
 
-fs::path scratch(const std::string& name) {
-  return test::scratch_dir() / name;
-}
+fs::path scratch(const std::string& name) { return test::scratch_dir() / name; }
 
 std::vector<Vec3> random_points(int n, double half_side_m, std::uint64_t seed) {
   std::mt19937_64 rng(seed);
