@@ -11,13 +11,13 @@
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
-#include <fstream>
-#include <iterator>
 #include <opencv2/imgproc.hpp>
+#include <system_error>
 #include <vector>
 
 #include "thicket/core/errors.h"
 #include "thicket/core/image_io.h"
+#include "thicket/core/input_file.h"
 #include "thicket/core/output.h"
 
 namespace thicket::core {
@@ -26,11 +26,9 @@ namespace {
 constexpr long long kMaxImageSidePx = 1 << 15;
 
 std::string read_bytes(const std::string& path) {
-  if (std::filesystem::is_directory(path)) throw InputError(path + ": is a folder, not an image");
-  if (!std::filesystem::exists(path)) throw InputError(path + ": cannot read: no such file");
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw InputError(path + ": cannot read: the file does not open");
-  return std::string(std::istreambuf_iterator<char>(in), {});
+  std::error_code ec;
+  if (!std::filesystem::exists(path, ec)) throw InputError(path + ": cannot read: no such file");
+  return read_input_file(path, "PNG or JPEG image");
 }
 
 bool size_fits(long long w, long long h) {
