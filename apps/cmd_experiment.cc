@@ -87,7 +87,7 @@ void fly_all(const std::vector<Job>& jobs, int workers, SharedProgress& progress
     long counted = 0;
     try {
       const auto outcome = experiment::run_episode(
-          r.settings, spec, job.dir,
+          r.settings_of(job.seed), spec, job.dir,
           [&](double flown_m, double) { progress.flown(flown_m, planned, counted); });
       progress.flown(static_cast<double>(planned), planned, counted);
       progress.line(run_line(r.condition.name, job.seed, outcome.summary));
@@ -105,6 +105,13 @@ void fly_all(const std::vector<Job>& jobs, int workers, SharedProgress& progress
 void write_tables(const Common& c, const ExperimentArgs& a, const fs::path& out,
                   const experiment::ExperimentPlan& plan,
                   const std::vector<experiment::ResolvedCondition>& resolved) {
+  const auto other = experiment::runs_of_other_seeds(out, resolved, plan.seeds);
+  if (!other.empty()) {
+    throw core::InputError(out.string() + ": holds " + std::to_string(other.size()) +
+                           " finished runs of seeds this command does not read, first " +
+                           other.front() + "; pass the --seeds they were flown with (now " +
+                           std::to_string(plan.seeds.size()) + " seeds)");
+  }
   const auto runs = experiment::read_runs(out, resolved, plan.seeds);
   const experiment::ExperimentTables tables = experiment::make_tables(plan, resolved, runs);
   {
@@ -156,7 +163,11 @@ void cmd_experiment(const Settings& s, const Common& c, const ExperimentArgs& a)
   }
   const experiment::Shard shard =
       a.shard.empty() ? experiment::Shard{} : experiment::parse_shard(a.shard);
-  const experiment::ExperimentPlan plan = experiment::load_plan(a.plan);
+  experiment::ExperimentPlan plan = experiment::load_plan(a.plan);
+  if (a.seeds > 0) {
+    plan.seeds.clear();
+    for (int seed = 1; seed <= a.seeds; ++seed) plan.seeds.push_back(seed);
+  }
   const auto resolved = experiment::resolve_plan(plan, s, c.sets);
   if (a.list) return list_runs(c, shard, plan, resolved);
 

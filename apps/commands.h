@@ -101,6 +101,7 @@ struct ExperimentArgs {
   bool merge = false;     // --merge: gather every run (of --out and --from) and write tables
   std::vector<std::string> from;  // --from DIR...: shard folders merged into --out
   bool list = false;              // --list: print the runs (of --shard), not in --out
+  int seeds = 0;                  // --seeds N: seeds 1..N instead of the plan's (0: the plan's)
 };
 // Every (condition, seed) of a plan (or of its shard) into c.out/runs/<condition>/seed-<n>/
 // (those already there are kept: resumable), then results.csv, results.json, table.md and the

@@ -238,6 +238,11 @@ int main(int argc, char** argv) {
                            "this plan and configuration, and write the tables and plots");
   experiment_cmd->add_option("--from", exp_args.from,
                              "With --merge: shard folders whose runs are copied into --out");
+  experiment_cmd
+      ->add_option("--seeds", exp_args.seeds,
+                   "N: fly seeds 1 to N instead of the plan's (a longer experiment: 40 seeds of "
+                   "250 m are 10 km per condition); give it to every shard and to the merge")
+      ->check(CLI::Range(1, 1000));
   experiment_cmd->add_flag("--list", exp_args.list,
                            "Print the runs (of --shard K/N; with --out, those not yet flown): "
                            "condition, seed, estimated cost in s, tab-separated");

@@ -12,6 +12,7 @@ settings:
   sim.flight.distance_m: 250
   control.pursuit.max_speed_m_s: 2
 seeds: 5
+illuminations: [summer, winter, overcast, low-sun]  # in turn over the seeds
 defaults:
   vehicle: quadrotor
   pose: flow

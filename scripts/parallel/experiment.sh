@@ -3,25 +3,29 @@
 # (docs/cli.md, "Experiments on many machines"), then the merge:
 #
 #   scripts/parallel/experiment.sh --plan config/experiments/paper.yml --out out/paper \
-#       --shards 8 [--jobs 2] [--hosts h1,h2,...] [--thicket build/apps/thicket] [--no-plots]
+#       --shards 8 [--seeds 40] [--jobs 2] [--hosts h1,h2,...] [--thicket build/apps/thicket] \
+#       [--no-plots]
 #
 # which runs, in short,
 #   parallel -j J thicket experiment --plan P --out DIR --shard {}/N --jobs 1 ::: $(seq 0 N-1)
 #   thicket experiment --plan P --out DIR --merge
-# --jobs: shards at once per machine (default: its cores). --hosts: ssh logins for parallel's
-# --sshlogin (":" is this machine); then DIR and the plan's files must have the same paths on
-# every host (a shared file system) and thicket must be installed there. A shard that fails
-# stops the others (--halt soon,fail=1); the same command again resumes where they stopped.
+# --seeds N: seeds 1..N instead of the plan's (thicket experiment --seeds), for every shard
+# and the merge. --jobs: shards at once per machine (default: its cores). --hosts: ssh logins
+# for parallel's --sshlogin (":" is this machine); then DIR and the plan's files must have the
+# same paths on every host (a shared file system) and thicket must be installed there. A shard
+# that fails stops the others (--halt soon,fail=1); the same command again resumes where they
+# stopped.
 # GNU parallel asks to be cited in publications that use it (parallel --citation); --will-cite
 # below only keeps its notice out of scripted runs.
 set -euo pipefail
-plan="" out="" shards="" jobs="" hosts="" thicket="${THICKET:-thicket}" merge_args=()
-usage() { sed -n '2,16p' "${BASH_SOURCE[0]}" | sed 's/^# \{0,1\}//'; exit 2; }
+plan="" out="" shards="" seeds=() jobs="" hosts="" thicket="${THICKET:-thicket}" merge_args=()
+usage() { sed -n '2,19p' "${BASH_SOURCE[0]}" | sed 's/^# \{0,1\}//'; exit 2; }
 while [ $# -gt 0 ]; do
   case "$1" in
     --plan) plan="$2"; shift 2 ;;
     --out) out="$2"; shift 2 ;;
     --shards) shards="$2"; shift 2 ;;
+    --seeds) seeds=(--seeds "$2"); shift 2 ;;
     --jobs) jobs="$2"; shift 2 ;;
     --hosts) hosts="$2"; shift 2 ;;
     --thicket) thicket="$2"; shift 2 ;;
@@ -37,7 +41,7 @@ if [[ "$thicket" == */* ]]; then thicket="$(realpath -m "$thicket")"; fi
 opts=(--will-cite --halt "soon,fail=1" --line-buffer)
 [ -n "$jobs" ] && opts+=(--jobs "$jobs")
 [ -n "$hosts" ] && opts+=(--sshlogin "$hosts" --workdir "$PWD")
-"$thicket" experiment --plan "$plan" --list >/dev/null  # a bad plan stops here (exit 2)
-parallel "${opts[@]}" "$thicket" --quiet experiment --plan "$plan" --out "$out" \
+"$thicket" experiment --plan "$plan" "${seeds[@]}" --list >/dev/null  # a bad plan stops here (exit 2)
+parallel "${opts[@]}" "$thicket" --quiet experiment --plan "$plan" --out "$out" "${seeds[@]}" \
   --shard "{}/$shards" --jobs 1 ::: $(seq 0 $((shards - 1)))
-"$thicket" --quiet experiment --plan "$plan" --out "$out" --merge "${merge_args[@]}"
+"$thicket" --quiet experiment --plan "$plan" --out "$out" "${seeds[@]}" --merge "${merge_args[@]}"

@@ -14,6 +14,7 @@
 #                     out/model/depth.yml (default: where sbatch was called)
 #   THICKET_DATA_DIR  external data (stem maps, aerial images) for ${THICKET_DATA_DIR} in plans
 #   THICKET_MODEL     a depth model, for plans that name it as model_path: ${THICKET_MODEL}
+#   SEEDS             N: seeds 1..N instead of the plan's (set by submit.sh --seeds)
 #   THICKET_ARGS      options before the subcommand, e.g. "--config my.yml --set k=v"
 #SBATCH --job-name=thicket-shard
 #SBATCH --ntasks=1
@@ -26,4 +27,4 @@ cd "${WORKDIR:-${SLURM_SUBMIT_DIR:-.}}"
 export OMP_NUM_THREADS=1
 # shellcheck disable=SC2086  # THICKET_ARGS is a list of options
 exec "${THICKET:-thicket}" --quiet ${THICKET_ARGS:-} experiment --plan "$PLAN" --out "$OUT" \
-  --shard "$SLURM_ARRAY_TASK_ID/$SHARDS" --jobs 1
+  ${SEEDS:+--seeds "$SEEDS"} --shard "$SLURM_ARRAY_TASK_ID/$SHARDS" --jobs 1

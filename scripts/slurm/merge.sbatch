@@ -4,7 +4,7 @@
 # every run is there and was flown with the plan's condition and configuration, then writes
 # results.csv, results.json, table.md and the plots into OUT. Missing runs are listed by
 # name (exit 2): `submit.sh ... --resubmit` flies their shards again.
-# Variables: PLAN, OUT, THICKET, WORKDIR, THICKET_ARGS as for experiment.sbatch;
+# Variables: PLAN, OUT, SEEDS, THICKET, WORKDIR, THICKET_ARGS as for experiment.sbatch;
 # MERGE_ARGS, e.g. "--no-plots".
 #SBATCH --job-name=thicket-merge
 #SBATCH --ntasks=1
@@ -14,4 +14,4 @@ set -euo pipefail
 cd "${WORKDIR:-${SLURM_SUBMIT_DIR:-.}}"
 # shellcheck disable=SC2086  # THICKET_ARGS and MERGE_ARGS are lists of options
 exec "${THICKET:-thicket}" --quiet ${THICKET_ARGS:-} experiment --plan "$PLAN" --out "$OUT" \
-  --merge ${MERGE_ARGS:-}
+  ${SEEDS:+--seeds "$SEEDS"} --merge ${MERGE_ARGS:-}

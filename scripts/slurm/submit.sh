@@ -4,24 +4,26 @@
 # (--dependency=afterok; cancelled if one fails). docs/cli.md, "Experiments on many machines".
 #
 #   scripts/slurm/submit.sh --plan config/experiments/paper.yml --out /scratch/paper \
-#       --shards 20 [--max-running 10] [--thicket build/apps/thicket] [--no-plots] \
-#       [--resubmit] [-- more sbatch options, e.g. --partition=short --time=2:00:00]
+#       --shards 20 [--seeds 40] [--max-running 10] [--thicket build/apps/thicket] \
+#       [--no-plots] [--resubmit] [-- more sbatch options, e.g. --partition=short --time=2:00:00]
 #
 # --resubmit: after shards failed or were cancelled, submits again only the shards that still
 # have runs to fly (`thicket experiment --list --shard K/N --out DIR`), then the merge; runs
-# already flown are kept. Prints the job ids: "shards JOBID (array ...)" and "merge JOBID".
+# already flown are kept. --seeds N: seeds 1..N instead of the plan's (thicket experiment
+# --seeds; the shards and the merge all get it). Prints the job ids: "shards JOBID (array ...)" and "merge JOBID".
 # The environment is passed on to the jobs: set THICKET_DATA_DIR, THICKET_MODEL, WORKDIR,
 # THICKET_ARGS as experiment.sbatch describes.
 set -euo pipefail
 here="$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)"
-plan="" out="" shards="" max_running="" thicket="${THICKET:-thicket}" resubmit=0 no_plots=0
+plan="" out="" shards="" seeds="" max_running="" thicket="${THICKET:-thicket}" resubmit=0 no_plots=0
 extra=()
-usage() { sed -n '2,15p' "${BASH_SOURCE[0]}" | sed 's/^# \{0,1\}//'; exit 2; }
+usage() { sed -n '2,17p' "${BASH_SOURCE[0]}" | sed 's/^# \{0,1\}//'; exit 2; }
 while [ $# -gt 0 ]; do
   case "$1" in
     --plan) plan="$2"; shift 2 ;;
     --out) out="$2"; shift 2 ;;
     --shards) shards="$2"; shift 2 ;;
+    --seeds) seeds="$2"; shift 2 ;;
     --max-running) max_running="$2"; shift 2 ;;
     --thicket) thicket="$2"; shift 2 ;;
     --resubmit) resubmit=1; shift ;;
@@ -37,19 +39,20 @@ case "$shards" in '' | *[!0-9]* | 0) echo "submit.sh: --shards $shards: a count 
 PLAN="$(realpath -m "$plan")" OUT="$(realpath -m "$out")" SHARDS="$shards"
 if [[ "$thicket" == */* ]]; then thicket="$(realpath -m "$thicket")"; fi
 THICKET="$thicket" WORKDIR="${WORKDIR:-$PWD}"
-MERGE_ARGS="${MERGE_ARGS:-}"
+MERGE_ARGS="${MERGE_ARGS:-}" SEEDS="$seeds"
 [ "$no_plots" = 1 ] && MERGE_ARGS="$MERGE_ARGS --no-plots"
-export PLAN OUT SHARDS THICKET WORKDIR MERGE_ARGS
+export PLAN OUT SHARDS SEEDS THICKET WORKDIR MERGE_ARGS
 # The plan is checked here (exit 2 naming the key) before anything is queued.
 # shellcheck disable=SC2086
-(cd "$WORKDIR" && "$THICKET" ${THICKET_ARGS:-} experiment --plan "$PLAN" --list >/dev/null)
+(cd "$WORKDIR" && "$THICKET" ${THICKET_ARGS:-} experiment --plan "$PLAN" \
+  ${SEEDS:+--seeds "$SEEDS"} --list >/dev/null)
 
 if [ "$resubmit" = 1 ]; then
   todo=()
   for ((k = 0; k < shards; k++)); do
     # shellcheck disable=SC2086
     left="$(cd "$WORKDIR" && "$THICKET" ${THICKET_ARGS:-} experiment --plan "$PLAN" \
-      --out "$OUT" --shard "$k/$shards" --list)"
+      --out "$OUT" ${SEEDS:+--seeds "$SEEDS"} --shard "$k/$shards" --list)"
     [ -n "$left" ] && todo+=("$k")
   done
   array="$(IFS=,; echo "${todo[*]:-}")"

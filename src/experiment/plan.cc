@@ -12,6 +12,7 @@
 #include "thicket/core/errors.h"
 #include "thicket/core/yaml_file.h"
 #include "thicket/experiment/episode_forest.h"
+#include "thicket/render/illumination.h"
 
 #ifndef THICKET_DATA_DIR
 #define THICKET_DATA_DIR "../shared/data"
@@ -171,12 +172,21 @@ bool valid_name(const std::string& s) {
 
 }  // namespace
 
+Settings ResolvedCondition::settings_of(std::uint64_t seed) const {
+  Settings s = settings;
+  if (!illuminations.empty() && seed >= 1) {
+    s.render.illumination = illuminations[(seed - 1) % illuminations.size()];
+  }
+  return s;
+}
+
 std::vector<ResolvedCondition> resolve_plan(const ExperimentPlan& plan, const Settings& base,
                                             const std::vector<std::string>& sets) {
   std::vector<ResolvedCondition> out;
   for (const auto& cond : plan.conditions) {
     ResolvedCondition r;
     r.condition = cond;
+    r.illuminations = plan.illuminations;
     r.settings = base;
     core::ConfigSchema schema;
     describe(schema, r.settings);
@@ -212,7 +222,8 @@ ExperimentPlan load_plan(const std::string& path) {
   try {
     r.check_keys(
         root, "the plan",
-        {"name", "description", "seeds", "settings", "defaults", "conditions", "comparisons"});
+        {"name", "description", "seeds", "illuminations", "settings", "defaults", "conditions",
+         "comparisons"});
     for (const char* required : {"name", "seeds", "conditions"}) {
       if (!root[required]) throw InputError(path + ": " + required + ": missing (required)");
     }
@@ -237,6 +248,21 @@ ExperimentPlan load_plan(const std::string& path) {
       for (std::uint64_t s = 1; s <= n; ++s) plan.seeds.push_back(s);
     }
     if (plan.seeds.empty()) r.fail(seeds, "seeds", "no seeds");
+    if (const YAML::Node lights = root["illuminations"]) {
+      if (!lights.IsSequence() || lights.size() == 0) {
+        r.fail(lights, "illuminations", "expected a list of illumination presets");
+      }
+      const auto& known = render::illumination_names();
+      for (const auto& l : lights) {
+        const std::string name = r.text(l, "illuminations");
+        if (std::find(known.begin(), known.end(), name) == known.end()) {
+          std::string list;
+          for (const auto& k : known) list += (list.empty() ? "" : "|") + k;
+          r.fail(l, "illuminations", "'" + name + "' is not one of " + list);
+        }
+        plan.illuminations.push_back(name);
+      }
+    }
 
     const YAML::Node conditions = root["conditions"];
     if (!conditions.IsSequence() || conditions.size() == 0) {
@@ -250,6 +276,12 @@ ExperimentPlan load_plan(const std::string& path) {
       if (!valid_name(c.name)) r.fail(node["name"], "name", "use letters, digits, . _ -");
       if (!names.insert(c.name).second) r.fail(node["name"], "name", c.name + " is repeated");
       if (c.label.empty()) c.label = c.name;
+      for (const auto& set : c.settings) {
+        if (!plan.illuminations.empty() && set.assignment.rfind("render.illumination=", 0) == 0) {
+          throw InputError(set.source + ": render.illumination: the plan's illuminations set it "
+                           "per seed (condition " + c.name + ")");
+        }
+      }
       plan.conditions.push_back(std::move(c));
     }
     if (const YAML::Node cmp = root["comparisons"]) {

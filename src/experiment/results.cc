@@ -210,8 +210,10 @@ ExperimentTables make_tables(const ExperimentPlan& plan,
                         {"dir", r.dir},
                         {"summary", to_json(r.summary)}});
   }
+  json plan_json = {{"name", plan.name}, {"description", plan.description}, {"seeds", plan.seeds}};
+  if (!plan.illuminations.empty()) plan_json["illuminations"] = plan.illuminations;
   t.json = {
-      {"plan", {{"name", plan.name}, {"description", plan.description}, {"seeds", plan.seeds}}},
+      {"plan", plan_json},
       {"confidence", kConfidence},
       {"conditions", conditions},
       {"runs", run_list}};

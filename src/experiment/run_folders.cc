@@ -1,6 +1,8 @@
 #include "thicket/experiment/run_folders.h"
 
+#include <algorithm>
 #include <fstream>
+#include <set>
 #include <sstream>
 
 #include "thicket/core/errors.h"
@@ -38,6 +40,7 @@ json condition_record(const ResolvedCondition& r) {
   json record = spec_to_json(r.condition.spec);
   record["name"] = r.condition.name;
   record["settings"] = settings;
+  if (!r.illuminations.empty()) record["illuminations"] = r.illuminations;
   return record;
 }
 
@@ -105,6 +108,30 @@ void clear_unfinished(const fs::path& condition_dir, const fs::path& run_dir) {
 
 std::string run_dir_name(const std::string& condition, std::uint64_t seed) {
   return "runs/" + condition + "/seed-" + std::to_string(seed);
+}
+
+std::vector<std::string> runs_of_other_seeds(const fs::path& out,
+                                             const std::vector<ResolvedCondition>& conditions,
+                                             const std::vector<std::uint64_t>& seeds) {
+  const std::set<std::uint64_t> wanted(seeds.begin(), seeds.end());
+  std::vector<std::string> other;
+  for (const auto& r : conditions) {
+    const fs::path dir = out / "runs" / r.condition.name;
+    if (!fs::is_directory(dir)) continue;
+    for (const auto& entry : fs::directory_iterator(dir)) {
+      const std::string name = entry.path().filename().string();
+      if (name.rfind("seed-", 0) != 0 || name.size() == 5 || name.size() > 24 ||
+          name.find_first_not_of("0123456789", 5) != std::string::npos ||
+          !fs::exists(entry.path() / "summary.json")) {
+        continue;
+      }
+      if (wanted.count(std::stoull(name.substr(5))) == 0) {
+        other.push_back(run_dir_name(r.condition.name, std::stoull(name.substr(5))));
+      }
+    }
+  }
+  std::sort(other.begin(), other.end());
+  return other;
 }
 
 std::vector<RunRecord> read_runs(const fs::path& out,

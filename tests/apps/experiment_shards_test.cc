@@ -113,6 +113,29 @@ TEST(ExperimentShards, ShardsInOneFolderMergeIntoTheTablesOfOneMachine) {
   EXPECT_NE(again.output.find("0 runs to fly"), std::string::npos) << again.output;
 }
 
+TEST(ExperimentShards, MoreSeedsAreFlownAndMergedOnlyWithTheSameSeeds) {
+  const cli::Outcome listed = cli::run("experiment --plan " + kSmoke + " --seeds 3 --list");
+  ASSERT_EQ(listed.code, 0) << listed.output;
+  EXPECT_EQ(lines(listed.output).size(), 6u) << listed.output;  // 2 conditions x seeds 1..3
+  const fs::path out = scratch("three-seeds");
+  const std::string into = kExperiment + " --out " + out.string();
+  for (const std::string k : {"0", "1"}) {
+    const cli::Outcome r = cli::run(into + " --seeds 3 --shard " + k + "/2");
+    ASSERT_EQ(r.code, 0) << r.output;
+  }
+  EXPECT_TRUE(fs::exists(out / "runs/low/seed-3/summary.json"));
+  // Without --seeds the merge would read seeds 1 and 2 only: refused, naming a run of seed 3.
+  const cli::Outcome partial = cli::run(into + " --merge");
+  EXPECT_EQ(partial.code, 2) << partial.output;
+  EXPECT_NE(partial.output.find("runs/high/seed-3"), std::string::npos) << partial.output;
+  EXPECT_NE(partial.output.find("--seeds"), std::string::npos) << partial.output;
+  EXPECT_FALSE(fs::exists(out / "results.csv"));
+  const cli::Outcome merged = cli::run(into + " --seeds 3 --merge");
+  ASSERT_EQ(merged.code, 0) << merged.output;
+  EXPECT_EQ(results(out)["runs"].size(), 6u);
+  EXPECT_EQ(cli::run("experiment --plan " + kSmoke + " --seeds 0 --list").code, 2);
+}
+
 TEST(ExperimentShards, SeparateFoldersMergeFromThem) {
   const fs::path a = scratch("shard-a"), b = scratch("shard-b"), out = scratch("merged");
   ASSERT_EQ(cli::run(kExperiment + " --out " + a.string() + " --shard 0/2").code, 0);

@@ -161,9 +161,39 @@ TEST(ExperimentPlan, ResolvingChecksEveryConditionFirst) {
         "model_path /no/such/model.yml not found");
 }
 
+TEST(ExperimentPlan, IlluminationsAreFlownInTurnOverTheSeeds) {
+  const fs::path plan = scratch("lights.yml");
+  const std::string head = "name: p\nseeds: 5\n";
+  write(plan, head + "illuminations: [winter, low-sun]\nconditions:\n  - {name: a}\n");
+  const ExperimentPlan p = load_plan(plan.string());
+  EXPECT_EQ(p.illuminations, (std::vector<std::string>{"winter", "low-sun"}));
+  const auto resolved = resolve_plan(p, Settings{}, {});
+  ASSERT_EQ(resolved.size(), 1u);
+  EXPECT_EQ(resolved[0].settings_of(1).render.illumination, "winter");
+  EXPECT_EQ(resolved[0].settings_of(2).render.illumination, "low-sun");
+  EXPECT_EQ(resolved[0].settings_of(5).render.illumination, "winter");
+  EXPECT_DOUBLE_EQ(resolved[0].settings_of(2).flight.distance_m,
+                   resolved[0].settings.flight.distance_m);  // nothing else changes
+  const auto refused = [&](const std::string& text, const std::string& message) {
+    write(plan, head + text);
+    try {
+      load_plan(plan.string());
+      ADD_FAILURE() << "accepted: " << text;
+    } catch (const core::InputError& e) {
+      EXPECT_NE(std::string(e.what()).find(message), std::string::npos) << e.what();
+    }
+  };
+  refused("illuminations: [summer, dusk]\nconditions:\n  - {name: a}\n",
+          "lights.yml:3: illuminations: 'dusk' is not one of summer|");
+  refused("illuminations: []\nconditions:\n  - {name: a}\n", "expected a list");
+  refused("illuminations: [summer]\nconditions:\n"
+          "  - {name: a, settings: {render.illumination: winter}}\n",
+          "lights.yml:5: render.illumination: the plan's illuminations set it per seed");
+}
+
 TEST(ExperimentPlan, ThePlansOfTheRepositoryLoad) {
   for (const std::string name :
-       {"smoke", "paper", "longleaf", "speed", "clutter", "faults", "camera"}) {
+       {"smoke", "paper", "paper-realistic", "longleaf", "speed", "clutter", "faults", "camera"}) {
     const std::string path =
         std::string(THICKET_SOURCE_DIR) + "/config/experiments/" + name + ".yml";
     ExperimentPlan p;
@@ -179,7 +209,7 @@ TEST(ExperimentPlan, ThePlansOfTheRepositoryLoad) {
     for (const auto& r : resolved) {
       const double per_condition_m =
           r.settings.flight.distance_m * static_cast<double>(p.seeds.size());
-      if (name == "paper" || name == "longleaf") {
+      if (name == "paper" || name == "paper-realistic" || name == "longleaf") {
         EXPECT_GE(per_condition_m, 1000.0) << r.condition.name;
       }
       if (name != "speed") {

@@ -35,6 +35,9 @@ struct ExperimentPlan {
   std::string name;
   std::string description;
   std::vector<std::uint64_t> seeds;
+  // The illuminations flown in turn: seed s under [(s - 1) % size], in every condition, so
+  // that each illumination has the same seeds everywhere (empty: render.illumination).
+  std::vector<std::string> illuminations;
   std::vector<ExperimentCondition> conditions;
   std::vector<PlanComparison> comparisons;
 };
@@ -51,6 +54,10 @@ struct ResolvedCondition {
   ExperimentCondition condition;  // spec resolved (resolve_spec)
   Settings settings;              // validated
   std::string settings_yaml;      // the whole resolved configuration, to detect a changed one
+  std::vector<std::string> illuminations;  // the plan's (ExperimentPlan::illuminations)
+
+  // The settings of the run of `seed`: `settings` under that seed's illumination.
+  Settings settings_of(std::uint64_t seed) const;
 };
 
 // Every condition of `plan` resolved and checked before anything is flown: settings keys and

@@ -35,6 +35,12 @@ void clear_unfinished(const std::filesystem::path& condition_dir,
 // runs/<condition>/seed-<n>, relative to the experiment folder.
 std::string run_dir_name(const std::string& condition, std::uint64_t seed);
 
+// Finished runs in `out` of a seed outside `seeds` (runs/<condition>/seed-<n>, sorted): the
+// folder was flown with more seeds (`thicket experiment --seeds`) than the tables would read.
+std::vector<std::string> runs_of_other_seeds(const std::filesystem::path& out,
+                                             const std::vector<ResolvedCondition>& conditions,
+                                             const std::vector<std::uint64_t>& seeds);
+
 // Every run of `conditions` x `seeds` read from `out` (plan order), summaries parsed once.
 std::vector<RunRecord> read_runs(const std::filesystem::path& out,
                                  const std::vector<ResolvedCondition>& conditions,
