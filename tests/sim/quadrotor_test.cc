@@ -231,9 +231,9 @@ TEST(Wind, DrydenGustsHaveTheirSigmaAndScaleAndTheMeanIsAdded) {
   o.mean_m_s = {1.0, -0.5, 0.0};
   Wind wind(o);
   core::Rng rng(5);
-  const double dt = 0.01, v = 2.0;  // L_u / V = 10 s
+  const double dt = 0.01, v = 2.0;                       // L_u / V = 10 s
   for (int k = 0; k < 2000; ++k) wind.step(dt, v, rng);  // past the start
-  const int n = 400000, lag = 1000;                       // 4000 s; lag 10 s
+  const int n = 400000, lag = 1000;                      // 4000 s; lag 10 s
   std::vector<core::Vec3> g(n);
   for (int k = 0; k < n; ++k) {
     wind.step(dt, v, rng);
@@ -251,8 +251,7 @@ TEST(Wind, DrydenGustsHaveTheirSigmaAndScaleAndTheMeanIsAdded) {
   EXPECT_NEAR(std::sqrt(var.y()), 1.0, 0.1);
   EXPECT_NEAR(std::sqrt(var.z()), 0.51, 0.05);
   EXPECT_NEAR(cov_lag / var.x(), std::exp(-1.0), 0.12);  // e^-1 at L_u / V
-  EXPECT_NEAR((wind.velocity_world_m_s() - wind.gust_world_m_s() - o.mean_m_s).norm(), 0.0,
-              1e-12);
+  EXPECT_NEAR((wind.velocity_world_m_s() - wind.gust_world_m_s() - o.mean_m_s).norm(), 0.0, 1e-12);
   Wind a(o), b(o);
   core::Rng ra(9), rb(9);
   for (int k = 0; k < 100; ++k) a.step(dt, v, ra), b.step(dt, v, rb);
@@ -264,6 +263,28 @@ TEST(Wind, DrydenGustsHaveTheirSigmaAndScaleAndTheMeanIsAdded) {
   calm.step(dt, v, rc);
   EXPECT_EQ(rc, before);
   EXPECT_EQ(calm.velocity_world_m_s(), o.mean_m_s);
+}
+
+// The airspeed the filters see includes the gusts: at rest or slow in the air, that feedback
+// once made the Dryden gusts grow without bound (an overflow in flight, after minutes).
+TEST(Wind, DrydenGustsStayBoundedWhenTheirOwnAirspeedFeedsThem) {
+  WindOptions o;
+  o.model = "dryden";
+  o.sigma_m_s = 0.5;
+  for (const double vehicle_m_s : {0.0, 0.3, 1.0, 2.0}) {
+    Wind wind(o);
+    core::Rng rng(1);
+    double largest = 0, sum2 = 0;
+    const int n = 1000000;  // 2000 s at 2 ms
+    for (int k = 0; k < n; ++k) {
+      const double airspeed = (core::Vec3(vehicle_m_s, 0, 0) - wind.velocity_world_m_s()).norm();
+      wind.step(0.002, airspeed, rng);
+      largest = std::max(largest, wind.gust_world_m_s().cwiseAbs().maxCoeff());
+      sum2 += wind.gust_world_m_s().y() * wind.gust_world_m_s().y();
+    }
+    EXPECT_LT(largest, 8 * o.sigma_m_s) << "vehicle at " << vehicle_m_s << " m/s";
+    EXPECT_NEAR(std::sqrt(sum2 / n), o.sigma_m_s, 0.25 * o.sigma_m_s) << vehicle_m_s;
+  }
 }
 
 TEST(Wind, AQuadrotorInAMeanWindHoldsItsSetPoint) {

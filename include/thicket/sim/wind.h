@@ -3,8 +3,10 @@
 // MIL-F-8785C; MIL-HDBK-1797 sec. 3.7): the longitudinal component through
 // H_u(s) = sigma_u sqrt(2 L_u / (pi V)) / (1 + L_u/V s), the lateral and vertical ones through
 // H(s) = sigma sqrt(L / (pi V)) (1 + sqrt(3) L/V s) / (1 + L/V s)^2, driven by white noise, with
-// V the airspeed. Here the filters' gains are set so that each component's stationary std dev
-// is its sigma exactly; the longitudinal axis is world x (the goal direction), lateral y,
+// V the airspeed. The filters run in the distance the air moves past the vehicle (frozen
+// turbulence, Taylor's hypothesis: s = V t, scales L fixed), so that a changing airspeed
+// only changes how fast the vehicle moves through the gust field; their gains are set so that
+// each component's stationary std dev is its sigma exactly; the longitudinal axis is world x (the goal direction), lateral y,
 // vertical z. The low-altitude ratios of MIL-F-8785C at 10 ft (its floor) are the defaults:
 // sigma_w = 0.51 sigma_u, L_w = 3 m against L_u = L_v = 23 m.
 #pragma once
