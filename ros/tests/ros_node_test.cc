@@ -94,6 +94,28 @@ void stop_roscore(pid_t pid) {
   wait_exit(pid, 3);
 }
 
+// roslaunch starts rosmaster and rosout in sessions of their own: when roscore had to be
+// killed they stay behind. Ends every process whose command line names a path in `dir` (their
+// logs).
+void stop_leftovers(const fs::path& dir) {
+  for (int signal : {SIGTERM, SIGKILL}) {
+    int found = 0;
+    for (const auto& entry : fs::directory_iterator("/proc")) {
+      const std::string name = entry.path().filename().string();
+      if (name.find_first_not_of("0123456789") != std::string::npos) continue;
+      std::ifstream in(entry.path() / "cmdline");
+      const std::string cmd{std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+      const pid_t pid = std::stoi(name);
+      if (pid != getpid() && cmd.find(dir.string() + "/") != std::string::npos) {
+        kill(pid, signal);
+        ++found;
+      }
+    }
+    if (found == 0) return;
+    std::this_thread::sleep_for(std::chrono::milliseconds(500));
+  }
+}
+
 std::string slurp(const fs::path& p) {
   std::ifstream in(p);
   return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
@@ -124,6 +146,7 @@ class Ros : public ::testing::Environment {
   void TearDown() override {
     ros::shutdown();
     if (roscore > 0) stop_roscore(roscore);
+    stop_leftovers(dir);
     std::error_code ec;
     fs::remove_all(dir, ec);
   }
