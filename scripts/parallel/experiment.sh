@@ -14,7 +14,7 @@
 # for parallel's --sshlogin (":" is this machine); then DIR and the plan's files must have the
 # same paths on every host (a shared file system) and thicket must be installed there. A shard
 # that fails stops the others (--halt soon,fail=1); the same command again resumes where they
-# stopped.
+# stopped. DIR/logs/parallel-<UTC time>.joblog: each shard's start, wall time and status.
 # GNU parallel asks to be cited in publications that use it (parallel --citation); --will-cite
 # below only keeps its notice out of scripted runs.
 set -euo pipefail
@@ -42,6 +42,9 @@ opts=(--will-cite --halt "soon,fail=1" --line-buffer)
 [ -n "$jobs" ] && opts+=(--jobs "$jobs")
 [ -n "$hosts" ] && opts+=(--sshlogin "$hosts" --workdir "$PWD")
 "$thicket" experiment --plan "$plan" "${seeds[@]}" --list >/dev/null  # a bad plan stops here (exit 2)
+# Each shard's start, wall time and exit status (parallel's --joblog), one file per start.
+mkdir -p "$out/runs" "$out/logs"  # runs/: an experiment folder from the start
+opts+=(--joblog "$out/logs/parallel-$(date -u +%Y%m%dT%H%M%SZ).joblog")
 parallel "${opts[@]}" "$thicket" --quiet experiment --plan "$plan" --out "$out" "${seeds[@]}" \
   --shard "{}/$shards" --jobs 1 ::: $(seq 0 $((shards - 1)))
 "$thicket" --quiet experiment --plan "$plan" --out "$out" "${seeds[@]}" --merge "${merge_args[@]}"
