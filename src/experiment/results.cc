@@ -154,13 +154,29 @@ json aggregate_condition(const ResolvedCondition& rc, const std::vector<RunRecor
   a["interventions"] = interventions;
   a["mean_distance_between_interventions_m"] =
       interval_of(distance_between_events(distance, interventions, kConfidence));
-  {
-    Interval per_km = poisson_interval(interventions, kConfidence);
-    const double km = distance / 1000.0;
+  const auto per_km_of = [](long count, double distance_m) {
+    Interval per_km = poisson_interval(count, kConfidence);
+    const double km = distance_m / 1000.0;
     per_km.estimate = km > 0 ? per_km.estimate / km : 0.0;
     per_km.lower = km > 0 ? per_km.lower / km : 0.0;
     per_km.upper = km > 0 ? per_km.upper / km : 0.0;
-    a["interventions_per_km"] = interval_of(per_km);
+    return interval_of(per_km);
+  };
+  a["interventions_per_km"] = per_km_of(interventions, distance);
+  if (!rc.illuminations.empty()) {  // the plan flies them in turn: each one's share
+    json by = json::object();
+    for (const auto& name : rc.illuminations) {
+      long n = 0;
+      double d = 0;
+      for (const auto& r : runs) {
+        if (r.summary.illumination != name) continue;
+        n += r.summary.interventions;
+        d += r.summary.progress_m;
+      }
+      by[name] = {
+          {"interventions", n}, {"distance_m", d}, {"interventions_per_km", per_km_of(n, d)}};
+    }
+    a["by_illumination"] = by;
   }
   for (const auto& [cls, counts] : trees) {
     a[cls + "_encountered"] = counts.second;
@@ -212,11 +228,10 @@ ExperimentTables make_tables(const ExperimentPlan& plan,
   }
   json plan_json = {{"name", plan.name}, {"description", plan.description}, {"seeds", plan.seeds}};
   if (!plan.illuminations.empty()) plan_json["illuminations"] = plan.illuminations;
-  t.json = {
-      {"plan", plan_json},
-      {"confidence", kConfidence},
-      {"conditions", conditions},
-      {"runs", run_list}};
+  t.json = {{"plan", plan_json},
+            {"confidence", kConfidence},
+            {"conditions", conditions},
+            {"runs", run_list}};
   json comparisons = json::array();
   for (const auto& c : plan.comparisons) comparisons.push_back(compare_conditions(c, runs));
   if (!comparisons.empty()) t.json["comparisons"] = comparisons;
@@ -348,6 +363,16 @@ ExperimentTables make_tables(const ExperimentPlan& plan,
              (pct.is_null() ? "" : fmt(" (%.0f %%)", pct.get<double>()));
     });
   }
+  if (!resolved.empty()) {
+    for (const auto& name : resolved.front().illuminations) {
+      row("Interventions per km, " + name, [name](const json& a) {
+        const json& b = a["by_illumination"][name];
+        return with_interval(b["interventions_per_km"], "%.2f", "") + " (" +
+               std::to_string(b["interventions"].get<long>()) +
+               fmt(" in %.0f m)", b["distance_m"].get<double>());
+      });
+    }
+  }
   row("Realtime factor (mean)",
       [](const json& a) { return with_interval(a["timing"]["realtime_factor"], "%.1f", ""); });
   if (!comparisons.empty()) {
@@ -392,7 +417,13 @@ ExperimentTables make_tables(const ExperimentPlan& plan,
     }
     if (s.scenario != Scenario::kNone) md << ", scenario " << mode_name(s.scenario);
     if (set.depth.budget_ms > 0) md << fmt(", feature budget %g ms", set.depth.budget_ms);
-    md << ", illumination " << set.render.illumination;
+    if (rc.illuminations.empty()) {
+      md << ", illumination " << set.render.illumination;
+    } else {
+      md << ", illuminations in turn over the seeds:";
+      for (const auto& name : rc.illuminations)
+        md << (name == rc.illuminations.front() ? " " : ", ") << name;
+    }
     for (const auto& a : c.settings) md << ", `" << a.assignment << "`";
     md << "\n";
   }
