@@ -59,7 +59,42 @@ void BM_RayCastHorizontal(benchmark::State& state) {
 
 }  // namespace
 
+namespace {
+// The varied forest of issue 14, part 2, against BM_RenderFront (target: within 1.5x):
+// undergrowth to 2.5 m at 0.05 per m^2, conifers, each forest's own appearance, and with
+// state.range(0) = 1 the ground undulating by 0.5 m over 30 m.
+void BM_RenderFrontVariedForest(benchmark::State& state) {
+  static const world::Forest* forests[2] = {nullptr, nullptr};
+  const bool uneven = state.range(0) == 1;
+  if (forests[uneven] == nullptr) {
+    world::WorldSpec spec;
+    spec.seed = 3;
+    spec.extent = {-80, -80, 80, 80};
+    spec.tree_shape.undergrowth_per_m2 = 0.05;
+    spec.tree_shape.conifer_share_max = 1.0;
+    if (uneven) spec.ground.undulation_m = 0.5;
+    spec.stems = world::ForestGenerator(world::ForestGeneratorOptions{}, 3).stems_in(spec.extent);
+    forests[uneven] = new world::Forest(world::build_forest(spec));
+  }
+  const world::Forest& forest = *forests[uneven];
+  render::RenderOptions o;
+  o.appearance.vary = true;
+  const render::Renderer renderer{o};
+  const core::PinholeCamera cam{core::CameraOptions{}};
+  int i = 0;
+  for (auto _ : state) {
+    core::Pose T = pose_at(i++);
+    T.translation().z() += forest.ground().height(T.translation().x(), T.translation().y());
+    auto frame = renderer.render(forest, cam, T * cam.T_body_camera());
+    benchmark::DoNotOptimize(frame.bgr.data);
+  }
+  state.counters["fps"] =
+      benchmark::Counter(static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
+}
+}  // namespace
+
 BENCHMARK(BM_RenderFront)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_RenderFrontVariedForest)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_RenderDown)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_RayCastHorizontal)->Unit(benchmark::kMicrosecond);
 
@@ -87,7 +122,8 @@ namespace {
 void BM_CameraProfileRealistic(benchmark::State& state) {
   const core::PinholeCamera cam{core::CameraOptions{}};
   const render::Renderer renderer{render::RenderOptions{}};
-  const render::Frame frame = renderer.render(bench_forest(), cam, pose_at(3) * cam.T_body_camera());
+  const render::Frame frame =
+      renderer.render(bench_forest(), cam, pose_at(3) * cam.T_body_camera());
   render::CameraProfileOptions o;
   o.profile = "realistic";
   o.blur_samples = static_cast<int>(state.range(0));

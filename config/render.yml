@@ -8,6 +8,12 @@ render:
   ground_image_gsd_m: 0.1  # ground sample distance of ground_image [m/px] (>= 0.001, <= 100)
   stereo_baseline_m: 0.12  # baseline of the stereo pair [m] (>= 0.01, <= 2)
   texture_seed: 7  # seed of the procedural textures (>= 0)
+  appearance:
+    vary: false  # draw each forest's bark, foliage and ground colours, texture scales and haze from its seed (false: the illumination preset's for every forest)
+    colour_spread: 0.25  # log brightness of each colour is the preset's plus U(-s, s) (>= 0, <= 1)
+    hue_spread: 0.12  # ... and each channel's, on top: U(-s, s) (>= 0, <= 1)
+    texture_scale_spread: 0.4  # bark and leaf texture scales are exp(U(-s, s)) (>= 0, <= 1.5)
+    haze_spread: 0.5  # haze distance is the preset's times exp(U(-s, s)) (>= 0, <= 1.5)
   camera:
     profile: "clean"  # clean: the rendered pixels as they are; realistic: blur, vignetting, automatic exposure, noise and JPEG as below (one of clean|realistic)
     exposure_s: 0.008  # exposure time; the motion during it blurs [s] (>= 0, <= 0.1)

@@ -26,6 +26,12 @@ world:
     low_leaves_chance: 0.3  # chance of a leaf cluster on the trunk at flight height (>= 0, <= 1)
     bush_chance: 0.15  # chance of a bush beside a tree (>= 0, <= 1)
     bush_radius_m: 0.6  # mean bush radius [m] (>= 0.1, <= 3)
+    conifer_share_min: 0  # each forest's share of conifers is uniform in [min, max], drawn from its seed (>= 0, <= 1)
+    conifer_share_max: 0  # ... and this largest share (>= 0, <= 1)
+    undergrowth_per_m2: 0  # saplings and bushes in the flight band per square metre (0: none) [1/m^2] (>= 0, <= 1)
+    undergrowth_sapling_share: 0.5  # share of saplings (a thin stem and a leafy top) in the undergrowth; the rest are bushes (>= 0, <= 1)
+    undergrowth_min_height_m: 1  # undergrowth tops are uniform in [min, max] [m] (>= 0.3, <= 5)
+    undergrowth_max_height_m: 2.5  # ... and the tallest undergrowth [m] (>= 0.3, <= 5)
   ground:
     undulation_m: 0  # amplitude of the ground's undulation (0: flat) [m] (>= 0, <= 5)
     wavelength_m: 30  # wavelength of the undulation [m] (>= 5)

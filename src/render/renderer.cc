@@ -39,6 +39,7 @@ void describe(core::ConfigSchema& s, const std::string& p, RenderOptions& o) {
       .min(0.01)
       .max(2);
   s.add(p + ".texture_seed", &o.texture_seed, "", "seed of the procedural textures").min(0);
+  describe(s, p + ".appearance", o.appearance);
   describe(s, p + ".camera", o.camera);
 }
 
@@ -114,13 +115,19 @@ Frame Renderer::render(const world::Forest& forest, const core::PinholeCamera& c
   const Vec3 o = T_world_camera.translation();
   const double range = opts_.max_range_m;
   const world::Ground& ground = forest.ground();
-  const auto seed = static_cast<std::uint32_t>(opts_.texture_seed);
+  // This forest's own palette, texture scales and haze (the preset's unless appearance.vary).
+  const ForestAppearance look = draw_appearance(opts_.appearance, ground.seed());
+  const Illumination light = with_appearance(light_, look);
+  const Illumination ground_lit = ground_light(light, look);
+  const auto seed = static_cast<std::uint32_t>(opts_.texture_seed) + look.texture_salt;
+  const auto bark_scale = static_cast<float>(look.bark_scale);
+  const auto leaf_scale = static_cast<float>(6.0 * look.foliage_scale);
   const double inv_fx = 1.0 / K.fx_px, inv_fy = 1.0 / K.fy_px;
-  const Vec3& sun = light_.sun_dir_world;
+  const Vec3& sun = light.sun_dir_world;
 
   const detail::TileGrid grid =
-      detail::cull_into_tiles(forest, K, T_world_camera, range, light_.bare_trees, opts_.tile_px);
-  const detail::Haze haze(light_, range);
+      detail::cull_into_tiles(forest, K, T_world_camera, range, light.bare_trees, opts_.tile_px);
+  const detail::Haze haze(light, range);
   const bool flat_ground_below = ground.flat() && o.z() > 0;
 
   Frame frame;
@@ -129,11 +136,11 @@ Frame Renderer::render(const world::Forest& forest, const core::PinholeCamera& c
   frame.classes.create(H, W, CV_8UC1);
 
   const detail::SurfaceNoise noise;
-  const detail::NearShader near_shader(light_, haze);
+  const detail::NearShader near_shader(light, haze);
   float bark_bgr[3], foliage_bgr[3];
   for (int k = 0; k < 3; ++k) {
-    bark_bgr[k] = static_cast<float>(light_.bark_rgb[2 - k]);
-    foliage_bgr[k] = static_cast<float>(light_.foliage_rgb[2 - k]);
+    bark_bgr[k] = static_cast<float>(light.bark_rgb[2 - k]);
+    foliage_bgr[k] = static_cast<float>(light.foliage_rgb[2 - k]);
   }
   std::vector<double> xc(static_cast<std::size_t>(W));
   for (int u = 0; u < W; ++u) xc[static_cast<std::size_t>(u)] = (u + 0.5 - K.cx_px) * inv_fx;
@@ -142,7 +149,7 @@ Frame Renderer::render(const world::Forest& forest, const core::PinholeCamera& c
   // them in turn here); each stripe has its own flat-ground stepper and row buffers.
   auto render_bands = [&](const cv::Range& bands) {
     std::optional<detail::FlatGround> flat;
-    if (flat_ground_below) flat.emplace(*ground_, haze, light_, K, T_world_camera, range);
+    if (flat_ground_below) flat.emplace(*ground_, haze, ground_lit, K, T_world_camera, range);
     // One pixel in general: the ground, then the spans nearest first.
     auto trace = [&](int u, int v, const Span* spans, const Span* spans_end, cv::Vec3b* bgr,
                      float* depth, uchar* cls) {
@@ -173,7 +180,7 @@ Frame Renderer::render(const world::Forest& forest, const core::PinholeCamera& c
       // Flat ground shades alike on every path.
       if (best == -1 && flat && flat->pixel(u, v, bgr + u, depth + u, cls + u)) return;
       if (best == -2) {
-        bgr[u] = detail::to_bgr8(detail::sky_color(light_, d));
+        bgr[u] = detail::to_bgr8(detail::sky_color(light, d));
         depth[u] = std::numeric_limits<float>::infinity();
         cls[u] = static_cast<uchar>(PixelClass::kSky);
         return;
@@ -186,7 +193,7 @@ Frame Renderer::render(const world::Forest& forest, const core::PinholeCamera& c
         cls[u] = static_cast<uchar>(PixelClass::kGround);
         const double lambert = std::max(0.0, normal.dot(sun));
         bgr[u] = detail::to_bgr8(haze.apply(
-            albedo.cwiseProduct(light_.ambient_rgb + light_.sun_rgb * lambert), t_best, d));
+            albedo.cwiseProduct(ground_lit.ambient_rgb + ground_lit.sun_rgb * lambert), t_best, d));
         return;
       }
       const float px = static_cast<float>(p.x()), py = static_cast<float>(p.y()),
@@ -196,14 +203,15 @@ Frame Renderer::render(const world::Forest& forest, const core::PinholeCamera& c
       const float* base = bark_bgr;
       float scale = 0;
       if (prim.kind == world::ObstacleKind::kFoliage) {
-        const float n = noise.foliage(px * 6, py * 6, pz * 6, seed + 2);
+        const float n = noise.foliage(px * leaf_scale, py * leaf_scale, pz * leaf_scale, seed + 2);
         base = foliage_bgr, scale = static_cast<float>(prim.tint * (0.45 + 1.0 * n));
         cls[u] = static_cast<uchar>(PixelClass::kFoliage);
       } else {
         // Bark streaks, fixed in world coordinates: around a trunk x and y vary together,
         // so two skew mixes of them with height make the texture.
-        const float n = noise.pair(0.65f, 14 * (0.8f * px + 0.6f * py), 1.2f * pz, seed + 3, 0.35f,
-                                   40 * (0.6f * px - 0.8f * py), 8 * pz, seed + 4);
+        const float bx = px * bark_scale, by = py * bark_scale, bz = pz * bark_scale;
+        const float n = noise.pair(0.65f, 14 * (0.8f * bx + 0.6f * by), 1.2f * bz, seed + 3, 0.35f,
+                                   40 * (0.6f * bx - 0.8f * by), 8 * bz, seed + 4);
         scale = static_cast<float>(prim.tint * (0.55 + 0.9 * n));
         const bool trunk = prim.kind == world::ObstacleKind::kTrunk;
         cls[u] = static_cast<uchar>(trunk ? PixelClass::kTrunk : PixelClass::kBranch);
@@ -215,8 +223,8 @@ Frame Renderer::render(const world::Forest& forest, const core::PinholeCamera& c
         return;
       }
       const Vec3 albedo = Vec3(base[2], base[1], base[0]) * static_cast<double>(scale);
-      bgr[u] = detail::to_bgr8(haze.apply(
-          albedo.cwiseProduct(light_.ambient_rgb + light_.sun_rgb * lambert), t_best, d));
+      bgr[u] = detail::to_bgr8(
+          haze.apply(albedo.cwiseProduct(light.ambient_rgb + light.sun_rgb * lambert), t_best, d));
     };
 
     // Band by band of tiles: each tile's candidates cut to the pixels of each row they may

@@ -37,7 +37,9 @@ void TreeEncounters::observe(const world::Forest& forest, const core::Vec3& p_wo
 void TreeEncounters::hit(const world::Forest& forest, std::uint64_t stem_id) {
   double dbh_m = 0;
   for (const auto& t : forest.trees()) {
-    if (t.stem.id == stem_id) dbh_m = t.stem.dbh_m;
+    if (t.stem.id != stem_id) continue;
+    if (t.undergrowth) return;  // a sapling or bush: an obstacle, not a tree
+    dbh_m = t.stem.dbh_m;
   }
   trees_[stem_id] = Record{dbh_m, true};
 }

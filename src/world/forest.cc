@@ -47,7 +47,7 @@ Forest::Forest(std::vector<Tree> trees, Ground ground, double cell_m)
       p.z_max_m = std::max(c.a.z(), c.b.z()) + c.radius_m;
       primitives_.push_back(p);
     };
-    add_cyl(t.trunk, ObstacleKind::kTrunk);
+    add_cyl(t.trunk, t.undergrowth ? ObstacleKind::kBranch : ObstacleKind::kTrunk);
     for (const auto& b : t.branches) add_cyl(b, ObstacleKind::kBranch);
     for (const auto& f : t.foliage) {
       Primitive p;

@@ -44,6 +44,34 @@ void describe(core::ConfigSchema& s, const std::string& p, TreeShapeOptions& o) 
       .max(1);
   s.add(p + ".bush_chance", &o.bush_chance, "", "chance of a bush beside a tree").min(0).max(1);
   s.add(p + ".bush_radius_m", &o.bush_radius_m, "m", "mean bush radius").min(0.1).max(3);
+  s.add(p + ".conifer_share_min", &o.conifer_share_min, "",
+        "each forest's share of conifers is uniform in [min, max], drawn from its seed")
+      .min(0)
+      .max(1);
+  s.add(p + ".conifer_share_max", &o.conifer_share_max, "", "... and this largest share")
+      .min(0)
+      .max(1);
+  s.add(p + ".undergrowth_per_m2", &o.undergrowth_per_m2, "1/m^2",
+        "saplings and bushes in the flight band per square metre (0: none)")
+      .min(0)
+      .max(1);
+  s.add(p + ".undergrowth_sapling_share", &o.undergrowth_sapling_share, "",
+        "share of saplings (a thin stem and a leafy top) in the undergrowth; the rest are bushes")
+      .min(0)
+      .max(1);
+  s.add(p + ".undergrowth_min_height_m", &o.undergrowth_min_height_m, "m",
+        "undergrowth tops are uniform in [min, max]")
+      .min(0.3)
+      .max(5);
+  s.add(p + ".undergrowth_max_height_m", &o.undergrowth_max_height_m, "m",
+        "... and the tallest undergrowth")
+      .min(0.3)
+      .max(5);
+  s.check(p + ".conifer_share_max", "conifer_share_max must be >= conifer_share_min",
+          [&o] { return o.conifer_share_max >= o.conifer_share_min; });
+  s.check(p + ".undergrowth_max_height_m",
+          "undergrowth_max_height_m must be >= undergrowth_min_height_m",
+          [&o] { return o.undergrowth_max_height_m >= o.undergrowth_min_height_m; });
   // A grown tree is never taller than a world file may say (world/limits.h).
   s.check(
       p + ".height_base_m",
@@ -52,7 +80,20 @@ void describe(core::ConfigSchema& s, const std::string& p, TreeShapeOptions& o) 
       [&o] { return (o.height_base_m + o.height_scale_m) * (1 + o.height_jitter) <= kMaxHeightM; });
 }
 
+namespace {
+constexpr std::uint64_t kSpeciesSalt = 0x5be0cd19137e2179ULL;  // the species draws' own stream
+}  // namespace
+
+double conifer_share(const TreeShapeOptions& o, std::uint64_t seed) {
+  const double u = core::hash_to_unit(core::hash_combine(seed, kSpeciesSalt));
+  return o.conifer_share_min + (o.conifer_share_max - o.conifer_share_min) * u;
+}
+
 Tree grow_tree(const Stem& stem, double ground_z_m, const TreeShapeOptions& o, std::uint64_t seed) {
+  // The species from a stream of its own, so that broadleaf trees keep their draws.
+  const double share = o.conifer_share_max > 0 ? conifer_share(o, seed) : 0.0;
+  const bool conifer =
+      share > 0 && core::hash_to_unit(core::hash_combine(seed ^ kSpeciesSalt, stem.id)) < share;
   core::Rng rng(core::hash_combine(seed, stem.id));
   std::uniform_real_distribution<double> u01(0.0, 1.0);
   auto uniform = [&](double a, double b) { return a + (b - a) * u01(rng); };
@@ -90,7 +131,17 @@ Tree grow_tree(const Stem& stem, double ground_z_m, const TreeShapeOptions& o, s
   }
 
   const double crown_r = o.crown_radius_per_m * h;
-  for (int i = 0; i < o.crown_spheres && crown_r > 0; ++i) {
+  if (conifer && crown_r > 0) {
+    // A cone: spheres up the trunk from a third of the height, shrinking toward the top.
+    const int n = o.crown_spheres + 3;
+    const double z0 = ground_z_m + std::max(1.0, 0.3 * h), z1 = ground_z_m + h;
+    for (int i = 0; i < n; ++i) {
+      const double f = (i + 0.5) / n;
+      const double rad = crown_r * 0.9 * (1.0 - 0.8 * f) * uniform(0.85, 1.15);
+      tree.foliage.push_back({Sphere{on_trunk(z0 + f * (z1 - z0)), rad}, false});
+    }
+  }
+  for (int i = 0; i < o.crown_spheres && crown_r > 0 && !conifer; ++i) {
     const double z =
         ground_z_m + crown_base + crown_r + uniform(0, std::max(0.0, h - crown_base - 2 * crown_r));
     const double az = uniform(0, 2 * core::kPi);

@@ -14,6 +14,7 @@
 #include "thicket/core/output.h"
 #include "thicket/core/yaml_file.h"
 #include "thicket/world/limits.h"
+#include "thicket/world/undergrowth.h"
 
 namespace thicket::world {
 namespace {
@@ -29,6 +30,10 @@ Forest build_forest(const WorldSpec& spec) {
   for (const Stem& s : spec.stems) {
     trees.push_back(
         grow_tree(s, ground.height(s.xy_m.x(), s.xy_m.y()), spec.tree_shape, spec.seed));
+  }
+  // After the stems' trees: trees()[i] stays the tree of stems[i].
+  for (Tree& t : grow_undergrowth(spec.extent, spec.stems, ground, spec.tree_shape, spec.seed)) {
+    trees.push_back(std::move(t));
   }
   return Forest(std::move(trees), ground);
 }

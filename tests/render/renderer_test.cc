@@ -267,6 +267,40 @@ TEST(Renderer, TexturesAreFixedInTheWorld) {
   EXPECT_LT(diff / n, 0.35 * shuffled / n);
 }
 
+// appearance.vary: each forest its own palette, textures and haze, drawn from its seed; the
+// geometry (depth, classes) is untouched, and without it every forest keeps the preset's.
+TEST(Renderer, EachForestHasItsOwnAppearanceWhenAsked) {
+  const core::PinholeCamera cam{core::CameraOptions{}};
+  const Pose T = core::pose_from_xyz_ypr({0, 0, 1.5}, 0.2, 0, 0) * cam.T_body_camera();
+  RenderOptions varied;
+  varied.appearance.vary = true;
+  const Renderer plain{RenderOptions{}}, vary{varied};
+  const auto forest = test_forest(8);
+  const Frame p = plain.render(forest, cam, T), v = vary.render(forest, cam, T);
+  EXPECT_EQ(cv::norm(p.depth_m, v.depth_m, cv::NORM_INF), 0);
+  EXPECT_EQ(cv::norm(p.classes, v.classes, cv::NORM_L1), 0);
+  EXPECT_GT(cv::norm(p.bgr, v.bgr, cv::NORM_L1), 0);
+  EXPECT_EQ(cv::norm(v.bgr, vary.render(test_forest(8), cam, T).bgr, cv::NORM_L1), 0);
+  // Over forests, the mean colour of each class spreads several times wider when varied.
+  const auto spread = [&](const Renderer& r, PixelClass c) {
+    double sum = 0, sum2 = 0;
+    for (std::uint64_t seed = 20; seed < 30; ++seed) {
+      const Frame f = r.render(test_forest(seed), cam, T);
+      const double g = cv::mean(f.bgr, f.classes == static_cast<uchar>(c))[1];
+      sum += g, sum2 += g * g;
+    }
+    return std::sqrt(std::max(0.0, sum2 / 10 - (sum / 10) * (sum / 10)));
+  };
+  for (const PixelClass c : {PixelClass::kTrunk, PixelClass::kFoliage, PixelClass::kGround}) {
+    EXPECT_GT(spread(vary, c), 2.0 * spread(plain, c) + 2.0) << static_cast<int>(c);
+  }
+  const ForestAppearance none = draw_appearance(AppearanceOptions{}, 5);
+  EXPECT_EQ(none.bark_tint, core::Vec3::Ones());
+  EXPECT_EQ(none.haze_factor, 1.0);
+  EXPECT_NE(draw_appearance(varied.appearance, 5).haze_factor,
+            draw_appearance(varied.appearance, 6).haze_factor);
+}
+
 TEST(Renderer, WinterHidesCrownsAndSnowsTheGround) {
   const auto forest = test_forest();
   const core::PinholeCamera cam{core::CameraOptions{}};

@@ -13,6 +13,7 @@
 #include <string>
 
 #include "thicket/core/camera.h"
+#include "thicket/render/appearance.h"
 #include "thicket/render/camera_profile.h"
 #include "thicket/render/ground_texture.h"
 #include "thicket/render/illumination.h"
@@ -32,6 +33,7 @@ struct RenderOptions {
   double ground_image_gsd_m = 0.1;      // metres per pixel of ground_image
   double stereo_baseline_m = 0.12;      // distance between the stereo pair's centres
   int texture_seed = 7;                 // seed of the procedural textures
+  AppearanceOptions appearance;         // each forest's own colours, textures and haze
   // What the sensors make of the rendered image (applied by the simulator's cameras and the
   // data sets, not by Renderer::render, which stays ideal).
   CameraProfileOptions camera;

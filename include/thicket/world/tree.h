@@ -38,6 +38,16 @@ struct TreeShapeOptions {
   double low_leaves_chance = 0.3;     // chance of a leaf cluster on the trunk at flight height
   double bush_chance = 0.15;          // chance of a bush beside the tree
   double bush_radius_m = 0.6;         // mean bush radius
+  // Species: each forest's share of conifers is uniform in [conifer_share_min, max], drawn
+  // from its seed; a conifer's crown is a cone of spheres from low on the trunk to its top,
+  // evergreen (kept in winter).
+  double conifer_share_min = 0.0;
+  double conifer_share_max = 0.0;
+  // Undergrowth (world/undergrowth.h): saplings and bushes up to the flight band.
+  double undergrowth_per_m2 = 0.0;         // saplings and bushes per m^2 (0: none)
+  double undergrowth_sapling_share = 0.5;  // share of saplings (a thin stem, a leafy top)
+  double undergrowth_min_height_m = 1.0;   // tops uniform in [min, max]
+  double undergrowth_max_height_m = 2.5;
 };
 
 void describe(core::ConfigSchema& schema, const std::string& prefix, TreeShapeOptions& opts);
@@ -49,14 +59,18 @@ struct Foliage {
 
 struct Tree {
   Stem stem;
+  bool undergrowth = false;  // a sapling or bush (world/undergrowth.h): its stem is a branch
   Cylinder trunk;
   std::vector<Cylinder> branches;
   std::vector<Foliage> foliage;
 };
 
 // Grows the tree of `stem` standing at ground height `ground_z_m`; deterministic in
-// (seed, stem.id).
+// (seed, stem.id). Broadleaf trees are those of earlier versions, whatever the conifer share.
 Tree grow_tree(const Stem& stem, double ground_z_m, const TreeShapeOptions& opts,
                std::uint64_t seed);
+
+// The share of conifers of the forest of `seed`.
+double conifer_share(const TreeShapeOptions& opts, std::uint64_t seed);
 
 }  // namespace thicket::world
