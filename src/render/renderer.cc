@@ -160,13 +160,9 @@ Frame Renderer::render(const world::Forest& forest, const core::PinholeCamera& c
       int best = -2;  // -2 sky, -1 ground, else a slot of grid.prims
       bool best_cap = false;
       Vec3 normal = Vec3::UnitZ();
-      if (ground.flat()) {
-        if (d.z() < 0 && o.z() > 0) {
-          const double t = -o.z() / d.z();
-          if (t < t_best) t_best = t, best = -1;
-        }
-      } else if (auto g = ground.intersect(core::Ray{o, d}, t_best)) {
-        t_best = g->t, best = -1, normal = g->normal;
+      if (ground.flat() && d.z() < 0 && o.z() > 0) {
+        const double t = -o.z() / d.z();
+        if (t < t_best) t_best = t, best = -1;
       }
       for (const Span* s = spans; s != spans_end; ++s) {
         if (s->lower_bound_m >= t_best) break;
@@ -175,6 +171,12 @@ Frame Renderer::render(const world::Forest& forest, const core::PinholeCamera& c
         bool cap;
         if (grid.prims[s->slot].hit(d, t_best, t, cap)) {
           t_best = t, best = static_cast<int>(s->slot), best_cap = cap;
+        }
+      }
+      // Undulating ground after the obstacles: only nearer than the nearest of them.
+      if (!ground.flat()) {
+        if (auto g = ground.intersect(core::Ray{o, d}, t_best)) {
+          t_best = g->t, best = -1, normal = g->normal, best_cap = false;
         }
       }
       // Flat ground shades alike on every path.

@@ -26,9 +26,10 @@ class Ground {
 
   double height(double x, double y) const;
   Vec3 normal(double x, double y) const;
-  // First crossing of the ray down through the ground within (0, t_max). Undulating ground
-  // is marched (no further than kMaxMarchM); a crossing shallower than kMinStepM times the
-  // slope bound may be missed.
+  // First crossing of the ray down through the ground within (0, t_max). On undulating
+  // ground a ray that descends faster than any slope crosses once and is solved by Newton's
+  // steps in a bracket; a flatter one is marched with steps that a bound on the surface's
+  // curvature keeps short of the first crossing (no further than kMaxMarchM).
   std::optional<SurfaceHit> intersect(const Ray& ray, double t_max) const;
   static constexpr double kMaxMarchM = 1e5;  // undulating ground is marched no further
   bool flat() const { return opts_.undulation_m == 0.0; }
@@ -36,9 +37,14 @@ class Ground {
   std::uint64_t seed() const { return seed_; }
 
  private:
+  // Height and its gradient at (x, y), from one sincos per term.
+  void surface(double x, double y, double& h, double& dhdx, double& dhdy) const;
+
   GroundOptions opts_;
   std::uint64_t seed_;
-  static constexpr double kMinStepM = 1e-3;
+  // |second derivative of h along a horizontal unit vector| <= this * A k^2 (each term's
+  // frequencies summed, with margin).
+  static constexpr double kCurvatureBound = 2.4;
   static constexpr int kMaxSteps = 1000000;
   double k_ = 0, phase_x_ = 0, phase_y_ = 0, phase_d_ = 0, max_slope_ = 0;
 };
