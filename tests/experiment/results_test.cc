@@ -55,6 +55,41 @@ TEST(ExperimentResults, PairedComparisonOverTheSeedsBothFlew) {
   EXPECT_EQ(make_tables(plan, cs, close).json["comparisons"][0]["verdict"], "undecided");
 }
 
+// A plan flying illuminations in turn: each one's interventions per km, in results.json and
+// as rows of table.md.
+TEST(ExperimentResults, InterventionsPerKmUnderEachIllumination) {
+  ExperimentPlan plan;
+  plan.name = "t";
+  plan.path = "t.yml";
+  plan.seeds = {1, 2, 3};
+  plan.illuminations = {"summer", "low-sun"};
+  ResolvedCondition c;
+  c.condition.name = "sys";
+  c.condition.label = "System";
+  c.illuminations = plan.illuminations;
+  plan.conditions.push_back(c.condition);
+  const auto run = [](std::uint64_t seed, const char* light, double d, int n) {
+    return RunRecord{
+        "sys", seed, "runs/sys/seed-" + std::to_string(seed),
+        summary_from_json(json{{"progress_m", d}, {"interventions", n}, {"illumination", light}},
+                          "sys")};
+  };
+  const std::vector<RunRecord> runs{run(1, "summer", 500, 1), run(2, "low-sun", 250, 3),
+                                    run(3, "summer", 500, 2)};
+  const ExperimentTables t = make_tables(plan, {c}, runs);
+  const json& by = t.json["conditions"][0]["by_illumination"];
+  EXPECT_EQ(by["summer"]["interventions"], 3);
+  EXPECT_DOUBLE_EQ(by["summer"]["distance_m"].get<double>(), 1000.0);
+  EXPECT_NEAR(by["summer"]["interventions_per_km"]["estimate"].get<double>(), 3.0, 1e-12);
+  EXPECT_NEAR(by["low-sun"]["interventions_per_km"]["estimate"].get<double>(), 12.0, 1e-12);
+  EXPECT_EQ(t.json["plan"]["illuminations"], json({"summer", "low-sun"}));
+  EXPECT_NE(t.markdown.find("| Interventions per km, low-sun | 12.00 ["), std::string::npos)
+      << t.markdown;
+  EXPECT_NE(t.markdown.find("illuminations in turn over the seeds: summer, low-sun"),
+            std::string::npos)
+      << t.markdown;
+}
+
 // The tables from hand-written summaries, against counts worked out by hand.
 TEST(ExperimentResults, PooledCountsAndIntervals) {
   ExperimentPlan plan;
