@@ -23,27 +23,8 @@ Ground::Ground(const GroundOptions& opts, std::uint64_t seed) : opts_(opts), see
   phase_x_ = 2 * core::kPi * core::hash_to_unit(core::hash_cell(seed, 1, 0));
   phase_y_ = 2 * core::kPi * core::hash_to_unit(core::hash_cell(seed, 2, 0));
   phase_d_ = 2 * core::kPi * core::hash_to_unit(core::hash_cell(seed, 3, 0));
-  // |grad h| <= A k |(2/3 + 0.2, 0.8 * 2/3 + 0.2)| from the derivatives in normal().
+  // |grad h| <= A k |(2/3 + 0.2, 0.8 * 2/3 + 0.2)| from the derivatives in evaluate().
   max_slope_ = opts_.undulation_m * k_ * std::hypot(2.0 / 3.0 + 0.2, 0.8 * 2.0 / 3.0 + 0.2);
-}
-
-// h = A * (2/3 sin(kx + a) cos(0.8 ky + b) + 1/3 sin(0.6 k (x + y) + c)), |h| <= A.
-double Ground::height(double x, double y) const {
-  if (flat()) return 0.0;
-  return opts_.undulation_m *
-         ((2.0 / 3.0) * std::sin(k_ * x + phase_x_) * std::cos(0.8 * k_ * y + phase_y_) +
-          (1.0 / 3.0) * std::sin(0.6 * k_ * (x + y) + phase_d_));
-}
-
-Vec3 Ground::normal(double x, double y) const {
-  if (flat()) return Vec3::UnitZ();
-  const double a = opts_.undulation_m;
-  const double sx = std::sin(k_ * x + phase_x_), cx = std::cos(k_ * x + phase_x_);
-  const double sy = std::sin(0.8 * k_ * y + phase_y_), cy = std::cos(0.8 * k_ * y + phase_y_);
-  const double cd = std::cos(0.6 * k_ * (x + y) + phase_d_);
-  const double dhdx = a * ((2.0 / 3.0) * k_ * cx * cy + (1.0 / 3.0) * 0.6 * k_ * cd);
-  const double dhdy = a * (-(2.0 / 3.0) * 0.8 * k_ * sx * sy + (1.0 / 3.0) * 0.6 * k_ * cd);
-  return Vec3(-dhdx, -dhdy, 1).normalized();
 }
 
 namespace {
@@ -77,11 +58,18 @@ const SinCosTable& sincos_table() {
   return table;
 }
 
+struct ExactSinCos {
+  void operator()(double angle, double& s, double& c) const { ::sincos(angle, &s, &c); }
+};
+
 }  // namespace
 
-void Ground::surface(double x, double y, double& h, double& dhdx, double& dhdy) const {
+// h = A * (2/3 sin(kx + a) cos(0.8 ky + b) + 1/3 sin(0.6 k (x + y) + c)), |h| <= A, and its
+// gradient, with sin and cos from `sincos`.
+template <typename SinCos>
+void Ground::evaluate(double x, double y, const SinCos& sincos, double& h, double& dhdx,
+                      double& dhdy) const {
   const double a = opts_.undulation_m;
-  const SinCosTable& sincos = sincos_table();
   double sx, cx, sy, cy, sd, cd;
   sincos(k_ * x + phase_x_, sx, cx);
   sincos(0.8 * k_ * y + phase_y_, sy, cy);
@@ -89,6 +77,24 @@ void Ground::surface(double x, double y, double& h, double& dhdx, double& dhdy) 
   h = a * ((2.0 / 3.0) * sx * cy + (1.0 / 3.0) * sd);
   dhdx = a * ((2.0 / 3.0) * k_ * cx * cy + (1.0 / 3.0) * 0.6 * k_ * cd);
   dhdy = a * (-(2.0 / 3.0) * 0.8 * k_ * sx * sy + (1.0 / 3.0) * 0.6 * k_ * cd);
+}
+
+double Ground::height(double x, double y) const {
+  if (flat()) return 0.0;
+  double h, hx, hy;
+  evaluate(x, y, ExactSinCos{}, h, hx, hy);
+  return h;
+}
+
+Vec3 Ground::normal(double x, double y) const {
+  if (flat()) return Vec3::UnitZ();
+  double h, hx, hy;
+  evaluate(x, y, ExactSinCos{}, h, hx, hy);
+  return Vec3(-hx, -hy, 1).normalized();
+}
+
+void Ground::surface(double x, double y, double& h, double& dhdx, double& dhdy) const {
+  evaluate(x, y, sincos_table(), h, dhdx, dhdy);
 }
 
 std::optional<SurfaceHit> Ground::intersect(const Ray& ray, double t_max) const {
@@ -108,7 +114,8 @@ std::optional<SurfaceHit> Ground::intersect(const Ray& ray, double t_max) const 
     surface(p.x(), p.y(), h, hx, hy);
     return p.z() - h;
   };
-  if (f(0) <= 0) return std::nullopt;  // starts below the ground
+  const double f0 = f(0);
+  if (f0 <= 0) return std::nullopt;  // starts below the ground
   // Only the band |z| <= A can hold the surface.
   double t0 = 0, t1 = t_max;
   if (std::abs(d.z()) > 1e-12) {
@@ -146,7 +153,7 @@ std::optional<SurfaceHit> Ground::intersect(const Ray& ray, double t_max) const 
     // Newton from the plane through the ground under the origin.
     const bool band_floor = std::abs(o.z() + t1 * d.z() + a) < 1e-9 * std::max(1.0, t1);
     if (!band_floor && f(t1) > 0) return std::nullopt;  // beyond t_max (at z = -A, f <= 0)
-    const double guess = f(0) / -d.z();  // the plane through the ground under the origin
+    const double guess = f0 / -d.z();  // the plane through the ground under the origin
     return refine(t0, t1, std::clamp(guess, t0, t1));
   }
   // Otherwise march with a curvature bound: along the ray |f''| <= C, so f(t + s) >= f + f' s

@@ -37,7 +37,11 @@ class Ground {
   std::uint64_t seed() const { return seed_; }
 
  private:
-  // Height and its gradient at (x, y), from one sincos per term.
+  // Height and its gradient at (x, y), sin and cos from `sincos` (exact, or tabulated for
+  // surface(), which the crossing uses).
+  template <typename SinCos>
+  void evaluate(double x, double y, const SinCos& sincos, double& h, double& dhdx,
+                double& dhdy) const;
   void surface(double x, double y, double& h, double& dhdx, double& dhdy) const;
 
   GroundOptions opts_;
