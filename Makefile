@@ -17,7 +17,15 @@ WERROR ?= OFF
 JOBS ?= 2
 THICKET_DATA_DIR ?= $(abspath ../shared/data)
 OUT ?= out
+# The camera profile of the model's images (render.camera.profile): realistic, the default.
+PROFILE ?= realistic
+ifeq ($(PROFILE),realistic)
 MODEL ?= $(OUT)/model/depth.yml
+MODEL_DATA ?= $(OUT)/model/data
+else
+MODEL ?= $(OUT)/model/depth_$(PROFILE).yml
+MODEL_DATA ?= $(OUT)/model/data_$(PROFILE)
+endif
 
 .PHONY: deps configure build build-app model run test bench fuzz clean
 
@@ -40,30 +48,34 @@ build-app: configure
 	@cmake --build $(BUILD) -j$(JOBS) --target thicket
 
 # The depth model the main job flies with: 1500 frame pairs of seeded training flights
-# (generated forests, both clutter levels, four illuminations), CLS on the budgeted prefix of
-# the feature selection (docs/results.md, "Budgeted feature selection": the OMP order hog,
-# laws, structure_tensor, radon, tree reaches the held-out error of all six groups in a
-# quarter of their time; flow, three quarters of it, buys nothing). MODEL_GROUPS=all for
-# every group. A model of other groups (MODEL.groups says which) is trained again; the data
-# set caches only MODEL_GROUPS (data.groups says which; a set without it holds them all).
+# (generated forests, both clutter levels, four illuminations) seen by the realistic camera
+# (PROFILE=clean for the clean world's model, out/model/depth_clean.yml), CLS on the budgeted
+# prefix of the feature selection (docs/results.md, "Budgeted feature selection": the OMP
+# order hog, laws, structure_tensor, radon, tree reaches the held-out error of all six groups
+# in a quarter of their time; flow, three quarters of it, buys nothing). MODEL_GROUPS=all for
+# every group. A model of other groups or another profile (MODEL.groups says which) is trained
+# again; the data set caches only MODEL_GROUPS (MODEL_DATA.groups says which).
 MODEL_GROUPS ?= hog,laws,structure_tensor,radon,tree
+MODEL_STAMP = $(MODEL_GROUPS) $(PROFILE)
 model: build-app
-	@if [ ! -f $(MODEL) ] || [ "$$(cat $(MODEL).groups 2>/dev/null)" != "$(MODEL_GROUPS)" ]; then \
-	  echo "make: no depth model of $(MODEL_GROUPS) at $(MODEL): training one (a few minutes)"; \
-	  if [ ! -f $(OUT)/model/data/manifest.json ] || { [ -f $(OUT)/model/data.groups ] && \
-	      [ "$$(cat $(OUT)/model/data.groups)" != "$(MODEL_GROUPS)" ]; }; then \
-	    rm -rf $(OUT)/model/data $(OUT)/model/data.groups; \
-	    $(BUILD)/apps/thicket --seed 101 dataset generate --frames 1500 --groups $(MODEL_GROUPS) \
-	      --out $(OUT)/model/data && echo "$(MODEL_GROUPS)" > $(OUT)/model/data.groups || exit 1; \
+	@if [ ! -f $(MODEL) ] || [ "$$(cat $(MODEL).groups 2>/dev/null)" != "$(MODEL_STAMP)" ]; then \
+	  echo "make: no depth model of $(MODEL_STAMP) at $(MODEL): training one (a few minutes)"; \
+	  if [ ! -f $(MODEL_DATA)/manifest.json ] || \
+	      [ "$$(cat $(MODEL_DATA).groups 2>/dev/null)" != "$(MODEL_STAMP)" ]; then \
+	    rm -rf $(MODEL_DATA) $(MODEL_DATA).groups; \
+	    $(BUILD)/apps/thicket --seed 101 --set render.camera.profile=$(PROFILE) dataset generate \
+	      --frames 1500 --groups $(MODEL_GROUPS) --out $(MODEL_DATA) && \
+	      echo "$(MODEL_STAMP)" > $(MODEL_DATA).groups || exit 1; \
 	  fi; \
-	  $(BUILD)/apps/thicket depth train --data $(OUT)/model/data --regressor cls \
-	    --groups $(MODEL_GROUPS) --out $(MODEL) && echo "$(MODEL_GROUPS)" > $(MODEL).groups; \
+	  $(BUILD)/apps/thicket depth train --data $(MODEL_DATA) --regressor cls \
+	    --groups $(MODEL_GROUPS) --out $(MODEL) && echo "$(MODEL_STAMP)" > $(MODEL).groups; \
 	fi
 
 # The main job: the whole system (quadrotor, monocular depth with multiple predictions,
 # downward-camera odometry) through a generated forest at the paper's high clutter.
 run: model
-	$(BUILD)/apps/thicket --seed 1 fly --scenario whole-system --model $(MODEL) --out $(OUT)/whole-system
+	$(BUILD)/apps/thicket --seed 1 --set render.camera.profile=$(PROFILE) fly --scenario whole-system \
+	  --model $(MODEL) --out $(OUT)/whole-system
 
 # With SANITIZE, the unit tests of SANITIZE_MODULES (the modules that read files) in their own
 # build folder; SANITIZE_MODULES=all builds and runs the whole suite. Slurm and GNU parallel

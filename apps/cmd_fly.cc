@@ -39,6 +39,11 @@ void cmd_fly(const Settings& s, const Common& c, const FlyArgs& a) {
   std::unique_ptr<sim::FlightRecorder> recorder;
 #ifdef THICKET_HAVE_ROS
   if (a.ros) {
+    const stack::LatencyOptions& l = s.latency;
+    if (l.compute_slowdown > 0 || l.compute_fixed_s > 0 || l.transport_s > 0) {
+      std::cerr << "thicket: warning: --ros: sim.latency is not modelled (the node's stack takes "
+                   "the time it takes); set its keys to 0 to compare with an in-process flight\n";
+    }
     io.remote_stack = [](const stack::FlightStackOptions& so) {
       return ros1::connect_flight_node(so);
     };

@@ -15,7 +15,7 @@ render:
     texture_scale_spread: 0.4  # bark and leaf texture scales are exp(U(-s, s)) (>= 0, <= 1.5)
     haze_spread: 0.5  # haze distance is the preset's times exp(U(-s, s)) (>= 0, <= 1.5)
   camera:
-    profile: "clean"  # clean: the rendered pixels as they are; realistic: blur, vignetting, automatic exposure, noise and JPEG as below (one of clean|realistic)
+    profile: "realistic"  # clean: the rendered pixels as they are; realistic: blur, vignetting, automatic exposure, noise and JPEG as below (one of clean|realistic)
     exposure_s: 0.008  # exposure time; the motion during it blurs [s] (>= 0, <= 0.1)
     blur_samples: 4  # views averaged over the exposure (1: no blur) (>= 1, <= 16)
     vignetting: 0.3  # share of brightness lost in the image corners (cos^4 shape) (>= 0, <= 0.9)

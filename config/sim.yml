@@ -24,12 +24,12 @@ sim:
     attitude_tau_s: 0.1  # time constant of the attitude lag [s] (> 0)
     max_yaw_rate_rad_s: 1.5  # yaw rate limit [rad/s] (> 0)
     max_speed_m_s: 5  # velocity set-point norm limit [m/s] (> 0)
-    gust_sigma_m_s: 0  # stationary std dev of each wind velocity component (0: calm) [m/s] (>= 0)
+    gust_sigma_m_s: 0.5  # stationary std dev of each wind velocity component (0: calm) [m/s] (>= 0)
     gust_correlation_s: 2  # ou: correlation time of the wind [s] (> 0)
-    gust_model: "ou"  # gusts: ou (a velocity per world axis) or dryden (MIL-F-8785C turbulence, sim/wind.h) (one of ou|dryden)
+    gust_model: "dryden"  # gusts: ou (a velocity per world axis) or dryden (MIL-F-8785C turbulence, sim/wind.h) (one of ou|dryden)
     gust_length_m: 23  # dryden: scale length of the longitudinal (world x) and lateral gusts [m] (>= 0.1, <= 1000)
     gust_vertical_length_m: 3  # dryden: scale length of the vertical gusts [m] (>= 0.1, <= 1000)
-    mean_wind_m_s: [0, 0, 0]  # mean wind in the world frame (x, y, z) [m/s] (3 values)
+    mean_wind_m_s: [0, 1, 0]  # mean wind in the world frame (x, y, z) [m/s] (3 values)
     gravity_m_s2: 9.81  # magnitude of gravity along world -z [m/s^2] (> 0, <= 20)
     integration_step_s: 0.002  # internal integration step [s] (> 0, <= 0.02)
   rover:
@@ -100,6 +100,10 @@ sim:
       burst_s: 1  # length of a burst [s] (>= 0.001, <= 3600)
     sonar_spike_m: 3  # size of a sonar spike (sign drawn) [m] (>= 0, <= 100)
     imu_bias_step_rad_s: 0.02  # size of a gyro bias step on each axis (sign drawn) [rad/s] (>= 0, <= 10)
+  latency:
+    compute_slowdown: 0  # perception's measured thread CPU time times this is its compute time in the flight's time (a slower target computer; 0: none; not reproducible when > 0) (>= 0, <= 100)
+    compute_fixed_s: 0.05  # a fixed compute time of each perceived frame, added (the paper's depth ran on a base station: docs/results.md, "The realistic world") [s] (>= 0, <= 10)
+    transport_s: 0.05  # the frame's trip to the perception computer and the points' back [s] (>= 0, <= 10)
   encounters:
     encounter_distance_m: 2  # passing this near a trunk's surface encounters the tree [m] (> 0)
     large_dbh_m: 0.25  # trees at least this thick count as large [m] (>= 0)

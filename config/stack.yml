@@ -12,10 +12,6 @@ stack:
     slow_after_s: 0.6  # perception or an ok pose older than this: the command slows down [s] (> 0, <= 60)
     hold_after_s: 2  # perception or an ok pose older than this: the command holds (hover, no yaw) [s] (> 0, <= 600)
     slow_factor: 0.5  # horizontal command scale while slowing (>= 0, <= 1)
-  latency:
-    compute_slowdown: 0  # perception's measured thread CPU time times this is its compute time in the flight's time (a slower target computer; 0: none; not reproducible when > 0) (>= 0, <= 100)
-    compute_fixed_s: 0  # a fixed compute time of each perceived frame, added [s] (>= 0, <= 10)
-    transport_s: 0  # the frame's trip to the perception computer and the points' back [s] (>= 0, <= 10)
   homing:
     commit_above_deg: 100  # heading error from the goal above this: the turn side is kept (the shorter way) [deg] (>= 0, <= 180)
     release_below_deg: 30  # ... until the heading error is back under this [deg] (>= 0, <= 180)

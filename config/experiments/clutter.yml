@@ -1,16 +1,26 @@
 # Clutter sweep of the whole system (multiple predictions, flow pose) at 2 m/s, from one tree
 # per 16 m^2 to one per 256 m^2 (the paper's high and low clutter are 36 and 144).
 # 3 seeds x 200 m per density.
+# In the clean world, with its model (make model PROFILE=clean):
 #   thicket experiment --plan config/experiments/clutter.yml --out out/experiments/clutter
 name: clutter
 description: >-
   Whole system at 2 m/s from one tree per 16 m^2 to one per 256 m^2, each beside its blind
   floor; 3 seeds x 200 m each.
 settings:
+  # The clean world (the defaults until issue 14 made them realistic; docs/results.md):
+  # a perfect camera and its model (make model PROFILE=clean), no latency, calm air.
+  render.camera.profile: clean
+  sim.latency.compute_fixed_s: 0
+  sim.latency.transport_s: 0
+  sim.quadrotor.gust_model: ou
+  sim.quadrotor.gust_sigma_m_s: 0
+  sim.quadrotor.mean_wind_m_s: [0, 0, 0]
   sim.flight.distance_m: 200
   control.pursuit.max_speed_m_s: 2
 seeds: 3
 defaults:
+  model_path: out/model/depth_clean.yml
   perception: monocular
   predictions: multiple
   pose: flow

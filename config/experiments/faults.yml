@@ -1,17 +1,26 @@
 # In-flight faults (sim.faults.*): the whole system (multiple predictions, flow pose) in high
 # clutter, without faults and under each fault alone, then all together, each against the
 # fault-free flights paired over the seeds; true depth and blind, fault-free, beside them.
-# 8 seeds x 250 m per condition (more with --set sim.flight.distance_m=... and seeds in a
-# copy of this plan).
+# 8 seeds x 250 m per condition; 10 km with --seeds 40.
+# In the clean world, with its model (make model PROFILE=clean):
 #   thicket experiment --plan config/experiments/faults.yml --out out/experiments/faults
 name: faults
 description: >-
   Whole system in high clutter without faults, under each in-flight fault alone and under all
   of them; 8 seeds x 250 m per condition.
 settings:
+  # The clean world (the defaults until issue 14 made them realistic; docs/results.md):
+  # a perfect camera and its model (make model PROFILE=clean), no latency, calm air.
+  render.camera.profile: clean
+  sim.latency.compute_fixed_s: 0
+  sim.latency.transport_s: 0
+  sim.quadrotor.gust_model: ou
+  sim.quadrotor.gust_sigma_m_s: 0
+  sim.quadrotor.mean_wind_m_s: [0, 0, 0]
   sim.flight.distance_m: 250
 seeds: 8
 defaults:
+  model_path: out/model/depth_clean.yml
   perception: monocular
   predictions: multiple
   pose: flow

@@ -4,11 +4,9 @@
 # transport and 50 ms of compute, fixed so that a run is reproducible), and a light breeze
 # under the canopy (Dryden turbulence, sigma 0.5 m/s, 1 m/s across the goal direction). Every
 # illumination in turn over the seeds. 8 seeds x 250 m per condition; 10 km with --seeds 40.
-# Run from the repository's root, once the realistic model is trained:
-#   thicket --seed 101 --set render.camera.profile=realistic dataset generate --frames 1500 \
-#     --groups hog,laws,structure_tensor,radon,tree --out out/model/data_realistic
-#   thicket depth train --data out/model/data_realistic --regressor cls \
-#     --groups hog,laws,structure_tensor,radon,tree --out out/model/depth_realistic.yml
+# These are the defaults since issue 14; the plan keeps them, so that its figures do not
+# move with the defaults. Run from the repository's root (make run trains the realistic
+# model, out/model/depth.yml):
 #   thicket experiment --plan config/experiments/paper-realistic.yml --out out/experiments/real
 name: paper-realistic
 description: >-
@@ -18,8 +16,8 @@ settings:
   sim.flight.distance_m: 250
   control.pursuit.max_speed_m_s: 2
   render.camera.profile: realistic
-  stack.latency.compute_fixed_s: 0.05
-  stack.latency.transport_s: 0.05
+  sim.latency.compute_fixed_s: 0.05
+  sim.latency.transport_s: 0.05
   sim.quadrotor.gust_model: dryden
   sim.quadrotor.gust_sigma_m_s: 0.5
   sim.quadrotor.mean_wind_m_s: [0, 1, 0]
@@ -28,7 +26,7 @@ illuminations: [summer, winter, overcast, low-sun]
 defaults:
   vehicle: quadrotor
   pose: flow
-  model_path: out/model/depth_realistic.yml
+  model_path: out/model/depth.yml
 conditions:
   - name: high-multiple
     label: High clutter, multiple

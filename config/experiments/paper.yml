@@ -3,7 +3,8 @@
 # tree per 6 x 6 m^2) and low clutter (one per 12 x 12 m^2), multiple predictions against the
 # single best one, at 2 m/s; ground-truth depth beside them as the ceiling of perception.
 # 8 seeds x 250 m = 2000 m per condition (the paper flew about 1 km each).
-# Run from the repository's root (the depth model is out/model/depth.yml, trained by make run):
+# In the clean world, with its model (make model PROFILE=clean); paper-realistic.yml is the same
+# in the realistic world. Run from the repository's root:
 #   thicket experiment --plan config/experiments/paper.yml --out out/experiments/paper
 # Format: docs/cli.md.
 name: paper
@@ -12,11 +13,20 @@ description: >-
   predictions, ground-truth depth as the ceiling, blind as the floor; 2 m/s, 8 seeds x 250 m
   per condition.
 settings:
+  # The clean world (the defaults until issue 14 made them realistic; docs/results.md):
+  # a perfect camera and its model (make model PROFILE=clean), no latency, calm air.
+  render.camera.profile: clean
+  sim.latency.compute_fixed_s: 0
+  sim.latency.transport_s: 0
+  sim.quadrotor.gust_model: ou
+  sim.quadrotor.gust_sigma_m_s: 0
+  sim.quadrotor.mean_wind_m_s: [0, 0, 0]
   sim.flight.distance_m: 250
   control.pursuit.max_speed_m_s: 2
 seeds: 8
 illuminations: [summer, winter, overcast, low-sun]  # in turn over the seeds
 defaults:
+  model_path: out/model/depth_clean.yml
   vehicle: quadrotor
   pose: flow
 conditions:

@@ -1,15 +1,25 @@
 # Speed sweep of the whole system (multiple predictions, flow pose) in high clutter (one tree
 # per 36 m^2), 1 to 5 m/s: how the distance between interventions falls with speed (the
 # paper flew at about 2 m/s). 5 seeds x 200 m per speed.
+# In the clean world, with its model (make model PROFILE=clean):
 #   thicket experiment --plan config/experiments/speed.yml --out out/experiments/speed
 name: speed
 description: >-
   Whole system in high clutter at 1, 2, 3, 4 and 5 m/s, each beside its blind floor; 5 seeds
   x 200 m per speed.
 settings:
+  # The clean world (the defaults until issue 14 made them realistic; docs/results.md):
+  # a perfect camera and its model (make model PROFILE=clean), no latency, calm air.
+  render.camera.profile: clean
+  sim.latency.compute_fixed_s: 0
+  sim.latency.transport_s: 0
+  sim.quadrotor.gust_model: ou
+  sim.quadrotor.gust_sigma_m_s: 0
+  sim.quadrotor.mean_wind_m_s: [0, 0, 0]
   sim.flight.distance_m: 200
 seeds: 5
 defaults:
+  model_path: out/model/depth_clean.yml
   perception: monocular
   predictions: multiple
   pose: flow

@@ -157,6 +157,10 @@ class Ros : public ::testing::Environment {
 Ros* ros_env = static_cast<Ros*>(::testing::AddGlobalTestEnvironment(new Ros));
 
 const std::string kThicket = THICKET_BIN;
+// The node's stack has no modelled latency (time passes by itself on a vehicle): the
+// in-process flights it is compared with have none either.
+const std::string kNoSimLatency =
+    " --set sim.latency.compute_fixed_s=0 --set sim.latency.transport_s=0";
 const std::string kNode = THICKET_FLIGHT_NODE;
 
 fs::path folder(const std::string& name) {
@@ -185,8 +189,9 @@ void expect_same_flight(const nlohmann::json& a, const nlohmann::json& b) {
 
 TEST(RosFlight, AClosedLoopOverRosGivesTheSameSummaryAsInProcess) {
   const fs::path d = folder("closed_loop");
-  const std::string flight =
-      " fly --perception groundtruth-depth --pose flow --distance 200 --seed 3";
+  const std::string flight = kNoSimLatency +
+                             " fly --perception groundtruth-depth --pose flow "
+                             "--distance 200 --seed 3";
   const pid_t node =
       spawn(kNode + " _lockstep:=true _perception:=depth _pose:=flow " + "__name:=node_closed_loop",
             d / "node.log");
@@ -271,7 +276,8 @@ std::map<ros::Time, core::MotionCommand> play(const fs::path& bag_path) {
 TEST(RosFlight, ABagOfASeededFlightPlaysIntoTheNodeWithTheSameCommands) {
   const fs::path d = folder("bag");
   const fs::path bag = d / "flight.bag";
-  ASSERT_EQ(std::system((kThicket + " --quiet fly --perception groundtruth-depth --pose flow " +
+  ASSERT_EQ(std::system((kThicket + " --quiet" + kNoSimLatency +
+                         " fly --perception groundtruth-depth --pose flow " +
                          "--distance 60 --seed 5 --bag " + bag.string() + " --out " +
                          (d / "flight").string() + " > " + (d / "fly.log").string() + " 2>&1")
                             .c_str()),

@@ -77,6 +77,7 @@ EpisodeSetupPtr build_episode(const Settings& s, const EpisodeSpec& e) {
   // The flight stack: every option from the configuration, the modes from the spec.
   stack::FlightStackOptions& so = b.stack_options;
   so = s.stack;
+  so.latency = s.latency;
   if (rover) {
     so.pursuit.max_speed_m_s = std::min(so.pursuit.max_speed_m_s, s.rover.max_speed_m_s);
     so.altitude.enabled = false;  // it drives on the ground

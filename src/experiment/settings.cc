@@ -11,6 +11,33 @@ core::CameraOptions Settings::default_front_camera() { return core::default_fron
 
 core::CameraOptions Settings::default_down_camera() { return core::default_down_camera(); }
 
+// The front stream went to a base station for depth and the trajectory came back (Dey,
+// Shankar, Zeng et al., sec. "System Overview"): 50 ms each way over the link and on the
+// base station, fixed so that a flight is reproducible.
+stack::LatencyOptions Settings::default_latency() {
+  stack::LatencyOptions l;
+  l.compute_fixed_s = 0.05;
+  l.transport_s = 0.05;
+  return l;
+}
+
+// A PlayStation Eye class camera, the paper's (docs/camera.md).
+render::RenderOptions Settings::default_render() {
+  render::RenderOptions r;
+  r.camera.profile = "realistic";
+  return r;
+}
+
+// A light breeze under the canopy: Dryden turbulence of 0.5 m/s and 1 m/s of mean wind
+// across the world's x axis (docs/results.md, "The realistic world").
+sim::QuadrotorOptions Settings::default_quadrotor() {
+  sim::QuadrotorOptions q;
+  q.gust_model = "dryden";
+  q.gust_sigma_m_s = 0.5;
+  q.mean_wind_m_s = {0, 1, 0};
+  return q;
+}
+
 void describe(core::ConfigSchema& schema, Settings& s) {
   world::describe(schema, "world.generator", s.generator);
   world::describe(schema, "world.tree", s.tree);
@@ -38,6 +65,7 @@ void describe(core::ConfigSchema& schema, Settings& s) {
                [&s] { return s.stack.pursuit.max_speed_m_s <= 10; });
   sim::describe(schema, "sim.flight", s.flight);
   sim::describe(schema, "sim.faults", s.flight.faults);
+  stack::describe(schema, "sim.latency", s.latency);
   sim::describe(schema, "sim.encounters", s.encounters);
   sim::describe(schema, "sim.known_obstacles", s.known_obstacles);
   sim::describe(schema, "sim.sensor_rig", s.sensor_rig);

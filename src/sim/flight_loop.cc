@@ -235,6 +235,7 @@ FlightResult fly(ForestSource& forest, FrontSensor& front, SensorRig& rig, Stack
   const bool external_pose = so.pose == stack::PoseSource::kExternal;
   TreeEncounters encounters(encounter_opts);
   FlightResult result;
+  bool perceived_since_replan = false;  // with latency, points arrive between replans
 
   // One ground for the whole flight (a streaming forest's windows share it).
   const world::Ground ground = forest.around({0.0, 0.0}).ground();
@@ -304,6 +305,7 @@ FlightResult fly(ForestSource& forest, FrontSensor& front, SensorRig& rig, Stack
     if (result.trajectory.empty() || t - result.trajectory.back().t_s >= 0.1 - 1e-9) {
       result.trajectory.push_back({t, truth.T_world_body, T});
     }
+    perceived_since_replan = perceived_since_replan || out.status.perceived;
     if (out.status.perceived) {
       result.perception_ms.push_back(out.status.perception_ms);
       result.perception_latency_s.push_back(out.status.perception_latency_s);
@@ -319,8 +321,9 @@ FlightResult fly(ForestSource& forest, FrontSensor& front, SensorRig& rig, Stack
       if (hooks.on_replan) {
         const stack::FlightStack* local = stack.local();
         hooks.on_replan({t, result.progress_m, T, local ? &local->last_plan() : nullptr, local,
-                         out.status.perceived});
+                         perceived_since_replan});
       }
+      perceived_since_replan = false;
     }
     vehicle.step(out.command, dt, rng);
     t += dt;

@@ -55,19 +55,6 @@ void describe_own(core::ConfigSchema& s, const std::string& p, FlightStackOption
         "horizontal command scale while slowing")
       .min(0)
       .max(1);
-  s.add(p + ".latency.compute_slowdown", &o.latency.compute_slowdown, "",
-        "perception's measured thread CPU time times this is its compute time in the flight's "
-        "time (a slower target computer; 0: none; not reproducible when > 0)")
-      .min(0)
-      .max(100);
-  s.add(p + ".latency.compute_fixed_s", &o.latency.compute_fixed_s, "s",
-        "a fixed compute time of each perceived frame, added")
-      .min(0)
-      .max(10);
-  s.add(p + ".latency.transport_s", &o.latency.transport_s, "s",
-        "the frame's trip to the perception computer and the points' back")
-      .min(0)
-      .max(10);
   s.add(p + ".homing.commit_above_deg", &o.homing.commit_above_deg, "deg",
         "heading error from the goal above this: the turn side is kept (the shorter way)")
       .min(0)
@@ -106,6 +93,26 @@ void describe(core::ConfigSchema& s, const std::string& p, FlightStackOptions& o
   odometry::describe(s, "odometry.flow", o.odometry);
 }
 
-void validate(const FlightStackOptions& opts) { core::validate(opts, "stack"); }
+void describe(core::ConfigSchema& s, const std::string& p, LatencyOptions& o) {
+  s.add(p + ".compute_slowdown", &o.compute_slowdown, "",
+        "perception's measured thread CPU time times this is its compute time in the flight's "
+        "time (a slower target computer; 0: none; not reproducible when > 0)")
+      .min(0)
+      .max(100);
+  s.add(p + ".compute_fixed_s", &o.compute_fixed_s, "s",
+        "a fixed compute time of each perceived frame, added (the paper's depth ran on a base "
+        "station: docs/results.md, \"The realistic world\")")
+      .min(0)
+      .max(10);
+  s.add(p + ".transport_s", &o.transport_s, "s",
+        "the frame's trip to the perception computer and the points' back")
+      .min(0)
+      .max(10);
+}
+
+void validate(const FlightStackOptions& opts) {
+  core::validate(opts, "stack");
+  core::validate(opts.latency, "sim.latency");
+}
 
 }  // namespace thicket::stack

@@ -26,8 +26,10 @@ struct Outcome {
   std::string output;  // stdout and stderr
 };
 
-inline Outcome run(const std::string& args) {
-  const std::string cmd = std::string(THICKET_BIN) + " " + args + " 2>&1";
+// `thicket args` in the working folder `dir` (the shell's own when empty).
+inline Outcome run_in(const std::filesystem::path& dir, const std::string& args) {
+  const std::string cd = dir.empty() ? "" : "cd '" + dir.string() + "' && ";
+  const std::string cmd = cd + std::string(THICKET_BIN) + " " + args + " 2>&1";
   FILE* pipe = popen(cmd.c_str(), "r");
   std::string out;
   std::array<char, 4096> buf{};
@@ -35,6 +37,8 @@ inline Outcome run(const std::string& args) {
   const int status = pclose(pipe);
   return {WEXITSTATUS(status), out};
 }
+
+inline Outcome run(const std::string& args) { return run_in({}, args); }
 
 // The JSON file at p (throws when it is missing or does not parse).
 inline nlohmann::json read_json(const std::filesystem::path& p) {

@@ -6,6 +6,7 @@
 #include <filesystem>
 #include <fstream>
 #include <sstream>
+#include <vector>
 
 #include "cli_run.h"
 #include "thicket/core/image_io.h"
@@ -68,6 +69,30 @@ TEST(Cli, ConfigFilesHoldTheDefaultsOfTheirSection) {
     EXPECT_EQ(text.str(), dump_config(schema, section, true))
         << p << " is stale: regenerate with thicket config dump --yaml --section " << section;
     EXPECT_EQ(run("--config " + p.string() + " config dump").code, 0);
+  }
+}
+
+// The defaults are the realistic world; config/worlds/clean.yml turns each of its parts off.
+TEST(Cli, TheCleanWorldFileTurnsTheRealisticDefaultsOff) {
+  const Outcome realistic = run("config dump");
+  const Outcome clean =
+      run("--config " + std::string(THICKET_SOURCE_DIR) + "/config/worlds/clean.yml config dump");
+  ASSERT_EQ(clean.code, 0) << clean.output;
+  const auto value = [](const std::string& dump, const std::string& key) {
+    const std::size_t at = dump.find("\n" + key + " = ");
+    if (at == std::string::npos) return std::string("(missing)");
+    const std::size_t from = at + key.size() + 4;
+    std::string v = dump.substr(from, dump.find(' ', from) - from);
+    if (v.size() >= 2 && v.front() == '"') v = v.substr(1, v.size() - 2);
+    return v;
+  };
+  for (const auto& [key, real, off] :
+       std::vector<std::array<std::string, 3>>{{"render.camera.profile", "realistic", "clean"},
+                                               {"sim.latency.compute_fixed_s", "0.05", "0"},
+                                               {"sim.latency.transport_s", "0.05", "0"},
+                                               {"sim.quadrotor.gust_sigma_m_s", "0.5", "0"}}) {
+    EXPECT_EQ(value(realistic.output, key), real) << key;
+    EXPECT_EQ(value(clean.output, key), off) << key;
   }
 }
 

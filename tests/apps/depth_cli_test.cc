@@ -138,7 +138,7 @@ TEST(DepthCli, ARealisticCameraSetRecordsItsProfileAndKeepsTheLabels) {
                  again = scratch("camera_real_again");
   const std::string gen = kSmall + "--seed 6 dataset generate --frames 6 --groups hog --out ";
   const std::string realistic = "--set render.camera.profile=realistic ";
-  ASSERT_EQ(run(gen + clean.string()).code, 0);
+  ASSERT_EQ(run("--set render.camera.profile=clean " + gen + clean.string()).code, 0);
   ASSERT_EQ(run(realistic + gen + real.string()).code, 0);
   ASSERT_EQ(run(realistic + gen + again.string()).code, 0);
   auto profile_of = [](const fs::path& dir) {

@@ -186,6 +186,25 @@ TEST(ExperimentCli, BadPlansExitTwoNamingTheKey) {
   EXPECT_EQ(r.code, 2) << r.output;
 }
 
+// Every plan shipped in config/experiments resolves against today's keys (a key renamed or a
+// value out of range in one of them exits 2 here), and lists one run per condition and seed.
+// Run where out/model holds placeholders of the two models (--list checks that they exist).
+TEST(ExperimentCli, EveryShippedPlanResolves) {
+  const fs::path dir = scratch("shipped");
+  write(dir / "out" / "model" / "depth.yml", "");
+  write(dir / "out" / "model" / "depth_clean.yml", "");
+  int plans = 0;
+  for (const auto& e :
+       fs::directory_iterator(fs::path(THICKET_SOURCE_DIR) / "config" / "experiments")) {
+    if (e.path().extension() != ".yml") continue;
+    ++plans;
+    const cli::Outcome r = cli::run_in(dir, "experiment --plan " + e.path().string() + " --list");
+    ASSERT_EQ(r.code, 0) << e.path() << "\n" << r.output;
+    EXPECT_GE(std::count(r.output.begin(), r.output.end(), '\n'), 4) << e.path() << r.output;
+  }
+  EXPECT_GE(plans, 10);
+}
+
 TEST(ExperimentCli, WithoutMatplotlibTheTablesAreStillWritten) {
   const fs::path out = scratch("noplot");
   setenv("THICKET_PYTHON", "/nonexistent/python3", 1);

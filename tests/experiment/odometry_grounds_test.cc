@@ -85,6 +85,9 @@ std::string ground_file(const std::string& name) {
 
 OdometryEvalResult fly(const Ground& g, bool derotate = true, double seconds = 12.0) {
   Settings s;
+  // The odometry's own accuracy on each ground: the clean camera (the realistic one's noise,
+  // blur and JPEG cost more on these grounds; docs/results.md, "The realistic world").
+  s.render.camera.profile = "clean";
   s.odometry_eval.height_m = g.height_m;
   s.odometry_eval.walk_height_m = g.height_m;
   OdometryEvalArgs a;

@@ -29,6 +29,8 @@
 
 namespace thicket::experiment {
 
+// The defaults are the realistic world (issue 14): the components' own defaults are the clean
+// one (a perfect camera, calm air, no latency), for analytic tests and for a vehicle.
 struct Settings {
   world::ForestGeneratorOptions generator;
   world::TreeShapeOptions tree;
@@ -36,12 +38,12 @@ struct Settings {
   world::StreamingForestOptions streaming;
   world::PointObstacleOptions point_obstacles;  // world.point_obstacles: PLY virtual obstacles
   world::StemMapOptions stem_map;  // world.stem_map: multi-stem trees of a measured plot
-  render::RenderOptions render;
+  render::RenderOptions render = default_render();  // the realistic camera
   core::CameraOptions front_camera = default_front_camera();
   core::CameraOptions down_camera = default_down_camera();
   sim::ImuOptions imu;
   sim::SonarOptions sonar;
-  sim::QuadrotorOptions quadrotor;
+  sim::QuadrotorOptions quadrotor = default_quadrotor();  // a light breeze
   sim::RoverOptions rover;
   sim::TrainingFlightOptions training_flight;
   DatasetOptions dataset;
@@ -55,6 +57,9 @@ struct Settings {
   // stack.* and the keys of its components: perception.patch_grid, perception.labels,
   // planning.points, planning.memory, planning.planner, control.pursuit, odometry.flow.
   stack::FlightStackOptions stack;
+  // sim.latency: perception's delay in a simulated flight (the stack's own default is none,
+  // as on a vehicle); by default the paper's, docs/results.md "The realistic world".
+  stack::LatencyOptions latency = default_latency();
   sim::FlightOptions flight;                   // sim.flight: the closed loop of thicket fly
   sim::EncounterOptions encounters;            // sim.encounters: trees encountered / avoided
   sim::KnownObstaclesOptions known_obstacles;  // sim.known_obstacles: perfect obstacle points
@@ -63,6 +68,9 @@ struct Settings {
 
   static core::CameraOptions default_front_camera();
   static core::CameraOptions default_down_camera();
+  static stack::LatencyOptions default_latency();
+  static render::RenderOptions default_render();
+  static sim::QuadrotorOptions default_quadrotor();
 };
 
 // Binds every field of `s` into `schema` (which must not outlive `s`).

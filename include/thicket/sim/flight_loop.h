@@ -211,7 +211,7 @@ struct ReplanView {
   // this process; nullptr over ROS.
   const planning::PlanResult* plan;
   const stack::FlightStack* stack;
-  bool perceived;  // the perception ran just before this replan
+  bool perceived;  // a frame became points since the previous replan
 };
 using ReplanCallback = std::function<void(const ReplanView&)>;
 

@@ -53,7 +53,7 @@ struct SafetyOptions {
 // not pass while the stack computes, so the delay is modelled here: a frame's points reach
 // the planner at capture time + transport_s + its compute time, and a frame captured while
 // the one before is still being computed is dropped. On a vehicle, where time passes by
-// itself, all three are 0.
+// itself, all three are 0 (the default); a simulated flight sets them from sim.latency.
 struct LatencyOptions {
   double compute_slowdown = 0.0;  // perception's thread CPU time times this is its compute time
   double compute_fixed_s = 0.0;   // ... plus this (deterministic: replays give the same flight)
@@ -87,7 +87,7 @@ struct FlightStackOptions {
   odometry::FlowOdometryOptions odometry;      // odometry.flow
   AltitudeOptions altitude;                    // stack.altitude
   SafetyOptions safety;                        // stack.safety
-  LatencyOptions latency;                      // stack.latency
+  LatencyOptions latency;                      // not configured: the simulator's sim.latency
   HomingOptions homing;                        // stack.homing
 };
 
@@ -98,5 +98,8 @@ void describe(core::ConfigSchema& schema, const std::string& prefix, FlightStack
 // Every rule of describe() on the values of `opts` (as a YAML file would be checked); throws
 // core::ConfigError naming the key and the rule.
 void validate(const FlightStackOptions& opts);
+
+// Binds the latency's keys under `prefix` (sim.latency: only a simulated flight has them).
+void describe(core::ConfigSchema& schema, const std::string& prefix, LatencyOptions& opts);
 
 }  // namespace thicket::stack
