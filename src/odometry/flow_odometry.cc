@@ -87,6 +87,15 @@ void describe(core::ConfigSchema& s, const std::string& p, FlowOdometryOptions& 
         "measurement alone)")
       .min(0, true)
       .max(1);
+  s.add(p + ".gyro_bias_tau_s", &o.gyro_bias_tau_s, "s",
+        "time constant of the gyro's bias about the camera axis, from the rotation the "
+        "de-rotated flow keeps (0: not estimated; a tilted camera's translation fools the fit)")
+      .min(0)
+      .max(600);
+  s.add(p + ".max_gyro_bias_rad_s", &o.max_gyro_bias_rad_s, "rad/s",
+        "bound of the flow's correction of the gyro bias about the camera axis")
+      .min(0)
+      .max(1);
   s.add(p + ".accel_bias_tau_s", &o.accel_bias_tau_s, "s",
         "time constant of the accelerometer bias estimate")
       .min(0, true);
@@ -188,12 +197,49 @@ FlowOdometry::FlowOdometry(const FlowOdometryOptions& opts, const core::PinholeC
   }
 }
 
+// The rotation about the principal point left in the de-rotated flow: in normalised
+// coordinates q (centred over the inliers), the least-squares angle theta of the flow
+// g = a + theta (-q.y, q.x). De-rotation takes out the gyro's rotation, whose rate carries
+// the bias error e; the image then keeps a turn of theta = e dt about the camera axis, and the
+// estimate moves by e dt / tau = theta / tau.
+void FlowOdometry::estimate_gyro_bias(const std::vector<cv::Point2f>& from,
+                                      const std::vector<Vec2>& flow,
+                                      const std::vector<char>& inlier, const Mat3& R_bc) {
+  const auto& k = camera_.intrinsics();
+  std::vector<Vec2> q, g;
+  Vec2 mq = Vec2::Zero(), mg = Vec2::Zero();
+  for (std::size_t i = 0; i < flow.size(); ++i) {
+    if (!inlier[i]) continue;
+    q.emplace_back((from[i].x + 0.5 - k.cx_px) / k.fx_px, (from[i].y + 0.5 - k.cy_px) / k.fy_px);
+    g.emplace_back(flow[i].x() / k.fx_px, flow[i].y() / k.fy_px);
+    mq += q.back(), mg += g.back();
+  }
+  if (static_cast<int>(q.size()) < opts_.min_tracked) return;
+  mq /= static_cast<double>(q.size()), mg /= static_cast<double>(q.size());
+  double cross = 0, norm = 0;
+  for (std::size_t i = 0; i < q.size(); ++i) {
+    const Vec2 a = q[i] - mq, b = g[i] - mg;
+    cross += a.x() * b.y() - a.y() * b.x();
+    norm += a.squaredNorm();
+  }
+  if (!(norm > 1e-6)) return;
+  const double theta = cross / norm;
+  Vec3 bias = attitude_.gyro_bias_rad_s() + R_bc * Vec3(0, 0, theta / opts_.gyro_bias_tau_s);
+  // Bounded about the calibration, along the camera axis.
+  const Vec3 axis = R_bc.col(2);
+  const double along = (bias - calibrated_gyro_bias_rad_s_).dot(axis);
+  const double bound = opts_.max_gyro_bias_rad_s;
+  if (std::abs(along) > bound) bias -= (along - std::copysign(bound, along)) * axis;
+  attitude_.set_gyro_bias(bias);
+}
+
 core::Vec3 FlowOdometry::calibrate_gyro(const std::vector<core::ImuSample>& at_rest) {
   if (at_rest.empty()) throw core::InputError("odometry: gyro calibration needs samples at rest");
   Vec3 sum = Vec3::Zero();
   for (const auto& s : at_rest) sum += s.gyro_rad_s;
   const Vec3 bias = sum / static_cast<double>(at_rest.size());
   attitude_.set_gyro_bias(bias);
+  calibrated_gyro_bias_rad_s_ = bias;
   return bias;
 }
 
@@ -438,6 +484,9 @@ std::optional<FlowUpdate> FlowOdometry::add_frame(core::Seconds t_s, const cv::M
     u.features = Quality::kHighVariance;
   }
   u.quality = u.features;
+  if (u.features == Quality::kOk && opts_.derotate && opts_.gyro_bias_tau_s > 0) {
+    estimate_gyro_bias(from, flow, inlier, R_bc);
+  }
 
   if (u.features != Quality::kOk && u.features != Quality::kNoRange && opts_.whole_image) {
     // Too few features: the flow of the whole image, taken at the ROI's centre.

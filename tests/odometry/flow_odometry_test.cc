@@ -403,6 +403,32 @@ TEST(FlowOdometry, GyroCalibrationAtRestRemovesTheBias) {
   EXPECT_NEAR((odo.T_odom_body().linear() - Mat3::Identity()).norm(), 0, 1e-9);
 }
 
+// A gyro whose yaw bias the calibration missed (or one that stepped in flight): the rotation
+// the de-rotated flow keeps brings the bias estimate to it, and the heading stops drifting.
+TEST(FlowOdometry, TheFlowFindsTheGyroBiasAboutTheCameraAxis) {
+  const core::PinholeCamera cam(down_camera_options());
+  const double bias_z = 0.03;
+  auto flight = [&](double tau_s) {
+    FlowOdometryOptions o;
+    o.gyro_bias_tau_s = tau_s;
+    FlowOdometry odo(o, cam);
+    Motion m = translation({0, 0, 1.55}, Vec3(1.0, 0.3, 0));
+    m.omega_body = [&](double) { return Vec3(0, 0, bias_z); };  // still, but the gyro turns
+    RunOptions r;
+    r.rate_hz = 60;
+    r.seconds = 8;
+    run(odo, cam, m, r);
+    const Vec3 x = odo.T_odom_body().linear().col(0);
+    return std::pair<double, double>(odo.gyro_bias_rad_s().z(), std::atan2(x.y(), x.x()));
+  };
+  const auto [found, yaw_with] = flight(2.0);
+  EXPECT_NEAR(found, bias_z, 0.1 * bias_z);
+  const auto [none, yaw_without] = flight(0.0);
+  EXPECT_EQ(none, 0.0);
+  EXPECT_NEAR(yaw_without, 8 * bias_z, 0.01);  // the whole bias integrated
+  EXPECT_LT(std::abs(yaw_with), 0.5 * std::abs(yaw_without));
+}
+
 TEST(FlowOdometry, DefaultsAreValidAndDirectlyBuiltOptionsMeetTheConfigRules) {
   const core::PinholeCamera cam(down_camera_options());
   EXPECT_NO_THROW(FlowOdometry({}, cam));

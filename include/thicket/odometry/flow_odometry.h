@@ -24,7 +24,12 @@
 //      measured velocity corrects the prediction and the accelerometer's bias (a
 //      complementary filter). Without a measurement the prediction carries the velocity for
 //      up to max_inertial_s; beyond that the velocity decays by a constant factor per frame;
-//   6. the displacement is integrated with the attitude into the relative pose, and every
+//   6. optionally (gyro_bias_tau_s > 0), the gyro's bias about the camera axis (yaw, for a
+//      downward camera) is what de-rotation leaves as a rotation of the flow field about the
+//      principal point: fitted to the inliers by least squares and fed back into the gyro
+//      bias with a time constant (the vision aiding of the gyro as in Mahony et al.'s bias
+//      estimate, with the flow in place of a heading sensor);
+//   7. the displacement is integrated with the attitude into the relative pose, and every
 //      update carries a quality: measured by the features (ok) or the whole image, carried
 //      by the IMU, or, decaying, the reason (low texture, high variance, no range).
 // The pose is relative (consistent over a few seconds, as receding horizon needs), in a
@@ -72,15 +77,19 @@ struct FlowOdometryOptions {
   int whole_image_max_iterations = 20;       // its Lucas-Kanade iterations per level
   double velocity_gain = 0.5;                // share of a measurement's velocity innovation taken
   double accel_bias_tau_s = 10.0;            // time constant of the accelerometer bias estimate
-  double max_inertial_s = 3.0;     // the IMU carries the velocity this long without a measurement
-  double decay = 0.9;              // velocity factor per update beyond max_inertial_s
-  bool derotate = true;            // take the gyro's rotation out of the flow
-  double min_range_m = 0.2;        // sonar readings nearer than this: no range
-  double max_range_m = 5.0;        // sonar readings farther than this: no range
-  double max_sonar_age_s = 0.25;   // last valid reading older than this: no range
-  double sonar_gate_m = 1.0;       // a reading this far from the predicted height is a spike (0: none)
-  double height_alpha = 0.3;       // alpha-beta filter of the sonar height: position gain
-  double height_beta = 0.1;        // ... and rate gain (the rate gives the vertical motion)
+  // time constant of the gyro's yaw bias from the flow (0: off; off by default: the fit takes
+  // the shear of a tilted camera's translation for a turn, docs/results.md)
+  double gyro_bias_tau_s = 0.0;
+  double max_gyro_bias_rad_s = 0.1;  // bound of that estimate's change from the calibration
+  double max_inertial_s = 3.0;       // the IMU carries the velocity this long without a measurement
+  double decay = 0.9;                // velocity factor per update beyond max_inertial_s
+  bool derotate = true;              // take the gyro's rotation out of the flow
+  double min_range_m = 0.2;          // sonar readings nearer than this: no range
+  double max_range_m = 5.0;          // sonar readings farther than this: no range
+  double max_sonar_age_s = 0.25;     // last valid reading older than this: no range
+  double sonar_gate_m = 1.0;  // a reading this far from the predicted height is a spike (0: none)
+  double height_alpha = 0.3;  // alpha-beta filter of the sonar height: position gain
+  double height_beta = 0.1;   // ... and rate gain (the rate gives the vertical motion)
   AttitudeFilterOptions attitude;  // odometry.flow.attitude.*
 };
 
@@ -133,6 +142,8 @@ class FlowOdometry {
   // boot): their mean rate becomes the bias taken off every later sample; returns it. Throws
   // core::InputError for no samples.
   core::Vec3 calibrate_gyro(const std::vector<core::ImuSample>& at_rest);
+  // The gyro bias taken off the samples now: the calibration's, plus what the flow found.
+  const core::Vec3& gyro_bias_rad_s() const { return attitude_.gyro_bias_rad_s(); }
   // Sensor samples in time order, each before the frames that follow it.
   void add_imu(const core::ImuSample& sample);
   void add_sonar(const core::SonarReading& reading);
@@ -157,6 +168,9 @@ class FlowOdometry {
   std::vector<cv::Point2f> features() const;
 
  private:
+  // Step 6: the gyro bias about the camera axis from the inliers' de-rotated flow.
+  void estimate_gyro_bias(const std::vector<cv::Point2f>& from, const std::vector<core::Vec2>& flow,
+                          const std::vector<char>& inlier, const core::Mat3& R_bc);
   std::optional<double> camera_height_m(core::Seconds t_s, const core::Mat3& R_odom_body) const;
   void choose_features();
 
@@ -176,9 +190,9 @@ class FlowOdometry {
   core::Vec2 prev_flow_px_ = core::Vec2::Zero();  // translational flow guess for the next frame
   bool has_range_ = false;                        // the last sonar reading was valid
   long sonar_spikes_ = 0;
-  core::Seconds height_t_s_ = -1e300;             // time of the last valid reading
-  double height_m_ = 0;         // filtered body height above the ground at height_t_s_
-  double height_rate_m_s_ = 0;  // and its rate
+  core::Seconds height_t_s_ = -1e300;  // time of the last valid reading
+  double height_m_ = 0;                // filtered body height above the ground at height_t_s_
+  double height_rate_m_s_ = 0;         // and its rate
   core::Pose T_odom_body_ = core::Pose::Identity();
   core::Vec3 v_odom_m_s_ = core::Vec3::Zero();
   bool has_pose_ = false;
@@ -188,6 +202,7 @@ class FlowOdometry {
   core::Seconds imu_t_s_ = 0;
   core::Vec3 dv_since_frame_m_s_ = core::Vec3::Zero();
   core::Vec3 accel_bias_m_s2_ = core::Vec3::Zero();
+  core::Vec3 calibrated_gyro_bias_rad_s_ = core::Vec3::Zero();  // calibrate_gyro()'s
   core::Seconds t_measured_s_ = -1e300;  // time of the last measured velocity
   core::Seconds t_first_s_ = 0;          // time of the first frame
   bool measured_last_ = false;           // the previous update measured
