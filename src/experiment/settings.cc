@@ -12,8 +12,8 @@ core::CameraOptions Settings::default_front_camera() { return core::default_fron
 core::CameraOptions Settings::default_down_camera() { return core::default_down_camera(); }
 
 // The front stream went to a base station for depth and the trajectory came back (Dey,
-// Shankar, Zeng et al., sec. "System Overview"): 50 ms each way over the link and on the
-// base station, fixed so that a flight is reproducible.
+// Shankar, Zeng et al., sec. "System Overview"): 50 ms for the link there and back and 50 ms
+// on the base station, fixed so that a flight is reproducible.
 stack::LatencyOptions Settings::default_latency() {
   stack::LatencyOptions l;
   l.compute_fixed_s = 0.05;

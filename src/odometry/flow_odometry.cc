@@ -206,22 +206,22 @@ void FlowOdometry::estimate_gyro_bias(const std::vector<cv::Point2f>& from,
                                       const std::vector<Vec2>& flow,
                                       const std::vector<char>& inlier, const Mat3& R_bc) {
   const auto& k = camera_.intrinsics();
-  std::vector<Vec2> q, g;
-  Vec2 mq = Vec2::Zero(), mg = Vec2::Zero();
+  // One pass of sums; the centring comes after: sum a x b = sum q x g - n mq x mg.
+  Vec2 sq = Vec2::Zero(), sg = Vec2::Zero();
+  double sqg = 0, sqq = 0;
+  int n = 0;
   for (std::size_t i = 0; i < flow.size(); ++i) {
     if (!inlier[i]) continue;
-    q.emplace_back((from[i].x + 0.5 - k.cx_px) / k.fx_px, (from[i].y + 0.5 - k.cy_px) / k.fy_px);
-    g.emplace_back(flow[i].x() / k.fx_px, flow[i].y() / k.fy_px);
-    mq += q.back(), mg += g.back();
+    const Vec2 q((from[i].x + 0.5 - k.cx_px) / k.fx_px, (from[i].y + 0.5 - k.cy_px) / k.fy_px);
+    const Vec2 g(flow[i].x() / k.fx_px, flow[i].y() / k.fy_px);
+    sq += q, sg += g;
+    sqg += q.x() * g.y() - q.y() * g.x();
+    sqq += q.squaredNorm();
+    ++n;
   }
-  if (static_cast<int>(q.size()) < opts_.min_tracked) return;
-  mq /= static_cast<double>(q.size()), mg /= static_cast<double>(q.size());
-  double cross = 0, norm = 0;
-  for (std::size_t i = 0; i < q.size(); ++i) {
-    const Vec2 a = q[i] - mq, b = g[i] - mg;
-    cross += a.x() * b.y() - a.y() * b.x();
-    norm += a.squaredNorm();
-  }
+  if (n < opts_.min_tracked) return;
+  const double cross = sqg - (sq.x() * sg.y() - sq.y() * sg.x()) / n;
+  const double norm = sqq - sq.squaredNorm() / n;
   if (!(norm > 1e-6)) return;
   const double theta = cross / norm;
   Vec3 bias = attitude_.gyro_bias_rad_s() + R_bc * Vec3(0, 0, theta / opts_.gyro_bias_tau_s);
