@@ -3,7 +3,9 @@
 #include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <opencv2/imgproc.hpp>
+#include <vector>
 
 #include "camera_rows.h"
 #include "thicket/core/config.h"
@@ -12,6 +14,33 @@
 #include "thicket/core/random.h"
 
 namespace thicket::render {
+
+namespace detail {
+
+const std::int32_t* remap_weight_pairs() {
+  static const std::vector<std::int32_t> pairs = [] {
+    std::vector<std::int32_t> p(2 * 32 * 32);
+    auto pack = [](int lo, int hi) {
+      return static_cast<std::int32_t>(static_cast<std::uint32_t>(lo & 0xffff) |
+                                       (static_cast<std::uint32_t>(hi) << 16));
+    };
+    for (int fy = 0; fy < 32; ++fy) {
+      for (int fx = 0; fx < 32; ++fx) {
+        // (1 - x)(1 - y) ... in 1/32 steps, times 32768: exact, as OpenCV's float products;
+        // 32768 saturates to int16 as there.
+        const int w00 = std::min((32 - fx) * (32 - fy) * 32, 32767), w01 = fx * (32 - fy) * 32;
+        const int w10 = (32 - fx) * fy * 32, w11 = fx * fy * 32;
+        const int i = fy * 32 + fx;
+        p[static_cast<std::size_t>(2 * i)] = pack(w00, w01);
+        p[static_cast<std::size_t>(2 * i + 1)] = pack(w10, w11);
+      }
+    }
+    return p;
+  }();
+  return pairs.data();
+}
+
+}  // namespace detail
 
 const std::vector<std::string>& camera_profile_names() {
   static const std::vector<std::string> names{"clean", "realistic"};
@@ -113,24 +142,24 @@ cv::Mat motion_blur(const cv::Mat& bgr, const cv::Mat& depth_m, const core::Pinh
     detail::image_motion_row_scalar(row, depth_m.ptr<float>(v), cols, y, du.ptr<float>(v),
                                     dv.ptr<float>(v));
   }
-  cv::Mat sum(bgr.size(), CV_32FC3, cv::Scalar::all(0));
-  cv::Mat map_x(bgr.size(), CV_32F), map_y(bgr.size(), CV_32F), view;
-  for (int j = 0; j < samples; ++j) {
-    const float f = (static_cast<float>(j) + 0.5f) / static_cast<float>(samples);
-    for (int v = 0; v < rows; ++v) {
-      const float* pu = du.ptr<float>(v);
-      const float* pv = dv.ptr<float>(v);
-      float* mx = map_x.ptr<float>(v);
-      float* my = map_y.ptr<float>(v);
-      for (int u = 0; u < cols; ++u) {
-        mx[u] = static_cast<float>(u) + f * pu[u];
-        my[u] = static_cast<float>(v) + f * pv[u];
-      }
-    }
-    cv::remap(bgr, view, map_x, map_y, cv::INTER_LINEAR, cv::BORDER_REPLICATE);
-    cv::accumulate(view, sum);
+  // The views sample a copy with 8 spare bytes after the last pixel (the AVX2 form reads
+  // 8 bytes from a pixel on).
+  std::vector<std::uint8_t> padded(3 * static_cast<std::size_t>(rows * cols) + 8);
+  for (int v = 0; v < rows; ++v) {
+    std::memcpy(padded.data() + 3 * static_cast<std::size_t>(v * cols), bgr.ptr(v),
+                3 * static_cast<std::size_t>(cols));
   }
-  sum *= 1.0 / samples;
+  const detail::BlurImage img{padded.data(), 3 * static_cast<std::size_t>(cols), cols, rows};
+  cv::Mat sum(bgr.size(), CV_32FC3);
+  for (int v = 0; v < rows; ++v) {
+#if THICKET_CAMERA_ROWS_AVX2
+    if (detail::camera_rows_avx2()) {
+      detail::blur_row_avx2(img, du.ptr<float>(v), dv.ptr<float>(v), v, samples, sum.ptr<float>(v));
+      continue;
+    }
+#endif
+    detail::blur_row_scalar(img, du.ptr<float>(v), dv.ptr<float>(v), v, samples, sum.ptr<float>(v));
+  }
   return sum;
 }
 
@@ -173,23 +202,31 @@ cv::Mat CameraProfile::apply(const cv::Mat& bgr, const cv::Mat& depth_m,
   }
   if (clean_) return bgr;
   const bool moving = motion.v_camera_m_s.norm() > 0 || motion.omega_camera_rad_s.norm() > 0;
-  cv::Mat light;
-  if (opts_.blur_samples > 1 && opts_.exposure_s > 0 && moving) {
-    if (depth_m.type() != CV_32FC1 || depth_m.size() != bgr.size()) {
-      throw core::InputError("camera profile: motion blur needs the frame's depth (CV_32FC1)");
-    }
-    light = motion_blur(bgr, depth_m, camera, motion, opts_.exposure_s, opts_.blur_samples);
-  } else {
-    bgr.convertTo(light, CV_32FC3);
+  const bool blur = opts_.blur_samples > 1 && opts_.exposure_s > 0 && moving;
+  if (blur && (depth_m.type() != CV_32FC1 || depth_m.size() != bgr.size())) {
+    throw core::InputError("camera profile: motion blur needs the frame's depth (CV_32FC1)");
   }
-  if (opts_.vignetting > 0) vignette(light, camera, opts_.vignetting);
+  // The noise does not depend on the light: with two threads it is drawn beside the blur.
+  cv::Mat light, noise(bgr.size(), CV_32FC3);
+  cv::parallel_for_(cv::Range(0, 2), [&](const cv::Range& parts) {
+    for (int part = parts.start; part < parts.end; ++part) {
+      if (part == 0) {
+        cv::RNG rng(core::mix64(seed) | 1);
+        rng.fill(noise, cv::RNG::NORMAL, 0.0, 1.0);
+      } else {
+        if (blur) {
+          light = motion_blur(bgr, depth_m, camera, motion, opts_.exposure_s, opts_.blur_samples);
+        } else {
+          bgr.convertTo(light, CV_32FC3);
+        }
+        if (opts_.vignetting > 0) vignette(light, camera, opts_.vignetting);
+      }
+    }
+  });
   cv::Mat grey;
   cv::cvtColor(light, grey, cv::COLOR_BGR2GRAY);
   const double gain = exposure_gain(cv::mean(grey)[0]);
   // Shot noise: sigma^2 = gain * signal / electrons_per_dn; read noise: gain * read_noise_dn.
-  cv::Mat noise(light.size(), CV_32FC3);
-  cv::RNG rng(core::mix64(seed) | 1);
-  rng.fill(noise, cv::RNG::NORMAL, 0.0, 1.0);
   const auto read2 = static_cast<float>(std::pow(gain * opts_.read_noise_dn, 2.0));
   const auto shot = static_cast<float>(gain / opts_.electrons_per_dn);
   const auto g = static_cast<float>(gain);

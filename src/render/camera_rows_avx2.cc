@@ -6,6 +6,8 @@
 #if THICKET_CAMERA_ROWS_AVX2
 #include <immintrin.h>
 
+#include <cstring>
+
 #define THICKET_AVX2 __attribute__((target("avx2")))
 
 namespace thicket::render::detail {
@@ -54,6 +56,97 @@ THICKET_AVX2 void image_motion_row_avx2(const MotionRow& m, const float* z, int 
     _mm256_storeu_ps(dv + u, _mm256_mul_ps(fy, _mm256_sub_ps(_mm256_div_ps(py, pz), vy)));
   }
   image_motion_row_scalar(m, z, cols, y, du, dv, u);
+}
+
+namespace {
+
+// i clamped to [0, last].
+THICKET_AVX2 inline __m256i clamp(__m256i i, __m256i last) {
+  return _mm256_min_epi32(_mm256_max_epi32(i, _mm256_setzero_si256()), last);
+}
+
+// One pixel's taps times its weights: [B top, B bottom, G top, G bottom | R top, R bottom,
+// 0, 0] as int32, from the 8 bytes at each tap row (the left tap's BGR, then the right one's)
+// and the pixel's two weight pairs (top, bottom).
+THICKET_AVX2 inline __m256i taps(const std::uint8_t* top, const std::uint8_t* bottom,
+                                 const std::int32_t* weights) {
+  // int16 pairs (left, right) of B, G / R from [B0 G0 R0 B1 G1 R1 . .] (top, bytes 0 to 7)
+  // and the same of the bottom row (bytes 8 to 15).
+  const __m256i pairs =
+      _mm256_setr_epi8(0, -1, 3, -1, 8, -1, 11, -1, 1, -1, 4, -1, 9, -1, 12, -1, 2, -1, 5, -1, 10,
+                       -1, 13, -1, -1, -1, -1, -1, -1, -1, -1, -1);
+  std::int64_t t, b, w;
+  std::memcpy(&w, weights, 8);
+  std::memcpy(&t, top, 8);
+  std::memcpy(&b, bottom, 8);
+  const __m128i both = _mm_set_epi64x(b, t);
+  const __m256i p = _mm256_shuffle_epi8(_mm256_broadcastsi128_si256(both), pairs);
+  return _mm256_madd_epi16(p, _mm256_set1_epi64x(w));
+}
+
+}  // namespace
+
+THICKET_AVX2 void blur_row_avx2(const BlurImage& img, const float* du, const float* dv, int v,
+                                int samples, float* out) {
+  const std::int32_t* weights = remap_weight_pairs();
+  const __m256i half = _mm256_set1_epi32(1 << 14);
+  const __m256 lanes = _mm256_setr_ps(0, 1, 2, 3, 4, 5, 6, 7);
+  const __m256 fv = _mm256_set1_ps(static_cast<float>(v)), k32 = _mm256_set1_ps(32.0f);
+  const __m256i one = _mm256_set1_epi32(1), m31 = _mm256_set1_epi32(31);
+  const __m256i last_v = _mm256_set1_epi32(img.height - 1);
+  // Left taps in [0, width - 2] have their right tap beside them, unclamped.
+  const __m256i inner_u = _mm256_set1_epi32(img.width - 2);
+  const __m256i step = _mm256_set1_epi32(static_cast<int>(img.step));
+  const __m256 scale = _mm256_set1_ps(static_cast<float>(1.0 / samples));
+  const __m256i bgr_of_two = _mm256_setr_epi32(0, 1, 4, 2, 3, 6, 7, 7);
+  const __m256i six = _mm256_setr_epi32(-1, -1, -1, -1, -1, -1, 0, 0);
+  constexpr int kMaxSamples = 16;
+  alignas(32) std::int32_t top[kMaxSamples][8], bottom[kMaxSamples][8], frac[kMaxSamples][8];
+  int u = 0;
+  for (; u + 8 <= img.width && samples <= kMaxSamples; u += 8) {
+    const __m256 fu = _mm256_add_ps(_mm256_set1_ps(static_cast<float>(u)), lanes);
+    const __m256 pu = _mm256_loadu_ps(du + u), pv = _mm256_loadu_ps(dv + u);
+    __m256i outside = _mm256_setzero_si256();
+    for (int j = 0; j < samples; ++j) {
+      const __m256 f = _mm256_set1_ps((static_cast<float>(j) + 0.5f) / static_cast<float>(samples));
+      const __m256 mx = _mm256_add_ps(fu, _mm256_mul_ps(f, pu));
+      const __m256 my = _mm256_add_ps(fv, _mm256_mul_ps(f, pv));
+      const __m256i X = _mm256_cvtps_epi32(_mm256_mul_ps(mx, k32));
+      const __m256i Y = _mm256_cvtps_epi32(_mm256_mul_ps(my, k32));
+      const __m256i ix = _mm256_srai_epi32(X, 5), iy = _mm256_srai_epi32(Y, 5);
+      outside =
+          _mm256_or_si256(outside, _mm256_or_si256(_mm256_cmpgt_epi32(ix, inner_u),
+                                                   _mm256_cmpgt_epi32(_mm256_setzero_si256(), ix)));
+      const __m256i c = _mm256_add_epi32(ix, _mm256_add_epi32(ix, ix));
+      const __m256i r0 = _mm256_mullo_epi32(clamp(iy, last_v), step);
+      const __m256i r1 = _mm256_mullo_epi32(clamp(_mm256_add_epi32(iy, one), last_v), step);
+      _mm256_store_si256(reinterpret_cast<__m256i*>(top[j]), _mm256_add_epi32(r0, c));
+      _mm256_store_si256(reinterpret_cast<__m256i*>(bottom[j]), _mm256_add_epi32(r1, c));
+      _mm256_store_si256(reinterpret_cast<__m256i*>(frac[j]),
+                         _mm256_add_epi32(_mm256_slli_epi32(_mm256_and_si256(Y, m31), 5),
+                                          _mm256_and_si256(X, m31)));
+    }
+    if (!_mm256_testz_si256(outside, outside)) {  // a tap beyond the left or right edge
+      blur_row_scalar(img, du, dv, v, samples, out, u, u + 8);
+      continue;
+    }
+    float* o = out + 3 * u;
+    for (int k = 0; k < 8; k += 2) {
+      __m256i sum = _mm256_setzero_si256();
+      for (int j = 0; j < samples; ++j) {
+        // [B G] of pixels k, k + 1 in the low lane, [R 0] of both in the high one.
+        const __m256i two = _mm256_hadd_epi32(
+            taps(img.data + top[j][k], img.data + bottom[j][k], weights + 2 * frac[j][k]),
+            taps(img.data + top[j][k + 1], img.data + bottom[j][k + 1],
+                 weights + 2 * frac[j][k + 1]));
+        sum = _mm256_add_epi32(sum, _mm256_srai_epi32(_mm256_add_epi32(two, half), 15));
+      }
+      // [B0 G0 B1 G1 R0 0 R1 0] to [B0 G0 R0 B1 G1 R1 . .].
+      const __m256 value = _mm256_mul_ps(_mm256_cvtepi32_ps(sum), scale);
+      _mm256_maskstore_ps(o + 3 * k, six, _mm256_permutevar8x32_ps(value, bgr_of_two));
+    }
+  }
+  blur_row_scalar(img, du, dv, v, samples, out, u);
 }
 
 THICKET_AVX2 void vignette_row_avx2(const double* one_plus_x2, double y2, double scale, int cols,

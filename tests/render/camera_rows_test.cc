@@ -1,16 +1,103 @@
 // The camera profile's row loops: the AVX2 forms give the scalar forms' bits, on rows of
-// every length around a vector's width, with sky (+inf), NaN and values that saturate.
+// every length around a vector's width, with sky (+inf), NaN and values that saturate; the
+// views of the motion blur are cv::remap's and cv::accumulate's to the bit.
 #include "../../src/render/camera_rows.h"
 
 #include <gtest/gtest.h>
 
 #include <cstring>
 #include <limits>
+#include <opencv2/imgproc.hpp>
 #include <random>
 #include <vector>
 
 namespace thicket::render::detail {
 namespace {
+
+// The views as the camera profile took them before its own rows: a map per view, cv::remap
+// (bilinear, replicated border), cv::accumulate, then the sum times 1 / samples.
+cv::Mat blur_by_remap(const cv::Mat& bgr, const cv::Mat& du, const cv::Mat& dv, int samples) {
+  cv::Mat sum(bgr.size(), CV_32FC3, cv::Scalar::all(0));
+  cv::Mat map_x(bgr.size(), CV_32F), map_y(bgr.size(), CV_32F), view;
+  for (int j = 0; j < samples; ++j) {
+    const float f = (static_cast<float>(j) + 0.5f) / static_cast<float>(samples);
+    for (int v = 0; v < bgr.rows; ++v) {
+      for (int u = 0; u < bgr.cols; ++u) {
+        map_x.at<float>(v, u) = static_cast<float>(u) + f * du.at<float>(v, u);
+        map_y.at<float>(v, u) = static_cast<float>(v) + f * dv.at<float>(v, u);
+      }
+    }
+    cv::remap(bgr, view, map_x, map_y, cv::INTER_LINEAR, cv::BORDER_REPLICATE);
+    cv::accumulate(view, sum);
+  }
+  sum *= 1.0 / samples;
+  return sum;
+}
+
+enum class Form { kScalar, kAvx2 };
+
+cv::Mat blur_by_rows(const cv::Mat& bgr, const cv::Mat& du, const cv::Mat& dv, int samples,
+                     Form form) {
+  std::vector<std::uint8_t> padded(bgr.total() * 3 + 8);
+  std::memcpy(padded.data(), bgr.data, bgr.total() * 3);
+  const BlurImage img{padded.data(), 3 * static_cast<std::size_t>(bgr.cols), bgr.cols, bgr.rows};
+  cv::Mat out(bgr.size(), CV_32FC3);
+  for (int v = 0; v < bgr.rows; ++v) {
+#if THICKET_CAMERA_ROWS_AVX2
+    if (form == Form::kAvx2) {
+      blur_row_avx2(img, du.ptr<float>(v), dv.ptr<float>(v), v, samples, out.ptr<float>(v));
+      continue;
+    }
+#endif
+    blur_row_scalar(img, du.ptr<float>(v), dv.ptr<float>(v), v, samples, out.ptr<float>(v));
+  }
+  return out;
+}
+
+TEST(CameraRows, TheBlurredViewsAreCvRemapsToTheBit) {
+  std::mt19937 rng(11);
+  std::uniform_int_distribution<int> byte(0, 255), kind(0, 9);
+  std::uniform_real_distribution<float> motion(-7.0f, 7.0f);
+  std::vector<Form> forms{Form::kScalar};
+#if THICKET_CAMERA_ROWS_AVX2
+  if (camera_rows_avx2()) forms.push_back(Form::kAvx2);
+#endif
+  const float nan = std::numeric_limits<float>::quiet_NaN();
+  for (const cv::Size size :
+       {cv::Size(1, 1), cv::Size(9, 5), cv::Size(37, 23), cv::Size(320, 240)}) {
+    cv::Mat bgr(size, CV_8UC3);
+    for (int i = 0; i < 3 * size.area(); ++i) bgr.data[i] = static_cast<std::uint8_t>(byte(rng));
+    cv::Mat du(size, CV_32F), dv(size, CV_32F);
+    for (int i = 0; i < size.area(); ++i) {
+      float* pu = du.ptr<float>() + i;
+      float* pv = dv.ptr<float>() + i;
+      switch (kind(rng)) {
+        case 0:  // still: the views fall on the pixel grid
+          *pu = *pv = 0;
+          break;
+        case 1:  // half-way between two 32nds of a pixel (rounded to even), for f = 1/2
+          *pu = static_cast<float>(2 * (2 * byte(rng) - 255) + 1) / 32.0f;
+          *pv = static_cast<float>(2 * (2 * byte(rng) - 255) + 1) / 32.0f;
+          break;
+        case 2:  // far outside, and undefined
+          *pu = byte(rng) % 2 ? 3e9f : -3e9f;
+          *pv = nan;
+          break;
+        default:
+          *pu = motion(rng), *pv = motion(rng);
+      }
+    }
+    for (int samples : {1, 3, 4}) {
+      const cv::Mat want = blur_by_remap(bgr, du, dv, samples);
+      for (Form form : forms) {
+        const cv::Mat got = blur_by_rows(bgr, du, dv, samples, form);
+        EXPECT_EQ(0, std::memcmp(want.data, got.data, want.total() * want.elemSize()))
+            << size << ", " << samples << " samples, form " << static_cast<int>(form)
+            << ": largest difference " << cv::norm(want, got, cv::NORM_INF);
+      }
+    }
+  }
+}
 
 #if THICKET_CAMERA_ROWS_AVX2
 
