@@ -164,8 +164,9 @@ cv::Mat motion_blur(const cv::Mat& bgr, const cv::Mat& depth_m, const core::Pinh
 }
 
 // 1 at the centre down to 1 - loss in the corners, as cos^4 of the ray's angle falls
-// (cos^2 = 1 / (1 + x^2 + y^2) on the normalised image plane), in place on CV_32FC3.
-void vignette(cv::Mat& light, const core::PinholeCamera& cam, double loss) {
+// (cos^2 = 1 / (1 + x^2 + y^2) on the normalised image plane): the factor of each pixel,
+// repeated for B, G and R (CV_32FC3).
+cv::Mat vignette_factors(const core::PinholeCamera& cam, double loss) {
   const core::PinholeIntrinsics& k = cam.intrinsics();
   auto cos4 = [&](double u, double v) {
     const double x = (u - k.cx_px) / k.fx_px, y = (v - k.cy_px) / k.fy_px;
@@ -175,21 +176,48 @@ void vignette(cv::Mat& light, const core::PinholeCamera& cam, double loss) {
   const double corner = std::min(
       {cos4(0, 0), cos4(cam.width(), 0), cos4(0, cam.height()), cos4(cam.width(), cam.height())});
   const double scale = corner < 1 ? loss / (1 - corner) : 0.0;
-  std::vector<double> one_plus_x2(static_cast<std::size_t>(light.cols));
-  for (int u = 0; u < light.cols; ++u) {
+  cv::Mat factors(cam.height(), cam.width(), CV_32FC3, cv::Scalar::all(1.0));
+  std::vector<double> one_plus_x2(static_cast<std::size_t>(factors.cols));
+  for (int u = 0; u < factors.cols; ++u) {
     const double x = (u + 0.5 - k.cx_px) / k.fx_px;
     one_plus_x2[static_cast<std::size_t>(u)] = 1.0 + x * x;
   }
-  for (int v = 0; v < light.rows; ++v) {
+  for (int v = 0; v < factors.rows; ++v) {
     const double y = (v + 0.5 - k.cy_px) / k.fy_px;
+    float* row = factors.ptr<float>(v);
 #if THICKET_CAMERA_ROWS_AVX2
     if (detail::camera_rows_avx2()) {
-      detail::vignette_row_avx2(one_plus_x2.data(), y * y, scale, light.cols, light.ptr<float>(v));
+      detail::vignette_row_avx2(one_plus_x2.data(), y * y, scale, factors.cols, row);
       continue;
     }
 #endif
-    detail::vignette_row_scalar(one_plus_x2.data(), y * y, scale, light.cols, light.ptr<float>(v));
+    detail::vignette_row_scalar(one_plus_x2.data(), y * y, scale, factors.cols, row);
   }
+  return factors;
+}
+
+// Vignetting in place on CV_32FC3: each value times its pixel's factor (1 times the factor
+// is the factor, so the bits are those of multiplying the light in the row loops). The
+// factors of the last camera and loss are kept per thread.
+void vignette(cv::Mat& light, const core::PinholeCamera& cam, double loss) {
+  struct Cache {
+    core::PinholeIntrinsics k{};
+    int width = 0, height = 0;
+    double loss = -1;
+    cv::Mat factors;
+  };
+  thread_local Cache cache;
+  const core::PinholeIntrinsics& k = cam.intrinsics();
+  if (cache.width != cam.width() || cache.height != cam.height() || cache.loss != loss ||
+      cache.k.fx_px != k.fx_px || cache.k.fy_px != k.fy_px || cache.k.cx_px != k.cx_px ||
+      cache.k.cy_px != k.cy_px) {
+    cache = Cache{k, cam.width(), cam.height(), loss, vignette_factors(cam, loss)};
+  }
+  CV_Assert(light.isContinuous() && light.size() == cache.factors.size());
+  float* p = light.ptr<float>();
+  const float* f = cache.factors.ptr<float>();
+  const std::size_t n = 3 * light.total();
+  for (std::size_t i = 0; i < n; ++i) p[i] *= f[i];
 }
 
 }  // namespace
