@@ -118,8 +118,11 @@ BENCHMARK(BM_RenderDownBareGround)->Unit(benchmark::kMillisecond);
 namespace {
 // The realistic camera profile on a front frame (blur of a vehicle at 2 m/s yawing at
 // 0.5 rad/s, vignetting, exposure, noise, JPEG): its cost beside BM_RenderFront's, for 1
-// (no blur), 2 and 4 views over the exposure.
+// (no blur), 2 and 4 views over the exposure, on one thread, and with 4 views on two (the
+// noise is drawn beside the blur).
 void BM_CameraProfileRealistic(benchmark::State& state) {
+  const int threads_before = cv::getNumThreads();
+  cv::setNumThreads(static_cast<int>(state.range(1)));
   const core::PinholeCamera cam{core::CameraOptions{}};
   const render::Renderer renderer{render::RenderOptions{}};
   const render::Frame frame =
@@ -136,6 +139,13 @@ void BM_CameraProfileRealistic(benchmark::State& state) {
     cv::Mat out = profile.apply(frame.bgr, frame.depth_m, cam, motion, ++seed);
     benchmark::DoNotOptimize(out.data);
   }
+  cv::setNumThreads(threads_before);
 }
 }  // namespace
-BENCHMARK(BM_CameraProfileRealistic)->Arg(1)->Arg(2)->Arg(4)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_CameraProfileRealistic)
+    ->ArgNames({"views", "threads"})
+    ->Args({1, 1})
+    ->Args({2, 1})
+    ->Args({4, 1})
+    ->Args({4, 2})
+    ->Unit(benchmark::kMillisecond);

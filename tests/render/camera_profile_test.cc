@@ -71,8 +71,8 @@ TEST(CameraProfile, AutomaticExposureMeetsItsTargetWithinItsGainsAndSaturates) {
   o.target_grey = 120;
   const CameraProfile p(o);
   EXPECT_DOUBLE_EQ(p.exposure_gain(60), 2.0);
-  EXPECT_DOUBLE_EQ(p.exposure_gain(10), 4.0);    // dark: the largest gain
-  EXPECT_DOUBLE_EQ(p.exposure_gain(250), 0.5);   // bright: the least
+  EXPECT_DOUBLE_EQ(p.exposure_gain(10), 4.0);   // dark: the largest gain
+  EXPECT_DOUBLE_EQ(p.exposure_gain(250), 0.5);  // bright: the least
   // A dim forest with a bright gap: the gap clips when the gain lifts the rest.
   cv::Mat scene(240, 320, CV_8UC3, cv::Scalar::all(30));
   scene(cv::Rect(0, 0, 320, 24)).setTo(cv::Scalar::all(200));
@@ -129,6 +129,28 @@ TEST(CameraProfile, MotionBlursAlongTheImageMotion) {
   EXPECT_THROW(p.apply(edge, cv::Mat(), camera(), side, 1), core::InputError);
 }
 
+TEST(CameraProfile, TheImageIsTheSameOnOneThreadAndOnTwo) {
+  CameraProfileOptions o;
+  o.profile = "realistic";  // blur, vignetting, exposure, noise and JPEG
+  const CameraProfile p(o);
+  cv::Mat bgr(240, 320, CV_8UC3);
+  cv::randu(bgr, 0, 256);
+  cv::Mat depth(240, 320, CV_32F);
+  cv::randu(depth, 0.5, 30.0);
+  CameraMotion m;
+  m.v_camera_m_s = {0.3, 0, 2};
+  m.omega_camera_rad_s = {0.1, 0.8, 0};
+  const int before = cv::getNumThreads();
+  cv::setNumThreads(1);
+  const cv::Mat one = p.apply(bgr, depth, camera(), m, 5);
+  cv::setNumThreads(2);
+  const cv::Mat two = p.apply(bgr, depth, camera(), m, 5);
+  const cv::Mat other_seed = p.apply(bgr, depth, camera(), m, 6);
+  cv::setNumThreads(before);
+  EXPECT_TRUE(identical(one, two));
+  EXPECT_FALSE(identical(one, other_seed));
+}
+
 TEST(CameraProfile, JpegKeepsTheImageCloseButNotExact) {
   CameraProfileOptions o = bare();
   o.jpeg_quality = 80;
@@ -150,8 +172,8 @@ TEST(CameraProfile, CameraMotionIncludesTheLeverArm) {
   core::Pose T_body_camera = core::Pose::Identity();
   T_body_camera.linear() << 0, 0, 1, -1, 0, 0, 0, -1, 0;  // camera x right, y down, z forward
   T_body_camera.translation() = core::Vec3(0.1, 0, 0);
-  const CameraMotion m = camera_motion(core::Pose::Identity(), core::Vec3::Zero(),
-                                       core::Vec3(0, 0, 1), T_body_camera);
+  const CameraMotion m =
+      camera_motion(core::Pose::Identity(), core::Vec3::Zero(), core::Vec3(0, 0, 1), T_body_camera);
   EXPECT_NEAR(m.v_camera_m_s.x(), -0.1, 1e-12);
   EXPECT_NEAR(m.v_camera_m_s.norm(), 0.1, 1e-12);
   EXPECT_NEAR(m.omega_camera_rad_s.y(), -1.0, 1e-12);
@@ -159,10 +181,8 @@ TEST(CameraProfile, CameraMotionIncludesTheLeverArm) {
 
 TEST(CameraProfile, BadInputIsRefused) {
   const CameraProfile p(bare());
-  EXPECT_THROW(p.apply(cv::Mat(240, 320, CV_8UC1), far_depth(), camera(), {}, 1),
-               core::InputError);
-  EXPECT_THROW(p.apply(cv::Mat(100, 100, CV_8UC3), far_depth(), camera(), {}, 1),
-               core::InputError);
+  EXPECT_THROW(p.apply(cv::Mat(240, 320, CV_8UC1), far_depth(), camera(), {}, 1), core::InputError);
+  EXPECT_THROW(p.apply(cv::Mat(100, 100, CV_8UC3), far_depth(), camera(), {}, 1), core::InputError);
   CameraProfileOptions o = bare();
   o.profile = "fancy";
   EXPECT_ANY_THROW(CameraProfile{o});
