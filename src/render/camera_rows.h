@@ -1,8 +1,7 @@
 // The per-pixel loops of the camera profile (camera_profile.h), one image row at a time: the
 // image motion over the exposure, the views averaged along it, vignetting and the sensor's
-// exposure with noise. Each has
-// a scalar form and an AVX2 form (camera_rows_avx2.cc) that gives the same bits: the same
-// IEEE operations in the same order, no fused multiply-add.
+// exposure with noise. Each has a scalar form and an AVX2 form (camera_rows_avx2.cc) that
+// gives the same bits: the same IEEE operations in the same order, no fused multiply-add.
 #pragma once
 
 #include <algorithm>

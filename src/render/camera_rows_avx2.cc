@@ -1,6 +1,7 @@
-// The AVX2 forms of camera_rows.h: eight floats (four doubles for vignetting) at a time,
-// compiled for AVX2 per function and called only where the CPU has it. The tails of the rows
-// go through the scalar forms.
+// The AVX2 forms of camera_rows.h: eight floats (four doubles for vignetting; eight pixels,
+// two at a time, for the blur's views) at a time, compiled for AVX2 per function and called
+// only where the CPU has it. The tails of the rows, and the blur's pixels with a tap beyond
+// the left or right edge, go through the scalar forms.
 #include "camera_rows.h"
 
 #if THICKET_CAMERA_ROWS_AVX2
