@@ -123,7 +123,7 @@ TreePixelClassifier::TreePixelClassifier(std::vector<cv::Ptr<cv::ml::RTrees>> fo
       f.value = n.value;
       f.feature = -1;
       f.threshold = 0.0f;
-      f.left = f.right = -1;
+      f.child[0] = f.child[1] = base + i;
       if (n.split < 0) continue;
       if (n.split >= static_cast<int>(splits.size())) fail("has a node with a missing split");
       const cv::ml::DTrees::Split& s = splits[n.split];
@@ -137,8 +137,8 @@ TreePixelClassifier::TreePixelClassifier(std::vector<cv::Ptr<cv::ml::RTrees>> fo
       }
       f.feature = s.varIdx;
       f.threshold = s.c;
-      f.left = base + n.left;
-      f.right = base + n.right;
+      f.child[0] = base + n.left;
+      f.child[1] = base + n.right;
     }
     const std::vector<int>& roots = forest->getRoots();
     if (roots.empty()) fail("has no trees");
@@ -249,9 +249,9 @@ TreePixelClassifier TreePixelClassifier::train(const std::vector<cv::Mat>& bgr_i
     const int part = static_cast<int>(i);
     const int trees = opts.trees * (part + 1) / parts - opts.trees * part / parts;
     cv::Ptr<cv::ml::RTrees> forest = grow_forest(opts, trees);
-    const auto data = cv::ml::TrainData::create(samples, cv::ml::ROW_SAMPLE, responses,
-                                                cv::noArray(), cv::noArray(), cv::noArray(),
-                                                var_type);
+    const auto data =
+        cv::ml::TrainData::create(samples, cv::ml::ROW_SAMPLE, responses, cv::noArray(),
+                                  cv::noArray(), cv::noArray(), var_type);
     // Parts of RTrees training draw from this thread's cv::theRNG(): seed it for the part
     // and give the thread's state back afterwards.
     cv::RNG& global = cv::theRNG();
@@ -294,14 +294,17 @@ cv::Mat TreePixelClassifier::probability(const cv::Mat& bgr) const {
       const float* f[kLanes];
       int k[kLanes];
       for (int j = 0; j < kLanes; ++j) f[j] = features.ptr<float>(i + j), k[j] = root;
+      // Without branches in a lane: a leaf's children are itself (it reads feature 0 and
+      // stays), and the comparison picks the child by index. The loop ends after a round in
+      // which every lane sat at a leaf, as the descents that stop there.
       bool inner = true;
       while (inner) {
         inner = false;
         for (int j = 0; j < kLanes; ++j) {
           const FlatNode& node = nodes[k[j]];
-          if (node.feature < 0) continue;
-          k[j] = f[j][node.feature] <= node.threshold ? node.left : node.right;
-          inner = true;
+          const int feature = std::max(node.feature, 0);
+          k[j] = node.child[!(f[j][feature] <= node.threshold)];
+          inner |= node.feature >= 0;
         }
       }
       for (int j = 0; j < kLanes; ++j) sum[i + j] += nodes[k[j]].value;
@@ -310,7 +313,7 @@ cv::Mat TreePixelClassifier::probability(const cv::Mat& bgr) const {
       const float* f = features.ptr<float>(i);
       int k = root;
       while (nodes[k].feature >= 0) {
-        k = f[nodes[k].feature] <= nodes[k].threshold ? nodes[k].left : nodes[k].right;
+        k = nodes[k].child[f[nodes[k].feature] <= nodes[k].threshold ? 0 : 1];
       }
       sum[i] += nodes[k].value;
     }

@@ -94,7 +94,7 @@ class TreePixelClassifier {
   struct FlatNode {
     int feature;      // split feature; -1 at a leaf
     float threshold;  // go left when feature value <= threshold
-    int left, right;  // child indices (greater than this node's)
+    int child[2];     // left, right indices (greater than this node's); a leaf's are its own
     double value;     // leaf value: share of tree pixels
   };
 
