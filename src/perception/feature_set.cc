@@ -7,6 +7,7 @@
 #include <sstream>
 
 #include "thicket/core/errors.h"
+#include "thicket/core/opencv_threads.h"
 #include "thicket/perception/flow_features.h"
 #include "thicket/perception/tree_features.h"
 
@@ -92,26 +93,24 @@ cv::Mat FeatureExtractor::compute(const FeatureFrame& frame, const PatchGrid& gr
                                   std::vector<double>* group_ms) const {
   cv::Mat out(grid.patch_count(), dims_, CV_32F);
   if (group_ms) group_ms->assign(groups_.size(), 0.0);
-  // One task per group, on OpenCV's threads (cv::setNumThreads; 0 runs them in turn here).
-  // A group's own OpenCV calls then run on its task's thread.
+  // The groups, costliest first, to OpenCV's threads as each is free (cv::setNumThreads; 0
+  // runs them in turn here). A group's own OpenCV calls then run on its task's thread.
   std::vector<std::exception_ptr> errors(groups_.size());
-  cv::parallel_for_(cv::Range(0, static_cast<int>(groups_.size())), [&](const cv::Range& r) {
-    cv::Mat block;
-    for (int k = r.start; k < r.end; ++k) {
-      const int i = schedule_[static_cast<std::size_t>(k)];
-      try {
-        const auto t0 = std::chrono::steady_clock::now();
-        groups_[i]->compute(frame, grid, block);
-        if (group_ms) {
-          (*group_ms)[i] =
-              std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0)
-                  .count();
-        }
-        CV_Assert(block.rows == grid.patch_count() && block.cols == layout_[i].dims);
-        block.copyTo(out.colRange(layout_[i].offset, layout_[i].offset + layout_[i].dims));
-      } catch (...) {
-        errors[i] = std::current_exception();
+  core::opencv_pull(static_cast<int>(groups_.size()), [&](int k) {
+    const int i = schedule_[static_cast<std::size_t>(k)];
+    try {
+      cv::Mat block;
+      const auto t0 = std::chrono::steady_clock::now();
+      groups_[i]->compute(frame, grid, block);
+      if (group_ms) {
+        (*group_ms)[i] =
+            std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0)
+                .count();
       }
+      CV_Assert(block.rows == grid.patch_count() && block.cols == layout_[i].dims);
+      block.copyTo(out.colRange(layout_[i].offset, layout_[i].offset + layout_[i].dims));
+    } catch (...) {
+      errors[i] = std::current_exception();
     }
   });
   for (const auto& e : errors) {

@@ -5,12 +5,14 @@
 #include <cmath>
 #include <cstring>
 #include <opencv2/imgproc.hpp>
+#include <optional>
 #include <vector>
 
 #include "camera_rows.h"
 #include "thicket/core/config.h"
 #include "thicket/core/errors.h"
 #include "thicket/core/image_io.h"
+#include "thicket/core/opencv_threads.h"
 #include "thicket/core/random.h"
 
 namespace thicket::render {
@@ -110,58 +112,64 @@ namespace {
 // The ideal image averaged over `samples` views spread over the exposure [t - exposure_s, t].
 // Pixel (u, v) of the view at t - exposure_s sees the point at the depth of (u, v) at t; where
 // that point projects at t gives the pixel's image motion over the exposure, taken as
-// straight, and the views sample the ideal image along it. CV_32FC3.
-cv::Mat motion_blur(const cv::Mat& bgr, const cv::Mat& depth_m, const core::PinholeCamera& cam,
-                    const CameraMotion& m, double exposure_s, int samples) {
-  const core::PinholeIntrinsics& k = cam.intrinsics();
-  const int rows = bgr.rows, cols = bgr.cols;
-  const double w = m.omega_camera_rad_s.norm();
-  const Eigen::Matrix3f R =
-      (w > 0 ? Eigen::AngleAxisd(-w * exposure_s, m.omega_camera_rad_s / w).toRotationMatrix()
-             : core::Mat3::Identity())
-          .cast<float>();
-  const Eigen::Vector3f c = (-exposure_s * m.v_camera_m_s).cast<float>();
-  detail::MotionRow row;
-  for (int r = 0; r < 3; ++r) {
-    for (int q = 0; q < 3; ++q) row.R[3 * r + q] = R(r, q);
-    row.c[r] = c[r];
-  }
-  row.fx = static_cast<float>(k.fx_px), row.fy = static_cast<float>(k.fy_px);
-  row.cx = static_cast<float>(k.cx_px), row.cy = static_cast<float>(k.cy_px);
-  // The image motion (du, dv) of each pixel over the exposure.
-  cv::Mat du(bgr.size(), CV_32F), dv(bgr.size(), CV_32F);
-  for (int v = 0; v < rows; ++v) {
-    const float y = (static_cast<float>(v) + 0.5f - row.cy) / row.fy;
-#if THICKET_CAMERA_ROWS_AVX2
-    if (detail::camera_rows_avx2()) {
-      detail::image_motion_row_avx2(row, depth_m.ptr<float>(v), cols, y, du.ptr<float>(v),
-                                    dv.ptr<float>(v));
-      continue;
+// straight, and the views sample the ideal image along it. Set up once per frame, then
+// blurred band by band of rows (rows()).
+class MotionBlur {
+ public:
+  MotionBlur(const cv::Mat& bgr, const cv::Mat& depth_m, const core::PinholeCamera& cam,
+             const CameraMotion& m, double exposure_s, int samples)
+      : depth_m_(depth_m), samples_(samples) {
+    const core::PinholeIntrinsics& k = cam.intrinsics();
+    const double w = m.omega_camera_rad_s.norm();
+    const Eigen::Matrix3f R =
+        (w > 0 ? Eigen::AngleAxisd(-w * exposure_s, m.omega_camera_rad_s / w).toRotationMatrix()
+               : core::Mat3::Identity())
+            .cast<float>();
+    const Eigen::Vector3f c = (-exposure_s * m.v_camera_m_s).cast<float>();
+    for (int r = 0; r < 3; ++r) {
+      for (int q = 0; q < 3; ++q) row_.R[3 * r + q] = R(r, q);
+      row_.c[r] = c[r];
     }
-#endif
-    detail::image_motion_row_scalar(row, depth_m.ptr<float>(v), cols, y, du.ptr<float>(v),
-                                    dv.ptr<float>(v));
-  }
-  // The views sample a copy with 8 spare bytes after the last pixel (the AVX2 form reads
-  // 8 bytes from a pixel on).
-  std::vector<std::uint8_t> padded(3 * static_cast<std::size_t>(rows * cols) + 8);
-  for (int v = 0; v < rows; ++v) {
-    std::memcpy(padded.data() + 3 * static_cast<std::size_t>(v * cols), bgr.ptr(v),
-                3 * static_cast<std::size_t>(cols));
-  }
-  const detail::BlurImage img{padded.data(), 3 * static_cast<std::size_t>(cols), cols, rows};
-  cv::Mat sum(bgr.size(), CV_32FC3);
-  for (int v = 0; v < rows; ++v) {
-#if THICKET_CAMERA_ROWS_AVX2
-    if (detail::camera_rows_avx2()) {
-      detail::blur_row_avx2(img, du.ptr<float>(v), dv.ptr<float>(v), v, samples, sum.ptr<float>(v));
-      continue;
+    row_.fx = static_cast<float>(k.fx_px), row_.fy = static_cast<float>(k.fy_px);
+    row_.cx = static_cast<float>(k.cx_px), row_.cy = static_cast<float>(k.cy_px);
+    // The views sample a copy with 8 spare bytes after the last pixel (the AVX2 form reads
+    // 8 bytes from a pixel on).
+    const auto row_bytes = 3 * static_cast<std::size_t>(bgr.cols);
+    padded_.resize(row_bytes * static_cast<std::size_t>(bgr.rows) + 8);
+    for (int v = 0; v < bgr.rows; ++v) {
+      std::memcpy(padded_.data() + row_bytes * static_cast<std::size_t>(v), bgr.ptr(v), row_bytes);
     }
-#endif
-    detail::blur_row_scalar(img, du.ptr<float>(v), dv.ptr<float>(v), v, samples, sum.ptr<float>(v));
+    img_ = detail::BlurImage{padded_.data(), row_bytes, bgr.cols, bgr.rows};
   }
-  return sum;
-}
+
+  // Rows [v0, v1) of the blurred image into `light` (CV_32FC3 of the image's size).
+  void rows(int v0, int v1, cv::Mat& light) const {
+    const int cols = img_.width;
+    thread_local std::vector<float> du, dv;  // a row's image motion over the exposure
+    du.resize(static_cast<std::size_t>(cols));
+    dv.resize(static_cast<std::size_t>(cols));
+    for (int v = v0; v < v1; ++v) {
+      const float y = (static_cast<float>(v) + 0.5f - row_.cy) / row_.fy;
+      const float* z = depth_m_.ptr<float>(v);
+#if THICKET_CAMERA_ROWS_AVX2
+      if (detail::camera_rows_avx2()) {
+        detail::image_motion_row_avx2(row_, z, cols, y, du.data(), dv.data());
+        detail::blur_row_avx2(img_, du.data(), dv.data(), v, samples_, light.ptr<float>(v));
+        continue;
+      }
+#endif
+      detail::image_motion_row_scalar(row_, z, cols, y, du.data(), dv.data());
+      detail::blur_row_scalar(img_, du.data(), dv.data(), v, samples_, light.ptr<float>(v));
+    }
+  }
+
+ private:
+  const cv::Mat& depth_m_;
+  int samples_;
+  detail::MotionRow row_{};
+  std::vector<std::uint8_t> padded_;
+  detail::BlurImage img_{};
+};
 
 // 1 at the centre down to 1 - loss in the corners, as cos^4 of the ray's angle falls
 // (cos^2 = 1 / (1 + x^2 + y^2) on the normalised image plane): the factor of each pixel,
@@ -196,10 +204,10 @@ cv::Mat vignette_factors(const core::PinholeCamera& cam, double loss) {
   return factors;
 }
 
-// Vignetting in place on CV_32FC3: each value times its pixel's factor (1 times the factor
-// is the factor, so the bits are those of multiplying the light in the row loops). The
-// factors of the last camera and loss are kept per thread.
-void vignette(cv::Mat& light, const core::PinholeCamera& cam, double loss) {
+// Vignetting in place on rows [v0, v1) of CV_32FC3: each value times its pixel's factor
+// (1 times the factor is the factor, so the bits are those of multiplying the light in the
+// row loops). The factors of the last camera and loss are kept per thread.
+void vignette(cv::Mat& light, const core::PinholeCamera& cam, double loss, int v0, int v1) {
   struct Cache {
     core::PinholeIntrinsics k{};
     int width = 0, height = 0;
@@ -213,11 +221,13 @@ void vignette(cv::Mat& light, const core::PinholeCamera& cam, double loss) {
       cache.k.cy_px != k.cy_px) {
     cache = Cache{k, cam.width(), cam.height(), loss, vignette_factors(cam, loss)};
   }
-  CV_Assert(light.isContinuous() && light.size() == cache.factors.size());
-  float* p = light.ptr<float>();
-  const float* f = cache.factors.ptr<float>();
-  const std::size_t n = 3 * light.total();
-  for (std::size_t i = 0; i < n; ++i) p[i] *= f[i];
+  CV_Assert(light.size() == cache.factors.size());
+  const auto n = 3 * static_cast<std::size_t>(light.cols);
+  for (int v = v0; v < v1; ++v) {
+    float* p = light.ptr<float>(v);
+    const float* f = cache.factors.ptr<float>(v);
+    for (std::size_t i = 0; i < n; ++i) p[i] *= f[i];
+  }
 }
 
 }  // namespace
@@ -234,22 +244,25 @@ cv::Mat CameraProfile::apply(const cv::Mat& bgr, const cv::Mat& depth_m,
   if (blur && (depth_m.type() != CV_32FC1 || depth_m.size() != bgr.size())) {
     throw core::InputError("camera profile: motion blur needs the frame's depth (CV_32FC1)");
   }
-  // The noise does not depend on the light: with two threads it is drawn beside the blur.
-  cv::Mat light, noise(bgr.size(), CV_32FC3);
-  cv::parallel_for_(cv::Range(0, 2), [&](const cv::Range& parts) {
-    for (int part = parts.start; part < parts.end; ++part) {
-      if (part == 0) {
-        cv::RNG rng(core::mix64(seed) | 1);
-        rng.fill(noise, cv::RNG::NORMAL, 0.0, 1.0);
-      } else {
-        if (blur) {
-          light = motion_blur(bgr, depth_m, camera, motion, opts_.exposure_s, opts_.blur_samples);
-        } else {
-          bgr.convertTo(light, CV_32FC3);
-        }
-        if (opts_.vignetting > 0) vignette(light, camera, opts_.vignetting);
-      }
+  // The noise does not depend on the light: with two threads it is drawn beside the blur,
+  // which goes in bands of rows to whichever thread is free.
+  cv::Mat light(bgr.size(), CV_32FC3), noise(bgr.size(), CV_32FC3);
+  std::optional<MotionBlur> blurred;
+  if (blur) blurred.emplace(bgr, depth_m, camera, motion, opts_.exposure_s, opts_.blur_samples);
+  constexpr int kBands = 4;
+  core::opencv_pull(1 + kBands, [&](int part) {
+    if (part == 0) {
+      cv::RNG rng(core::mix64(seed) | 1);
+      rng.fill(noise, cv::RNG::NORMAL, 0.0, 1.0);
+      return;
     }
+    const int v0 = (part - 1) * bgr.rows / kBands, v1 = part * bgr.rows / kBands;
+    if (blurred) {
+      blurred->rows(v0, v1, light);
+    } else {
+      bgr.rowRange(v0, v1).convertTo(light.rowRange(v0, v1), CV_32FC3);
+    }
+    if (opts_.vignetting > 0) vignette(light, camera, opts_.vignetting, v0, v1);
   });
   cv::Mat grey;
   cv::cvtColor(light, grey, cv::COLOR_BGR2GRAY);

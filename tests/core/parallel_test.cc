@@ -1,5 +1,6 @@
 // core::parallel_for: every item once on any worker count, the first exception rethrown and
-// no item started after it; core::OpenCvThreads restores the thread count.
+// no item started after it; core::OpenCvThreads restores the thread count; core::opencv_pull
+// the same on OpenCV's threads, in order on one.
 #include "thicket/core/parallel.h"
 
 #include <gtest/gtest.h>
@@ -40,6 +41,38 @@ TEST(OpenCvThreads, RestoresTheCountOnLeavingTheScope) {
     EXPECT_EQ(cv::getNumThreads(), before + 1);
   }
   EXPECT_EQ(cv::getNumThreads(), before);
+}
+
+TEST(OpenCvPull, EveryItemOnceOnOpenCvsThreadsInOrderOnOne) {
+  for (int threads : {1, 2, 4}) {
+    const OpenCvThreads scope(threads);
+    std::vector<std::atomic<int>> hits(40);
+    opencv_pull(static_cast<int>(hits.size()), [&](int i) { ++hits[static_cast<std::size_t>(i)]; });
+    for (std::size_t i = 0; i < hits.size(); ++i) EXPECT_EQ(hits[i], 1) << threads << " " << i;
+  }
+  const OpenCvThreads one(1);
+  std::vector<int> order;
+  opencv_pull(5, [&](int i) { order.push_back(i); });
+  EXPECT_EQ(order, (std::vector<int>{0, 1, 2, 3, 4}));
+  opencv_pull(0, [](int) { FAIL() << "no items"; });
+}
+
+TEST(OpenCvPull, TheFirstErrorStopsTheRestAndIsRethrown) {
+  const OpenCvThreads one(1);
+  int started = 0;
+  EXPECT_THROW(opencv_pull(100,
+                           [&](int i) {
+                             ++started;
+                             if (i == 3) throw std::runtime_error("item 3");
+                           }),
+               std::runtime_error);
+  EXPECT_EQ(started, 4);
+  const OpenCvThreads two(2);
+  EXPECT_THROW(opencv_pull(8,
+                           [](int i) {
+                             if (i == 5) throw std::runtime_error("item 5");
+                           }),
+               std::runtime_error);
 }
 
 }  // namespace

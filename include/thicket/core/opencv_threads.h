@@ -2,6 +2,10 @@
 // parallel loops on the calling thread (cv::setNumThreads).
 #pragma once
 
+#include <algorithm>
+#include <atomic>
+#include <exception>
+#include <mutex>
 #include <opencv2/core/utility.hpp>
 
 namespace thicket::core {
@@ -16,5 +20,33 @@ class OpenCvThreads {
  private:
   int before_;
 };
+
+// Runs body(i) for i in [0, n) on OpenCV's threads: as many tasks as OpenCV has threads (at
+// most n), each taking the next item when it is done with one, so that items listed
+// costliest first are shared out as a greedy schedule would (OpenCV's own split of a range
+// gives each thread a fixed block). After the first exception no further item starts; the
+// running ones finish and that exception is rethrown here. With one thread, in order here.
+template <typename Body>
+void opencv_pull(int n, const Body& body) {
+  std::atomic<int> next{0};
+  std::atomic<bool> stop{false};
+  std::mutex mutex;
+  std::exception_ptr error;
+  const int tasks = std::clamp(cv::getNumThreads(), 1, std::max(n, 1));
+  cv::parallel_for_(cv::Range(0, tasks), [&](const cv::Range&) {
+    while (!stop) {
+      const int i = next++;
+      if (i >= n) return;
+      try {
+        body(i);
+      } catch (...) {
+        std::lock_guard<std::mutex> lock(mutex);
+        if (!error) error = std::current_exception();
+        stop = true;
+      }
+    }
+  });
+  if (error) std::rethrow_exception(error);
+}
 
 }  // namespace thicket::core
