@@ -1,12 +1,13 @@
-// OpenCV's thread count for a scope (restored on leaving it). 0 makes OpenCV run its
-// parallel loops on the calling thread (cv::setNumThreads).
+// OpenCV's thread count for a scope (restored on leaving it; 0 makes OpenCV run its parallel
+// loops on the calling thread, cv::setNumThreads), and items handed out to OpenCV's threads
+// as each is free.
 #pragma once
 
 #include <algorithm>
-#include <atomic>
-#include <exception>
-#include <mutex>
+#include <cstddef>
 #include <opencv2/core/utility.hpp>
+
+#include "thicket/core/parallel.h"
 
 namespace thicket::core {
 
@@ -28,25 +29,12 @@ class OpenCvThreads {
 // running ones finish and that exception is rethrown here. With one thread, in order here.
 template <typename Body>
 void opencv_pull(int n, const Body& body) {
-  std::atomic<int> next{0};
-  std::atomic<bool> stop{false};
-  std::mutex mutex;
-  std::exception_ptr error;
+  ItemQueue items(static_cast<std::size_t>(std::max(n, 0)));
   const int tasks = std::clamp(cv::getNumThreads(), 1, std::max(n, 1));
   cv::parallel_for_(cv::Range(0, tasks), [&](const cv::Range&) {
-    while (!stop) {
-      const int i = next++;
-      if (i >= n) return;
-      try {
-        body(i);
-      } catch (...) {
-        std::lock_guard<std::mutex> lock(mutex);
-        if (!error) error = std::current_exception();
-        stop = true;
-      }
-    }
+    items.work([&](std::size_t i) { body(static_cast<int>(i)); });
   });
-  if (error) std::rethrow_exception(error);
+  items.rethrow();
 }
 
 }  // namespace thicket::core
