@@ -2,6 +2,7 @@
 // Targets (issue 2): front 320x240 colour + depth + classes <= 6.7 ms, downward <= 1 ms.
 #include <benchmark/benchmark.h>
 
+#include "thicket/core/opencv_threads.h"
 #include "thicket/render/renderer.h"
 #include "thicket/world/world_file.h"
 
@@ -121,8 +122,7 @@ namespace {
 // (no blur), 2 and 4 views over the exposure, on one thread, and with 4 views on two (the
 // noise is drawn beside the blur).
 void BM_CameraProfileRealistic(benchmark::State& state) {
-  const int threads_before = cv::getNumThreads();
-  cv::setNumThreads(static_cast<int>(state.range(1)));
+  const core::OpenCvThreads threads(static_cast<int>(state.range(1)));
   const core::PinholeCamera cam{core::CameraOptions{}};
   const render::Renderer renderer{render::RenderOptions{}};
   const render::Frame frame =
@@ -139,7 +139,6 @@ void BM_CameraProfileRealistic(benchmark::State& state) {
     cv::Mat out = profile.apply(frame.bgr, frame.depth_m, cam, motion, ++seed);
     benchmark::DoNotOptimize(out.data);
   }
-  cv::setNumThreads(threads_before);
 }
 }  // namespace
 BENCHMARK(BM_CameraProfileRealistic)

@@ -8,6 +8,7 @@
 
 #include "thicket/core/config.h"
 #include "thicket/core/errors.h"
+#include "thicket/core/opencv_threads.h"
 
 namespace thicket::render {
 namespace {
@@ -140,13 +141,11 @@ TEST(CameraProfile, TheImageIsTheSameOnOneThreadAndOnTwo) {
   CameraMotion m;
   m.v_camera_m_s = {0.3, 0, 2};
   m.omega_camera_rad_s = {0.1, 0.8, 0};
-  const int before = cv::getNumThreads();
-  cv::setNumThreads(1);
-  const cv::Mat one = p.apply(bgr, depth, camera(), m, 5);
-  cv::setNumThreads(2);
-  const cv::Mat two = p.apply(bgr, depth, camera(), m, 5);
-  const cv::Mat other_seed = p.apply(bgr, depth, camera(), m, 6);
-  cv::setNumThreads(before);
+  auto on = [&](int threads, std::uint64_t seed) {
+    const core::OpenCvThreads scope(threads);
+    return p.apply(bgr, depth, camera(), m, seed);
+  };
+  const cv::Mat one = on(1, 5), two = on(2, 5), other_seed = on(2, 6);
   EXPECT_TRUE(identical(one, two));
   EXPECT_FALSE(identical(one, other_seed));
 }
