@@ -2,7 +2,9 @@
 // Targets (issue 2): front 320x240 colour + depth + classes <= 6.7 ms, downward <= 1 ms.
 #include <benchmark/benchmark.h>
 
+#include "thicket/core/mwc_normal.h"
 #include "thicket/core/opencv_threads.h"
+#include "thicket/core/random.h"
 #include "thicket/render/renderer.h"
 #include "thicket/world/world_file.h"
 
@@ -148,3 +150,22 @@ BENCHMARK(BM_CameraProfileRealistic)
     ->Args({4, 1})
     ->Args({4, 2})
     ->Unit(benchmark::kMillisecond);
+namespace {
+// The camera profile's normal noise of one 320x240 colour frame: OpenCV's cv::RNG::fill
+// (impl:0) and core::fill_normal_as_cv_rng (impl:1), the same floats.
+void BM_NormalNoise(benchmark::State& state) {
+  cv::Mat noise(240, 320, CV_32FC3);
+  std::uint64_t seed = 0;
+  for (auto _ : state) {
+    const std::uint64_t s = core::mix64(++seed) | 1;
+    if (state.range(0) == 0) {
+      cv::RNG rng(s);
+      rng.fill(noise, cv::RNG::NORMAL, 0.0, 1.0);
+    } else {
+      core::fill_normal_as_cv_rng(s, noise.ptr<float>(), noise.total() * 3);
+    }
+    benchmark::DoNotOptimize(noise.data);
+  }
+}
+BENCHMARK(BM_NormalNoise)->ArgName("impl")->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
+}  // namespace

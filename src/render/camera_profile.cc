@@ -12,6 +12,7 @@
 #include "thicket/core/config.h"
 #include "thicket/core/errors.h"
 #include "thicket/core/image_io.h"
+#include "thicket/core/mwc_normal.h"
 #include "thicket/core/opencv_threads.h"
 #include "thicket/core/random.h"
 
@@ -246,14 +247,14 @@ cv::Mat CameraProfile::apply(const cv::Mat& bgr, const cv::Mat& depth_m,
   }
   // The noise does not depend on the light: with two threads it is drawn beside the blur,
   // which goes in bands of rows to whichever thread is free.
-  cv::Mat light(bgr.size(), CV_32FC3), noise(bgr.size(), CV_32FC3);
+  cv::Mat light(bgr.size(), CV_32FC3), noise(bgr.size(), CV_32FC3), grey(bgr.size(), CV_32FC1);
   std::optional<MotionBlur> blurred;
   if (blur) blurred.emplace(bgr, depth_m, camera, motion, opts_.exposure_s, opts_.blur_samples);
   constexpr int kBands = 4;
   core::opencv_pull(1 + kBands, [&](int part) {
     if (part == 0) {
-      cv::RNG rng(core::mix64(seed) | 1);
-      rng.fill(noise, cv::RNG::NORMAL, 0.0, 1.0);
+      // cv::RNG(core::mix64(seed) | 1).fill(noise, cv::RNG::NORMAL, 0.0, 1.0), faster.
+      core::fill_normal_as_cv_rng(core::mix64(seed) | 1, noise.ptr<float>(), noise.total() * 3);
       return;
     }
     const int v0 = (part - 1) * bgr.rows / kBands, v1 = part * bgr.rows / kBands;
@@ -263,27 +264,29 @@ cv::Mat CameraProfile::apply(const cv::Mat& bgr, const cv::Mat& depth_m,
       bgr.rowRange(v0, v1).convertTo(light.rowRange(v0, v1), CV_32FC3);
     }
     if (opts_.vignetting > 0) vignette(light, camera, opts_.vignetting, v0, v1);
+    cv::Mat grey_rows = grey.rowRange(v0, v1);
+    cv::cvtColor(light.rowRange(v0, v1), grey_rows, cv::COLOR_BGR2GRAY);
   });
-  cv::Mat grey;
-  cv::cvtColor(light, grey, cv::COLOR_BGR2GRAY);
   const double gain = exposure_gain(cv::mean(grey)[0]);
   // Shot noise: sigma^2 = gain * signal / electrons_per_dn; read noise: gain * read_noise_dn.
   const auto read2 = static_cast<float>(std::pow(gain * opts_.read_noise_dn, 2.0));
   const auto shot = static_cast<float>(gain / opts_.electrons_per_dn);
   const auto g = static_cast<float>(gain);
   cv::Mat out(light.size(), CV_8UC3);
-  for (int v = 0; v < light.rows; ++v) {
+  core::opencv_pull(kBands, [&](int band) {
     const int n = 3 * light.cols;
+    for (int v = band * light.rows / kBands; v < (band + 1) * light.rows / kBands; ++v) {
 #if THICKET_CAMERA_ROWS_AVX2
-    if (detail::camera_rows_avx2()) {
-      detail::expose_row_avx2(light.ptr<float>(v), noise.ptr<float>(v), n, g, shot, read2,
-                              out.ptr<std::uint8_t>(v));
-      continue;
-    }
+      if (detail::camera_rows_avx2()) {
+        detail::expose_row_avx2(light.ptr<float>(v), noise.ptr<float>(v), n, g, shot, read2,
+                                out.ptr<std::uint8_t>(v));
+        continue;
+      }
 #endif
-    detail::expose_row_scalar(light.ptr<float>(v), noise.ptr<float>(v), n, g, shot, read2,
-                              out.ptr<std::uint8_t>(v));
-  }
+      detail::expose_row_scalar(light.ptr<float>(v), noise.ptr<float>(v), n, g, shot, read2,
+                                out.ptr<std::uint8_t>(v));
+    }
+  });
   return opts_.jpeg_quality > 0 ? core::jpeg_roundtrip(out, opts_.jpeg_quality) : out;
 }
 
