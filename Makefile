@@ -72,10 +72,12 @@ model: build-app
 	fi
 
 # The main job: the whole system (quadrotor, monocular depth with multiple predictions,
-# downward-camera odometry) through a generated forest at the paper's high clutter.
+# downward-camera odometry) through a generated forest at the paper's high clutter, on every
+# core (FLY_THREADS=1 for one: the same flight, byte for byte, more slowly).
+FLY_THREADS ?= $(shell n=$$(nproc 2>/dev/null || echo 1); [ $$n -gt 64 ] && n=64; echo $$n)
 run: model
 	$(BUILD)/apps/thicket --seed 1 --set render.camera.profile=$(PROFILE) fly --scenario whole-system \
-	  --model $(MODEL) --out $(OUT)/whole-system
+	  --model $(MODEL) --threads $(FLY_THREADS) --out $(OUT)/whole-system
 
 # With SANITIZE, the unit tests of SANITIZE_MODULES (the modules that read files) in their own
 # build folder; SANITIZE_MODULES=all builds and runs the whole suite. Slurm and GNU parallel
