@@ -205,8 +205,17 @@ TEST_F(FlyMonocular, SingleMultipleRoverAndTheWholeSystem) {
   expect_modes(whole, "quadrotor", "monocular", "flow");
   EXPECT_EQ(whole.value("predictions", ""), "multiple");
   EXPECT_TRUE(whole.contains("pose_error_mean_m"));
-  const json again = fly("whole_again", "--scenario whole-system" + model, 15);
+  // Again on two threads (as make run flies on a two-core machine): the same flight.
+  const json again = fly("whole_again", "--scenario whole-system --threads 2" + model, 15);
   EXPECT_EQ(without_wall_times(whole).dump(2), without_wall_times(again).dump(2));
+  auto bytes = [](const fs::path& p) {
+    std::ifstream in(p, std::ios::binary);
+    return std::string(std::istreambuf_iterator<char>(in), {});
+  };
+  const fs::path flights = fs::temp_directory_path() / kSuite;  // scratch() would empty them
+  const std::string path = bytes(flights / "whole" / "trajectory.csv");
+  EXPECT_FALSE(path.empty());
+  EXPECT_EQ(path, bytes(flights / "whole_again" / "trajectory.csv"));
 }
 
 TEST(FlyModes, BadModesExitTwoNamingTheFlag) {
