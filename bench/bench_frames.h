@@ -4,6 +4,7 @@
 #pragma once
 
 #include <memory>
+#include <string>
 #include <vector>
 
 #include "thicket/perception/depth_model.h"
@@ -14,6 +15,11 @@
 #include "thicket/world/world_file.h"
 
 namespace thicket::bench {
+
+// The feature groups of `make run`'s model (the Makefile's MODEL_GROUPS): the budgeted prefix
+// of the feature selection.
+inline const std::vector<std::string> kMakeRunGroups{"hog", "laws", "structure_tensor", "radon",
+                                                     "tree"};
 
 struct BenchPair {
   cv::Mat prev, cur, depth_m, classes;

@@ -13,10 +13,11 @@
 #include <string>
 #include <vector>
 
+#include "bench_frames.h"
 #include "thicket/core/opencv_threads.h"
 #include "thicket/experiment/dataset_generation.h"
 #include "thicket/experiment/settings.h"
-#include "thicket/perception/feature_group.h"
+#include "thicket/perception/feature_set.h"
 
 namespace {
 
@@ -28,9 +29,8 @@ constexpr int kFrames = 600;
 double generate(int groups, int threads) {
   experiment::Settings s;
   s.dataset.tree_training_frames = kFrames / 10;
-  const std::vector<std::string> names =
-      groups == 0 ? perception::feature_group_names()
-                  : std::vector<std::string>{"hog", "laws", "structure_tensor", "radon", "tree"};
+  const std::vector<std::string>& names =
+      groups == 0 ? perception::feature_group_names() : bench::kMakeRunGroups;
   const auto dir = std::filesystem::temp_directory_path() / "thicket_bench_dataset";
   std::filesystem::remove_all(dir);
   const core::OpenCvThreads t(threads);  // 1: one worker (0 would still report two)

@@ -150,7 +150,9 @@ BENCHMARK(BM_CameraProfileRealistic)
     ->Args({4, 1})
     ->Args({4, 2})
     ->Unit(benchmark::kMillisecond);
+
 namespace {
+
 // The camera profile's normal noise of one 320x240 colour frame: OpenCV's cv::RNG::fill
 // (impl:0) and core::fill_normal_as_cv_rng (impl:1), the same floats.
 void BM_NormalNoise(benchmark::State& state) {

@@ -22,8 +22,6 @@ namespace {
 
 using namespace thicket;
 
-const std::vector<std::string> kPrefix{"hog", "laws", "structure_tensor", "radon", "tree"};
-
 // The bench's CLS model of the groups, saved where the episode reads it.
 std::string bench_model(const std::vector<std::string>& groups, const std::string& name) {
   const auto path = std::filesystem::temp_directory_path() / ("thicket_bench_" + name + ".yml");
@@ -33,7 +31,7 @@ std::string bench_model(const std::vector<std::string>& groups, const std::strin
 
 const std::string& model_path(int which) {
   static const std::string all = bench_model(perception::feature_group_names(), "all");
-  static const std::string prefix = bench_model(kPrefix, "prefix");
+  static const std::string prefix = bench_model(bench::kMakeRunGroups, "prefix");
   return which == 0 ? all : prefix;
 }
 

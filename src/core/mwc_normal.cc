@@ -118,18 +118,24 @@ struct Cursor {
 
 constexpr float kUnit = 2.3283064365386962890625e-10f;  // 2^-32
 
-// The ziggurat's other cases for a first draw hz of strip iz that the fast test refused: the
-// tail beyond the base strip, a wedge, or a new start.
+// The ziggurat's fast test of a draw hz: below its strip's bound, the sample is hz times the
+// strip's width, and the draw is the sample's only one.
+inline bool fast(const Ziggurat& z, std::int32_t hz, float& x) {
+  const int iz = hz & 127;
+  x = static_cast<float>(hz) * z.wn[iz];
+  const std::uint32_t magnitude =
+      hz < 0 ? 0U - static_cast<std::uint32_t>(hz) : static_cast<std::uint32_t>(hz);
+  return magnitude < z.kn[iz];
+}
+
+// The ziggurat's other cases, for a draw hz that the fast test refused: the tail beyond the
+// base strip, or a wedge of another strip; a wedge refused starts over with the next draw.
 [[gnu::noinline]] float rare_normal(const Ziggurat& z, std::int32_t hz, Cursor& c) {
   constexpr float kTail = 3.442620f;  // where the right tail starts
   for (;;) {
     const int iz = hz & 127;
-    float x = static_cast<float>(hz) * z.wn[iz];
-    const std::uint32_t magnitude =
-        hz < 0 ? 0U - static_cast<std::uint32_t>(hz) : static_cast<std::uint32_t>(hz);
-    if (magnitude < z.kn[iz]) return x;
     if (iz == 0) {  // the base strip: the tail beyond kTail
-      float y;
+      float x, y;
       do {
         x = static_cast<float>(c.next()) * kUnit;
         y = static_cast<float>(c.next()) * kUnit;
@@ -138,19 +144,19 @@ constexpr float kUnit = 2.3283064365386962890625e-10f;  // 2^-32
       } while (y + y < x * x);
       return hz > 0 ? kTail + x : -kTail - x;
     }
-    // A wedge of another strip.
+    const float x = static_cast<float>(hz) * z.wn[iz];
     const float y = static_cast<float>(c.next()) * kUnit;
     if (z.fn[iz] + y * (z.fn[iz - 1] - z.fn[iz]) < std::exp(-.5 * x * x)) return x;
     hz = static_cast<std::int32_t>(c.next());
+    float fast_x;
+    if (fast(z, hz, fast_x)) return fast_x;
   }
 }
 
 inline float normal(const Ziggurat& z, Cursor& c) {
   const auto hz = static_cast<std::int32_t>(c.next());
-  const int iz = hz & 127;
-  const std::uint32_t magnitude =
-      hz < 0 ? 0U - static_cast<std::uint32_t>(hz) : static_cast<std::uint32_t>(hz);
-  return magnitude < z.kn[iz] ? static_cast<float>(hz) * z.wn[iz] : rare_normal(z, hz, c);
+  float x;
+  return fast(z, hz, x) ? x : rare_normal(z, hz, c);
 }
 
 }  // namespace
