@@ -62,4 +62,11 @@ inline std::filesystem::path scratch_dir_in(const std::string& suite, const std:
   return p;
 }
 
+// Whether `thicket experiment` printed that it drew no plots because this machine lacks
+// python3 or matplotlib (a failing plot script is not that: its plots are then missing).
+inline bool plots_unavailable_here(const std::string& output) {
+  return output.find("no plots: python3 not found") != std::string::npos ||
+         output.find("no plots: matplotlib is missing") != std::string::npos;
+}
+
 }  // namespace thicket::app::cli

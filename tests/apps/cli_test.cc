@@ -1,6 +1,7 @@
 // The thicket command end to end: exit codes, messages, outputs (written whole or not at all).
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <array>
 #include <cstdio>
 #include <filesystem>
@@ -32,13 +33,44 @@ std::string write(const fs::path& p, const std::string& text) {
   return p.string();
 }
 
+// The names under "Subcommands:" in a help text.
+std::vector<std::string> subcommands_of(const std::string& help) {
+  std::vector<std::string> names;
+  std::istringstream in(help);
+  std::string line;
+  bool listing = false;
+  while (std::getline(in, line)) {
+    if (line.rfind("Subcommands:", 0) == 0) {
+      listing = true;
+    } else if (listing && line.size() > 2 && line.compare(0, 2, "  ") == 0 && line[2] != ' ') {
+      names.push_back(line.substr(2, line.find(' ', 2) - 2));
+    } else if (listing && line.empty()) {
+      listing = false;
+    }
+  }
+  return names;
+}
+
+// Every command and subcommand, found from the top-level help down, explains itself.
 TEST(Cli, HelpOnEveryCommand) {
-  for (const std::string cmd :
-       {"", "config dump", "world generate", "world import", "world show", "render", "demo"}) {
+  std::vector<std::string> commands{""};
+  int helped = 0;
+  for (std::size_t i = 0; i < commands.size(); ++i) {
+    const std::string cmd = commands[i];
     const Outcome r = run(cmd + " --help");
     EXPECT_EQ(r.code, 0) << cmd;
-    EXPECT_NE(r.output.find("--"), std::string::npos) << cmd;
+    EXPECT_NE(r.output.find("Usage:"), std::string::npos) << cmd;
+    EXPECT_NE(r.output.find("-h,--help"), std::string::npos) << cmd;
+    ++helped;
+    for (const std::string& sub : subcommands_of(r.output)) {
+      commands.push_back(cmd.empty() ? sub : cmd + " " + sub);
+    }
   }
+  for (const std::string cmd : {"fly", "experiment", "dataset generate", "depth train",
+                                "features select", "world import", "odometry"}) {
+    EXPECT_NE(std::find(commands.begin(), commands.end(), cmd), commands.end()) << cmd;
+  }
+  EXPECT_GE(helped, 20);
   EXPECT_EQ(run("no-such-command").code, 2);
 }
 

@@ -202,7 +202,8 @@ TEST(ExperimentShards, MergedPlotsAreThoseOfOneMachine) {
   const std::string plan = "--quiet experiment --plan " + kSmoke;
   const cli::Outcome r = cli::run(plan + " --out " + one.string());
   ASSERT_EQ(r.code, 0) << r.output;
-  if (!fs::exists(one / "plot_failures.png")) GTEST_SKIP() << "no matplotlib here: " << r.output;
+  if (cli::plots_unavailable_here(r.output)) GTEST_SKIP() << "no matplotlib here: " << r.output;
+  ASSERT_TRUE(fs::exists(one / "plot_failures.png")) << r.output;
   ASSERT_EQ(cli::run(plan + " --no-plots --out " + shards.string() + " --shard 0/2").code, 0);
   ASSERT_EQ(cli::run(plan + " --no-plots --out " + shards.string() + " --shard 1/2").code, 0);
   ASSERT_EQ(cli::run(plan + " --out " + shards.string() + " --merge").code, 0);

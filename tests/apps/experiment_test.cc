@@ -85,14 +85,14 @@ TEST(ExperimentCli, SmokePlanEndToEnd) {
         "Mean distance between interventions", "Failures: narrow FOV"}) {
     EXPECT_NE(table.find(row), std::string::npos) << row;
   }
-  // Plots, unless this machine lacks matplotlib (then a warning, exit 0 as checked above).
-  if (r.output.find("no plots:") == std::string::npos) {
+  // Plots, unless this machine lacks python3 or matplotlib (then a warning, exit 0 as
+  // checked above); a plot script that fails does not count as that.
+  if (!cli::plots_unavailable_here(r.output)) {
+    EXPECT_EQ(r.output.find("no plots:"), std::string::npos) << r.output;
     for (const std::string p : {"plot_distance_between_interventions.png", "plot_failures.png",
                                 "plot_trees_avoided.png", "sheet_overheads.png"}) {
       EXPECT_TRUE(fs::exists(out / p)) << p << "\n" << r.output;
     }
-  } else {
-    EXPECT_NE(r.output.find("matplotlib"), std::string::npos) << r.output;
   }
 }
 

@@ -58,7 +58,7 @@ TEST(LibraryCli, BuildWritesLibraryFanAndDispersion) {
   EXPECT_EQ(rows, 78);
   EXPECT_LT(last, first);
   for (const auto& e : fs::directory_iterator(dir)) {
-    EXPECT_EQ(e.path().extension() == ".tmp", false) << e.path();
+    EXPECT_EQ(e.path().filename().string().find(".tmp-"), std::string::npos) << e.path();
   }
 
   // Another length and count through the options; --candidates 81 = 3^4.

@@ -42,6 +42,7 @@ TEST(Shards, ParseShard) {
   }
   try {
     parse_shard("4/2", "--shard");
+    ADD_FAILURE() << "4/2 was accepted";
   } catch (const core::InputError& e) {
     EXPECT_NE(std::string(e.what()).find("--shard 4/2"), std::string::npos) << e.what();
   }

@@ -45,7 +45,9 @@ TEST(TrackMetrics, AScaleErrorIsItsPercentage) {
   const double chord = 2 * 5 * std::sin(0.3), pct = 100 * 0.1 * chord / 3.0;
   EXPECT_NEAR(m.rpe_pct, pct, 0.05);
   EXPECT_NEAR(m.velocity_rmse_m_s, 0.1, 1e-9);
-  EXPECT_GT(m.drift_pct, 0.0);
+  // The start poses aligned, the estimate is the track scaled by 1.1 about its start: the end
+  // is off by 10 % of the chord from start to end, 2 * 5 * sin(2) after 4 rad of the circle.
+  EXPECT_NEAR(m.drift_pct, 100 * 0.1 * 2 * 5 * std::abs(std::sin(2.0)) / m.path_length_m, 1e-6);
 }
 
 }  // namespace

@@ -6,6 +6,7 @@
 #include <filesystem>
 #include <opencv2/imgproc.hpp>
 
+#include "thicket/core/errors.h"
 #include "thicket/core/opencv_threads.h"
 #include "thicket/world/world_file.h"
 
@@ -359,12 +360,12 @@ TEST(Renderer, ExternalGroundImageIsUsed) {
   const Frame b = Renderer(RenderOptions{}).render(empty, cam, T);
   EXPECT_GT(cv::norm(a.bgr, b.bgr, cv::NORM_L1) / static_cast<double>(a.bgr.total()), 20);
   o.ground_image = "/nonexistent.png";
-  EXPECT_ANY_THROW(Renderer{o});
+  EXPECT_THROW(Renderer{o}, core::InputError);
 }
 
 TEST(Illumination, UnknownPresetIsAnInputError) {
   for (const auto& n : illumination_names()) EXPECT_EQ(illumination_preset(n).name, n);
-  EXPECT_ANY_THROW(illumination_preset("autumn"));
+  EXPECT_THROW(illumination_preset("autumn"), core::InputError);
 }
 
 }  // namespace

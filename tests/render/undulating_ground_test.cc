@@ -32,7 +32,8 @@ TEST(UndulatingGround, CrossingsAndShadingAgreeWithTheExactGround) {
       core::Vec3 at = p;
       at.z() += ground.height(p.x(), p.y());
       const core::Pose T = core::pose_from_xyz_ypr(at, 0.4, pitch, 0.08) * cam.T_body_camera();
-      if (!UndulatingGround::usable(ground, K, T.translation())) GTEST_SKIP() << "no AVX2";
+      if (!__builtin_cpu_supports("avx2")) GTEST_SKIP() << "no AVX2";
+      ASSERT_TRUE(UndulatingGround::usable(ground, K, T.translation()));
       UndulatingGround stepper(ground, texture, haze, light, K, T, range_m);
       ++checked_views;
       cv::Mat bgr8(1, K.width_px, CV_8UC3, cv::Scalar::all(0)), bgr1 = bgr8.clone();

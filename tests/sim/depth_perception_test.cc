@@ -34,9 +34,16 @@ TEST(DepthPerception, GroundTruthPointsLieOnTheTreeAhead) {
   ASSERT_FALSE(points.empty());
   int on_trunk = 0;
   for (const auto& p : points) {
-    // Every point is either on the ground (z near 0) or on the tree (within its crown).
+    // Every point is on the ground or on the trunk (radius 0.25 m). A patch's depth is that
+    // of its nearer part, so a ground point sits a little above z = 0, more with range (its
+    // patch spans more ground); a trunk point lies off the axis by the radius and less than
+    // half a patch. Depths 10 % too far or too near would put the points below the ground or
+    // off the trunk.
     const double to_axis = (p.head<2>() - core::Vec2(6.0, 0.0)).norm();
-    if (p.z() > 0.3 && p.z() < 3.0 && to_axis < 0.6) ++on_trunk;
+    const bool ground = p.z() >= 0.0 && p.z() < 0.03 * p.x();
+    const bool trunk = to_axis > 0.25 && to_axis < 0.4 && p.z() > 0.0 && p.z() < 14.0;
+    EXPECT_TRUE(ground || trunk) << p.transpose() << " (" << to_axis << " m from the axis)";
+    if (trunk && p.z() > 0.3) ++on_trunk;
     EXPECT_LT(p.x(), 20.0);  // nothing beyond the projection range
   }
   EXPECT_GE(on_trunk, 6);  // the trunk covers several patches of the central columns

@@ -90,10 +90,14 @@ TEST(FaultyLink, EachFaultChangesOnlyItsMessages) {
   ASSERT_EQ(inner.down.size(), 100u);
   EXPECT_EQ(cv::norm(inner.down.back().image, cv::NORM_INF), 255.0);
   EXPECT_EQ(cv::norm(inner.down.back().image - cv::Scalar::all(255), cv::NORM_INF), 0.0);
+  int up = 0, down = 0;
   for (const auto& r : inner.ranges) {
     EXPECT_TRUE(r.valid);
-    EXPECT_NEAR(std::abs(r.range_m - 1.5), 3.0, 1.5 + 1e-9);  // 4.5, or 0 (clipped at 0)
+    EXPECT_TRUE(r.range_m == 4.5 || r.range_m == 0.0) << r.range_m;  // 1.5 + 3, or clipped at 0
+    (r.range_m > 1.5 ? up : down) += 1;
   }
+  EXPECT_GT(up, 0);  // spikes of either sign
+  EXPECT_GT(down, 0);
   // One step at the burst's start, kept: the same offset on every later sample.
   const core::Vec3 step = inner.imu.back().gyro_rad_s - core::Vec3(0.1, 0, 0);
   for (int a = 0; a < 3; ++a) EXPECT_NEAR(std::abs(step[a]), 0.02, 1e-12);

@@ -110,6 +110,8 @@ TEST(Limits, WhatIsWrittenReadsBack) {
     const WorldSpec back = read_world_file(p.string());
     ASSERT_EQ(back.stems.size(), spec.stems.size());
     for (std::size_t i = 0; i < spec.stems.size(); ++i) {
+      EXPECT_NEAR(back.stems[i].xy_m.x(), spec.stems[i].xy_m.x(), 1e-9 * kMaxCoordinateM);
+      EXPECT_NEAR(back.stems[i].xy_m.y(), spec.stems[i].xy_m.y(), 1e-9 * kMaxCoordinateM);
       EXPECT_NEAR(back.stems[i].dbh_m, spec.stems[i].dbh_m, 1e-9 * kMaxDbhM);
       EXPECT_NEAR(back.stems[i].height_m, spec.stems[i].height_m, 1e-9 * kMaxHeightM);
     }
