@@ -53,9 +53,11 @@ void cmd_render(const Settings& s, const Common& c, const WorldArgs& w, const st
   if (camera != "front" && camera != "down") {
     throw core::InputError("--camera " + camera + ": expected front or down");
   }
-  const core::Pose T_world_body = parse_pose(pose);
-  const auto& ropts = s.render;  // --illumination is render.illumination
-  const auto spec = experiment::load_world(w.world_path, w.stem_map_path, s, c.seed);
+  core::Pose T_world_body = parse_pose(pose);  // in the map's coordinates
+  const auto& ropts = s.render;                // --illumination is render.illumination
+  auto spec = experiment::load_world(w.world_path, w.stem_map_path, s, c.seed);
+  const world::Vec2 shift = experiment::shift_for_rendering(spec);
+  T_world_body.translation() += core::Vec3(shift.x(), shift.y(), 0.0);
   const world::Forest forest = world::build_forest(spec);
   const core::PinholeCamera cam(camera == "front" ? s.front_camera : s.down_camera);
   const render::Renderer renderer(ropts);
@@ -69,8 +71,8 @@ void cmd_render(const Settings& s, const Common& c, const WorldArgs& w, const st
     stage_frame(out, pair.left, "", ropts.max_range_m, profile, cam, c.seed);
     stage_frame(out, pair.right, "right_", ropts.max_range_m, profile, cam, c.seed ^ 0x5157);
   } else {
-    stage_frame(out, renderer.render(forest, cam, T_world_camera), "", ropts.max_range_m,
-                profile, cam, c.seed);
+    stage_frame(out, renderer.render(forest, cam, T_world_camera), "", ropts.max_range_m, profile,
+                cam, c.seed);
   }
   out.commit();
   say(c, "wrote " + out.dir().string() + "/{rgb.png,depth.pfm,depth.png,classes.png}" +

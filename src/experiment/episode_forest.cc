@@ -55,13 +55,20 @@ EpisodeForest make_forest(const Settings& s, const EpisodeSpec& e) {
     return f;
   }
   if (!world_path.empty() || !stem_map.empty()) {
-    const world::WorldSpec spec = load_world(world_path, stem_map, s, e.seed);
+    world::WorldSpec spec = load_world(world_path, stem_map, s, e.seed);
+    const world::Vec2 shift = shift_for_rendering(spec);
     f.source =
         std::make_unique<sim::FixedForestSource>(named(world_path.empty() ? stem_map : world_path,
                                                        [&] { return world::build_forest(spec); }),
                                                  world::stems_extent(spec.stems));
     f.bounded = true;
     f.description = (hil ? "virtual obstacles of " : "") + spec.source;
+    if (!shift.isZero()) {
+      std::ostringstream os;
+      os << std::fixed << std::setprecision(0) << " (moved by " << shift.x() << ", " << shift.y()
+         << " m near the origin)";
+      f.description += os.str();
+    }
   } else {
     f.source = std::make_unique<sim::StreamingForestSource>(
         world::StreamingForest(s.streaming, s.generator, s.tree, s.ground, e.seed));

@@ -1,8 +1,10 @@
 #include "thicket/experiment/world_loading.h"
 
+#include <iomanip>
 #include <iostream>
 #include <mutex>
 #include <set>
+#include <sstream>
 
 #include "thicket/core/errors.h"
 #include "thicket/world/stem_map.h"
@@ -38,6 +40,18 @@ world::WorldSpec load_world(const std::string& world_path, const std::string& st
   spec.stems = std::move(map.stems);
   spec.extent = world::stems_extent(spec.stems);
   return spec;
+}
+
+world::Vec2 shift_for_rendering(world::WorldSpec& spec) {
+  const world::Vec2 d = world::shift_near_origin(spec);
+  if (!d.isZero()) {
+    std::ostringstream os;
+    os << std::fixed << std::setprecision(0) << spec.source << ": coordinates beyond "
+       << world::kNearOriginM << " m, moved by (" << d.x() << ", " << d.y()
+       << ") m near the origin; positions in the outputs are the map's plus this";
+    warn_once({os.str()});
+  }
+  return d;
 }
 
 void fill_heights(world::WorldSpec& spec, const world::Forest& forest) {

@@ -48,6 +48,20 @@ Rect stems_extent(const std::vector<Stem>& stems) {
   return r;
 }
 
+Vec2 shift_near_origin(WorldSpec& spec) {
+  auto shift = [](double lo, double hi) {
+    if (std::max(std::abs(lo), std::abs(hi)) <= kNearOriginM) return 0.0;
+    return -1000.0 * std::floor(lo / 1000.0);
+  };
+  const Vec2 d(shift(spec.extent.min_x, spec.extent.max_x),
+               shift(spec.extent.min_y, spec.extent.max_y));
+  if (d.isZero()) return d;
+  for (Stem& s : spec.stems) s.xy_m += d;
+  spec.extent = {spec.extent.min_x + d.x(), spec.extent.min_y + d.y(), spec.extent.max_x + d.x(),
+                 spec.extent.max_y + d.y()};
+  return d;
+}
+
 void write_world_file(const std::string& path, const WorldSpec& spec) {
   // Refuse to write what read_world_file would refuse.
   if (const std::string e = extent_range_error(spec.extent); !e.empty()) {

@@ -8,6 +8,7 @@
 #include <nlohmann/json.hpp>
 
 #include "cli_run.h"
+#include "experiment_compare.h"
 
 namespace thicket::app {
 namespace {
@@ -62,6 +63,35 @@ TEST(FlyCli, CrossesAStemMapAgainAndAgain) {
   const auto j = summary(out);
   EXPECT_GE(j["crossings"].get<int>(), 3);  // the plot is 200 m wide
   EXPECT_GT(j["trees_encountered"].get<int>(), 5);
+}
+
+// A stem map in UTM coordinates flies as the same map near the origin: the renderer's
+// floats keep their precision (at a northing of 3.4e6 m a float steps by 0.25 m). Positions
+// in eighths of a metre, so that the far map moves back exactly.
+TEST(FlyCli, AStemMapFarFromTheOriginFliesAsNearIt) {
+  const fs::path near_csv = scratch("near.csv"), far_csv = scratch("far.csv");
+  {
+    std::ofstream n(near_csv), f(far_csv);
+    n << "x_m,y_m,dbh_m\n";
+    f << "x_m,y_m,dbh_m\n";
+    for (int i = 0; i < 40; ++i) {
+      const double x = 0.125 * ((i * 37) % 320), y = 0.125 * ((i * 53) % 160), dbh = 0.2;
+      n << x << "," << y << "," << dbh << "\n";
+      f << std::fixed << 500000 + x << "," << 3400000 + y << "," << dbh << "\n";
+    }
+  }
+  const fs::path a = scratch("near"), b = scratch("far");
+  const std::string fly = "fly --pose flow --distance 30 --stem-map ";
+  const Outcome near = run(fly + near_csv.string() + " --out " + a.string());
+  ASSERT_EQ(near.code, 0) << near.output;
+  const Outcome far = run(fly + far_csv.string() + " --out " + b.string());
+  ASSERT_EQ(far.code, 0) << far.output;
+  EXPECT_NE(far.output.find("moved by (-500000, -3400000) m near the origin"), std::string::npos)
+      << far.output;
+  EXPECT_EQ(near.output.find("near the origin"), std::string::npos) << near.output;
+  EXPECT_EQ(cli::read_text(a / "trajectory.csv"), cli::read_text(b / "trajectory.csv"));
+  EXPECT_NE(summary(b)["forest"].get<std::string>().find("moved by -500000, -3400000 m"),
+            std::string::npos);
 }
 
 TEST(FlyCli, BadInputExitsTwo) {

@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 
@@ -62,6 +63,38 @@ TEST(WorldFile, GivenHeightsGrowTheSameTrees) {
   for (std::size_t i = 0; i < spec.stems.size(); ++i)
     spec.stems[i].height_m = grown.trees()[i].stem.height_m;
   expect_same_forest(grown, build_forest(spec));
+}
+
+// A plot in UTM coordinates moves by whole kilometres near the origin; a local one stays.
+TEST(WorldFile, FarCoordinatesMoveNearTheOrigin) {
+  WorldSpec local = sample_spec();
+  WorldSpec kept = local;
+  EXPECT_TRUE(shift_near_origin(kept).isZero());
+  EXPECT_EQ(kept.stems.front().xy_m, local.stems.front().xy_m);
+  for (const Vec2& far : {Vec2(500000, 3400000), Vec2(-512345.5, 0), Vec2(0, 9.3e6)}) {
+    WorldSpec spec = local;
+    for (Stem& s : spec.stems) s.xy_m += far;
+    spec.extent = stems_extent(spec.stems);
+    const Vec2 d = shift_near_origin(spec);
+    for (int a = 0; a < 2; ++a) {
+      EXPECT_EQ(std::fmod(d[a], 1000.0), 0.0) << far.transpose();
+      const double lo = a == 0 ? spec.extent.min_x : spec.extent.min_y;
+      const double hi = a == 0 ? spec.extent.max_x : spec.extent.max_y;
+      EXPECT_LE(std::max(std::abs(lo), std::abs(hi)), kNearOriginM) << far.transpose();
+      if (std::abs(far[a]) > kNearOriginM) {
+        EXPECT_GE(lo, 0.0) << far.transpose();
+        EXPECT_LT(lo, 1000.0) << far.transpose();
+      } else {
+        EXPECT_EQ(d[a], 0.0) << far.transpose();
+      }
+    }
+    ASSERT_EQ(spec.stems.size(), local.stems.size());
+    for (std::size_t i = 0; i < spec.stems.size(); ++i) {
+      EXPECT_EQ(spec.stems[i].id, local.stems[i].id);
+      EXPECT_EQ(spec.stems[i].dbh_m, local.stems[i].dbh_m);
+      EXPECT_NEAR((spec.stems[i].xy_m - d - far - local.stems[i].xy_m).norm(), 0.0, 1e-6);
+    }
+  }
 }
 
 TEST(WorldFile, BadFilesNameTheLine) {

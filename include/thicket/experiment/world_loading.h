@@ -15,6 +15,11 @@ namespace thicket::experiment {
 world::WorldSpec load_world(const std::string& world_path, const std::string& stem_map_path,
                             const Settings& s, std::uint64_t seed);
 
+// world::shift_near_origin for flying or rendering a loaded spec, saying so on stderr (once
+// per process and shift) when it moves the spec: the outputs' coordinates are then the
+// map's plus the shift. Returns the shift.
+world::Vec2 shift_for_rendering(world::WorldSpec& spec);
+
 // Heights as grown, so that a written world file says how tall each tree is.
 void fill_heights(world::WorldSpec& spec, const world::Forest& forest);
 

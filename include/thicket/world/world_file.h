@@ -32,4 +32,15 @@ WorldSpec read_world_file(const std::string& path);
 // Extent of a set of stems (their bases), or an empty rectangle.
 Rect stems_extent(const std::vector<Stem>& stems);
 
+// Beyond this distance from the origin (UTM eastings and northings, say), coordinates lose
+// the precision of the renderer's float arithmetic: at a northing of 3.4e6 m a float steps by
+// 0.25 m, and the ground under the downward camera turns to blocks.
+constexpr double kNearOriginM = 1e4;
+
+// Moves a spec whose extent reaches beyond kNearOriginM on an axis by a whole number of
+// kilometres along it, so that the extent starts in [0, 1000) m there; the shift (added to
+// every coordinate) is returned, zero on an axis that stays. The stems keep their ids,
+// sizes and order.
+Vec2 shift_near_origin(WorldSpec& spec);
+
 }  // namespace thicket::world
