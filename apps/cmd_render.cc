@@ -58,7 +58,8 @@ void cmd_render(const Settings& s, const Common& c, const WorldArgs& w, const st
   auto spec = experiment::load_world(w.world_path, w.stem_map_path, s, c.seed);
   const world::Vec2 shift = experiment::shift_for_rendering(spec);
   T_world_body.translation() += core::Vec3(shift.x(), shift.y(), 0.0);
-  const world::Forest forest = world::build_forest(spec);
+  const world::Forest forest =
+      experiment::build_forest_of(spec, w.world_path.empty() ? w.stem_map_path : w.world_path);
   const core::PinholeCamera cam(camera == "front" ? s.front_camera : s.down_camera);
   const render::Renderer renderer(ropts);
   // The downward camera's frames are not streamed, so not compressed (as in the flights).

@@ -89,13 +89,14 @@ void cmd_world_import(const Settings& s, const Common& c, const std::string& ste
                            "another --out");
   }
   auto spec = experiment::load_world("", stem_map, s, c.seed);
-  experiment::fill_heights(spec, world::build_forest(spec));
+  experiment::fill_heights(spec, experiment::build_forest_of(spec, stem_map));
   write_world(c, spec, "world.yml");
 }
 
 void cmd_world_show(const Settings& s, const Common& c, const WorldArgs& w, double px_per_m) {
   const auto spec = experiment::load_world(w.world_path, w.stem_map_path, s, c.seed);
-  const world::Forest forest = world::build_forest(spec);
+  const world::Forest forest =
+      experiment::build_forest_of(spec, w.world_path.empty() ? w.stem_map_path : w.world_path);
   render::OverheadOptions o;
   o.px_per_m = px_per_m;
   std::optional<render::OverheadMap> built;

@@ -186,21 +186,29 @@ int main(int argc, char** argv) {
                       "folder as --model)");
   fly_cmd->add_option("--illumination", illumination,
                       "summer | winter | overcast | low-sun (render.illumination)");
-  fly_cmd->add_option(
+  CLI::Option* virtual_obstacles = fly_cmd->add_option(
       "--virtual-obstacles", fly_args.virtual_obstacles_path,
       "uav-hardware-in-the-loop: the planner's virtual obstacles, a stem map CSV or\n"
       "a PLY point cloud (x, y, z in metres)");
-  fly_cmd->add_option("--world", fly_args.world_path, "World file (else generated)");
+  CLI::Option* fly_world =
+      fly_cmd->add_option("--world", fly_args.world_path, "World file (else generated)");
   fly_cmd
       ->add_option("--threads", fly_args.threads,
                    "Threads of the renderer and of the feature groups (1: one core, as the "
                    "realtime factor of the paper's figures)")
       ->check(CLI::Range(1, 64))
       ->capture_default_str();
-  fly_cmd->add_option("--stem-map", fly_args.stem_map_path, "Stem map CSV (else generated)");
+  CLI::Option* fly_stem_map =
+      fly_cmd->add_option("--stem-map", fly_args.stem_map_path, "Stem map CSV (else generated)");
   fly_cmd->add_flag("--strict", strict_stems, strict_help);
-  fly_cmd->add_option("--density", density,
-                      "Trees per m^2 of the generated forest (world.generator.density_per_m2)");
+  fly_cmd
+      ->add_option("--density", density,
+                   "Trees per m^2 of the generated forest (world.generator.density_per_m2)")
+      ->excludes(fly_world)
+      ->excludes(fly_stem_map)
+      ->excludes(virtual_obstacles);
+  // The hardware-in-the-loop flight has no simulated forest: its obstacles are virtual.
+  virtual_obstacles->excludes(fly_world)->excludes(fly_stem_map);
   fly_cmd->add_option("--speed", speed, "Cruise speed m/s (control.pursuit.max_speed_m_s)");
   fly_cmd->add_option("--distance", distance, "Distance to fly m (sim.flight.distance_m)");
   fly_cmd->add_flag("--ros", fly_args.ros,

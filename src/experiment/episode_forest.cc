@@ -57,10 +57,9 @@ EpisodeForest make_forest(const Settings& s, const EpisodeSpec& e) {
   if (!world_path.empty() || !stem_map.empty()) {
     world::WorldSpec spec = load_world(world_path, stem_map, s, e.seed);
     const world::Vec2 shift = shift_for_rendering(spec);
-    f.source =
-        std::make_unique<sim::FixedForestSource>(named(world_path.empty() ? stem_map : world_path,
-                                                       [&] { return world::build_forest(spec); }),
-                                                 world::stems_extent(spec.stems));
+    f.source = std::make_unique<sim::FixedForestSource>(
+        build_forest_of(spec, world_path.empty() ? stem_map : world_path),
+        world::stems_extent(spec.stems));
     f.bounded = true;
     f.description = (hil ? "virtual obstacles of " : "") + spec.source;
     if (!shift.isZero()) {

@@ -101,6 +101,17 @@ TEST(FlyCli, BadInputExitsTwo) {
   EXPECT_NE(p.output.find("radar"), std::string::npos);
   EXPECT_EQ(run("fly --speed -3 --distance 10 --out " + out.string()).code, 2);
   EXPECT_EQ(run("fly --world /nonexistent.yml --distance 10 --out " + out.string()).code, 2);
+  // Options that the forest given would ignore are refused, not dropped.
+  const std::string csv = scratch("plot.csv").string();
+  std::ofstream(csv) << "x_m,y_m,dbh_m\n5,0,0.3\n";
+  const Outcome d = run("fly --stem-map " + csv + " --density 0.1 --out " + out.string());
+  EXPECT_EQ(d.code, 2);
+  EXPECT_NE(d.output.find("--stem-map excludes --density"), std::string::npos) << d.output;
+  const Outcome v = run("fly --scenario uav-hardware-in-the-loop --virtual-obstacles " + csv +
+                        " --stem-map " + csv + " --out " + out.string());
+  EXPECT_EQ(v.code, 2);
+  EXPECT_NE(v.output.find("--virtual-obstacles excludes --stem-map"), std::string::npos)
+      << v.output;
   EXPECT_FALSE(fs::exists(out / "summary.json"));
 }
 

@@ -10,6 +10,7 @@
 #include "../support/scratch_dir.h"
 #include "thicket/core/errors.h"
 #include "thicket/core/image_io.h"
+#include "thicket/core/input_file.h"
 #include "thicket/core/matrix_io.h"
 #include "thicket/core/output.h"
 #include "thicket/core/process_tag.h"
@@ -233,6 +234,22 @@ TEST(RobustIo, DurableFileStreamsAndReportsAFullDevice) {
               std::string::npos)
         << e.what();
   }
+}
+
+// An input beyond the bound is refused before it is read (a sparse file: no disk used).
+TEST(InputFile, AFileOverTheBoundIsRefusedUnread) {
+  const fs::path p = scratch("huge.csv");
+  { std::ofstream(p) << "x"; }
+  fs::resize_file(p, kMaxInputFileBytes + 1);
+  try {
+    read_input_file(p.string(), "stem map");
+    ADD_FAILURE() << "read a file over the bound";
+  } catch (const InputError& e) {
+    EXPECT_EQ(std::string(e.what()), p.string() + ": larger than 1024 MiB: not a stem map");
+  }
+  fs::resize_file(p, 3);
+  EXPECT_EQ(read_input_file(p.string(), "stem map"), std::string("x\0\0", 3));
+  fs::remove(p);
 }
 
 }  // namespace

@@ -4,6 +4,7 @@
 
 #include <cmath>
 #include <filesystem>
+#include <sstream>
 
 #include "thicket/core/config.h"
 #include "thicket/core/errors.h"
@@ -61,14 +62,73 @@ TEST(StemMap, EachErrorNamesTheLineAndWhat) {
             "plot.csv:3: column 'dbh_m' is not a number: 'inf'");
   EXPECT_EQ(error_of("x_m,y_m,dbh_m\nnan,2,0.3\n"),
             "plot.csv:2: column 'x_m' is not a number: 'nan'");
-  EXPECT_EQ(
-      error_of("x_m,y_m,dbh_m,height_m\n1,2,0.3,-4\n"),
-      "plot.csv:2: height_m = -4: must be positive when given (leave it empty for the allometry)");
+  EXPECT_EQ(error_of("x_m,y_m,dbh_m,height_m\n1,2,0.3,-4\n"),
+            "plot.csv:2: height_m = -4: must be in [0, 200] m (0: from the allometry)");
   EXPECT_NE(error_of("# only a comment\n").find("no header"), std::string::npos);
   EXPECT_EQ(error_of("x_m,y_m,dbh_m\n1e300,2,0.3\n"),
             "plot.csv:2: x_m = 1e+300: must be finite and in [-1e7, 1e7] m");
   EXPECT_EQ(parse_stem_map("\xEF\xBB\xBFx_m,y_m,dbh_m\n1,2,0.3\n", "bom.csv").stems.size(), 1u);
   EXPECT_THROW(read_stem_map("/nonexistent/plot.csv"), core::InputError);
+}
+
+// As R's write.csv, spreadsheets and other inventories write them.
+TEST(StemMap, QuotedFieldsLineEndsAndMissingHeights) {
+  // R: quoted names, a quoted row-name column first, NA for a missing height.
+  const StemMap r = parse_stem_map(
+      "\"\",\"x_m\",\"y_m\",\"dbh_m\",\"height_m\",\"species\"\n"
+      "\"1\",1.5,2,0.3,NA,\"Pinus, elliottii\"\n"
+      "\"2\",\"4\",5,0.2,0,\"say \"\"oak\"\"\"\n",
+      "r.csv");
+  ASSERT_EQ(r.stems.size(), 2u);
+  EXPECT_EQ(r.stems[0].xy_m, Vec2(1.5, 2));
+  EXPECT_DOUBLE_EQ(r.stems[0].height_m, 0);  // NA: from the allometry
+  EXPECT_EQ(r.stems[1].xy_m, Vec2(4, 5));
+  EXPECT_DOUBLE_EQ(r.stems[1].height_m, 0);  // 0: from the allometry too
+  // Upper-case names; CR-only and CRLF line ends; a trailing empty field on every line.
+  for (const std::string text :
+       {"X_M,Y_M,DBH_M\r1,2,0.3\r3,4,0.2\r", "x_m,y_m,dbh_m,\r\n1,2,0.3,\r\n3,4,0.2,\r\n"}) {
+    const StemMap m = parse_stem_map(text, "p.csv");
+    ASSERT_EQ(m.stems.size(), 2u) << text;
+    EXPECT_EQ(m.stems[1].xy_m, Vec2(3, 4)) << text;
+  }
+  // Semicolons (with decimal commas) and tabs, as the header shows them.
+  const StemMap semi = parse_stem_map("x_m;y_m;dbh_m\n1,5;2;0,3\n", "eu.csv");
+  ASSERT_EQ(semi.stems.size(), 1u);
+  EXPECT_EQ(semi.stems[0].xy_m, Vec2(1.5, 2));
+  EXPECT_DOUBLE_EQ(semi.stems[0].dbh_m, 0.3);
+  const StemMap tab = parse_stem_map("x_m\ty_m\tdbh_m\n1.5\t2\t0.3\n", "tab.tsv");
+  ASSERT_EQ(tab.stems.size(), 1u);
+  EXPECT_EQ(tab.stems[0].xy_m, Vec2(1.5, 2));
+  EXPECT_EQ(error_of("x_m,y_m,dbh_m\n\"1,2,0.3\n"),
+            "plot.csv:2: a quote (\") opens a field that the line does not close");
+}
+
+TEST(StemMap, WhatCannotBeReadSafelyIsRefused) {
+  // A decimal comma leaves more fields than the header names.
+  EXPECT_EQ(error_of("x_m,y_m,dbh_m\n1,5,2,0,3\n"),
+            "plot.csv:2: 5 fields, header has 3 (a decimal comma? separate the fields by ';' "
+            "then)");
+  EXPECT_EQ(error_of("x_m,y_m,dbh_m,DBH_M\n1,2,0.3,0.9\n"),
+            "plot.csv:1: column 'dbh_m' twice in the header (fields 3 and 4)");
+  EXPECT_EQ(error_of("x_m,y_m,dbh_m\n0x10,2,0.3\n"),
+            "plot.csv:2: column 'x_m' is not a number: '0x10'");
+  EXPECT_EQ(error_of("x_m,y_m,dbh_m\n1,2,\n"), "plot.csv:2: no value in column 'dbh_m'");
+  EXPECT_EQ(error_of("x_m,y_m,dbh_m\n# none\n"), "plot.csv: no trees: a header and no stem line");
+  // Stems that merge into a trunk beyond the range of diameters.
+  EXPECT_EQ(error_of("x_m,y_m,dbh_m\n10,0,9.5\n10,0,9.5\n10,0.05,9.5\n"),
+            "plot.csv: lines 2+3+4: 3 stems within 0.1 m of one another, merged into one tree: "
+            "dbh_m = 16.4545: must be in (0, 10] m (world.stem_map.merge_within_m)");
+}
+
+TEST(StemMap, AWarningNamesAtMostEightLinesOfAGroup) {
+  std::ostringstream csv;
+  csv << "x_m,y_m,dbh_m\n";
+  for (int i = 0; i < 30; ++i) csv << 0.05 * i << ",0,0.01\n";  // a chain, 5 cm apart
+  const StemMap map = parse_stem_map(csv.str(), "chain.csv");
+  ASSERT_EQ(map.stems.size(), 1u);
+  ASSERT_EQ(map.warnings.size(), 1u);
+  EXPECT_NE(map.warnings[0].find("lines 2+3+4+5+6+7+8+9+22 more"), std::string::npos)
+      << map.warnings[0];
 }
 
 TEST(StemMap, MergesExactDuplicatesIntoOneMultiStemTree) {

@@ -20,6 +20,10 @@ world::WorldSpec load_world(const std::string& world_path, const std::string& st
 // map's plus the shift. Returns the shift.
 world::Vec2 shift_for_rendering(world::WorldSpec& spec);
 
+// world::build_forest, its InputError ("the forest spans ...") naming `path`, the file the
+// spec came from.
+world::Forest build_forest_of(const world::WorldSpec& spec, const std::string& path);
+
 // Heights as grown, so that a written world file says how tall each tree is.
 void fill_heights(world::WorldSpec& spec, const world::Forest& forest);
 
