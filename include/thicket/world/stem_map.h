@@ -1,6 +1,8 @@
 // Stem maps: measured forest plots in the CSV format of ../shared/data/README.md:
 // '#' comment lines, a header naming the columns (x_m, y_m, dbh_m required; height_m
-// optional, others ignored), then one stem a line.
+// optional, others ignored), then one stem a line. Also as spreadsheets and R write them:
+// RFC 4180 quotes, names in any case, NA for a missing height, \r line ends, and a header
+// separated by ';' (numbers then may take a decimal comma) or tabs.
 //
 // Real inventories list the stems of a multi-stemmed tree on lines of their own, often at
 // one position (positions are rounded to 1 cm or 1 ft). Stems within merge_within_m of one
