@@ -2,11 +2,14 @@
 """The flow odometry over every real ground tile: `thicket odometry eval` for each tile of
 DATA/aerial-forest (and the procedural ground) at 0.05, 0.1 and 0.2 m per pixel, on the
 figure-8, walk and line paths, with and without de-rotation, and at 0.8 and 3 m over the
-figure-8; one default configuration. Writes OUT/<run>/ (each eval's own folder; runs already
+figure-8; one default configuration, under the clean camera (the table of docs/results.md)
+or, with --profile realistic, under the realistic one (vignetting, exposure, noise, blur).
+Writes OUT/<run>/ (each eval's own folder; runs already
 there are kept, so an interrupted sweep resumes) and OUT/table.md.
 
 usage: scripts/odometry_grounds.py [--thicket build/apps/thicket] [--data ../shared/data]
                                    [--out out/odometry-grounds] [--jobs 2] [--seconds 30]
+                                   [--profile clean|realistic]
 """
 import argparse
 import concurrent.futures
@@ -42,6 +45,7 @@ def fly(args, run):
     height_key = "walk_height_m" if path == "walk" else "height_m"
     cmd = [args.thicket, "--quiet", "--seed", "1", "--out", out,
            "--set", f"experiment.odometry_eval.{height_key}={height}",
+           "--set", f"render.camera.profile={args.profile}",
            "odometry", "eval", "--ground", tile, "--gsd-m", str(gsd), "--path", path,
            "--speed", "2", "--seconds", str(args.seconds), "--rate-hz", "120"]
     if not derotate:
@@ -58,6 +62,8 @@ def main():
     ap.add_argument("--out", default="out/odometry-grounds")
     ap.add_argument("--jobs", type=int, default=2)
     ap.add_argument("--seconds", type=float, default=30.0)
+    ap.add_argument("--profile", choices=("clean", "realistic"), default="clean",
+                    help="render.camera.profile of the downward camera (default clean)")
     args = ap.parse_args()
     folder = os.path.join(args.data, "aerial-forest")
     if not os.path.isdir(folder):
