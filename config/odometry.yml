@@ -7,6 +7,8 @@ odometry:
     grid_spacing_px: 22  # side of a feature cell (distance between cell centres) [px] (>= 2, <= 256)
     quality_level: 0.05  # a cell whose strongest corner response (Shi-Tomasi minimum eigenvalue) is below this share of the frame's strongest is not tracked ... (>= 0, <= 1)
     min_features: 24  # ... unless fewer cells pass: then the strongest this many are (>= 1, <= 4096)
+    flat_field_sigma_px: 12  # each frame is divided by its local mean (at this scale) before tracking: vignetting and exposure steps, which do not move with the ground, no longer pull the flow toward zero (0: not divided) [px] (>= 0, <= 200)
+    smooth_sigma_px: 1.5  # ... then smoothed by a Gaussian of this sigma: the sensor's noise out of the gradients of faint texture (0: not smoothed) [px] (>= 0, <= 20)
     window_px: 15  # side of the Lucas-Kanade window (odd) [px] (>= 3, <= 99)
     pyramid_levels: 2  # pyramid levels above the image (>= 0, <= 6)
     search_margin_px: 24  # pyramids cover the grid, its windows and this margin (the largest motion tracked) [px] (>= 0)
@@ -20,7 +22,7 @@ odometry:
     max_flow_std_px: 1  # standard deviation of the inlier flow above this: high_variance, no update [px] (> 0)
     whole_image: true  # align the whole image (one Lucas-Kanade window as large as the frame) when the features fail
     whole_image_min_correlation: 0.9  # whole-image alignment whose correlation (zero-mean normalised) is lower: no measurement (>= 0, <= 1)
-    whole_image_min_contrast: 1  # grey standard deviation of the frame below this: no whole-image alignment [grey levels] (>= 0)
+    whole_image_min_contrast: 0.25  # grey standard deviation of the frame as tracked (divided and smoothed) below this: no whole-image alignment [grey levels] (>= 0)
     whole_image_max_iterations: 20  # Lucas-Kanade iterations per pyramid level of the whole-image alignment (>= 1, <= 1000)
     velocity_gain: 0.5  # share of a measured velocity's difference from the IMU prediction taken (1: the measurement alone) (> 0, <= 1)
     gyro_bias_tau_s: 0  # time constant of the gyro's bias about the camera axis, from the rotation the de-rotated flow keeps (0: not estimated; a tilted camera's translation fools the fit) [s] (>= 0, <= 600)

@@ -34,6 +34,17 @@ void describe(core::ConfigSchema& s, const std::string& p, FlowOdometryOptions& 
         "... unless fewer cells pass: then the strongest this many are")
       .min(1)
       .max(4096);
+  s.add(p + ".flat_field_sigma_px", &o.flat_field_sigma_px, "px",
+        "each frame is divided by its local mean (at this scale) before tracking: vignetting "
+        "and exposure steps, which do not move with the ground, no longer pull the flow toward "
+        "zero (0: not divided)")
+      .min(0)
+      .max(200);
+  s.add(p + ".smooth_sigma_px", &o.smooth_sigma_px, "px",
+        "... then smoothed by a Gaussian of this sigma: the sensor's noise out of the gradients "
+        "of faint texture (0: not smoothed)")
+      .min(0)
+      .max(20);
   s.add(p + ".window_px", &o.window_px, "px", "side of the Lucas-Kanade window (odd)")
       .min(3)
       .max(99);
@@ -77,7 +88,8 @@ void describe(core::ConfigSchema& s, const std::string& p, FlowOdometryOptions& 
       .min(0)
       .max(1);
   s.add(p + ".whole_image_min_contrast", &o.whole_image_min_contrast, "grey levels",
-        "grey standard deviation of the frame below this: no whole-image alignment")
+        "grey standard deviation of the frame as tracked (divided and smoothed) below this: no "
+        "whole-image alignment")
       .min(0);
   s.add(p + ".whole_image_max_iterations", &o.whole_image_max_iterations, "",
         "Lucas-Kanade iterations per pyramid level of the whole-image alignment")
@@ -207,6 +219,24 @@ FlowOdometry::FlowOdometry(const FlowOdometryOptions& opts, const core::PinholeC
 }
 
 namespace {
+
+// grey / its local mean, 128 at the mean; the mean at the scale sigma_px. A camera's
+// vignetting darkens the corners, and its exposure steps the whole frame; neither moves
+// with the ground, and on faint texture their gradients pulled the tracked flow toward
+// zero (docs/results.md, "Under the realistic camera"). Every frame is divided alike, and
+// the division commutes with a shift of the ground (away from the borders), so that the
+// two frames of a pair keep their brightness constancy.
+void flat_field(cv::Mat& grey, double sigma_px) {
+  cv::Mat f, mean;
+  grey.convertTo(f, CV_32F);
+  // Two box means of width sigma sqrt(6): the variance of a Gaussian of sigma, at a cost
+  // that does not grow with it.
+  const int w = static_cast<int>(std::lround(sigma_px * std::sqrt(6.0))) | 1;
+  cv::blur(f, mean, cv::Size(w, w));
+  cv::blur(mean, mean, cv::Size(w, w));
+  mean += 1.0;  // a black frame stays black
+  cv::divide(f, mean, grey, 128.0, CV_8U);
+}
 
 // The turn about the camera axis left in the de-rotated flow, fitted beside the ground
 // plane's flow: in normalised coordinates q, a point of the plane with normal n (camera frame)
@@ -410,6 +440,10 @@ std::optional<FlowUpdate> FlowOdometry::add_frame(core::Seconds t_s, const cv::M
     cv::cvtColor(image(roi_), grey_, cv::COLOR_BGR2GRAY);
   } else {
     image(roi_).copyTo(grey_);
+  }
+  if (opts_.flat_field_sigma_px > 0) flat_field(grey_, opts_.flat_field_sigma_px);
+  if (opts_.smooth_sigma_px > 0) {
+    cv::GaussianBlur(grey_, grey_, cv::Size(0, 0), opts_.smooth_sigma_px);
   }
   const cv::Size win(opts_.window_px, opts_.window_px);
   cv::buildOpticalFlowPyramid(grey_, pyramid_, win, opts_.pyramid_levels, true);

@@ -83,11 +83,13 @@ std::string ground_file(const std::string& name) {
   return fs::exists(tile) ? tile.string() : "";
 }
 
-OdometryEvalResult fly(const Ground& g, bool derotate = true, double seconds = 12.0) {
+OdometryEvalResult fly(const Ground& g, bool derotate = true, double seconds = 12.0,
+                       const std::string& camera = "clean") {
   Settings s;
-  // The odometry's own accuracy on each ground: the clean camera (the realistic one's noise,
-  // blur and JPEG cost more on these grounds; docs/results.md, "The realistic world").
-  s.render.camera.profile = "clean";
+  // The odometry's own accuracy on each ground: the clean camera, unless asked (the
+  // realistic one's vignetting, exposure and noise: docs/results.md, "Under the realistic
+  // camera").
+  s.render.camera.profile = camera;
   s.odometry_eval.height_m = g.height_m;
   s.odometry_eval.walk_height_m = g.height_m;
   OdometryEvalArgs a;
@@ -98,8 +100,8 @@ OdometryEvalResult fly(const Ground& g, bool derotate = true, double seconds = 1
   a.seconds = seconds;
   a.no_derotation = !derotate;
   // A folder of this process's own (tests run in parallel), removed after.
-  const fs::path out =
-      kScratch / (label(g) + (derotate ? "" : "_norot") + "-" + std::to_string(::getpid()));
+  const fs::path out = kScratch / (label(g) + (derotate ? "" : "_norot") + "_" + camera + "-" +
+                                   std::to_string(::getpid()));
   const OdometryEvalResult r = evaluate_odometry(s, a, 1, out);
   fs::remove_all(out);
   return r;
@@ -148,6 +150,29 @@ std::string name_of(const testing::TestParamInfo<Ground>& info) { return label(i
 INSTANTIATE_TEST_SUITE_P(RealTiles, OdometryOnGround, testing::ValuesIn(real_grounds()), name_of);
 INSTANTIATE_TEST_SUITE_P(Synthetic, OdometryOnGround, testing::ValuesIn(synthetic_grounds()),
                          name_of);
+
+// Under the realistic camera: its vignetting and exposure steps, which do not move with the
+// ground, pulled the flow toward zero on these smooth tiles (2.4 to 44 % before each frame
+// was divided by its local mean and smoothed).
+class OdometryUnderTheRealisticCamera : public testing::TestWithParam<Ground> {};
+
+TEST_P(OdometryUnderTheRealisticCamera, StaysWithinThreePercent) {
+  const Ground& g = GetParam();
+  if (ground_file(g.name).empty()) GTEST_SKIP() << "no external data at " << kTiles;
+  const OdometryEvalResult r = fly(g, true, 12.0, "realistic");
+  EXPECT_LE(r.metrics.rpe_pct, 3.0) << label(g);
+  EXPECT_LE(r.metrics.drift_pct, 3.0) << label(g);
+  EXPECT_GT(r.measured_pct, 80.0) << label(g);
+}
+
+std::vector<Ground> realistic_grounds() {
+  std::vector<Ground> out{{"procedural", 0.1, "figure8", 1.5}};
+  for (const char* t : kRealTiles) out.push_back({t, 0.1, "figure8", 1.5});
+  return out;
+}
+
+INSTANTIATE_TEST_SUITE_P(RealTiles, OdometryUnderTheRealisticCamera,
+                         testing::ValuesIn(realistic_grounds()), name_of);
 
 TEST(OdometryGrounds, DerotationAtLeastHalvesTheErrorOnTheRealTiles) {
   for (const char* t : kRealTiles) {

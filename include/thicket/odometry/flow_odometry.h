@@ -63,6 +63,9 @@ struct FlowOdometryOptions {
   double quality_level = 0.05;       // a cell's corner response below this share of the
                                      // frame's strongest: not tracked ...
   int min_features = 24;             // ... unless fewer cells pass: the strongest this many
+  double flat_field_sigma_px = 12;   // frames divided by their local mean at this scale
+                                     // (vignetting, exposure steps; 0: not divided)
+  double smooth_sigma_px = 1.5;      // then smoothed by a Gaussian of this sigma (noise; 0: not)
   int window_px = 15;                // side of the Lucas-Kanade window (odd)
   int pyramid_levels = 2;            // pyramid levels above the image (0: image only)
   int search_margin_px = 24;         // pyramids cover the grid, its windows and this margin
@@ -76,7 +79,8 @@ struct FlowOdometryOptions {
   double max_flow_std_px = 1.0;      // standard deviation of the inlier flow above: high variance
   bool whole_image = true;           // align the whole image when the features fail
   double whole_image_min_correlation = 0.9;  // correlation at the result below: no measurement
-  double whole_image_min_contrast = 1.0;     // grey standard deviation below this: no measurement
+  double whole_image_min_contrast = 0.25;    // grey standard deviation below this (of the frame
+                                             // as tracked): no measurement
   int whole_image_max_iterations = 20;       // its Lucas-Kanade iterations per level
   double velocity_gain = 0.5;                // share of a measurement's velocity innovation taken
   double accel_bias_tau_s = 10.0;            // time constant of the accelerometer bias estimate
