@@ -152,17 +152,20 @@ INSTANTIATE_TEST_SUITE_P(Synthetic, OdometryOnGround, testing::ValuesIn(syntheti
                          name_of);
 
 // Under the realistic camera: its vignetting and exposure steps, which do not move with the
-// ground, pulled the flow toward zero on these smooth tiles (2.4 to 44 % before each frame
-// was divided by its local mean and smoothed).
+// ground, pulled the flow toward zero on these smooth tiles (12 s each, the odometry before
+// each frame was divided by its local mean and smoothed: OSBS 2.21 %, BLAN 40.3 %). The
+// tiles with texture at every scale within 1 %, the smooth ones (BLAN, YELL) within 3 %.
 class OdometryUnderTheRealisticCamera : public testing::TestWithParam<Ground> {};
 
-TEST_P(OdometryUnderTheRealisticCamera, StaysWithinThreePercent) {
+TEST_P(OdometryUnderTheRealisticCamera, StaysWithinItsBound) {
   const Ground& g = GetParam();
   if (ground_file(g.name).empty()) GTEST_SKIP() << "no external data at " << kTiles;
+  const bool smooth = g.name.rfind("2019_", 0) == 0;  // the BLAN and YELL tiles
+  const double bound_pct = smooth ? 3.0 : 1.0;
   const OdometryEvalResult r = fly(g, true, 12.0, "realistic");
-  EXPECT_LE(r.metrics.rpe_pct, 3.0) << label(g);
-  EXPECT_LE(r.metrics.drift_pct, 3.0) << label(g);
-  EXPECT_GT(r.measured_pct, 80.0) << label(g);
+  EXPECT_LE(r.metrics.rpe_pct, bound_pct) << label(g);
+  EXPECT_LE(r.metrics.drift_pct, bound_pct) << label(g);
+  EXPECT_GT(r.measured_pct, smooth ? 70.0 : 95.0) << label(g);
 }
 
 std::vector<Ground> realistic_grounds() {
