@@ -1,0 +1,51 @@
+# The downward odometry's flat field (docs/results.md, "Under the realistic camera"): each
+# frame divided by its local mean and smoothed before tracking, against the raw grey, in the
+# realistic world of paper-realistic.yml (high clutter, multiple predictions, flow pose).
+# The true pose is the ceiling, blind perception the floor. 8 seeds x 250 m per condition;
+# Run from the repository's root (make run trains the model, out/model/depth.yml):
+#   thicket experiment --plan config/experiments/odometry-flat-field.yml --out out/experiments/flat
+name: odometry-flat-field
+description: >-
+  The downward odometry's flat field against the raw grey in the realistic world, high
+  clutter; 8 seeds x 250 m per condition.
+settings:
+  sim.flight.distance_m: 250
+  control.pursuit.max_speed_m_s: 2
+  render.camera.profile: realistic
+  sim.latency.compute_fixed_s: 0.05
+  sim.latency.transport_s: 0.05
+  sim.quadrotor.gust_model: dryden
+  sim.quadrotor.gust_sigma_m_s: 0.5
+  sim.quadrotor.mean_wind_m_s: [0, 1, 0]
+  world.generator.density_per_m2: 0.0277778   # one tree per 36 m^2
+seeds: 8
+illuminations: [summer, winter, overcast, low-sun]
+defaults:
+  vehicle: quadrotor
+  pose: flow
+  model_path: out/model/depth.yml
+conditions:
+  - name: flat-field
+    label: Flat field (the default)
+    perception: monocular
+    predictions: multiple
+  - name: raw
+    label: Raw grey (the odometry before)
+    perception: monocular
+    predictions: multiple
+    settings:
+      odometry.flow.flat_field_sigma_px: 0
+      odometry.flow.smooth_sigma_px: 0
+      odometry.flow.whole_image_min_contrast: 1
+  - name: true-pose
+    label: True pose (ceiling)
+    perception: monocular
+    predictions: multiple
+    pose: groundtruth
+  - name: blind
+    label: Blind (floor)
+    perception: blind
+# Interventions paired over the seeds both flew (table.md: exact conditional test, p-value).
+comparisons:
+  - {a: flat-field, b: raw}
+  - {a: flat-field, b: blind}
