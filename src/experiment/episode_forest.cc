@@ -12,20 +12,6 @@
 namespace thicket::experiment {
 namespace fs = std::filesystem;
 
-namespace {
-
-// build(), its InputError ("the forest spans ...") naming the file the forest came from.
-template <class Build>
-world::Forest named(const std::string& path, Build build) {
-  try {
-    return build();
-  } catch (const core::InputError& e) {
-    throw core::InputError(path + ": " + e.what());
-  }
-}
-
-}  // namespace
-
 EpisodeForest make_forest(const Settings& s, const EpisodeSpec& e) {
   EpisodeForest f;
   const bool hil = e.scenario == Scenario::kUavHardwareInTheLoop;
@@ -37,7 +23,7 @@ EpisodeForest make_forest(const Settings& s, const EpisodeSpec& e) {
   if (hil && fs::path(stem_map).extension() == ".ply") {
     // A point cloud: every point a small obstacle (world/point_cloud.h).
     const world::PointCloud cloud = world::read_ply_points(stem_map);
-    world::Forest points = named(stem_map, [&] {
+    world::Forest points = forest_named(stem_map, [&] {
       return world::point_obstacle_forest(cloud.points, s.point_obstacles,
                                           world::Ground(s.ground, e.seed));
     });

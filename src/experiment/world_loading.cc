@@ -54,14 +54,6 @@ world::Vec2 shift_for_rendering(world::WorldSpec& spec) {
   return d;
 }
 
-world::Forest build_forest_of(const world::WorldSpec& spec, const std::string& path) {
-  try {
-    return world::build_forest(spec);
-  } catch (const core::InputError& e) {
-    throw core::InputError(path + ": " + e.what());
-  }
-}
-
 void fill_heights(world::WorldSpec& spec, const world::Forest& forest) {
   for (std::size_t i = 0; i < spec.stems.size(); ++i) {
     spec.stems[i].height_m = forest.trees()[i].stem.height_m;

@@ -226,8 +226,8 @@ namespace {
 // zero (docs/results.md, "Under the realistic camera"). Every frame is divided alike, and
 // the division commutes with a shift of the ground (away from the borders), so that the
 // two frames of a pair keep their brightness constancy.
-void flat_field(cv::Mat& grey, double sigma_px) {
-  cv::Mat f, mean;
+// f and mean: scratch, kept by the caller between frames.
+void flat_field(cv::Mat& grey, double sigma_px, cv::Mat& f, cv::Mat& mean) {
   grey.convertTo(f, CV_32F);
   // Two box means of width sigma sqrt(6): the variance of a Gaussian of sigma, at a cost
   // that does not grow with it.
@@ -441,7 +441,9 @@ std::optional<FlowUpdate> FlowOdometry::add_frame(core::Seconds t_s, const cv::M
   } else {
     image(roi_).copyTo(grey_);
   }
-  if (opts_.flat_field_sigma_px > 0) flat_field(grey_, opts_.flat_field_sigma_px);
+  if (opts_.flat_field_sigma_px > 0) {
+    flat_field(grey_, opts_.flat_field_sigma_px, flat_f_, flat_mean_);
+  }
   if (opts_.smooth_sigma_px > 0) {
     cv::GaussianBlur(grey_, grey_, cv::Size(0, 0), opts_.smooth_sigma_px);
   }

@@ -3,6 +3,7 @@
 
 #include <string>
 
+#include "thicket/core/errors.h"
 #include "thicket/experiment/settings.h"
 #include "thicket/world/world_file.h"
 
@@ -20,9 +21,21 @@ world::WorldSpec load_world(const std::string& world_path, const std::string& st
 // map's plus the shift. Returns the shift.
 world::Vec2 shift_for_rendering(world::WorldSpec& spec);
 
-// world::build_forest, its InputError ("the forest spans ...") naming `path`, the file the
-// spec came from.
-world::Forest build_forest_of(const world::WorldSpec& spec, const std::string& path);
+// build(), its InputError ("the forest spans ...") naming `path`, the file the forest came
+// from.
+template <class Build>
+world::Forest forest_named(const std::string& path, Build build) {
+  try {
+    return build();
+  } catch (const core::InputError& e) {
+    throw core::InputError(path + ": " + e.what());
+  }
+}
+
+// world::build_forest of a spec loaded from `path`, its errors naming the file.
+inline world::Forest build_forest_of(const world::WorldSpec& spec, const std::string& path) {
+  return forest_named(path, [&] { return world::build_forest(spec); });
+}
 
 // Heights as grown, so that a written world file says how tall each tree is.
 void fill_heights(world::WorldSpec& spec, const world::Forest& forest);

@@ -229,6 +229,7 @@ class FlowOdometry {
   bool carried_ = false;  // the velocity is measured or carried by the IMU (not decayed or unset)
   // Scratch, kept to avoid allocations per frame.
   cv::Mat grey_;
+  cv::Mat flat_f_, flat_mean_;  // the flat field's frame as float and its local mean
   cv::Mat response_;
   std::vector<std::pair<float, cv::Point2f>> best_;  // each cell's strongest response and pixel
   std::vector<cv::Mat> pyramid_;
