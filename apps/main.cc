@@ -139,8 +139,10 @@ int main(int argc, char** argv) {
       ->add_option("--ground", oargs.ground,
                    "procedural, or a ground image (e.g. an aerial forest tile) tiled at --gsd-m")
       ->capture_default_str();
-  odometry_eval->add_option("--gsd-m", oargs.gsd_m, "Metres per pixel of the ground image")
-      ->capture_default_str();
+  CLI::Option* gsd = odometry_eval
+                         ->add_option("--gsd-m", oargs.gsd_m,
+                                      "Metres per pixel of the ground image (not with procedural)")
+                         ->capture_default_str();
   odometry_eval->add_option("--path", oargs.path, "figure8, walk or line")->capture_default_str();
   odometry_eval->add_option("--speed", oargs.speed_m_s, "Speed along the path (m/s)")
       ->capture_default_str();
@@ -417,6 +419,11 @@ int main(int argc, char** argv) {
     } else if (flow_eval->parsed()) {
       app::cmd_flow_eval(settings, common, fargs);
     } else if (odometry_eval->parsed()) {
+      if (gsd->count() > 0 && oargs.ground == "procedural") {
+        throw core::InputError(
+            "--gsd-m is the scale of a ground image; --ground procedural has "
+            "its own (1 cm per texel)");
+      }
       app::cmd_odometry_eval(settings, common, oargs);
     } else if (fly_cmd->parsed()) {
       app::cmd_fly(settings, common, fly_args);

@@ -22,7 +22,8 @@ EpisodeForest make_forest(const Settings& s, const EpisodeSpec& e) {
   }
   if (hil && fs::path(stem_map).extension() == ".ply") {
     // A point cloud: every point a small obstacle (world/point_cloud.h).
-    const world::PointCloud cloud = world::read_ply_points(stem_map);
+    world::PointCloud cloud = world::read_ply_points(stem_map);
+    const world::Vec2 shift = shift_for_rendering(cloud.points, "point cloud " + stem_map);
     world::Forest points = forest_named(stem_map, [&] {
       return world::point_obstacle_forest(cloud.points, s.point_obstacles,
                                           world::Ground(s.ground, e.seed));
@@ -33,7 +34,7 @@ EpisodeForest make_forest(const Settings& s, const EpisodeSpec& e) {
     }
     std::ostringstream os;
     os << "virtual obstacles of point cloud " << stem_map << " (" << points.trees().size()
-       << " points)";
+       << " points)" << moved_by(shift);
     f.description = os.str();
     f.source = std::make_unique<sim::FixedForestSource>(std::move(points),
                                                         world::points_extent(cloud.points));
@@ -47,13 +48,7 @@ EpisodeForest make_forest(const Settings& s, const EpisodeSpec& e) {
         build_forest_of(spec, world_path.empty() ? stem_map : world_path),
         world::stems_extent(spec.stems));
     f.bounded = true;
-    f.description = (hil ? "virtual obstacles of " : "") + spec.source;
-    if (!shift.isZero()) {
-      std::ostringstream os;
-      os << std::fixed << std::setprecision(0) << " (moved by " << shift.x() << ", " << shift.y()
-         << " m near the origin)";
-      f.description += os.str();
-    }
+    f.description = (hil ? "virtual obstacles of " : "") + spec.source + moved_by(shift);
   } else {
     f.source = std::make_unique<sim::StreamingForestSource>(
         world::StreamingForest(s.streaming, s.generator, s.tree, s.ground, e.seed));

@@ -7,6 +7,7 @@
 #include <sstream>
 
 #include "thicket/core/errors.h"
+#include "thicket/world/point_cloud.h"
 #include "thicket/world/stem_map.h"
 
 namespace thicket::experiment {
@@ -42,16 +43,38 @@ world::WorldSpec load_world(const std::string& world_path, const std::string& st
   return spec;
 }
 
+namespace {
+
+void warn_moved(const std::string& source, const world::Vec2& d) {
+  std::ostringstream os;
+  os << std::fixed << std::setprecision(0) << source << ": coordinates beyond "
+     << world::kNearOriginM << " m, moved by (" << d.x() << ", " << d.y()
+     << ") m near the origin; positions in the outputs are the map's plus this";
+  warn_once({os.str()});
+}
+
+}  // namespace
+
 world::Vec2 shift_for_rendering(world::WorldSpec& spec) {
   const world::Vec2 d = world::shift_near_origin(spec);
-  if (!d.isZero()) {
-    std::ostringstream os;
-    os << std::fixed << std::setprecision(0) << spec.source << ": coordinates beyond "
-       << world::kNearOriginM << " m, moved by (" << d.x() << ", " << d.y()
-       << ") m near the origin; positions in the outputs are the map's plus this";
-    warn_once({os.str()});
-  }
+  if (!d.isZero()) warn_moved(spec.source, d);
   return d;
+}
+
+world::Vec2 shift_for_rendering(std::vector<world::Vec3>& points, const std::string& source) {
+  const world::Vec2 d = world::near_origin_shift(world::points_extent(points));
+  if (d.isZero()) return d;
+  for (world::Vec3& p : points) p.head<2>() += d;
+  warn_moved(source, d);
+  return d;
+}
+
+std::string moved_by(const world::Vec2& shift) {
+  if (shift.isZero()) return "";
+  std::ostringstream os;
+  os << std::fixed << std::setprecision(0) << " (moved by " << shift.x() << ", " << shift.y()
+     << " m near the origin)";
+  return os.str();
 }
 
 void fill_heights(world::WorldSpec& spec, const world::Forest& forest) {

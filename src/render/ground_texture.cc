@@ -142,9 +142,12 @@ GroundTexture GroundTexture::procedural(const Illumination& light, std::uint32_t
 
 GroundTexture GroundTexture::from_image(const std::string& path, double gsd_m, std::uint32_t seed) {
   const cv::Mat img = core::read_color_image(path);
-  const int w = next_pow2(img.cols), h = next_pow2(img.rows);
+  const int w = std::min(next_pow2(img.cols), kMaxImageSidePx);
+  const int h = std::min(next_pow2(img.rows), kMaxImageSidePx);
   cv::Mat resized;
-  cv::resize(img, resized, cv::Size(w, h), 0, 0, cv::INTER_CUBIC);
+  // Averaged where a side shrinks (a larger tile than the bound), interpolated where it grows.
+  const bool shrinks = w < img.cols || h < img.rows;
+  cv::resize(img, resized, cv::Size(w, h), 0, 0, shrinks ? cv::INTER_AREA : cv::INTER_CUBIC);
   return GroundTexture(resized, gsd_m * img.cols / w, gsd_m * img.rows / h, seed);
 }
 
@@ -161,6 +164,10 @@ std::size_t level_for(double footprint_m, double gsd_m, std::size_t count, doubl
 }
 
 }  // namespace
+
+cv::Size GroundTexture::size_px() const {
+  return {levels_.front().mask_x + 1, levels_.front().mask_y + 1};
+}
 
 GroundTexture::Sampler GroundTexture::sampler(double footprint_m) const {
   double lo_t, hi_t, lo_m, hi_m;

@@ -48,13 +48,16 @@ Rect stems_extent(const std::vector<Stem>& stems) {
   return r;
 }
 
-Vec2 shift_near_origin(WorldSpec& spec) {
+Vec2 near_origin_shift(const Rect& extent) {
   auto shift = [](double lo, double hi) {
     if (std::max(std::abs(lo), std::abs(hi)) <= kNearOriginM) return 0.0;
     return -1000.0 * std::floor(lo / 1000.0);
   };
-  const Vec2 d(shift(spec.extent.min_x, spec.extent.max_x),
-               shift(spec.extent.min_y, spec.extent.max_y));
+  return {shift(extent.min_x, extent.max_x), shift(extent.min_y, extent.max_y)};
+}
+
+Vec2 shift_near_origin(WorldSpec& spec) {
+  const Vec2 d = near_origin_shift(spec.extent);
   if (d.isZero()) return d;
   for (Stem& s : spec.stems) s.xy_m += d;
   spec.extent = {spec.extent.min_x + d.x(), spec.extent.min_y + d.y(), spec.extent.max_x + d.x(),

@@ -61,7 +61,10 @@ TEST(BadInputCli, FlightNumbersThatWouldHangAreRefused) {
   expect_refused("fly --distance inf", "sim.flight.distance_m", out);
   expect_refused("fly --distance 1e308", "<= 1e+07", out);
   expect_refused("odometry eval --speed 1e308 --seconds 0.1", "--speed", out);
-  expect_refused("odometry eval --gsd-m 1e308 --seconds 0.1", "--gsd-m", out);
+  expect_refused("odometry eval --ground /nonexistent.png --gsd-m 1e308 --seconds 0.1",
+                 "render.ground_image_gsd_m = 1e+308", out);
+  // The procedural ground has its own scale: a --gsd-m there would be ignored.
+  expect_refused("odometry eval --gsd-m 0.05 --seconds 0.1", "--ground procedural", out);
 }
 
 TEST(BadInputCli, StemsBeyondTheRangeAreRefusedAtImport) {

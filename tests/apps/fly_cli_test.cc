@@ -94,6 +94,40 @@ TEST(FlyCli, AStemMapFarFromTheOriginFliesAsNearIt) {
             std::string::npos);
 }
 
+// So does a point cloud of virtual obstacles in UTM coordinates (doubles: a float PLY at
+// 3.4e6 m would itself step by 0.25 m).
+TEST(FlyCli, APointCloudFarFromTheOriginFliesAsNearIt) {
+  const fs::path near_ply = scratch("near.ply"), far_ply = scratch("far.ply");
+  {
+    std::ofstream n(near_ply), f(far_ply);
+    const std::string head =
+        "ply\nformat ascii 1.0\nelement vertex 60\nproperty double x\nproperty double y\n"
+        "property double z\nend_header\n";
+    n << head;
+    f << head;
+    for (int i = 0; i < 60; ++i) {
+      const double x = 3 + 0.125 * ((i * 37) % 160), y = 0.125 * ((i * 53) % 40);
+      const double z = 0.25 * (1 + i % 6);
+      n << x << " " << y << " " << z << "\n";
+      f << std::fixed << 500000 + x << " " << 3400000 + y << " " << z << "\n";
+    }
+  }
+  const fs::path a = scratch("near-cloud"), b = scratch("far-cloud");
+  const std::string fly =
+      "fly --scenario uav-hardware-in-the-loop --distance 30 --virtual-obstacles ";
+  const Outcome near = run(fly + near_ply.string() + " --out " + a.string());
+  ASSERT_EQ(near.code, 0) << near.output;
+  const Outcome far = run(fly + far_ply.string() + " --out " + b.string());
+  ASSERT_EQ(far.code, 0) << far.output;
+  EXPECT_NE(far.output.find("moved by (-500000, -3400000) m near the origin"), std::string::npos)
+      << far.output;
+  EXPECT_EQ(near.output.find("near the origin"), std::string::npos) << near.output;
+  EXPECT_EQ(cli::read_text(a / "trajectory.csv"), cli::read_text(b / "trajectory.csv"));
+  EXPECT_GT(summary(a)["trees_encountered"].get<int>(), 0);
+  EXPECT_NE(summary(b)["forest"].get<std::string>().find("moved by -500000, -3400000 m"),
+            std::string::npos);
+}
+
 TEST(FlyCli, BadInputExitsTwo) {
   const fs::path out = scratch("bad");
   const Outcome p = run("fly --perception radar --distance 10 --out " + out.string());

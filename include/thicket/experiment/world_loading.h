@@ -2,6 +2,7 @@
 #pragma once
 
 #include <string>
+#include <vector>
 
 #include "thicket/core/errors.h"
 #include "thicket/experiment/settings.h"
@@ -20,6 +21,10 @@ world::WorldSpec load_world(const std::string& world_path, const std::string& st
 // per process and shift) when it moves the spec: the outputs' coordinates are then the
 // map's plus the shift. Returns the shift.
 world::Vec2 shift_for_rendering(world::WorldSpec& spec);
+// The same for the points of a point cloud (their x and y), named `source` in the warning.
+world::Vec2 shift_for_rendering(std::vector<world::Vec3>& points, const std::string& source);
+// " (moved by X, Y m near the origin)" for a shift, "" for none: a forest's description.
+std::string moved_by(const world::Vec2& shift);
 
 // build(), its InputError ("the forest spans ...") naming `path`, the file the forest came
 // from.

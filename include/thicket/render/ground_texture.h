@@ -23,9 +23,16 @@ class GroundTexture {
   static GroundTexture procedural(const Illumination& light, std::uint32_t seed, int side_px = 1024,
                                   double gsd_m = 0.01);
   // An external colour image, tiled without end, at `gsd_m` metres per pixel (resampled to
-  // power-of-two sides, keeping its size on the ground); throws core::InputError naming the
+  // power-of-two sides of at most kMaxImageSidePx, keeping its size on the ground: a larger
+  // image is averaged down, so that memory stays bounded); throws core::InputError naming the
   // file when it cannot be read.
   static GroundTexture from_image(const std::string& path, double gsd_m, std::uint32_t seed);
+  // 8192 px: a texture of at most 358 MB with its mip levels (a 1 km NEON tile at 0.1 m is
+  // 10,000 px a side; it is kept at 0.122 m per texel).
+  static constexpr int kMaxImageSidePx = 8192;
+
+  // Sides of the finest level, in texels.
+  cv::Size size_px() const;
 
   // One mip level: BGRA texels (CV_8UC4) or, for the modulation, scaled grey (CV_32FC1).
   // The image has power-of-two sides plus a copy of its first column and row after the

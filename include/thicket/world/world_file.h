@@ -37,10 +37,11 @@ Rect stems_extent(const std::vector<Stem>& stems);
 // 0.25 m, and the ground under the downward camera turns to blocks.
 constexpr double kNearOriginM = 1e4;
 
-// Moves a spec whose extent reaches beyond kNearOriginM on an axis by a whole number of
-// kilometres along it, so that the extent starts in [0, 1000) m there; the shift (added to
-// every coordinate) is returned, zero on an axis that stays. The stems keep their ids,
-// sizes and order.
+// The shift that moves an extent reaching beyond kNearOriginM on an axis by a whole number of
+// kilometres along it, so that it starts in [0, 1000) m there; zero on an axis that stays.
+Vec2 near_origin_shift(const Rect& extent);
+// Moves a spec by near_origin_shift(spec.extent) (added to every coordinate) and returns the
+// shift. The stems keep their ids, sizes and order.
 Vec2 shift_near_origin(WorldSpec& spec);
 
 }  // namespace thicket::world
