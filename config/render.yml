@@ -6,6 +6,7 @@ render:
   tile_px: 16  # side of the screen tiles used for culling [px] (>= 4, <= 128)
   ground_image: ""  # external ground texture image ("": procedural)
   ground_image_gsd_m: 0.1  # ground sample distance of ground_image [m/px] (>= 0.001, <= 100)
+  ground_image_modulation: true  # ground_image times the procedural ground's slow brightness modulation (74.6 m period), which hides the tile's repetition (false: the image's own pixels)
   stereo_baseline_m: 0.12  # baseline of the stereo pair [m] (>= 0.01, <= 2)
   texture_seed: 7  # seed of the procedural textures (>= 0)
   appearance:

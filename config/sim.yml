@@ -72,7 +72,7 @@ sim:
     pass_max_m: 15  # after a collision the pilot carries the vehicle at most this far past the obstacle [m] (>= 0)
     pass_clearance_m: 0.5  # ... to the first point where the airframe clears every tree by this [m] (>= 0)
     timeout_factor: 6  # give up after distance / speed times this (>= 1)
-    crossing_margin_m: 3  # bounded forests: crossings start and end this far outside [m] (>= 0)
+    crossing_margin_m: 8  # bounded forests: crossings start and end this far outside (more than the planner's trajectories, so that a tree at the edge is seen in time) [m] (>= 0)
   faults:
     front_dropped:
       rate_per_min: 0  # bursts per minute in which front frames lost (0: never) [1/min] (>= 0, <= 600)

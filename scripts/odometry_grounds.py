@@ -3,13 +3,15 @@
 DATA/aerial-forest (and the procedural ground) at 0.05, 0.1 and 0.2 m per pixel, on the
 figure-8, walk and line paths, with and without de-rotation, and at 0.8 and 3 m over the
 figure-8; one default configuration, under the clean camera (the table of docs/results.md)
-or, with --profile realistic, under the realistic one (vignetting, exposure, noise, blur).
-Writes OUT/<run>/ (each eval's own folder; runs already
-there are kept, so an interrupted sweep resumes) and OUT/table.md.
+or, with --profile realistic, under the realistic one (vignetting, exposure, noise, blur);
+--set KEY=VALUE (repeatable) changes a setting of every run (odometry.flow.smooth_sigma_px=2).
+Writes OUT/<run>/ (each eval's own folder; runs already there are kept, so an interrupted
+sweep resumes), OUT/sweep.json (the profile and settings: a sweep with others refuses the
+folder) and OUT/table.md.
 
 usage: scripts/odometry_grounds.py [--thicket build/apps/thicket] [--data ../shared/data]
                                    [--out out/odometry-grounds] [--jobs 2] [--seconds 30]
-                                   [--profile clean|realistic]
+                                   [--profile clean|realistic] [--set KEY=VALUE ...]
 """
 import argparse
 import concurrent.futures
@@ -46,6 +48,7 @@ def fly(args, run):
     cmd = [args.thicket, "--quiet", "--seed", "1", "--out", out,
            "--set", f"experiment.odometry_eval.{height_key}={height}",
            "--set", f"render.camera.profile={args.profile}",
+           *[a for kv in args.set for a in ("--set", kv)],
            "odometry", "eval", "--ground", tile, "--gsd-m", str(gsd), "--path", path,
            "--speed", "2", "--seconds", str(args.seconds), "--rate-hz", "120"]
     if not derotate:
@@ -64,6 +67,8 @@ def main():
     ap.add_argument("--seconds", type=float, default=30.0)
     ap.add_argument("--profile", choices=("clean", "realistic"), default="clean",
                     help="render.camera.profile of the downward camera (default clean)")
+    ap.add_argument("--set", action="append", default=[], metavar="KEY=VALUE",
+                    help="a setting for every run (repeatable), as thicket --set takes it")
     args = ap.parse_args()
     folder = os.path.join(args.data, "aerial-forest")
     if not os.path.isdir(folder):
@@ -72,6 +77,16 @@ def main():
                    if f.lower().endswith((".png", ".jpg", ".jpeg", ".tif", ".tiff")))
     todo = list(runs(tiles + ["procedural"]))
     os.makedirs(args.out, exist_ok=True)
+    sweep = {"profile": args.profile, "set": args.set, "seconds": args.seconds}
+    sweep_path = os.path.join(args.out, "sweep.json")
+    if os.path.exists(sweep_path):
+        with open(sweep_path) as f:
+            if json.load(f) != sweep:
+                sys.exit(f"odometry_grounds: {args.out} holds a sweep of other settings "
+                         f"({sweep_path}); give another --out")
+    else:
+        with open(sweep_path, "w") as f:
+            json.dump(sweep, f)
     results, failed = {}, []
     with concurrent.futures.ThreadPoolExecutor(args.jobs) as pool:
         for i, (run, out, error) in enumerate(pool.map(lambda r: fly(args, r), todo), 1):

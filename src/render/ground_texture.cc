@@ -73,10 +73,13 @@ cv::Mat to_scaled_grey(const cv::Mat& bgr) {
 
 }  // namespace
 
-GroundTexture::GroundTexture(const cv::Mat& bgr, double gsd_x_m, double gsd_y_m, std::uint32_t seed)
+GroundTexture::GroundTexture(const cv::Mat& bgr, double gsd_x_m, double gsd_y_m, std::uint32_t seed,
+                             bool modulate)
     : levels_(pyramid(to_bgra(bgr), gsd_x_m, gsd_y_m)),
-      modulation_(
-          pyramid(to_scaled_grey(modulation_image(seed)), kModulationGsdM, kModulationGsdM)),
+      modulation_(modulate ? pyramid(to_scaled_grey(modulation_image(seed)), kModulationGsdM,
+                                     kModulationGsdM)
+                           : pyramid(cv::Mat(4, 4, CV_32F, cv::Scalar(1.0 / 255.0)),
+                                     kModulationGsdM, kModulationGsdM)),
       base_gsd_m_(static_cast<float>(std::min(gsd_x_m, gsd_y_m))) {}
 
 GroundTexture GroundTexture::procedural(const Illumination& light, std::uint32_t seed, int side,
@@ -140,7 +143,8 @@ GroundTexture GroundTexture::procedural(const Illumination& light, std::uint32_t
   return GroundTexture(img, gsd_m, gsd_m, seed);
 }
 
-GroundTexture GroundTexture::from_image(const std::string& path, double gsd_m, std::uint32_t seed) {
+GroundTexture GroundTexture::from_image(const std::string& path, double gsd_m, std::uint32_t seed,
+                                        bool modulate) {
   const cv::Mat img = core::read_color_image(path);
   const int w = std::min(next_pow2(img.cols), kMaxImageSidePx);
   const int h = std::min(next_pow2(img.rows), kMaxImageSidePx);
@@ -148,7 +152,7 @@ GroundTexture GroundTexture::from_image(const std::string& path, double gsd_m, s
   // Averaged where a side shrinks (a larger tile than the bound), interpolated where it grows.
   const bool shrinks = w < img.cols || h < img.rows;
   cv::resize(img, resized, cv::Size(w, h), 0, 0, shrinks ? cv::INTER_AREA : cv::INTER_CUBIC);
-  return GroundTexture(resized, gsd_m * img.cols / w, gsd_m * img.rows / h, seed);
+  return GroundTexture(resized, gsd_m * img.cols / w, gsd_m * img.rows / h, seed, modulate);
 }
 
 namespace {

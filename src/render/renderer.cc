@@ -36,6 +36,9 @@ void describe(core::ConfigSchema& s, const std::string& p, RenderOptions& o) {
         "ground sample distance of ground_image")
       .min(0.001, false)
       .max(100);
+  s.add(p + ".ground_image_modulation", &o.ground_image_modulation, "",
+        "ground_image times the procedural ground's slow brightness modulation (74.6 m period), "
+        "which hides the tile's repetition (false: the image's own pixels)");
   s.add(p + ".stereo_baseline_m", &o.stereo_baseline_m, "m", "baseline of the stereo pair")
       .min(0.01)
       .max(2);
@@ -67,7 +70,8 @@ std::shared_ptr<const GroundTexture> make_ground(const RenderOptions& o,
   std::ostringstream key;
   key.precision(17);
   if (!o.ground_image.empty()) {
-    key << "image " << o.ground_image << ' ' << o.ground_image_gsd_m << ' ' << seed;
+    key << "image " << o.ground_image << ' ' << o.ground_image_gsd_m << ' ' << seed << ' '
+        << o.ground_image_modulation;
   } else {
     key << "procedural " << light.ground_a_rgb.transpose() << ' ' << light.ground_b_rgb.transpose()
         << ' ' << seed;
@@ -82,9 +86,9 @@ std::shared_ptr<const GroundTexture> make_ground(const RenderOptions& o,
     }
   }
   auto made = std::make_shared<const GroundTexture>(
-      o.ground_image.empty()
-          ? GroundTexture::procedural(light, seed)
-          : GroundTexture::from_image(o.ground_image, o.ground_image_gsd_m, seed));
+      o.ground_image.empty() ? GroundTexture::procedural(light, seed)
+                             : GroundTexture::from_image(o.ground_image, o.ground_image_gsd_m, seed,
+                                                         o.ground_image_modulation));
   cache.emplace_front(key.str(), made);
   if (cache.size() > kCachedGrounds) cache.pop_back();
   return made;

@@ -41,7 +41,8 @@ void describe(core::ConfigSchema& s, const std::string& p, FlightOptions& o) {
   s.add(p + ".timeout_factor", &o.timeout_factor, "", "give up after distance / speed times this")
       .min(1);
   s.add(p + ".crossing_margin_m", &o.crossing_margin_m, "m",
-        "bounded forests: crossings start and end this far outside")
+        "bounded forests: crossings start and end this far outside (more than the planner's "
+        "trajectories, so that a tree at the edge is seen in time)")
       .min(0);
 }
 

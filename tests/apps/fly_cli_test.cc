@@ -65,6 +65,20 @@ TEST(FlyCli, CrossesAStemMapAgainAndAgain) {
   EXPECT_GT(j["trees_encountered"].get<int>(), 5);
 }
 
+// A plot of one tree: every crossing starts head-on to it (the plot has no width), and the
+// run-up is long enough to plan around it (with a run-up of 3 m it was hit every time).
+TEST(FlyCli, ALoneTreeAtThePlotsEdgeIsAvoidedOnEveryCrossing) {
+  const fs::path csv = scratch("one.csv"), out = scratch("one");
+  std::ofstream(csv) << "x_m,y_m,dbh_m\n5,0,0.3\n";
+  const Outcome r =
+      run("--quiet fly --stem-map " + csv.string() + " --distance 60 --out " + out.string());
+  ASSERT_EQ(r.code, 0) << r.output;
+  const auto j = summary(out);
+  EXPECT_GE(j["crossings"].get<int>(), 3);
+  EXPECT_EQ(j["trees_encountered"].get<int>(), 1);
+  EXPECT_EQ(j["interventions"].get<int>(), 0);
+}
+
 // A stem map in UTM coordinates flies as the same map near the origin: the renderer's
 // floats keep their precision (at a northing of 3.4e6 m a float steps by 0.25 m). Positions
 // in eighths of a metre, so that the far map moves back exactly.

@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+
 #include "../support/scratch_dir.h"
 #include "thicket/core/image_io.h"
 
@@ -36,6 +38,21 @@ TEST(GroundTexture, AnImageBeyondTheBoundIsAveragedDownKeepingItsSizeOnTheGround
   // The boundary stays at 45 m, within a few texels (0.011 m each).
   const double left = t.albedo(45 - 0.05, y, 0.001)[0], right = t.albedo(45 + 0.05, y, 0.001)[0];
   EXPECT_NEAR(right / left, 200.0 / 40.0, 0.25);
+}
+
+TEST(GroundTexture, AnImageUnmodulatedKeepsItsOwnTexels) {
+  const auto path = test::scratch_dir() / "grey.png";
+  core::write_image(path.string(), cv::Mat(64, 64, CV_8UC3, cv::Scalar(100, 100, 100)));
+  const GroundTexture plain = GroundTexture::from_image(path.string(), 0.1, 1, false);
+  const GroundTexture modulated = GroundTexture::from_image(path.string(), 0.1, 1, true);
+  double lo = 1e9, hi = 0;
+  for (int i = 0; i < 50; ++i) {
+    const float x = 1.37f * static_cast<float>(i), y = -0.71f * static_cast<float>(i);
+    for (int k = 0; k < 3; ++k) EXPECT_NEAR(plain.albedo(x, y, 0.01)[k], 100.0 / 255.0, 1e-6);
+    lo = std::min(lo, modulated.albedo(x, y, 0.01)[0]);
+    hi = std::max(hi, modulated.albedo(x, y, 0.01)[0]);
+  }
+  EXPECT_GT(hi / lo, 1.2);  // the modulation varies the brightness by more than a fifth
 }
 
 }  // namespace

@@ -55,7 +55,7 @@ TEST(Homing, AVehicleThatMakesNoProgressIsLostAndBroughtBack) {
   o.timeout_factor = 3;  // 75 s
   const FlightResult r = fly_known(forest, o, 2);
   EXPECT_TRUE(r.timed_out);
-  EXPECT_LT(r.progress_m, 13.0);
+  EXPECT_LT(r.progress_m, 10.0 + o.crossing_margin_m);  // never past the wall
   int lost = 0;
   for (const auto& iv : r.interventions) {
     if (!iv.lost) continue;

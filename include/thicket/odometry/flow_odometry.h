@@ -82,8 +82,9 @@ struct FlowOdometryOptions {
   double whole_image_min_contrast = 0.25;    // grey standard deviation below this (of the frame
                                              // as tracked): no measurement
   int whole_image_max_iterations = 20;       // its Lucas-Kanade iterations per level
-  double velocity_gain = 0.5;                // share of a measurement's velocity innovation taken
-  double accel_bias_tau_s = 10.0;            // time constant of the accelerometer bias estimate
+  int whole_image_level = 0;       // pyramid level it aligns (<= pyramid_levels; 1: half size)
+  double velocity_gain = 0.5;      // share of a measurement's velocity innovation taken
+  double accel_bias_tau_s = 10.0;  // time constant of the accelerometer bias estimate
   // time constant of the gyro's yaw bias from the flow (0: off; off by default: the fit takes
   // the shear of a tilted camera's translation for a turn, docs/results.md)
   double gyro_bias_tau_s = 0.0;

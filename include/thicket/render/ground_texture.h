@@ -25,8 +25,10 @@ class GroundTexture {
   // An external colour image, tiled without end, at `gsd_m` metres per pixel (resampled to
   // power-of-two sides of at most kMaxImageSidePx, keeping its size on the ground: a larger
   // image is averaged down, so that memory stays bounded); throws core::InputError naming the
-  // file when it cannot be read.
-  static GroundTexture from_image(const std::string& path, double gsd_m, std::uint32_t seed);
+  // file when it cannot be read. `modulate`: times the procedural ground's slow brightness
+  // modulation (below), which hides the tile's repetition; false: the image's own texels.
+  static GroundTexture from_image(const std::string& path, double gsd_m, std::uint32_t seed,
+                                  bool modulate = true);
   // 8192 px: a texture of at most 358 MB with its mip levels (a 1 km NEON tile at 0.1 m is
   // 10,000 px a side; it is kept at 0.122 m per texel).
   static constexpr int kMaxImageSidePx = 8192;
@@ -62,7 +64,9 @@ class GroundTexture {
   static void albedo_bgr(const Sampler& s, float x_m, float y_m, float bgr[3]);
 
  private:
-  GroundTexture(const cv::Mat& bgr, double gsd_x_m, double gsd_y_m, std::uint32_t seed);
+  // modulate false: a modulation of 1 everywhere.
+  GroundTexture(const cv::Mat& bgr, double gsd_x_m, double gsd_y_m, std::uint32_t seed,
+                bool modulate = true);
   static std::vector<Level> pyramid(cv::Mat image, double gsd_x_m, double gsd_y_m);
 
   std::vector<Level> levels_;

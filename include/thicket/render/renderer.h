@@ -31,6 +31,7 @@ struct RenderOptions {
   int tile_px = 16;                     // side of the screen tiles used for culling
   std::string ground_image;             // external ground texture image ("" = procedural)
   double ground_image_gsd_m = 0.1;      // metres per pixel of ground_image
+  bool ground_image_modulation = true;  // ground_image times the slow brightness modulation
   double stereo_baseline_m = 0.12;      // distance between the stereo pair's centres
   int texture_seed = 7;                 // seed of the procedural textures
   AppearanceOptions appearance;         // each forest's own colours, textures and haze

@@ -43,8 +43,11 @@ struct FlightOptions {
   double pass_max_m = 15.0;        // the pilot carries the vehicle at most this far past
   double pass_clearance_m = 0.5;   // ... to where the airframe clears every tree by this
   double timeout_factor = 6.0;     // give up after distance / speed times this
-  double crossing_margin_m = 3.0;  // bounded forests: start and leave this far outside
-  FaultOptions faults;             // sim.faults: injected between the sensors and the stack
+  // Bounded forests: start and leave this far outside. Longer than the planner's 5 m
+  // trajectories, so that a tree at the edge is planned around as one inside is (with 3 m, a
+  // lone tree ahead was hit on every crossing).
+  double crossing_margin_m = 8.0;
+  FaultOptions faults;  // sim.faults: injected between the sensors and the stack
 };
 
 void describe(core::ConfigSchema& schema, const std::string& prefix, FlightOptions& opts);
