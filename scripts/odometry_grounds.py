@@ -49,8 +49,10 @@ def fly(args, run):
            "--set", f"experiment.odometry_eval.{height_key}={height}",
            "--set", f"render.camera.profile={args.profile}",
            *[a for kv in args.set for a in ("--set", kv)],
-           "odometry", "eval", "--ground", tile, "--gsd-m", str(gsd), "--path", path,
+           "odometry", "eval", "--ground", tile, "--path", path,
            "--speed", "2", "--seconds", str(args.seconds), "--rate-hz", "120"]
+    if tile != "procedural":
+        cmd += ["--gsd-m", str(gsd)]  # the procedural ground has its own scale
     if not derotate:
         cmd.append("--no-derotation")
     p = subprocess.run(cmd, capture_output=True, text=True)
