@@ -1,5 +1,7 @@
 #include "thicket/experiment/episode_forest.h"
 
+#include <algorithm>
+#include <cmath>
 #include <filesystem>
 #include <iomanip>
 #include <sstream>
@@ -12,6 +14,9 @@
 namespace thicket::experiment {
 namespace fs = std::filesystem;
 
+// A point cloud whose every point is higher than this is taken for elevations.
+constexpr double kMaxLowestPointM = 10.0;
+
 EpisodeForest make_forest(const Settings& s, const EpisodeSpec& e) {
   EpisodeForest f;
   const bool hil = e.scenario == Scenario::kUavHardwareInTheLoop;
@@ -23,6 +28,19 @@ EpisodeForest make_forest(const Settings& s, const EpisodeSpec& e) {
   if (hil && fs::path(stem_map).extension() == ".ply") {
     // A point cloud: every point a small obstacle (world/point_cloud.h).
     world::PointCloud cloud = world::read_ply_points(stem_map);
+    // Heights above the ground, not elevations: a cloud whose lowest point is far above the
+    // ground would fly free of every obstacle.
+    double lowest_m = INFINITY;
+    for (const world::Vec3& p : cloud.points) {
+      if (p.allFinite()) lowest_m = std::min(lowest_m, p.z());
+    }
+    if (lowest_m > kMaxLowestPointM && std::isfinite(lowest_m)) {
+      std::ostringstream os;
+      os << "--virtual-obstacles " << stem_map << ": its lowest point is at z = " << lowest_m
+         << " m; z is the height above the ground (at 0), not an elevation: subtract the "
+            "ground's";
+      throw core::InputError(os.str());
+    }
     const world::Vec2 shift = shift_for_rendering(cloud.points, "point cloud " + stem_map);
     world::Forest points = forest_named(stem_map, [&] {
       return world::point_obstacle_forest(cloud.points, s.point_obstacles,

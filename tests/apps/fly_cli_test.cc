@@ -140,6 +140,13 @@ TEST(FlyCli, APointCloudFarFromTheOriginFliesAsNearIt) {
   EXPECT_GT(summary(a)["trees_encountered"].get<int>(), 0);
   EXPECT_NE(summary(b)["forest"].get<std::string>().find("moved by -500000, -3400000 m"),
             std::string::npos);
+  // Elevations instead of heights above the ground: every obstacle would be far overhead.
+  const fs::path high_ply = scratch("high.ply");
+  std::ofstream(high_ply) << "ply\nformat ascii 1.0\nelement vertex 2\nproperty float x\n"
+                             "property float y\nproperty float z\nend_header\n5 0 312.5\n6 1 314\n";
+  const Outcome high = run(fly + high_ply.string() + " --out " + scratch("high").string());
+  EXPECT_EQ(high.code, 2);
+  EXPECT_NE(high.output.find("lowest point is at z = 312.5 m"), std::string::npos) << high.output;
 }
 
 TEST(FlyCli, BadInputExitsTwo) {
