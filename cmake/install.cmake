@@ -41,5 +41,5 @@ set(CPACK_DEBIAN_RUNTIME_PACKAGE_RECOMMENDS "python3-matplotlib")
 # The headers and static libraries need the development packages their headers include.
 set(CPACK_DEBIAN_DEV_PACKAGE_NAME thicket-dev)
 set(CPACK_DEBIAN_DEV_PACKAGE_DEPENDS
-    "thicket (= ${PROJECT_VERSION}), libopencv-dev (>= 4.5), libpng-dev, libjpeg-dev, libeigen3-dev (>= 3.4), libyaml-cpp-dev, nlohmann-json3-dev, libboost-dev, cmake (>= 3.25)")
+    "thicket (= ${PROJECT_VERSION}), libopencv-dev (>= 4.5), libpng-dev, libjpeg-dev, libtiff-dev, libeigen3-dev (>= 3.4), libyaml-cpp-dev, nlohmann-json3-dev, libboost-dev, cmake (>= 3.25)")
 include(CPack)

@@ -11,7 +11,7 @@
 set -euo pipefail
 packages=(
   cmake make g++ pkg-config
-  libopencv-dev libpng-dev libjpeg-dev libeigen3-dev libyaml-cpp-dev libcli11-dev nlohmann-json3-dev libboost-dev
+  libopencv-dev libpng-dev libjpeg-dev libtiff-dev libeigen3-dev libyaml-cpp-dev libcli11-dev nlohmann-json3-dev libboost-dev
   libgtest-dev libgmock-dev libbenchmark-dev
   python3 python3-matplotlib
   dpkg-dev file

@@ -14,7 +14,7 @@ function(thicket_tests module)
   gtest_discover_tests(${module}_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
 endfunction()
 
-thicket_tests(core thicket::core yaml-cpp)
+thicket_tests(core thicket::core yaml-cpp TIFF::TIFF)
 thicket_tests(world thicket::world)
 thicket_tests(perception thicket::perception)
 thicket_tests(render thicket::render)

@@ -20,6 +20,7 @@
 #include "thicket/core/image_io.h"
 #include "thicket/core/input_file.h"
 #include "thicket/core/output.h"
+#include "tiff_codec.h"
 
 namespace thicket::core {
 namespace {
@@ -29,7 +30,7 @@ constexpr long long kMaxImageSidePx = 1 << 15;
 std::string read_bytes(const std::string& path) {
   std::error_code ec;
   if (!std::filesystem::exists(path, ec)) throw InputError(path + ": cannot read: no such file");
-  return read_input_file(path, "PNG or JPEG image");
+  return read_input_file(path, "PNG, JPEG or TIFF image");
 }
 
 bool size_fits(long long w, long long h) {
@@ -292,8 +293,8 @@ bool jpeg_encode_rows(jpeg_compress_struct* c, JpegError* err, const cv::Mat* bg
   jpeg_set_quality(c, quality, TRUE);
   jpeg_start_compress(c, TRUE);
   while (c->next_scanline < c->image_height) {
-    JSAMPROW row = const_cast<unsigned char*>(bgr->ptr<unsigned char>(
-        static_cast<int>(c->next_scanline)));
+    JSAMPROW row =
+        const_cast<unsigned char*>(bgr->ptr<unsigned char>(static_cast<int>(c->next_scanline)));
     jpeg_write_scanlines(c, &row, 1);
   }
   jpeg_finish_compress(c);
@@ -326,7 +327,9 @@ cv::Mat read_image(const std::string& path, ImageMode mode) {
   const std::string bytes = read_bytes(path);
   if (starts_with(bytes, "\x89PNG\r\n\x1a\n", 8)) return decode_png(bytes, path, mode);
   if (starts_with(bytes, "\xff\xd8\xff", 3)) return decode_jpeg(bytes, path, mode);
-  throw InputError(path + ": cannot read as an image (expected PNG or JPEG)");
+  if (detail::looks_like_tiff(bytes))
+    return detail::decode_tiff(bytes, path, mode, kMaxImageSidePx);
+  throw InputError(path + ": cannot read as an image (expected PNG, JPEG or TIFF)");
 }
 
 cv::Mat read_color_image(const std::string& path) { return read_image(path, ImageMode::kColor); }

@@ -1,5 +1,5 @@
 // Image files: PFM (float, the Portable Float Map of Middlebury), PNG (libpng) and JPEG
-// (libjpeg), read as OpenCV's imread reads them.
+// (libjpeg), read as OpenCV's imread reads them, and TIFF (libtiff: aerial tiles).
 #pragma once
 
 #include <opencv2/core.hpp>
@@ -20,7 +20,8 @@ enum class ImageMode {
   kGrey,      // CV_8UC1: colour weighted 0.299 R + 0.587 G + 0.114 B
   kUnchanged  // as stored: 1, 3 (BGR) or 4 (BGRA) channels; PNG keeps 16 bits
 };
-// Reads a PNG or JPEG file; throws InputError naming the file when it cannot.
+// Reads a PNG, JPEG or TIFF file (TIFF as 8 bits); throws InputError naming the file when
+// it cannot.
 cv::Mat read_image(const std::string& path, ImageMode mode);
 // read_image(path, ImageMode::kColor).
 cv::Mat read_color_image(const std::string& path);
