@@ -24,7 +24,7 @@ odometry:
     whole_image_min_correlation: 0.9  # whole-image alignment whose correlation (zero-mean normalised) is lower: no measurement (>= 0, <= 1)
     whole_image_min_contrast: 0.25  # grey standard deviation of the frame as tracked (divided and smoothed) below this: no whole-image alignment [grey levels] (>= 0)
     whole_image_max_iterations: 20  # Lucas-Kanade iterations per pyramid level of the whole-image alignment (>= 1, <= 1000)
-    whole_image_level: 0  # pyramid level the whole image is aligned on (0: the frame; 1: half its size, a quarter of the noise's gradient energy; at most pyramid_levels) (>= 0, <= 4)
+    whole_image_smooth_sigma_px: 3  # the whole-image alignment's frames are the tracked ones smoothed further by a Gaussian of this sigma: the noise's gradients, which would pull its shift toward zero, averaged out over the many pixels it uses (0: as tracked) [px] (>= 0, <= 20)
     velocity_gain: 0.5  # share of a measured velocity's difference from the IMU prediction taken (1: the measurement alone) (> 0, <= 1)
     gyro_bias_tau_s: 0  # time constant of the gyro's bias about the camera axis, from the rotation the de-rotated flow keeps (0: not estimated; a tilted camera's translation fools the fit) [s] (>= 0, <= 600)
     max_gyro_bias_rad_s: 0.1  # bound of the flow's correction of the gyro bias about the camera axis [rad/s] (>= 0, <= 1)

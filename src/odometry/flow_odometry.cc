@@ -95,11 +95,12 @@ void describe(core::ConfigSchema& s, const std::string& p, FlowOdometryOptions& 
         "Lucas-Kanade iterations per pyramid level of the whole-image alignment")
       .min(1)
       .max(1000);
-  s.add(p + ".whole_image_level", &o.whole_image_level, "",
-        "pyramid level the whole image is aligned on (0: the frame; 1: half its size, a quarter "
-        "of the noise's gradient energy; at most pyramid_levels)")
+  s.add(p + ".whole_image_smooth_sigma_px", &o.whole_image_smooth_sigma_px, "px",
+        "the whole-image alignment's frames are the tracked ones smoothed further by a Gaussian "
+        "of this sigma: the noise's gradients, which would pull its shift toward zero, averaged "
+        "out over the many pixels it uses (0: as tracked)")
       .min(0)
-      .max(4);
+      .max(20);
   s.add(p + ".velocity_gain", &o.velocity_gain, "",
         "share of a measured velocity's difference from the IMU prediction taken (1: the "
         "measurement alone)")
@@ -186,11 +187,6 @@ FlowOdometry::FlowOdometry(const FlowOdometryOptions& opts, const core::PinholeC
   const double half_w = 0.5 * (opts_.grid_cols - 1) * opts_.grid_spacing_px;
   const double half_h = 0.5 * (opts_.grid_rows - 1) * opts_.grid_spacing_px;
   const int half_win = opts_.window_px / 2;
-  if (opts_.whole_image_level > opts_.pyramid_levels) {
-    throw core::InputError(
-        "odometry.flow.whole_image_level = " + std::to_string(opts_.whole_image_level) +
-        ": must be <= pyramid_levels (" + std::to_string(opts_.pyramid_levels) + ")");
-  }
   if (cx - half_w - half_win < 0 || cx + half_w + half_win > k.width_px - 1 ||
       cy - half_h - half_win < 0 || cy + half_h + half_win > k.height_px - 1) {
     throw core::InputError(
@@ -594,14 +590,24 @@ std::optional<FlowUpdate> FlowOdometry::add_frame(core::Seconds t_s, const cv::M
     const auto tic = std::chrono::steady_clock::now();
     const cv::Point2f c0(0.5f * static_cast<float>(roi_.width - 1),
                          0.5f * static_cast<float>(roi_.height - 1));
-    const int level = opts_.whole_image_level;
-    const auto at = static_cast<std::size_t>(2 * level);  // images and derivatives interleave
-    const float scale = static_cast<float>(1 << level);
-    auto shift = whole_image_shift(prev_pyramid_[at], pyramid_[at], (predicted(c0) - c0) / scale,
-                                   opts_.search_margin_px >> level, opts_.pyramid_levels - level,
-                                   opts_.whole_image_max_iterations, opts_.whole_image_min_contrast,
-                                   opts_.whole_image_min_correlation);
-    if (shift) shift->shift_px *= scale;
+    const cv::Mat* prev = &prev_pyramid_[0];
+    const cv::Mat* cur = &pyramid_[0];
+    if (const double sigma = opts_.whole_image_smooth_sigma_px; sigma > 0) {
+      // The previous frame's view is kept when that frame was aligned too (the usual case on
+      // faint ground: whole-image updates come in runs).
+      if (whole_t_s_ == prev_t_s_) {
+        std::swap(whole_prev_, whole_cur_);
+      } else {
+        cv::GaussianBlur(prev_pyramid_[0], whole_prev_, cv::Size(0, 0), sigma);
+      }
+      cv::GaussianBlur(pyramid_[0], whole_cur_, cv::Size(0, 0), sigma);
+      whole_t_s_ = t_s;
+      prev = &whole_prev_, cur = &whole_cur_;
+    }
+    const auto shift =
+        whole_image_shift(*prev, *cur, predicted(c0) - c0, opts_.search_margin_px,
+                          opts_.pyramid_levels, opts_.whole_image_max_iterations,
+                          opts_.whole_image_min_contrast, opts_.whole_image_min_correlation);
     u.whole_image_ms =
         std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - tic).count();
     if (shift) {

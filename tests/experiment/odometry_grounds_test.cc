@@ -177,6 +177,26 @@ std::vector<Ground> realistic_grounds() {
 INSTANTIATE_TEST_SUITE_P(RealTiles, OdometryUnderTheRealisticCamera,
                          testing::ValuesIn(realistic_grounds()), name_of);
 
+// Fainter still: the BLAN tile seen from 0.8 m, and at 0.2 m/px (a texel spans 40 px), where
+// the features fail and the whole image carries the odometry. Aligned on frames as tracked,
+// the noise's gradients pulled its shift toward zero (8.1 % and 25.4 % over 12 s, drift 16.8
+// and 21.5 %); on frames smoothed further by 3 px, 1.6 and 5.9 % (drift 0.3 and 5.2 %).
+class OdometryOverFaintGround : public testing::TestWithParam<Ground> {};
+
+TEST_P(OdometryOverFaintGround, StaysWithinEightPercent) {
+  const Ground& g = GetParam();
+  if (ground_file(g.name).empty()) GTEST_SKIP() << "no external data at " << kTiles;
+  const OdometryEvalResult r = fly(g, true, 12.0, "realistic");
+  EXPECT_LE(r.metrics.rpe_pct, 8.0) << label(g);
+  EXPECT_LE(r.metrics.drift_pct, 8.0) << label(g);
+  EXPECT_GT(r.measured_pct, 20.0) << label(g);
+}
+
+INSTANTIATE_TEST_SUITE_P(RealTiles, OdometryOverFaintGround,
+                         testing::Values(Ground{kRealTiles[2], 0.1, "figure8", 0.8},
+                                         Ground{kRealTiles[2], 0.2, "line", 1.5}),
+                         name_of);
+
 TEST(OdometryGrounds, DerotationAtLeastHalvesTheErrorOnTheRealTiles) {
   for (const char* t : kRealTiles) {
     const Ground g{t, 0.1, "figure8", 1.5};

@@ -510,20 +510,26 @@ TEST(FlowOdometry, FeaturesAdaptToAFaintGround) {
 
 TEST(FlowOdometry, TheWholeImageMeasuresWhereTheFeaturesFail) {
   const core::PinholeCamera cam(down_camera_options());
-  FlowOdometryOptions opts;
-  opts.min_tracked = 4096;  // the features never suffice
-  FlowOdometry odo(opts, cam);
-  const Vec3 v(1.0, -0.5, 0.0);
-  const Flight r = run(odo, cam, translation({0, 0, 1.55}, v, 0.3), {});
-  for (const auto& u : r.updates) {
-    EXPECT_EQ(u.features, Quality::kLowTexture);
-    ASSERT_EQ(u.quality, Quality::kWholeImage) << u.t_s;
-    EXPECT_GT(u.correlation, 0.9);
-    EXPECT_GT(u.whole_image_ms, 0);
-    EXPECT_NEAR((u.v_odom_m_s - in_heading_frame(v, 0.3)).norm(), 0, 0.03) << u.t_s;
+  // On the frames as tracked, and smoothed further: the fine texture here would alias on a
+  // pyramid level (a shift of 0.9 px came out 13 % too large at level 2), not when smoothed.
+  for (const double sigma_px : {0.0, 3.0}) {
+    FlowOdometryOptions opts;
+    opts.min_tracked = 4096;  // the features never suffice
+    opts.whole_image_smooth_sigma_px = sigma_px;
+    FlowOdometry odo(opts, cam);
+    const Vec3 v(1.0, -0.5, 0.0);
+    const Flight r = run(odo, cam, translation({0, 0, 1.55}, v, 0.3), {});
+    for (const auto& u : r.updates) {
+      EXPECT_EQ(u.features, Quality::kLowTexture);
+      ASSERT_EQ(u.quality, Quality::kWholeImage) << "sigma " << sigma_px << " at " << u.t_s;
+      EXPECT_GT(u.correlation, 0.9);
+      EXPECT_GT(u.whole_image_ms, 0);
+      EXPECT_NEAR((u.v_odom_m_s - in_heading_frame(v, 0.3)).norm(), 0, 0.03)
+          << "sigma " << sigma_px << " at " << u.t_s;
+    }
+    const Vec3 travelled = odo.T_odom_body().translation();
+    EXPECT_NEAR((travelled - in_heading_frame(v, 0.3) * 0.5).norm(), 0, 0.01) << sigma_px;
   }
-  const Vec3 travelled = odo.T_odom_body().translation();
-  EXPECT_NEAR((travelled - in_heading_frame(v, 0.3) * 0.5).norm(), 0, 0.01);
 }
 
 TEST(FlowOdometry, TheImuCarriesAnAcceleratingVelocityOverABlankStretchThenDecays) {

@@ -39,6 +39,7 @@
 #pragma once
 
 #include <cmath>
+#include <limits>
 #include <opencv2/core.hpp>
 #include <optional>
 #include <string>
@@ -82,9 +83,9 @@ struct FlowOdometryOptions {
   double whole_image_min_contrast = 0.25;    // grey standard deviation below this (of the frame
                                              // as tracked): no measurement
   int whole_image_max_iterations = 20;       // its Lucas-Kanade iterations per level
-  int whole_image_level = 0;       // pyramid level it aligns (<= pyramid_levels; 1: half size)
-  double velocity_gain = 0.5;      // share of a measurement's velocity innovation taken
-  double accel_bias_tau_s = 10.0;  // time constant of the accelerometer bias estimate
+  double whole_image_smooth_sigma_px = 3;    // its frames smoothed further by this (0: as tracked)
+  double velocity_gain = 0.5;                // share of a measurement's velocity innovation taken
+  double accel_bias_tau_s = 10.0;            // time constant of the accelerometer bias estimate
   // time constant of the gyro's yaw bias from the flow (0: off; off by default: the fit takes
   // the shear of a tilted camera's translation for a turn, docs/results.md)
   double gyro_bias_tau_s = 0.0;
@@ -230,7 +231,9 @@ class FlowOdometry {
   bool carried_ = false;  // the velocity is measured or carried by the IMU (not decayed or unset)
   // Scratch, kept to avoid allocations per frame.
   cv::Mat grey_;
-  cv::Mat flat_f_, flat_mean_;  // the flat field's frame as float and its local mean
+  cv::Mat flat_f_, flat_mean_;      // the flat field's frame as float and its local mean
+  cv::Mat whole_prev_, whole_cur_;  // the whole-image alignment's smoothed frames ...
+  core::Seconds whole_t_s_ = std::numeric_limits<double>::quiet_NaN();  // ... whole_cur_'s time
   cv::Mat response_;
   std::vector<std::pair<float, cv::Point2f>> best_;  // each cell's strongest response and pixel
   std::vector<cv::Mat> pyramid_;
