@@ -66,7 +66,7 @@ Outcome stem_map(const std::uint8_t* data, std::size_t size) {
   const std::string csv = text(data, size);
   world::StemMapOptions strict;
   strict.strict = true;
-  guarded([&] { world::parse_stem_map(csv, "fuzz.csv", strict); });  // refuses near stems
+  guarded([&] { world::parse_stem_map(csv, "fuzz.csv", strict); });     // refuses near stems
   return guarded([&] { world::parse_stem_map(csv, "fuzz.csv", {}); });  // merges them
 }
 
@@ -107,14 +107,18 @@ Outcome config_yaml(const std::uint8_t* data, std::size_t size) {
 
 Outcome plan(const std::uint8_t* data, std::size_t size) {
   return guarded([&] {
-    const experiment::ExperimentPlan p =
-        experiment::load_plan(as_file(data, size, "plan.yml"));
+    const experiment::ExperimentPlan p = experiment::load_plan(as_file(data, size, "plan.yml"));
     experiment::resolve_plan(p, experiment::Settings{}, {});
   });
 }
 
 Outcome pfm(const std::uint8_t* data, std::size_t size) {
   return guarded([&] { core::read_pfm(as_file(data, size, "image.pfm")); });
+}
+
+Outcome image(const std::uint8_t* data, std::size_t size) {
+  return guarded(
+      [&] { core::read_image(as_file(data, size, "image.bin"), core::ImageMode::kUnchanged); });
 }
 
 Outcome flo(const std::uint8_t* data, std::size_t size) {
@@ -147,11 +151,18 @@ Outcome matrix(const std::uint8_t* data, std::size_t size) {
 }
 
 const std::vector<NamedHarness>& harnesses() {
-  static const std::vector<NamedHarness> all = {
-      {"stem_map", stem_map}, {"world_yaml", world_yaml},   {"config_yaml", config_yaml},
-      {"plan", plan},         {"pfm", pfm},                 {"flo", flo},
-      {"ply", ply},           {"calib", calib},             {"depth_model", depth_model},
-      {"manifest", manifest}, {"matrix", matrix}};
+  static const std::vector<NamedHarness> all = {{"stem_map", stem_map},
+                                                {"world_yaml", world_yaml},
+                                                {"config_yaml", config_yaml},
+                                                {"plan", plan},
+                                                {"pfm", pfm},
+                                                {"flo", flo},
+                                                {"ply", ply},
+                                                {"calib", calib},
+                                                {"depth_model", depth_model},
+                                                {"manifest", manifest},
+                                                {"matrix", matrix},
+                                                {"image", image}};
   return all;
 }
 

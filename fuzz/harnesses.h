@@ -27,6 +27,7 @@ Outcome world_yaml(const std::uint8_t* data, std::size_t size);
 Outcome config_yaml(const std::uint8_t* data, std::size_t size);
 Outcome plan(const std::uint8_t* data, std::size_t size);
 Outcome pfm(const std::uint8_t* data, std::size_t size);
+Outcome image(const std::uint8_t* data, std::size_t size);  // PNG, JPEG or TIFF
 Outcome flo(const std::uint8_t* data, std::size_t size);
 Outcome ply(const std::uint8_t* data, std::size_t size);
 Outcome calib(const std::uint8_t* data, std::size_t size);
