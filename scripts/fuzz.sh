@@ -35,6 +35,9 @@ for fuzzer in "$build"/fuzz/fuzz_*; do
   fi
   rows+=("| $h | ${execs:-?} | ${rate:-?} | $result |")
 done
+for h in "$@"; do
+  [ -x "$build/fuzz/fuzz_$h" ] || { echo "fuzz: no fuzzer fuzz_$h in $build/fuzz" >&2; status=2; }
+done
 echo "| harness | executions | per second | result |"
 echo "|---|---|---|---|"
 printf '%s\n' "${rows[@]}"

@@ -93,14 +93,16 @@ cv::Mat decode_tiff(const std::string& bytes, const std::string& path, ImageMode
   std::uint16_t extra = 0;
   std::uint16_t* extra_types = nullptr;
   TIFFGetFieldDefaulted(tif.get(), TIFFTAG_EXTRASAMPLES, &extra, &extra_types);
-  std::vector<std::uint32_t> raster(static_cast<std::size_t>(w) * h);
-  if (!TIFFReadRGBAImageOriented(tif.get(), w, h, raster.data(), ORIENTATION_TOPLEFT, 0)) {
+  // Not zero-filled (a tile of 10,000 px a side is 400 MB), and the first bad strip or tile
+  // ends the read: a short file that claims a large image fails at once.
+  const std::unique_ptr<std::uint32_t[]> raster(new std::uint32_t[static_cast<std::size_t>(w) * h]);
+  if (!TIFFReadRGBAImageOriented(tif.get(), w, h, raster.get(), ORIENTATION_TOPLEFT, 1)) {
     throw InputError(path + ": cannot read as TIFF (" + tiff_message + ")");
   }
   // ABGR words (TIFFGetR and the rest) to OpenCV's BGRA bytes.
   cv::Mat bgra(static_cast<int>(h), static_cast<int>(w), CV_8UC4);
   for (std::uint32_t r = 0; r < h; ++r) {
-    const std::uint32_t* in = raster.data() + static_cast<std::size_t>(r) * w;
+    const std::uint32_t* in = raster.get() + static_cast<std::size_t>(r) * w;
     auto* out = bgra.ptr<cv::Vec4b>(static_cast<int>(r));
     for (std::uint32_t c = 0; c < w; ++c) {
       const std::uint32_t p = in[c];
