@@ -9,7 +9,6 @@
 #include <cstring>
 #include <memory>
 #include <opencv2/imgproc.hpp>
-#include <vector>
 
 #include "thicket/core/errors.h"
 

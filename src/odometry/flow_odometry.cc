@@ -410,7 +410,11 @@ void FlowOdometry::add_sonar(const core::SonarReading& r) {
   has_range_ = true;
 }
 
-void FlowOdometry::reset_tracking() { has_prev_ = false; }
+void FlowOdometry::reset_tracking() {
+  has_prev_ = false;
+  // Frame times may start again (a recording replayed): the kept smoothed view is stale.
+  whole_t_s_ = std::numeric_limits<double>::quiet_NaN();
+}
 
 std::optional<double> FlowOdometry::height_m(core::Seconds t_s) const {
   if (!has_range_ || t_s - height_t_s_ > opts_.max_sonar_age_s) return std::nullopt;
