@@ -37,7 +37,7 @@ int main(int argc, char** argv) {
   std::string section;
   dump->add_option("--section", section,
                    "Only keys under this section (world, render, sim, perception, odometry, "
-                   "planning, control)");
+                   "planning, control, stack, experiment)");
 
   auto* world_cmd = app.add_subcommand("world", "Forests: generate, import a stem map, show");
   world_cmd->require_subcommand(1);

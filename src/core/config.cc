@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <map>
 #include <sstream>
 #include <type_traits>
 
@@ -391,13 +392,35 @@ std::string ConfigSchema::dump() const {
 }
 
 std::string ConfigSchema::dump_yaml(const std::string& prefix) const {
-  std::ostringstream os;
-  std::vector<std::string> open;  // sections currently open
+  // Keys split into their parts, each section placed where its first key was registered, so
+  // that a section registered in pieces (perception, then sim, then perception again) is
+  // written once: YAML refuses a repeated key.
+  struct Row {
+    std::vector<std::string> parts;
+    std::vector<std::size_t> order;  // first appearance of each leading part of the key
+    const Entry* entry;
+  };
+  std::map<std::string, std::size_t> first_seen;
+  std::vector<Row> rows;
   for (const auto& e : entries_) {
     if (!prefix.empty() && e.key().rfind(prefix + ".", 0) != 0) continue;
-    std::vector<std::string> parts;
+    Row row{{}, {}, &e};
     std::stringstream ss(e.key());
-    for (std::string p; std::getline(ss, p, '.');) parts.push_back(p);
+    std::string path;
+    for (std::string p; std::getline(ss, p, '.');) {
+      path += (path.empty() ? "" : ".") + p;
+      row.parts.push_back(p);
+      row.order.push_back(first_seen.emplace(path, first_seen.size()).first->second);
+    }
+    rows.push_back(std::move(row));
+  }
+  std::stable_sort(rows.begin(), rows.end(),
+                   [](const Row& a, const Row& b) { return a.order < b.order; });
+  std::ostringstream os;
+  std::vector<std::string> open;  // sections currently open
+  for (const Row& row : rows) {
+    const auto& parts = row.parts;
+    const Entry& e = *row.entry;
     std::size_t common = 0;
     while (common < open.size() && common + 1 < parts.size() && open[common] == parts[common]) {
       ++common;

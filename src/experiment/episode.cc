@@ -49,8 +49,10 @@ std::shared_ptr<const perception::DepthPredictor> load_predictor(const Settings&
                                                                  const EpisodeSpec& e) {
   const std::string model = e.model_path.empty() ? kDefaultModelPath : e.model_path;
   if (!fs::exists(model)) {
-    throw core::InputError("--model " + model + ": no such file (train one: thicket depth train," +
-                           " or run make run once)");
+    throw core::InputError(
+        "--model " + model +
+        ": no such file (train one: thicket depth train; make model trains "
+        "out/model/depth.yml, make model PROFILE=clean out/model/depth_clean.yml)");
   }
   std::string path = model;
   if (fs::is_directory(model)) {
@@ -96,16 +98,15 @@ EpisodeSetupPtr build_episode(const Settings& s, const EpisodeSpec& e) {
   } else if (e.perception == PerceptionMode::kMonocular) {
     so.perception = stack::PerceptionMode::kMonocular;
     b.predictor = load_predictor(s, e);
-    b.eyes = std::make_unique<sim::FrontCamera>(
-        b.render, b.camera, 1.0 / s.training_flight.camera_rate_hz,
-        b.predictor->needs_frame_pairs(), e.seed ^ 0xf407);
+    b.eyes = std::make_unique<sim::FrontCamera>(b.render, b.camera,
+                                                1.0 / s.training_flight.camera_rate_hz,
+                                                b.predictor->needs_frame_pairs(), e.seed ^ 0xf407);
   } else {
     so.perception = stack::PerceptionMode::kDepthImage;
     b.eyes = std::make_unique<sim::RenderedDepth>(e.perception == PerceptionMode::kStereoDepth
                                                       ? sim::DepthSource::kStereo
                                                       : sim::DepthSource::kGroundTruth,
-                                                  b.render, b.camera, s.stereo,
-                                                  e.seed ^ 0xf407);
+                                                  b.render, b.camera, s.stereo, e.seed ^ 0xf407);
   }
   const core::PinholeCamera down_camera(s.down_camera);
   // IMU and sonar always (the altitude is held on the sonar); the downward camera for flow.

@@ -1,7 +1,12 @@
 #include "thicket/experiment/run_folders.h"
 
+#include <yaml-cpp/yaml.h>
+
 #include <algorithm>
 #include <fstream>
+#include <functional>
+#include <map>
+#include <optional>
 #include <set>
 #include <sstream>
 
@@ -29,6 +34,27 @@ bool holds_staged(const fs::path& dir) {
     if (name[0] == '.' && name.find(".tmp-") != std::string::npos) return true;
   }
   return false;
+}
+
+// Every leaf of a settings.yml as "a.b.c" -> its value, so that two dumps of one
+// configuration compare equal whatever order they list the keys in (a folder flown before the
+// dump grouped its sections lists some twice). Nothing for text that is not such YAML.
+std::optional<std::map<std::string, std::string>> settings_leaves(const std::string& yaml) {
+  std::map<std::string, std::string> leaves;
+  std::function<void(const YAML::Node&, const std::string&)> walk = [&](const YAML::Node& n,
+                                                                        const std::string& key) {
+    if (n.IsMap()) {
+      for (const auto& kv : n) walk(kv.second, (key.empty() ? "" : key + ".") + kv.first.Scalar());
+    } else {
+      leaves[key] = YAML::Dump(n);
+    }
+  };
+  try {
+    walk(YAML::Load(yaml), "");
+  } catch (const YAML::Exception&) {
+    return std::nullopt;
+  }
+  return leaves;
 }
 
 }  // namespace
@@ -62,7 +88,9 @@ bool check_condition(const fs::path& dir, const ResolvedCondition& r) {
     }
     std::string yaml = read_text(yaml_path);
     if (yaml.rfind(kSettingsHeader, 0) == 0) yaml.erase(0, std::string(kSettingsHeader).size());
-    if (yaml != r.settings_yaml) {
+    const auto before_leaves = yaml == r.settings_yaml ? std::nullopt : settings_leaves(yaml);
+    if (yaml != r.settings_yaml &&
+        !(before_leaves && *before_leaves == settings_leaves(r.settings_yaml))) {
       std::istringstream a(yaml), b(r.settings_yaml);
       std::string la, lb;
       while (std::getline(a, la) && std::getline(b, lb) && la == lb) {

@@ -102,6 +102,18 @@ TEST(Cli, ConfigFilesHoldTheDefaultsOfTheirSection) {
         << p << " is stale: regenerate with thicket config dump --yaml --section " << section;
     EXPECT_EQ(run("--config " + p.string() + " config dump").code, 0);
   }
+  // The whole configuration as one file reads back too, every section written once.
+  const fs::path dir = scratch("dump");
+  fs::create_directories(dir);
+  const std::string all = write(dir / "all.yml", dump_config(schema, "", true));
+  const Outcome back = run("--config " + all + " config dump");
+  EXPECT_EQ(back.code, 0) << back.output;
+  // The same values: the dumps differ only in each key's source (" <all.yml:N>").
+  std::string sourced = back.output;
+  for (std::size_t at; (at = sourced.find(" <" + all)) != std::string::npos;) {
+    sourced.erase(at, sourced.find('>', at) + 1 - at);
+  }
+  EXPECT_EQ(sourced, run("config dump").output);
 }
 
 // The defaults are the realistic world; config/worlds/clean.yml turns each of its parts off.

@@ -125,6 +125,35 @@ TEST(ExperimentCli, ResumingAndJobsGiveTheResultsOfOneUninterruptedRun) {
   ASSERT_EQ(again.code, 0) << again.output;
   EXPECT_NE(again.output.find("0 runs to fly"), std::string::npos) << again.output;
   EXPECT_EQ(without_timing(results(a)), without_timing(results(b)));
+
+  // A settings.yml listing the same keys in another order, a section twice (as dumps did
+  // before they grouped each section): the same configuration, still resumed.
+  const fs::path settings = b / "runs" / "high" / "settings.yml";
+  std::istringstream in(read(settings));
+  std::string header, first_block, second_half, rest;
+  int top_level = 0, children = 0;
+  for (std::string line; std::getline(in, line);) {
+    if (line.rfind('#', 0) == 0) {
+      header += line + "\n";
+      continue;
+    }
+    if (!line.empty() && line[0] != ' ') ++top_level;
+    if (top_level == 1 && line.rfind("  ", 0) == 0 && line[2] != ' ') ++children;
+    if (top_level > 1) {
+      rest += line + "\n";
+    } else if (children > 1 && children % 2 == 0) {
+      second_half += line + "\n";  // every other direct child of the first section
+    } else {
+      first_block += line + "\n";
+    }
+  }
+  ASSERT_GT(top_level, 2);
+  ASSERT_FALSE(second_half.empty());
+  const std::string name = first_block.substr(0, first_block.find('\n') + 1);
+  write(settings, header + rest + first_block + name + second_half);
+  const cli::Outcome reordered = cli::run(plan + " --out " + b.string());
+  ASSERT_EQ(reordered.code, 0) << reordered.output;
+  EXPECT_NE(reordered.output.find("0 runs to fly"), std::string::npos) << reordered.output;
 }
 
 TEST(ExperimentCli, AFolderFlownWithAnotherConditionIsNotResumed) {

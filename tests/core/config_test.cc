@@ -154,6 +154,27 @@ TEST_F(Fixture, DumpYamlReloadsToTheSameValues) {
   EXPECT_NE(yaml.find("# a radius [m] (> 0)"), std::string::npos) << yaml;
 }
 
+TEST(ConfigSchemaYaml, ASectionRegisteredInPiecesIsWrittenOnceAndReadsBack) {
+  double a1 = 1, b1 = 2, a2 = 3, a3 = 4;
+  ConfigSchema s;
+  s.add("a.x.one_m", &a1, "m", "");
+  s.add("b.one_m", &b1, "m", "");
+  s.add("a.two_m", &a2, "m", "");
+  s.add("a.x.three_m", &a3, "m", "");
+  const std::string yaml = s.dump_yaml();
+  EXPECT_EQ(yaml.find("a:\n"), yaml.rfind("a:\n")) << yaml;
+  EXPECT_EQ(yaml.find("  x:\n"), yaml.rfind("  x:\n")) << yaml;
+  // Each section where its first key was registered, keys in their order within it.
+  EXPECT_LT(yaml.find("three_m"), yaml.find("two_m")) << yaml;
+  EXPECT_LT(yaml.find("two_m"), yaml.find("b:\n")) << yaml;
+  a1 = b1 = a2 = a3 = 0;
+  s.load_string(yaml, "dump");
+  EXPECT_EQ(a1, 1);
+  EXPECT_EQ(b1, 2);
+  EXPECT_EQ(a2, 3);
+  EXPECT_EQ(a3, 4);
+}
+
 enum class Shape { kRound, kSquare };
 const EnumNames<Shape>& enum_names(Shape) {
   static const EnumNames<Shape> names{{"round", Shape::kRound}, {"square", Shape::kSquare}};
