@@ -23,6 +23,7 @@ namespace fs = std::filesystem;
 void cmd_depth_train(const Settings& s, const Common& c, const std::string& data,
                      const std::string& regressor, const std::string& groups) {
   const fs::path out = c.out.empty() ? fs::path("model.yml") : fs::path(c.out);
+  refuse_output_over_inputs(out.string(), {{"--data", data}});
   const auto r = experiment::train_depth_model(s, data, regressor, groups, out,
                                                [&](const std::string& l) { say(c, l); });
   say(c, "kept " + std::to_string(r.report.kept_iterations) + " iteration(s) (" +
@@ -35,6 +36,7 @@ void cmd_depth_eval(const Settings& s, const Common& c, const std::string& model
                     const std::string& data) {
   (void)s;
   const fs::path out = c.out.empty() ? fs::path("metrics.json") : fs::path(c.out);
+  refuse_output_over_inputs(out.string(), {{"--model", model}, {"--data", data}});
   const auto r = experiment::evaluate_depth_model(model, data, out, !c.quiet);
   for (const auto& [name, d] : r.interpretations) {
     say(c, name + ": rmse " + fmt(d.rmse_m) + " m, abs rel " + fmt(d.abs_rel) + ", log10 " +

@@ -32,6 +32,9 @@ std::string size_text(const cv::Mat& m) {
 }  // namespace
 
 void cmd_flow_eval(const Settings& s, const Common& c, const FlowEvalArgs& a) {
+  refuse_output_over_inputs(
+      c.out.empty() ? "metrics.json" : c.out,
+      {{"--prev", a.prev}, {"--next", a.next}, {"--gt", a.gt}, {"--invalid", a.invalid}});
   perception::FlowOptions opts = s.features.flow;
   if (!a.method.empty()) {
     if (a.method != "farneback" && a.method != "dis") {

@@ -79,6 +79,8 @@ void cmd_stereo(const Settings& s, const Common& c, const StereoArgs& a) {
 
 void cmd_stereo_eval(const Common& c, const std::string& disparity_path,
                      const std::string& gt_path) {
+  refuse_output_over_inputs(c.out.empty() ? "metrics.json" : c.out,
+                            {{"--disparity", disparity_path}, {"--gt", gt_path}});
   const cv::Mat disparity = core::read_pfm(disparity_path);
   const cv::Mat gt = core::read_pfm(gt_path);
   if (disparity.size() != gt.size()) {

@@ -6,6 +6,7 @@
 #include <iomanip>
 #include <sstream>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "thicket/experiment/episode.h"
@@ -39,6 +40,12 @@ struct WorldArgs {
 };
 
 void say(const Common& c, const std::string& line);
+
+// An input by the flag that names it: {"--gt", "gt.pfm"}.
+using NamedInput = std::pair<std::string, std::string>;
+// core::InputError when --out `out` is one of the input files, or lies inside an input folder
+// (a data set): the output would replace what the command reads.
+void refuse_output_over_inputs(const std::string& out, const std::vector<NamedInput>& inputs);
 
 void cmd_world_generate(const Settings& s, const Common& c, const std::string& extent);
 void cmd_world_import(const Settings& s, const Common& c, const std::string& stem_map);

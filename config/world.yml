@@ -36,7 +36,7 @@ world:
     undulation_m: 0  # amplitude of the ground's undulation (0: flat) [m] (>= 0, <= 5)
     wavelength_m: 30  # wavelength of the undulation [m] (>= 5)
   streaming:
-    window_m: 160  # side of the window of trees kept around the vehicle [m] (>= 20)
+    window_m: 160  # side of the window of trees kept around the vehicle [m] (>= 20, <= 1000)
     margin_m: 60  # rebuild when the vehicle is this close to the edge [m] (>= 5)
   point_obstacles:
     radius_m: 0.05  # each point is a vertical cylinder of this radius, twice as tall [m] (> 0, <= 1)

@@ -140,6 +140,23 @@ void write_file(const std::filesystem::path& path, std::string_view bytes) {
   f.close();
 }
 
+namespace {
+// What a staged file may replace: nothing, or a regular file. The rename would put a regular
+// file in place of a folder's contents, a device (/dev/null), a pipe or a link.
+void check_file_target(const std::filesystem::path& final_path) {
+  std::error_code ec;
+  const auto status = std::filesystem::symlink_status(final_path, ec);
+  if (std::filesystem::is_directory(status)) {
+    throw InputError(final_path.string() + ": is a folder; cannot write a file there");
+  }
+  if (std::filesystem::exists(status) && !std::filesystem::is_regular_file(status)) {
+    throw InputError(final_path.string() +
+                     ": is not a regular file (a device, a pipe or a link); outputs are written "
+                     "whole under a temporary name and renamed into place, so name a file");
+  }
+}
+}  // namespace
+
 StagedOutput::StagedOutput(std::filesystem::path dir) : dir_(std::move(dir)) {
   if (dir_.empty()) dir_ = ".";
   std::error_code ec;
@@ -168,6 +185,7 @@ void StagedOutput::write(const std::string& name, std::string_view bytes) {
 
 std::filesystem::path StagedOutput::stage(const std::string& name) {
   auto final_path = dir_ / name;
+  check_file_target(final_path);
   // Left by a writer that was killed (kill -9) before it could remove them.
   remove_stale(dir_, "." + name + ".tmp-");
   auto tmp = dir_ / ("." + name + ".tmp-" + process_tag());
@@ -182,9 +200,7 @@ void StagedOutput::commit() {
     if (!std::filesystem::exists(tmp)) {
       throw InputError(final_path.string() + ": was staged but never written");
     }
-    if (std::filesystem::is_directory(final_path)) {
-      throw InputError(final_path.string() + ": is a folder; cannot write a file there");
-    }
+    check_file_target(final_path);
   }
   for (const auto& [tmp, final_path] : staged_) {
     std::error_code ec;

@@ -17,7 +17,17 @@ std::string where_of(const std::string& source, const YAML::Mark& mark) {
   return source + ":" + std::to_string(mark.line + 1);
 }
 
-void refuse_duplicate_keys(const YAML::Node& node, const std::string& source) {
+// Nodes of a file as its readers walk it, aliases expanded: ten lines of nested aliases make
+// 10^9 ("billion laughs"), which every walk below would then visit.
+constexpr std::size_t kMaxYamlNodes = 10'000'000;
+
+void refuse_duplicate_keys(const YAML::Node& node, const std::string& source,
+                           std::size_t& visited) {
+  if (++visited > kMaxYamlNodes) {
+    throw InputError(where_of(source, node.Mark()) + ": more than " +
+                     std::to_string(kMaxYamlNodes) +
+                     " YAML nodes once aliases are expanded; a thicket file is far smaller");
+  }
   if (node.IsMap()) {
     std::set<std::string> seen;
     for (auto it = node.begin(); it != node.end(); ++it) {
@@ -25,10 +35,10 @@ void refuse_duplicate_keys(const YAML::Node& node, const std::string& source) {
         throw InputError(where_of(source, it->first.Mark()) + ": duplicate key '" +
                          it->first.Scalar() + "'");
       }
-      refuse_duplicate_keys(it->second, source);
+      refuse_duplicate_keys(it->second, source, visited);
     }
   } else if (node.IsSequence()) {
-    for (const auto& item : node) refuse_duplicate_keys(item, source);
+    for (const auto& item : node) refuse_duplicate_keys(item, source, visited);
   }
 }
 
@@ -68,7 +78,8 @@ YAML::Node parse(const std::string& text, const std::string& source) {
   } catch (const YAML::Exception& e) {
     throw InputError(where_of(source, e.mark) + ": not valid YAML: " + e.msg);
   }
-  refuse_duplicate_keys(root, source);
+  std::size_t visited = 0;
+  refuse_duplicate_keys(root, source, visited);
   return root;
 }
 

@@ -104,7 +104,13 @@ fs::path generate_dataset(const Settings& s, int frames, const std::string& labe
   const auto say = [&](const std::string& line) {
     if (log.say) log.say(line);
   };
-  if (frames < 1) throw core::InputError("--frames " + std::to_string(frames) + ": must be >= 1");
+  // Each frame's labels and truths stay in memory until the set is written (2.4 KB a frame
+  // at 320x240): a million frames hold 2.4 GB; the features go to files as they are made.
+  constexpr int kMaxFrames = 1'000'000;
+  if (frames < 1 || frames > kMaxFrames) {
+    throw core::InputError("--frames " + std::to_string(frames) + ": must be in [1, " +
+                           std::to_string(kMaxFrames) + "]");
+  }
   if (labels != "groundtruth" && labels != "stereo") {
     throw core::InputError("--labels " + labels + ": expected groundtruth or stereo");
   }

@@ -111,8 +111,17 @@ cv::Mat compute_disparity(const cv::Mat& left, const cv::Mat& right, const Stere
                                      o.disp12_max_diff, o.pre_filter_cap, o.uniqueness_pct,
                                      o.speckle_window_px, o.speckle_range, sgbm_mode(o.mode));
   cv::Mat fixed;  // CV_16S, 1/16 px; (min_disparity - 1) * 16 where unknown
+  const int pad = o.pad_left ? ndisp + std::max(0, o.min_disparity_px) : 0;
+  // The columns OpenCV matches: where every disparity searched stays inside the image.
+  const int matched =
+      l.cols + pad + std::min(0, o.min_disparity_px) - std::max(0, o.min_disparity_px + ndisp);
+  if (matched < 1) {
+    throw core::InputError(
+        "perception.stereo.min_disparity_px = " + std::to_string(o.min_disparity_px) +
+        " and num_disparities " + std::to_string(ndisp) + ": the search leaves no column of the " +
+        std::to_string(l.cols) + " px wide images to match");
+  }
   if (o.pad_left) {
-    const int pad = ndisp + std::max(0, o.min_disparity_px);
     cv::Mat lp, rp, fp;
     cv::copyMakeBorder(l, lp, 0, 0, pad, 0, cv::BORDER_REPLICATE);
     cv::copyMakeBorder(r, rp, 0, 0, pad, 0, cv::BORDER_REPLICATE);

@@ -6,7 +6,8 @@ namespace thicket::world {
 
 void describe(core::ConfigSchema& s, const std::string& p, StreamingForestOptions& o) {
   s.add(p + ".window_m", &o.window_m, "m", "side of the window of trees kept around the vehicle")
-      .min(20);
+      .min(20)
+      .max(1000);  // 28,000 trees at the paper's high clutter; each rebuild generates them all
   s.add(p + ".margin_m", &o.margin_m, "m", "rebuild when the vehicle is this close to the edge")
       .min(5);
   s.check(p + ".margin_m", "must be less than window_m / 2",

@@ -2,6 +2,7 @@
 // folders that are not earlier outputs. Each is refused with exit 2 and a message stating the
 // rule, before any work is done; nothing is left behind.
 #include <gtest/gtest.h>
+#include <sys/stat.h>
 
 #include <filesystem>
 #include <fstream>
@@ -60,6 +61,9 @@ TEST(BadInputCli, FlightNumbersThatWouldHangAreRefused) {
   expect_refused("fly --speed 0 --distance 1", "must be >= 0.05, <= 30", out);
   expect_refused("fly --distance inf", "sim.flight.distance_m", out);
   expect_refused("fly --distance 1e308", "<= 1e+07", out);
+  expect_refused("--set world.streaming.window_m=1e7 fly --distance 5",
+                 "world.streaming.window_m = 1e+07 (--set): must be >= 20, <= 1000", out);
+  expect_refused("dataset generate --frames 1000000000", "must be in [1, 1000000]", out);
   expect_refused("odometry eval --speed 1e308 --seconds 0.1", "--speed", out);
   expect_refused("odometry eval --ground /nonexistent.png --gsd-m 1e308 --seconds 0.1",
                  "render.ground_image_gsd_m = 1e+308", out);
@@ -104,6 +108,36 @@ TEST(BadInputCli, ImportDoesNotOverwriteItsInput) {
   EXPECT_EQ(r.code, 2) << r.output;
   EXPECT_NE(r.output.find("is the stem map being imported"), std::string::npos) << r.output;
   EXPECT_EQ(read(csv), text);
+}
+
+// The other commands that read files: --out may not be an input, nor lie inside an input
+// folder; the input is left as it was.
+TEST(BadInputCli, NoCommandOverwritesItsInput) {
+  const fs::path dir = cli::scratch_dir_in("thicket_bad_input_cli", "inputs");
+  const std::string gt = (dir / "gt.pfm").string();
+  core::write_pfm(gt, cv::Mat(4, 4, CV_32F, cv::Scalar(2.0f)));
+  const std::string before = read(gt);
+  Outcome r = run("--quiet stereo eval --disparity " + gt + " --gt " + gt + " --out " + gt);
+  EXPECT_EQ(r.code, 2) << r.output;
+  EXPECT_NE(r.output.find("is the input --disparity"), std::string::npos) << r.output;
+  EXPECT_EQ(read(gt), before);
+  fs::create_directories(dir / "set");
+  std::ofstream(dir / "set" / "manifest.json") << "{}";
+  r = run("--quiet depth train --data " + (dir / "set").string() + " --out " +
+          (dir / "set" / "manifest.json").string());
+  EXPECT_EQ(r.code, 2) << r.output;
+  EXPECT_NE(r.output.find("is inside the input --data"), std::string::npos) << r.output;
+  EXPECT_EQ(read(dir / "set" / "manifest.json"), "{}");
+}
+
+// A device, a pipe or a link at --out is refused, not replaced by a regular file.
+TEST(BadInputCli, AnOutputThatIsNotARegularFileIsRefused) {
+  const fs::path dir = cli::scratch_dir_in("thicket_bad_input_cli", "pipe");
+  ASSERT_EQ(mkfifo((dir / "p").c_str(), 0600), 0);
+  const Outcome r = run("--quiet world generate --extent 10x10 --out " + (dir / "p").string());
+  EXPECT_EQ(r.code, 2) << r.output;
+  EXPECT_NE(r.output.find("is not a regular file"), std::string::npos) << r.output;
+  EXPECT_TRUE(fs::is_fifo(dir / "p"));
 }
 
 TEST(BadInputCli, StereoCalibNdispHasTheConfigLimit) {

@@ -1,6 +1,7 @@
 // Readers and writers at the edge (issue 19): PFM headers read exactly or refused with a
 // reason, writes checked to the end (a full device), messages naming the user's path.
 #include <gtest/gtest.h>
+#include <sys/stat.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -168,6 +169,39 @@ TEST(RobustIo, AFolderWhereAFileIsExpectedIsNamedSo) {
     ADD_FAILURE() << "a folder was read as YAML";
   } catch (const InputError& e) {
     EXPECT_EQ(std::string(e.what()), dir.string() + ": is a folder, not a world file");
+  }
+}
+
+// A device, a pipe or a link at an output's name is refused, and left as it was: the rename
+// would have put a regular file in its place (as root, --out /dev/null would have replaced
+// the device).
+TEST(RobustIo, AnOutputOverADevicePipeOrLinkIsRefusedAndLeftAlone) {
+  const fs::path dir = scratch("not_regular");
+  fs::create_directories(dir);
+  ASSERT_EQ(mkfifo((dir / "pipe").c_str(), 0600), 0);
+  std::ofstream(dir / "target.txt") << "kept";
+  fs::create_symlink(dir / "target.txt", dir / "link");
+  for (const std::string name : {"pipe", "link"}) {
+    StagedOutput out(dir);
+    try {
+      out.write(name, "new");
+      out.commit();
+      ADD_FAILURE() << name << " was replaced";
+    } catch (const InputError& e) {
+      EXPECT_NE(std::string(e.what()).find("is not a regular file"), std::string::npos) << e.what();
+    }
+  }
+  EXPECT_TRUE(fs::is_fifo(fs::symlink_status(dir / "pipe")));
+  EXPECT_TRUE(fs::is_symlink(fs::symlink_status(dir / "link")));
+  std::ifstream in(dir / "target.txt");
+  std::string text;
+  in >> text;
+  EXPECT_EQ(text, "kept");
+  // A character device, where the test may see one.
+  if (fs::is_character_file("/dev/null")) {
+    StagedOutput out("/dev");
+    EXPECT_THROW(out.stage("null"), InputError);
+    EXPECT_TRUE(fs::is_character_file("/dev/null"));
   }
 }
 

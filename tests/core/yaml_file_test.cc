@@ -50,5 +50,25 @@ TEST(YamlFile, ASecondDocumentIsRefused) {
   EXPECT_EQ(error_of(""), "");
 }
 
+// Nested aliases that expand to 10^9 nodes ("billion laughs") are refused, not walked; a few
+// aliases still read.
+TEST(YamlFile, AliasesThatExpandBeyondBoundAreRefused) {
+  std::string bomb = "a0: &a0 [x, x, x, x, x, x, x, x, x, x]\n";
+  for (int i = 1; i <= 8; ++i) {
+    const std::string name = std::to_string(i), prev = std::to_string(i - 1);
+    bomb += 'a';
+    bomb += name + ": &a" + name + " [";
+    for (int k = 0; k < 10; ++k) {
+      bomb += k > 0 ? ", *a" : "*a";
+      bomb += prev;
+    }
+    bomb += "]\n";
+  }
+  EXPECT_NE(error_of(bomb).find("YAML nodes once aliases are expanded"), std::string::npos)
+      << error_of(bomb);
+  const YAML::Node ok = load_yaml_string("base: &b {x: 1}\ncopy: *b\n", "t.yml");
+  EXPECT_EQ(ok["copy"]["x"].as<int>(), 1);
+}
+
 }  // namespace
 }  // namespace thicket::core

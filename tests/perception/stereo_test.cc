@@ -219,6 +219,16 @@ TEST(ComputeDisparity, RejectsBadInput) {
   o.num_disparities = 16;
   o.block_size_px = 4;
   EXPECT_THROW(compute_disparity(left, right, o), core::InputError);
+  // A search range that leaves no column to match (OpenCV aborted on it), padded or not; one
+  // that leaves a column still runs.
+  o.block_size_px = 5;
+  for (const bool pad : {true, false}) {
+    o.pad_left = pad;
+    o.min_disparity_px = -(64 + (pad ? 16 : 0));
+    EXPECT_THROW(compute_disparity(left, right, o), core::InputError) << pad;
+    o.min_disparity_px += 1;
+    EXPECT_EQ(compute_disparity(left, right, o).size(), left.size()) << pad;
+  }
 }
 
 TEST(StereoOptions, ConfigRulesAreChecked) {
