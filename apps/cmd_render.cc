@@ -1,3 +1,5 @@
+#include <array>
+#include <cmath>
 #include <sstream>
 
 #include "commands.h"
@@ -22,10 +24,19 @@ core::Pose parse_pose(const std::string& text) {
     }
     ok = ok && used == f.size();
   }
-  if (!ok) v.clear();
+  if (!ok || text.empty() || text.back() == ',') v.clear();
   if (v.size() != 6) {
     throw core::InputError("--pose " + text +
                            ": expected x,y,z,yaw_deg,pitch_deg,roll_deg (6 numbers)");
+  }
+  for (int i = 0; i < 6; ++i) {
+    const double bound = i < 3 ? 1e7 : (i == 4 ? 90 : 360);
+    if (!(std::abs(v[i]) <= bound)) {
+      throw core::InputError(
+          "--pose " + text + ": " +
+          std::array<const char*, 6>{"x", "y", "z", "yaw_deg", "pitch_deg", "roll_deg"}[i] +
+          " must be finite, within +-" + fmt(bound, 0));
+    }
   }
   return core::pose_from_xyz_ypr({v[0], v[1], v[2]}, core::deg_to_rad(v[3]), core::deg_to_rad(v[4]),
                                  core::deg_to_rad(v[5]));

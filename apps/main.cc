@@ -361,6 +361,15 @@ int main(int argc, char** argv) {
   library_build->add_option("--length-m", largs.length_m,
                             "Arc length of each trajectory (default planning.library.length_m)");
 
+  // An empty value ("--distance ''") would leave the option at its default without a word.
+  for (int i = 1; i < argc; ++i) {
+    if (argv[i][0] == '\0') {
+      std::cerr << "thicket: error: an empty argument"
+                << (i > 1 ? std::string(" after ") + argv[i - 1] : std::string())
+                << "; give a value or leave the option out\n";
+      return 2;
+    }
+  }
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -15,6 +15,7 @@
 #include "thicket/core/errors.h"
 #include "thicket/core/image_io.h"
 #include "thicket/core/output.h"
+#include "thicket/core/progress.h"
 #include "thicket/core/statistics.h"
 #include "thicket/odometry/flow_odometry.h"
 #include "thicket/odometry/track_metrics.h"
@@ -101,7 +102,9 @@ nlohmann::json metrics_json(const OdometryEvalResult& r, const OdometryEvalArgs&
         r.quality_counts[static_cast<std::size_t>(q)];
   }
   const auto& m = r.metrics;
-  return {{"rpe_3s_pct", m.rpe_pct},
+  // No 3 s window in a shorter run: no RPE, rather than a perfect 0.
+  const nlohmann::json rpe = m.rpe_windows > 0 ? nlohmann::json(m.rpe_pct) : nlohmann::json();
+  return {{"rpe_3s_pct", rpe},
           {"drift_pct", m.drift_pct},
           {"velocity_rmse_mps", m.velocity_rmse_m_s},
           {"updates_rejected_pct", r.updates_rejected_pct},
@@ -152,7 +155,8 @@ struct OdometrySink : sim::SensorSink {
 
 OdometryEvalResult evaluate_odometry(const Settings& s, const OdometryEvalArgs& a,
                                      std::uint64_t seed, const fs::path& out_dir,
-                                     const std::function<void(const std::string&)>& say) {
+                                     const std::function<void(const std::string&)>& say,
+                                     bool progress) {
   // Every argument is checked before any work.
   const sim::EvalPathKind kind = sim::parse_eval_path_kind(a.path);
   if (!(a.rate_hz > 0) || a.rate_hz > 1000) {
@@ -160,6 +164,10 @@ OdometryEvalResult evaluate_odometry(const Settings& s, const OdometryEvalArgs& 
   }
   if (!(a.seconds > 0) || a.seconds > 3600) {
     throw core::InputError("--seconds " + std::to_string(a.seconds) + ": must be in (0, 3600]");
+  }
+  if (a.seconds * a.rate_hz < 1) {
+    throw core::InputError("--seconds " + std::to_string(a.seconds) + " at --rate-hz " +
+                           std::to_string(a.rate_hz) + ": fewer than two frames; nothing to track");
   }
   // The speed and the ground's scale meet the rules of their configuration keys.
   const auto checked = [](const char* flag, const auto& opts, const char* prefix) {
@@ -212,7 +220,8 @@ OdometryEvalResult evaluate_odometry(const Settings& s, const OdometryEvalArgs& 
   if (say)
     say("rendering " + std::to_string(frames) + " downward frames along the " + a.path + " path (" +
         std::to_string(a.seconds) + " s at " + std::to_string(a.rate_hz) + " Hz)");
-  for (long i = 0; i < frames; ++i) {
+  core::Progress bar("odometry (frames)", static_cast<std::size_t>(frames), progress);
+  for (long i = 0; i < frames; ++i, bar.advance()) {
     const double t = static_cast<double>(i) / a.rate_hz;
     sink.frames = 0;
     rig.advance(
@@ -285,8 +294,13 @@ OdometryEvalResult evaluate_odometry(const Settings& s, const OdometryEvalArgs& 
   std::ostringstream title;
   title << a.path << " " << std::fixed << std::setprecision(1) << a.speed_m_s << " m/s, "
         << a.seconds << " s at " << a.rate_hz << " Hz" << (fopts.derotate ? "" : ", no de-rotation")
-        << ": RPE(3 s) " << std::setprecision(2) << m.rpe_pct << " %, drift " << m.drift_pct
-        << " %";
+        << ": RPE(3 s) " << std::setprecision(2);
+  if (m.rpe_windows > 0) {
+    title << m.rpe_pct << " %";
+  } else {
+    title << "none (under 3 s)";
+  }
+  title << ", drift " << m.drift_pct << " %";
   core::write_image(out.stage("tracks.png").string(),
                     draw_tracks(truth, est, qualities, title.str()));
   out.commit();

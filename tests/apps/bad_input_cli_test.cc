@@ -71,6 +71,25 @@ TEST(BadInputCli, FlightNumbersThatWouldHangAreRefused) {
   expect_refused("odometry eval --gsd-m 0.05 --seconds 0.1", "--ground procedural", out);
 }
 
+// An empty value is refused, not taken for the default.
+TEST(BadInputCli, AnEmptyArgumentIsRefused) {
+  const fs::path out = scratch("empty");
+  for (const char* flag : {"--distance", "--speed", "--density", "--illumination"}) {
+    expect_refused(std::string("fly ") + flag + " ''",
+                   std::string("an empty argument after ") + flag, out);
+  }
+  expect_refused("--seed '' world generate --extent 10x10", "an empty argument after --seed",
+                 scratch("empty.yml"));
+}
+
+TEST(BadInputCli, ARenderPoseIsSixFiniteNumbersInRange) {
+  const fs::path out = scratch("pose");
+  expect_refused("render --pose nan,0,1.5,0,0,0", "x must be finite", out);
+  expect_refused("render --pose 0,0,1.5,0,0,inf", "roll_deg must be finite", out);
+  expect_refused("render --pose 0,0,1.5,0,100,0", "pitch_deg must be finite, within +-90", out);
+  expect_refused("render --pose 1,2,3,4,5,6,", "(6 numbers)", out);
+}
+
 TEST(BadInputCli, StemsBeyondTheRangeAreRefusedAtImport) {
   const fs::path dir = cli::scratch_dir_in("thicket_bad_input_cli", "stems");
   const fs::path out = dir / "w.yml";

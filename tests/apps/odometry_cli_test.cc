@@ -78,6 +78,8 @@ TEST(OdometryCli, TheSameSeedGivesTheSameMetrics) {
   ASSERT_EQ(run("--quiet --seed 3 --out " + a.string() + args).code, 0);
   ASSERT_EQ(run("--quiet --seed 3 --out " + b.string() + args).code, 0);
   auto ja = read_json(a / "metrics.json"), jb = read_json(b / "metrics.json");
+  EXPECT_TRUE(ja.at("rpe_3s_pct").is_null()) << ja;  // 1 s: no 3 s window, no RPE
+  EXPECT_EQ(ja.at("rpe_windows"), 0);
   EXPECT_EQ(ja.at("drift_pct"), jb.at("drift_pct"));
   EXPECT_EQ(ja.at("velocity_rmse_mps"), jb.at("velocity_rmse_mps"));
 }
@@ -86,7 +88,8 @@ TEST(OdometryCli, BadValuesExit2NamingThemAndWriteNothing) {
   const fs::path out = scratch("bad");
   for (const std::string& args :
        {std::string("--speed -1"), std::string("--path circle"), std::string("--rate-hz 0"),
-        std::string("--seconds 0"), std::string("--gsd-m 0 --ground ") + out.string() + ".png",
+        std::string("--seconds 0"), std::string("--seconds 0.01 --rate-hz 60"),
+        std::string("--gsd-m 0 --ground ") + out.string() + ".png",
         std::string("--ground /nonexistent/ground.png"), std::string("--speed fast")}) {
     const Outcome r = run("--out " + out.string() + " odometry eval " + args);
     EXPECT_EQ(r.code, 2) << args << "\n" << r.output;

@@ -47,9 +47,11 @@ struct OdometryEvalResult {
 
 // Runs the evaluation, seeded by `seed`, and writes into `out_dir` (atomically) metrics.json,
 // track.csv and tracks.png. core::InputError on bad arguments or a missing ground image.
+// `say` gets a line at the start; `progress` draws a bar of the frames on stderr.
 OdometryEvalResult evaluate_odometry(const Settings& s, const OdometryEvalArgs& a,
                                      std::uint64_t seed, const std::filesystem::path& out_dir,
-                                     const std::function<void(const std::string&)>& say = {});
+                                     const std::function<void(const std::string&)>& say = {},
+                                     bool progress = false);
 
 // metrics.json of a result.
 nlohmann::json metrics_json(const OdometryEvalResult& r, const OdometryEvalArgs& a,
