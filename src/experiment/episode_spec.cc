@@ -21,6 +21,22 @@ json spec_to_json(const EpisodeSpec& s) {
           {"depth_examples", s.depth_examples}};
 }
 
+namespace {
+
+// A mode the scenario sets, given otherwise (not left at its default) in `spec`: refused, not
+// overwritten without a word.
+template <typename Mode>
+void check_scenario_mode(const EpisodeSpec& spec, Mode given, Mode fallback, Mode scenario_sets,
+                         const char* flag) {
+  if (given != fallback && given != scenario_sets) {
+    throw core::InputError("--scenario " + mode_name(spec.scenario) + " sets " + flag + " " +
+                           mode_name(scenario_sets) + "; " + flag + " " + mode_name(given) +
+                           " contradicts it (leave " + flag + " out, or give no scenario)");
+  }
+}
+
+}  // namespace
+
 EpisodeSpec resolve_spec(const EpisodeSpec& spec) {
   EpisodeSpec e = spec;
   switch (e.scenario) {
@@ -45,6 +61,14 @@ EpisodeSpec resolve_spec(const EpisodeSpec& spec) {
       e.predictions = Predictions::kMultiple;
       e.pose = PoseSource::kFlow;
       break;
+  }
+  if (spec.scenario != Scenario::kNone) {
+    const EpisodeSpec fallback;
+    check_scenario_mode(spec, spec.perception, fallback.perception, e.perception, "--perception");
+    check_scenario_mode(spec, spec.vehicle, fallback.vehicle, e.vehicle, "--vehicle");
+    check_scenario_mode(spec, spec.pose, fallback.pose, e.pose, "--pose");
+    check_scenario_mode(spec, spec.predictions, fallback.predictions, e.predictions,
+                        "--predictions");
   }
   if (e.predictions == Predictions::kDefault) {
     e.predictions =

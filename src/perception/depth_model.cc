@@ -200,6 +200,18 @@ DepthModel DepthModel::load(const std::string& path) {
     throw core::InputError(path + ": malformed model (" + e.msg + ")");
   }
   if (m.layout_.groups.empty()) throw core::InputError(path + ": groups: empty");
+  if (!(m.min_depth_m_ > 0 && m.max_depth_m_ > m.min_depth_m_ && m.max_depth_m_ < 1e6)) {
+    throw core::InputError(path + ": min_depth_m " + std::to_string(m.min_depth_m_) +
+                           " and max_depth_m " + std::to_string(m.max_depth_m_) +
+                           ": expected 0 < min_depth_m < max_depth_m < 1e6");
+  }
+  const auto& l = m.layout_;
+  if (!(l.patch_px > 0 && l.width_px > 0 && l.height_px > 0 && l.width_px % l.patch_px == 0 &&
+        l.height_px % l.patch_px == 0)) {
+    throw core::InputError(path + ": width_px " + std::to_string(l.width_px) + " and height_px " +
+                           std::to_string(l.height_px) + ": expected multiples of patch_px " +
+                           std::to_string(l.patch_px));
+  }
   if (m.regressor_->feature_count() != m.layout_.dims()) {
     throw core::InputError(path + ": regressor has " +
                            std::to_string(m.regressor_->feature_count()) +
@@ -208,6 +220,14 @@ DepthModel DepthModel::load(const std::string& path) {
   const auto names = m.layout_.names();
   if (std::find(names.begin(), names.end(), "tree") != names.end() && !m.tree_) {
     throw core::InputError(path + ": uses the tree group but holds no tree_classifier");
+  }
+  // Numbers that overflow (a standardizer's mean of 1e308, say) make every depth NaN, and the
+  // flight would go blind without a word: the prediction of all-zero features must be finite.
+  const RowMatrixXf zeros = RowMatrixXf::Zero(1, m.layout_.dims());
+  if (!m.regressor_->predict(zeros).allFinite()) {
+    throw core::InputError(path +
+                           ": regressor: the prediction of zero features is not finite "
+                           "(its numbers overflow; retrain the model)");
   }
   return m;
 }

@@ -82,6 +82,23 @@ TEST(BadInputCli, AnEmptyArgumentIsRefused) {
                  scratch("empty.yml"));
 }
 
+// A mode that the scenario sets, given otherwise, is refused rather than overwritten.
+TEST(BadInputCli, AScenarioAndAModeThatContradictsItAreRefused) {
+  const fs::path out = scratch("scenario");
+  expect_refused("fly --scenario whole-system --perception blind",
+                 "--scenario whole-system sets --perception monocular; --perception blind "
+                 "contradicts it",
+                 out);
+  expect_refused("fly --scenario uav-known-obstacles --vehicle rover", "--vehicle rover", out);
+  expect_refused("fly --scenario whole-system --predictions single", "--predictions single", out);
+  // The scenario's own mode given again is fine.
+  EXPECT_EQ(run("--quiet fly --scenario uav-known-obstacles --vehicle quadrotor --distance 1 "
+                "--out " +
+                out.string())
+                .code,
+            0);
+}
+
 TEST(BadInputCli, ARenderPoseIsSixFiniteNumbersInRange) {
   const fs::path out = scratch("pose");
   expect_refused("render --pose nan,0,1.5,0,0,0", "x must be finite", out);

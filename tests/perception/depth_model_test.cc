@@ -121,6 +121,45 @@ TEST(DepthModel, LoadRejectsForeignAndDamagedFiles) {
   std::filesystem::remove(path);
 }
 
+// Numbers that load but cannot predict: depth bounds out of order, a layout whose size is no
+// multiple of its patch, a standardizer whose mean overflows (every depth NaN).
+TEST(DepthModel, LoadRefusesNumbersThatCannotPredict) {
+  const std::string path = temp("numbers.yml");
+  synthetic_model("cls").save(path);
+  std::string text;
+  {
+    std::ifstream in(path);
+    text.assign(std::istreambuf_iterator<char>(in), {});
+  }
+  const auto replaced = [&](const std::string& from, const std::string& to) {
+    std::string t = text;
+    const auto at = t.find(from);
+    EXPECT_NE(at, std::string::npos) << from;
+    return at == std::string::npos ? t : t.replace(at, from.size(), to);
+  };
+  const auto error_of = [&](const std::string& t) {
+    std::ofstream(path) << t;
+    try {
+      DepthModel::load(path);
+    } catch (const core::InputError& e) {
+      return std::string(e.what());
+    }
+    return std::string();
+  };
+  EXPECT_NE(error_of(replaced("max_depth_m: 30.", "max_depth_m: 0.1")).find("min_depth_m"),
+            std::string::npos);
+  EXPECT_NE(error_of(replaced("width_px: 320", "width_px: 321")).find("multiples of patch_px"),
+            std::string::npos);
+  const auto mean = text.find("data: [", text.find("mean:"));
+  ASSERT_NE(mean, std::string::npos);
+  std::string overflow = text;  // the first mean replaced
+  const auto first = mean + 7, end = overflow.find(',', first);
+  overflow.replace(first, end - first, " 1.0e+308");
+  EXPECT_NE(error_of(overflow).find("not finite"), std::string::npos) << overflow.substr(mean, 80);
+  EXPECT_EQ(error_of(text), "");  // the model as saved still loads
+  std::filesystem::remove(path);
+}
+
 // Texts on which OpenCV 4.6's YAML reader never returns or overflows its stack (found by
 // fuzz_depth_model) are refused before it reads them, with the reason; a saved model still
 // loads.
