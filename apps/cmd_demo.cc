@@ -24,7 +24,7 @@ void cmd_demo(const Settings& s, const Common& c) {
   experiment::fill_heights(spec, forest);
 
   const fs::path dir = c.out.empty() ? fs::path("out/demo") : fs::path(c.out);
-  core::StagedOutput out(dir);
+  core::StagedFolder out(dir, "overhead.png");
   world::write_world_file(out.stage("world.yml").string(), spec);
   render::OverheadMap map(forest, spec.extent);
   core::write_image(out.stage("overhead.png").string(), map.image());

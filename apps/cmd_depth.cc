@@ -69,7 +69,7 @@ void cmd_depth_predict(const Settings& s, const Common& c, const std::string& mo
   std::vector<double> ms;
   const auto maps = predictor.predict(prev, image, &ms);
   const double max_m = s.depth.max_depth_m;
-  core::StagedOutput out(c.out.empty() ? fs::path("depth") : fs::path(c.out));
+  core::StagedFolder out(c.out.empty() ? fs::path("depth") : fs::path(c.out), "nominal.pfm");
   const std::pair<const char*, const cv::Mat*> named[] = {
       {"nominal", &maps.nominal}, {"near", &maps.near}, {"far", &maps.far}};
   cv::Mat nominal_colour;
@@ -90,7 +90,7 @@ void cmd_depth_predict(const Settings& s, const Common& c, const std::string& mo
     timing += (i ? ", " : "") + predictor.model().layout().groups[i].name + " " + fmt(ms[i], 1);
   }
   say(c, "features (ms): " + timing);
-  say(c, "wrote " + out.dir().string() + "/{nominal,near,far}.{pfm,png}, overlay.png");
+  say(c, "wrote " + out.target().string() + "/{nominal,near,far}.{pfm,png}, overlay.png");
 }
 
 }  // namespace thicket::app

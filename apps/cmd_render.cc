@@ -45,7 +45,7 @@ core::Pose parse_pose(const std::string& text) {
 namespace {
 
 // rgb.png is what the camera delivers (render.camera, at rest), the rest the renderer's truth.
-void stage_frame(core::StagedOutput& out, const render::Frame& f, const std::string& prefix,
+void stage_frame(const core::StagedFolder& out, const render::Frame& f, const std::string& prefix,
                  double max_depth_m, const render::CameraProfile& profile,
                  const core::PinholeCamera& cam, std::uint64_t seed) {
   core::write_image(out.stage(prefix + "rgb.png").string(),
@@ -77,7 +77,8 @@ void cmd_render(const Settings& s, const Common& c, const WorldArgs& w, const st
   const render::CameraProfile profile(camera == "down" ? render::uncompressed(ropts.camera)
                                                        : ropts.camera);
   const core::Pose T_world_camera = T_world_body * cam.T_body_camera();
-  core::StagedOutput out(c.out.empty() ? fs::path("render") : fs::path(c.out));
+  // A folder of its own: an earlier render's files (right_* of a stereo one) do not stay.
+  core::StagedFolder out(c.out.empty() ? fs::path("render") : fs::path(c.out), "rgb.png");
   if (stereo) {
     const auto pair = renderer.render_stereo(forest, cam, T_world_camera);
     stage_frame(out, pair.left, "", ropts.max_range_m, profile, cam, c.seed);
@@ -87,7 +88,7 @@ void cmd_render(const Settings& s, const Common& c, const WorldArgs& w, const st
                 cam, c.seed);
   }
   out.commit();
-  say(c, "wrote " + out.dir().string() + "/{rgb.png,depth.pfm,depth.png,classes.png}" +
+  say(c, "wrote " + out.target().string() + "/{rgb.png,depth.pfm,depth.png,classes.png}" +
              (stereo ? " and right_*" : ""));
 }
 

@@ -62,7 +62,7 @@ void cmd_stereo(const Settings& s, const Common& c, const StereoArgs& a) {
   const cv::Mat depth =
       perception::disparity_to_depth(disparity, calib.f_px, calib.baseline_m, calib.doffs_px);
 
-  core::StagedOutput out(c.out.empty() ? fs::path("stereo") : fs::path(c.out));
+  core::StagedFolder out(c.out.empty() ? fs::path("stereo") : fs::path(c.out), "disparity.pfm");
   core::write_pfm(out.stage("disparity.pfm").string(), disparity);
   core::write_pfm(out.stage("depth.pfm").string(), depth);
   core::write_image(out.stage("depth.png").string(),
@@ -71,7 +71,7 @@ void cmd_stereo(const Settings& s, const Common& c, const StereoArgs& a) {
   const double valid = static_cast<double>(cv::countNonZero(disparity < 1e30f)) /
                        static_cast<double>(disparity.total());
   std::ostringstream line;
-  line << "wrote " << out.dir().string()
+  line << "wrote " << out.target().string()
        << "/{disparity.pfm,depth.pfm,depth.png}: " << opts.num_disparities << " disparities, "
        << std::fixed << std::setprecision(1) << 100.0 * valid << " % of pixels with a disparity";
   say(c, line.str());

@@ -251,6 +251,10 @@ StagedFolder::~StagedFolder() {
   untrack(tmp_);
 }
 
+void StagedFolder::write(const std::string& name, std::string_view bytes) const {
+  write_file(stage(name), bytes);
+}
+
 void StagedFolder::commit() {
   if (!replaceable(target_, marker_)) {
     throw InputError(target_.string() + ": appeared meanwhile and is not an earlier output");

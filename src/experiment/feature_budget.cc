@@ -220,6 +220,7 @@ FeatureSelection select_feature_groups(const Settings& s, const std::string& dat
   };
   const auto method = perception::parse_selection_method(method_text);
   const DatasetManifest m = read_manifest(data);
+  core::StagedFolder staged(out_dir, "sequence.json");  // refused before any work
   const fs::path costs_file =
       costs_path.empty() ? fs::path(data) / "costs.json" : fs::path(costs_path);
   const auto costs = read_costs(costs_file, data, m);
@@ -254,7 +255,6 @@ FeatureSelection select_feature_groups(const Settings& s, const std::string& dat
 
   std::shared_ptr<const perception::TreePixelClassifier> tree;
   if (std::find(names.begin(), names.end(), "tree") != names.end()) tree = read_tree(data);
-  core::StagedOutput staged(out_dir);
   // No features: the training mean of the target, as the start of the curve.
   const double mean_target = target.cast<double>().mean();
   const float constant = static_cast<float>(

@@ -190,6 +190,8 @@ OdometryEvalResult evaluate_odometry(const Settings& s, const OdometryEvalArgs& 
     ropts.ground_image = a.ground;
   }
   const sim::EvalPath path(kind, a.speed_m_s, s.odometry_eval);
+  // Refused here, before any work, when it is a folder that holds something else.
+  core::StagedFolder out(out_dir, "metrics.json");
 
   const world::Forest forest({}, world::Ground(s.ground, seed));
   const core::PinholeCamera camera(s.down_camera);
@@ -271,7 +273,6 @@ OdometryEvalResult evaluate_odometry(const Settings& s, const OdometryEvalArgs& 
   r.derotation = fopts.derotate;
   const nlohmann::json j = metrics_json(r, a, seed);
 
-  core::StagedOutput out(out_dir);
   { out.write("metrics.json", j.dump(2) + "\n"); }
   const std::vector<core::Vec3> est = odometry::aligned_estimate(track);
   {

@@ -261,17 +261,27 @@ TEST(Cli, BadInputExitsTwoAndWritesNothing) {
   r = run("world show --stem-map " + good + " --out " + (dir / "o.xyz").string());
   EXPECT_EQ(r.code, 2);
   EXPECT_NE(r.output.find("cannot encode an image as '.xyz'"), std::string::npos) << r.output;
-  // A folder where a file should go: nothing is renamed into place, nothing is left over.
+  // A folder that is not an earlier render (a folder where a file would go): refused,
+  // nothing is written into it, nothing is left over.
   const fs::path blocked = dir / "blocked";
   fs::create_directories(blocked / "depth.png");
   r = run("render --stem-map " + good + " --out " + blocked.string());
   EXPECT_EQ(r.code, 2);
-  EXPECT_NE(r.output.find("is a folder"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("exists and is not an earlier output (no rgb.png)"), std::string::npos)
+      << r.output;
   EXPECT_FALSE(fs::exists(blocked / "rgb.png"));
   int leftovers = 0;
   for (const auto& e : fs::directory_iterator(blocked))
     leftovers += e.path().filename() != "depth.png";
   EXPECT_EQ(leftovers, 0);
+  // An earlier render is replaced whole: the right image of a stereo render does not stay
+  // beside a later mono one.
+  const fs::path again = dir / "again";
+  ASSERT_EQ(run("--quiet render --stereo --stem-map " + good + " --out " + again.string()).code, 0);
+  EXPECT_TRUE(fs::exists(again / "right_rgb.png"));
+  ASSERT_EQ(run("--quiet render --stem-map " + good + " --out " + again.string()).code, 0);
+  EXPECT_TRUE(fs::exists(again / "rgb.png"));
+  EXPECT_FALSE(fs::exists(again / "right_rgb.png"));
 }
 
 TEST(Cli, ImportsTheLongleafPlot) {

@@ -91,6 +91,10 @@ class StagedFolder {
   // The temporary folder to write into.
   const std::filesystem::path& path() const { return tmp_; }
   const std::filesystem::path& target() const { return target_; }
+  // Where to write `name` (inside path()), and write_file() there: the files of a folder
+  // output, which lands whole on commit().
+  std::filesystem::path stage(const std::string& name) const { return tmp_ / name; }
+  void write(const std::string& name, std::string_view bytes) const;
   void commit();
 
  private:
