@@ -238,7 +238,7 @@ int main(int argc, char** argv) {
       ->required();
   experiment_cmd->add_option("--jobs", exp_args.jobs, "Episodes flown at once, one thread each")
       ->capture_default_str()
-      ->check(CLI::PositiveNumber);
+      ->check(CLI::Range(1, 64));
   experiment_cmd->add_flag("--no-plots", exp_args.no_plots, "Only the tables");
   experiment_cmd->add_option("--shard", exp_args.shard,
                              "K/N: fly only shard K (0 to N-1) of N, balanced by estimated cost; "
@@ -318,7 +318,7 @@ int main(int argc, char** argv) {
                    "Feature time per frame: with a selection folder as --model, only the "
                    "groups of its longest prefix within it (default "
                    "perception.depth.budget_ms; 0: all groups)")
-      ->check(CLI::NonNegativeNumber);
+      ->check(CLI::Range(0.0, 1e6));
 
   std::string method = "omp", costs;
   int time_frames = 20, repeats = 3;

@@ -8,6 +8,7 @@
 #include <cerrno>
 #include <csignal>
 #include <cstring>
+#include <map>
 #include <mutex>
 #include <regex>
 #include <set>
@@ -33,6 +34,21 @@ void track(const std::filesystem::path& p) {
 void untrack(const std::filesystem::path& p) {
   const std::lock_guard lock(staged_mutex);
   staged_paths().erase(p);
+}
+
+// Folders made above a staged folder, deepest -> outermost, removed again (when empty) if it
+// is never committed.
+std::map<std::filesystem::path, std::filesystem::path>& made_folders() {
+  static std::map<std::filesystem::path, std::filesystem::path> folders;
+  return folders;
+}
+void remove_empty_folders(const std::filesystem::path& deepest,
+                          const std::filesystem::path& outermost) {
+  std::error_code ec;
+  for (auto p = deepest; !p.empty(); p = p.parent_path()) {
+    if (!std::filesystem::is_empty(p, ec) || ec || !std::filesystem::remove(p, ec)) return;
+    if (p == outermost) return;
+  }
 }
 
 // Removes parent/<prefix><TAG> (and its ".old") of every owner (PID@HOST) of this host that is
@@ -69,6 +85,9 @@ void clean_up_on_signals() {
       for (const auto& p : staged_paths()) {
         std::error_code ec;
         std::filesystem::remove_all(p, ec);
+      }
+      for (const auto& [deepest, outermost] : made_folders()) {
+        remove_empty_folders(deepest, outermost);
       }
     }
     std::signal(sig, SIG_DFL);
@@ -237,11 +256,24 @@ StagedFolder::StagedFolder(std::filesystem::path target, std::string marker)
   name += process_tag();
   tmp_ = parent / name;
   std::error_code ec;
+  // The outermost missing folder above the target: removed again, when empty, if nothing is
+  // committed.
+  for (auto p = parent; !p.empty() && p != p.root_path() && !std::filesystem::exists(p, ec);
+       p = p.parent_path()) {
+    created_parent_ = p;
+  }
+  if (!created_parent_.empty()) {
+    const std::lock_guard lock(staged_mutex);
+    made_folders()[parent] = created_parent_;
+  }
   remove_stale(parent, prefix);
   track(tmp_);
   std::filesystem::remove_all(tmp_, ec);
   std::filesystem::create_directories(tmp_, ec);
-  if (ec) throw InputError(tmp_.string() + ": cannot create (" + ec.message() + ")");
+  if (ec) {
+    remove_created_parents();
+    throw InputError(target_.string() + ": cannot create the output folder (" + ec.message() + ")");
+  }
 }
 
 StagedFolder::~StagedFolder() {
@@ -249,6 +281,14 @@ StagedFolder::~StagedFolder() {
   std::error_code ec;
   std::filesystem::remove_all(tmp_, ec);
   untrack(tmp_);
+  remove_created_parents();
+}
+
+void StagedFolder::remove_created_parents() const {
+  if (created_parent_.empty()) return;
+  remove_empty_folders(tmp_.parent_path(), created_parent_);
+  const std::lock_guard lock(staged_mutex);
+  made_folders().erase(tmp_.parent_path());
 }
 
 void StagedFolder::write(const std::string& name, std::string_view bytes) const {
@@ -269,6 +309,10 @@ void StagedFolder::commit() {
   if (ec) throw InputError(target_.string() + ": cannot write (" + ec.message() + ")");
   committed_ = true;
   untrack(tmp_);
+  {
+    const std::lock_guard lock(staged_mutex);
+    made_folders().erase(tmp_.parent_path());
+  }
   std::filesystem::remove_all(old, ec);
 }
 

@@ -23,7 +23,9 @@ namespace fs = std::filesystem;
 
 TEST(SignalCli, InterruptedFlightLeavesNoTemporaryFolder) {
   for (const int sig : {SIGINT, SIGTERM}) {
-    const fs::path out = cli::scratch_in("thicket_signal_cli", "flight");
+    // Below folders that do not exist yet: they go again with the staged one.
+    const fs::path made = cli::scratch_in("thicket_signal_cli", "made");
+    const fs::path out = made / "below" / "flight";
     const pid_t pid = fork();
     if (pid == 0) {
       execl(THICKET_BIN, THICKET_BIN, "--quiet", "fly", "--distance", "100000", "--out",
@@ -44,6 +46,7 @@ TEST(SignalCli, InterruptedFlightLeavesNoTemporaryFolder) {
     EXPECT_TRUE(WIFSIGNALED(status) && WTERMSIG(status) == sig) << status;
     EXPECT_FALSE(fs::exists(tmp)) << "signal " << sig << " left " << tmp;
     EXPECT_FALSE(fs::exists(out));
+    EXPECT_FALSE(fs::exists(made)) << "signal " << sig << " left the folders made for --out";
   }
 }
 

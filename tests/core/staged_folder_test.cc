@@ -42,6 +42,22 @@ TEST(StagedFolder, UncommittedLeavesNothing) {
   EXPECT_FALSE(fs::exists(tmp));
 }
 
+// The folders made above the target go again with it; one that was there stays.
+TEST(StagedFolder, UncommittedRemovesTheFoldersItMadeAboveTheTarget) {
+  const fs::path base = fresh("parents");
+  fs::create_directories(base);
+  { StagedFolder f(base / "a" / "b" / "out", "manifest.json"); }
+  EXPECT_FALSE(fs::exists(base / "a"));
+  EXPECT_TRUE(fs::exists(base));
+  {
+    StagedFolder f(base / "a" / "b" / "out", "manifest.json");
+    touch(base / "a" / "kept.txt");  // another's file in a folder it made: left alone
+  }
+  EXPECT_TRUE(fs::exists(base / "a" / "kept.txt"));
+  EXPECT_FALSE(fs::exists(base / "a" / "b"));
+  fs::remove_all(base);
+}
+
 TEST(StagedFolder, ReplacesAnEarlierOutputButNotAStrangeFolder) {
   const fs::path target = fresh("replace");
   fs::create_directories(target);

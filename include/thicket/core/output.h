@@ -98,7 +98,10 @@ class StagedFolder {
   void commit();
 
  private:
+  void remove_created_parents() const;
+
   std::filesystem::path target_, tmp_;
+  std::filesystem::path created_parent_;  // the outermost folder above target_ made for it
   std::string marker_;
   bool committed_ = false;
 };
