@@ -1,6 +1,7 @@
 // thicket: the command line of the project (README, docs/cli.md).
 #include <CLI/CLI.hpp>
 #include <filesystem>
+#include <functional>
 #include <iostream>
 
 #include "commands.h"
@@ -360,6 +361,17 @@ int main(int argc, char** argv) {
                             "Trajectories kept (default planning.library.select)");
   library_build->add_option("--length-m", largs.length_m,
                             "Arc length of each trajectory (default planning.library.length_m)");
+
+  // Every subcommand's --help names the options of the whole program, which it takes too.
+  const std::function<void(CLI::App*)> add_footer = [&](CLI::App* parent) {
+    for (CLI::App* sub : parent->get_subcommands([](CLI::App*) { return true; })) {
+      sub->footer(
+          "Options of every subcommand (thicket --help): --config FILE.yml, --set KEY=VALUE "
+          "(repeatable), --seed N, --out PATH, --quiet");
+      add_footer(sub);
+    }
+  };
+  add_footer(&app);
 
   // An empty value ("--distance ''") would leave the option at its default without a word.
   for (int i = 1; i < argc; ++i) {

@@ -4,6 +4,7 @@
 // colour with the weights 0.299, 0.587 (libpng's rgb_to_gray). Not cv::imread: OpenCV's
 // imgcodecs brings GDAL, GDCM and 130 more shared libraries, a tenth of a second at every
 // start of every program.
+#include <jerror.h>
 #include <jpeglib.h>
 #include <png.h>
 
@@ -224,6 +225,12 @@ void jpeg_error_jump(j_common_ptr c) {
 
 void jpeg_warning_ignore(j_common_ptr, int) {}
 
+// Warnings are ignored but one: a file that ends before its image does (libjpeg fills the
+// rest with grey) is an error.
+void jpeg_warning_truncated_fails(j_common_ptr c, int level) {
+  if (level < 0 && c->err->msg_code == JWRN_JPEG_EOF) jpeg_error_jump(c);
+}
+
 // The libjpeg calls that may jump back (error_exit), in frames that own no C++ object.
 // jpeg_header leaves the decompressor started with its output size and colour space set.
 bool jpeg_header(jpeg_decompress_struct* d, JpegError* err, const std::string* bytes,
@@ -257,7 +264,7 @@ cv::Mat decode_jpeg(const std::string& bytes, const std::string& path, ImageMode
   JpegError err{};
   d.err = jpeg_std_error(&err.mgr);
   err.mgr.error_exit = jpeg_error_jump;
-  err.mgr.emit_message = jpeg_warning_ignore;
+  err.mgr.emit_message = jpeg_warning_truncated_fails;
   const auto fail = [&](const InputError& e) {
     jpeg_destroy_decompress(&d);
     return e;

@@ -124,6 +124,20 @@ TEST(ImageCodec, BadFilesAndImagesAreRefusedNamingTheFile) {
   std::ofstream(jpeg, std::ios::binary) << std::string("\xff\xd8\xff\xe0\x00\x10JFIF", 10);
   EXPECT_NE(error_of([&] { read_color_image(jpeg); }).find(jpeg + ": cannot read as a JPEG"),
             std::string::npos);
+  // A whole JPEG cut in its scan, after the start-of-scan marker: libjpeg would fill the rest
+  // with grey.
+  const std::string whole_jpg =
+      (fs::path(THICKET_SOURCE_DIR) / "fuzz" / "corpus" / "image" / "ok-3x2.jpg").string();
+  const std::string cut_jpg = (dir / "cut_scan.jpg").string();
+  std::ifstream jin(whole_jpg, std::ios::binary);
+  const std::string jbytes((std::istreambuf_iterator<char>(jin)), {});
+  const auto scan = jbytes.find("\xff\xda");
+  ASSERT_NE(scan, std::string::npos);
+  std::ofstream(cut_jpg, std::ios::binary) << jbytes.substr(0, scan + 20);
+  EXPECT_NE(error_of([&] { read_color_image(cut_jpg); }).find("Premature end of JPEG file"),
+            std::string::npos)
+      << error_of([&] { read_color_image(cut_jpg); });
+  EXPECT_EQ(read_color_image(whole_jpg).size(), cv::Size(3, 2));
   EXPECT_NE(error_of([&] { read_color_image((dir / "absent.png").string()); }).find("no such file"),
             std::string::npos);
   EXPECT_NE(error_of([&] { read_color_image(dir.string()); }).find("is a folder"),
