@@ -1,13 +1,16 @@
 #include "thicket/experiment/dataset.h"
 
+#include <algorithm>
 #include <cstdio>
 #include <fstream>
 #include <nlohmann/json.hpp>
+#include <sstream>
 
 #include "thicket/core/errors.h"
 #include "thicket/core/matrix_io.h"
 #include "thicket/core/output.h"
 #include "thicket/core/random.h"
+#include "thicket/render/illumination.h"
 
 namespace thicket::experiment {
 namespace fs = std::filesystem;
@@ -29,11 +32,27 @@ void describe(core::ConfigSchema& s, const std::string& p, DatasetOptions& o) {
   });
   s.add(p + ".illuminations", &o.illuminations, "",
         "comma list of illumination presets cycled over the forests");
+  s.check(p + ".illuminations", "a non-empty comma list of summer|winter|overcast|low-sun", [&o] {
+    const auto items = split_list(o.illuminations);
+    const auto& known = render::illumination_names();
+    return !items.empty() && std::all_of(items.begin(), items.end(), [&](const std::string& i) {
+      return std::find(known.begin(), known.end(), i) != known.end();
+    });
+  });
   s.add(p + ".tree_training_frames", &o.tree_training_frames, "",
         "frames whose class masks train the tree classifier")
       .min(1);
   s.add(p + ".tree_training_seed", &o.tree_training_seed, "",
         "seed of the tree classifier's pixel sampling");
+}
+
+std::vector<std::string> split_list(const std::string& text) {
+  std::vector<std::string> out;
+  std::stringstream ss(text);
+  for (std::string item; std::getline(ss, item, ',');) {
+    if (!item.empty()) out.push_back(item);
+  }
+  return out;
 }
 
 void write_manifest(const fs::path& path, const DatasetManifest& m) {

@@ -32,15 +32,6 @@ namespace fs = std::filesystem;
 
 namespace {
 
-std::vector<std::string> split_list(const std::string& text) {
-  std::vector<std::string> out;
-  std::stringstream ss(text);
-  for (std::string item; std::getline(ss, item, ',');) {
-    if (!item.empty()) out.push_back(item);
-  }
-  return out;
-}
-
 // Runs body(i) for i in [0, n) on as many threads as OpenCV would use, OpenCV itself
 // sequential inside each; the first exception is rethrown.
 template <typename Body>

@@ -154,6 +154,11 @@ TEST(Cli, ConfigErrorsExitTwoNamingKeyFileLineAndRule) {
   EXPECT_EQ(r.code, 2);
   EXPECT_NE(r.output.find("render.max_range_m = 0.5 (--set): must be >= 1"), std::string::npos)
       << r.output;
+  r = run("--set sim.dataset.illuminations=summer,dusk config dump");
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.output.find("sim.dataset.illuminations (--set): a non-empty comma list of"),
+            std::string::npos)
+      << r.output;
   r = run("--set world.generator.density_per_m2=dense config dump");
   EXPECT_EQ(r.code, 2);
   EXPECT_NE(r.output.find("expected a number, got 'dense'"), std::string::npos) << r.output;

@@ -33,6 +33,9 @@ struct DatasetOptions {
 
 void describe(core::ConfigSchema& schema, const std::string& prefix, DatasetOptions& opts);
 
+// The non-empty items of a comma list ("summer,winter").
+std::vector<std::string> split_list(const std::string& text);
+
 struct DatasetFrame {
   int world = 0;
   double density_per_m2 = 0;
