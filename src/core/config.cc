@@ -260,6 +260,9 @@ std::string ConfigSchema::suggest(const std::string& key) const {
 }
 
 void ConfigSchema::load_node(const YAML::Node& root, const std::string& source) {
+  // Where each key was given: one key twice (nested, and dotted: "a: {b: 1}" and "a.b: 2")
+  // is refused as the YAML parser refuses a repeated key.
+  std::map<std::string, std::string> given;
   std::function<void(const YAML::Node&, const std::string&)> walk;
   walk = [&](const YAML::Node& node, const std::string& prefix) {
     if (node.IsNull() && prefix.empty()) return;
@@ -280,6 +283,9 @@ void ConfigSchema::load_node(const YAML::Node& root, const std::string& source) 
       throw ConfigError(prefix + " (" + where + "): " +
                         (is_section ? "is a section and needs a mapping of keys"
                                     : "unknown key" + suggest(prefix)));
+    }
+    if (const auto [at, fresh] = given.emplace(prefix, where); !fresh) {
+      throw ConfigError(prefix + " (" + where + "): given twice (also at " + at->second + ")");
     }
     if (node.IsSequence()) {
       std::vector<std::string> items;

@@ -121,6 +121,19 @@ TEST_F(Fixture, SetParsesValuesAndRejectsBadAssignments) {
   EXPECT_NE(error_of([&] { s.set("c.x=1"); }).find("c.x (--set): unknown key"), std::string::npos);
 }
 
+TEST_F(Fixture, AKeyGivenNestedAndDottedInOneFileIsRefused) {
+  const auto path = write("twice.yml", "a:\n  count: 2\na.count: 3\n");
+  EXPECT_NE(error_of([&] {
+              s.load_file(path);
+            }).find("a.count (" + path + ":3): given twice (also at " + path + ":2)"),
+            std::string::npos)
+      << error_of([&] { s.load_file(path); });
+  // Two files, or a file and --set, may set the same key: the later wins.
+  s.load_file(write("once.yml", "a.count: 3\n"));
+  s.set("a.count=4");
+  EXPECT_EQ(o.count, 4);
+}
+
 TEST_F(Fixture, NestedListsAndMappingsAreConfigErrors) {
   EXPECT_NE(error_of([&] { s.set("b.xyz_m=[[1], 2, 3]"); }).find("nested lists"),
             std::string::npos);
