@@ -49,6 +49,16 @@ void cmd_fly(const Settings& s, const Common& c, const FlyArgs& a) {
     };
   }
   if (!a.bag_path.empty()) {
+    core::check_output_file(a.bag_path);
+    refuse_output_over_inputs(
+        a.bag_path,
+        {{"--world", a.world_path},
+         {"--stem-map", a.stem_map_path},
+         {"--virtual-obstacles", a.virtual_obstacles_path},
+         {"--model",
+          a.model_path.empty() ? std::string(experiment::kDefaultModelPath) : a.model_path},
+         {"--config", c.config_path}},
+        "--bag");
     recorder = ros1::open_bag_recorder(a.bag_path);
     io.recorder = recorder.get();
   }

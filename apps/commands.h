@@ -45,7 +45,9 @@ void say(const Common& c, const std::string& line);
 using NamedInput = std::pair<std::string, std::string>;
 // core::InputError when --out `out` is one of the input files, or lies inside an input folder
 // (a data set): the output would replace what the command reads.
-void refuse_output_over_inputs(const std::string& out, const std::vector<NamedInput>& inputs);
+// `out_flag` names the output in the message.
+void refuse_output_over_inputs(const std::string& out, const std::vector<NamedInput>& inputs,
+                               const std::string& out_flag = "--out");
 
 void cmd_world_generate(const Settings& s, const Common& c, const std::string& extent);
 void cmd_world_import(const Settings& s, const Common& c, const std::string& stem_map);

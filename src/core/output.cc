@@ -159,10 +159,7 @@ void write_file(const std::filesystem::path& path, std::string_view bytes) {
   f.close();
 }
 
-namespace {
-// What a staged file may replace: nothing, or a regular file. The rename would put a regular
-// file in place of a folder's contents, a device (/dev/null), a pipe or a link.
-void check_file_target(const std::filesystem::path& final_path) {
+void check_output_file(const std::filesystem::path& final_path) {
   std::error_code ec;
   const auto status = std::filesystem::symlink_status(final_path, ec);
   if (std::filesystem::is_directory(status)) {
@@ -174,7 +171,6 @@ void check_file_target(const std::filesystem::path& final_path) {
                      "whole under a temporary name and renamed into place, so name a file");
   }
 }
-}  // namespace
 
 StagedOutput::StagedOutput(std::filesystem::path dir) : dir_(std::move(dir)) {
   if (dir_.empty()) dir_ = ".";
@@ -204,7 +200,7 @@ void StagedOutput::write(const std::string& name, std::string_view bytes) {
 
 std::filesystem::path StagedOutput::stage(const std::string& name) {
   auto final_path = dir_ / name;
-  check_file_target(final_path);
+  check_output_file(final_path);
   // Left by a writer that was killed (kill -9) before it could remove them.
   remove_stale(dir_, "." + name + ".tmp-");
   auto tmp = dir_ / ("." + name + ".tmp-" + process_tag());
@@ -219,7 +215,7 @@ void StagedOutput::commit() {
     if (!std::filesystem::exists(tmp)) {
       throw InputError(final_path.string() + ": was staged but never written");
     }
-    check_file_target(final_path);
+    check_output_file(final_path);
   }
   for (const auto& [tmp, final_path] : staged_) {
     std::error_code ec;

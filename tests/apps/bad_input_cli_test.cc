@@ -166,6 +166,27 @@ TEST(BadInputCli, NoCommandOverwritesItsInput) {
   EXPECT_EQ(read(dir / "set" / "manifest.json"), "{}");
 }
 
+// A flight's bag is an output too: never over an input, a device or a pipe.
+TEST(BadInputCli, ABagIsNotWrittenOverAnInputOrADevice) {
+  const fs::path dir = cli::scratch_dir_in("thicket_bad_input_cli", "bag");
+  const std::string world = (dir / "w.yml").string();
+  ASSERT_EQ(run("--quiet world generate --extent 10x10 --out " + world).code, 0);
+  const std::string before = read(world);
+  const Outcome r = run("--quiet fly --world " + world + " --bag " + world +
+                        " --distance 2 --out " + (dir / "f").string());
+  if (r.output.find("built without ROS") != std::string::npos) GTEST_SKIP() << r.output;
+  EXPECT_EQ(r.code, 2) << r.output;
+  EXPECT_NE(r.output.find("--bag " + world + ": is the input --world"), std::string::npos)
+      << r.output;
+  EXPECT_EQ(read(world), before);
+  ASSERT_EQ(mkfifo((dir / "p").c_str(), 0600), 0);
+  const Outcome pipe = run("--quiet fly --bag " + (dir / "p").string() + " --distance 2 --out " +
+                           (dir / "g").string());
+  EXPECT_EQ(pipe.code, 2) << pipe.output;
+  EXPECT_NE(pipe.output.find("is not a regular file"), std::string::npos) << pipe.output;
+  EXPECT_TRUE(fs::is_fifo(dir / "p"));
+}
+
 // A device, a pipe or a link at --out is refused, not replaced by a regular file.
 TEST(BadInputCli, AnOutputThatIsNotARegularFileIsRefused) {
   const fs::path dir = cli::scratch_dir_in("thicket_bad_input_cli", "pipe");

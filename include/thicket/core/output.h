@@ -48,6 +48,11 @@ class DurableFile {
   std::string buffer_;
 };
 
+// What an output file staged and renamed into place may replace: nothing, or a regular file.
+// InputError when `path` is a folder, a device (/dev/null), a pipe or a link: the rename would
+// replace it with a regular file.
+void check_output_file(const std::filesystem::path& path);
+
 // `bytes` written to `path` by a DurableFile.
 void write_file(const std::filesystem::path& path, std::string_view bytes);
 
