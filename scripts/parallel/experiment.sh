@@ -19,8 +19,14 @@
 # below only keeps its notice out of scripted runs.
 set -euo pipefail
 plan="" out="" shards="" seeds=() jobs="" hosts="" thicket="${THICKET:-thicket}" merge_args=()
-usage() { sed -n '2,19p' "${BASH_SOURCE[0]}" | sed 's/^# \{0,1\}//'; exit 2; }
+usage() { sed -n '2,19p' "${BASH_SOURCE[0]}" | sed 's/^# \{0,1\}//'; exit "${1:-2}"; }
 while [ $# -gt 0 ]; do
+  case "$1" in
+    --plan|--out|--shards|--seeds|--jobs|--hosts|--thicket)
+      if [ $# -lt 2 ] || [ -z "$2" ]; then
+        echo "parallel/experiment.sh: $1 needs a value" >&2; exit 2
+      fi ;;
+  esac
   case "$1" in
     --plan) plan="$2"; shift 2 ;;
     --out) out="$2"; shift 2 ;;
@@ -30,18 +36,31 @@ while [ $# -gt 0 ]; do
     --hosts) hosts="$2"; shift 2 ;;
     --thicket) thicket="$2"; shift 2 ;;
     --no-plots) merge_args+=(--no-plots); shift ;;
-    -h|--help) usage ;;
+    -h|--help) usage 0 ;;
     *) echo "parallel/experiment.sh: unknown option $1" >&2; usage ;;
   esac
 done
 if [ -z "$plan" ] || [ -z "$out" ] || [ -z "$shards" ]; then usage; fi
-case "$shards" in '' | *[!0-9]* | 0) echo "experiment.sh: --shards $shards: a count >= 1" >&2; exit 2 ;; esac
+# thicket experiment --shard takes at most 999999 shards.
+case "$shards" in
+  '' | *[!0-9]* | 0 | 0* | ???????*) echo "experiment.sh: --shards $shards: a count in [1, 999999]" >&2; exit 2 ;;
+esac
+case "$jobs" in
+  '' ) ;;
+  *[!0-9]* | 0 | 0* | ????*) echo "experiment.sh: --jobs $jobs: a count in [1, 999]" >&2; exit 2 ;;
+esac
 plan="$(realpath -m "$plan")" out="$(realpath -m "$out")"
 if [[ "$thicket" == */* ]]; then thicket="$(realpath -m "$thicket")"; fi
-opts=(--will-cite --halt "soon,fail=1" --line-buffer)
+# --quote: the command's words reach thicket as they are (paths with spaces or $ signs).
+opts=(--will-cite --quote --halt "soon,fail=1" --line-buffer)
 [ -n "$jobs" ] && opts+=(--jobs "$jobs")
 [ -n "$hosts" ] && opts+=(--sshlogin "$hosts" --workdir "$PWD")
 "$thicket" experiment --plan "$plan" "${seeds[@]}" --list >/dev/null  # a bad plan stops here (exit 2)
+# As thicket experiment does: DIR is new, empty or an earlier experiment (it holds runs/).
+if [ -d "$out" ] && [ -n "$(ls -A "$out")" ] && [ ! -d "$out/runs" ]; then
+  echo "parallel/experiment.sh: $out: exists and is not an earlier experiment (no runs/); choose another --out" >&2
+  exit 2
+fi
 # Each shard's start, wall time and exit status (parallel's --joblog), one file per start.
 mkdir -p "$out/runs" "$out/logs"  # runs/: an experiment folder from the start
 opts+=(--joblog "$out/logs/parallel-$(date -u +%Y%m%dT%H%M%SZ).joblog")

@@ -17,8 +17,12 @@ set -euo pipefail
 here="$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)"
 plan="" out="" shards="" seeds="" max_running="" thicket="${THICKET:-thicket}" resubmit=0 no_plots=0
 extra=()
-usage() { sed -n '2,17p' "${BASH_SOURCE[0]}" | sed 's/^# \{0,1\}//'; exit 2; }
+usage() { sed -n '2,15p' "${BASH_SOURCE[0]}" | sed 's/^# \{0,1\}//'; exit "${1:-2}"; }
 while [ $# -gt 0 ]; do
+  case "$1" in
+    --plan|--out|--shards|--seeds|--max-running|--thicket)
+      if [ $# -lt 2 ] || [ -z "$2" ]; then echo "submit.sh: $1 needs a value" >&2; exit 2; fi ;;
+  esac
   case "$1" in
     --plan) plan="$2"; shift 2 ;;
     --out) out="$2"; shift 2 ;;
@@ -29,12 +33,19 @@ while [ $# -gt 0 ]; do
     --resubmit) resubmit=1; shift ;;
     --no-plots) no_plots=1; shift ;;
     --) shift; extra=("$@"); break ;;
-    -h|--help) usage ;;
+    -h|--help) usage 0 ;;
     *) echo "submit.sh: unknown option $1" >&2; usage ;;
   esac
 done
 if [ -z "$plan" ] || [ -z "$out" ] || [ -z "$shards" ]; then usage; fi
-case "$shards" in '' | *[!0-9]* | 0) echo "submit.sh: --shards $shards: a count >= 1" >&2; exit 2 ;; esac
+# thicket experiment --shard takes at most 999999 shards.
+case "$shards" in
+  '' | *[!0-9]* | 0 | 0* | ???????*) echo "submit.sh: --shards $shards: a count in [1, 999999]" >&2; exit 2 ;;
+esac
+case "$max_running" in
+  '' ) ;;
+  *[!0-9]* | 0 | 0*) echo "submit.sh: --max-running $max_running: a count >= 1" >&2; exit 2 ;;
+esac
 # Absolute paths: the jobs may start in another folder.
 PLAN="$(realpath -m "$plan")" OUT="$(realpath -m "$out")" SHARDS="$shards"
 if [[ "$thicket" == */* ]]; then thicket="$(realpath -m "$thicket")"; fi
@@ -58,6 +69,11 @@ if [ "$resubmit" = 1 ]; then
   array="$(IFS=,; echo "${todo[*]:-}")"
 else
   array="0-$((shards - 1))"
+fi
+# As thicket experiment does: OUT is new, empty or an earlier experiment (it holds runs/).
+if [ -d "$OUT" ] && [ -n "$(ls -A "$OUT")" ] && [ ! -d "$OUT/runs" ]; then
+  echo "submit.sh: $OUT: exists and is not an earlier experiment (no runs/); choose another --out" >&2
+  exit 2
 fi
 mkdir -p "$OUT/runs" "$OUT/logs"  # runs/: an experiment folder from the start
 dependency=()

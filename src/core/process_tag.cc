@@ -6,6 +6,9 @@
 #include <array>
 #include <cerrno>
 #include <cstdlib>
+#include <fstream>
+#include <iterator>
+#include <string>
 
 namespace thicket::core {
 
@@ -35,7 +38,14 @@ bool tag_owner_gone(std::string_view tag) {
   }
   const long id = std::atol(std::string(pid).c_str());
   if (id <= 0 || id == ::getpid()) return false;
-  return ::kill(static_cast<pid_t>(id), 0) != 0 && errno == ESRCH;
+  if (::kill(static_cast<pid_t>(id), 0) != 0) return errno == ESRCH;
+  // A zombie has ended and only waits to be reaped, which a container's first process may
+  // never do: its claims are gone too.
+  std::ifstream stat("/proc/" + std::to_string(id) + "/stat");
+  std::string text((std::istreambuf_iterator<char>(stat)), {});
+  const auto name_end = text.rfind(')');  // the name may hold spaces and parentheses
+  return name_end != std::string::npos && name_end + 2 < text.size() &&
+         (text[name_end + 2] == 'Z' || text[name_end + 2] == 'X');
 }
 
 }  // namespace thicket::core

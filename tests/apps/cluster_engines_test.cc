@@ -274,12 +274,22 @@ TEST(GnuParallel, TwoShardsMergedGiveTheLocalResults) {
     GTEST_SKIP() << "GNU parallel is not installed (Debian's parallel; scripts/install-deps.sh "
                     "installs it)";
   }
-  const fs::path out = cli::scratch_in("thicket_cluster_engines_test", "parallel");
-  const cli::Outcome r =
-      shell(kScripts + "/parallel/experiment.sh --plan " + kSmoke + " --out " + out.string() +
-            " --shards 2 --jobs 2 --no-plots --thicket " + THICKET_BIN);
+  // A folder name with a space and a dollar sign reaches thicket as it is.
+  const fs::path out = cli::scratch_in("thicket_cluster_engines_test", "parallel $HOME x");
+  const std::string script = kScripts + "/parallel/experiment.sh --plan " + kSmoke +
+                             " --shards 2 --jobs 2 --no-plots --thicket " + THICKET_BIN;
+  const cli::Outcome r = shell(script + " --out '" + out.string() + "'");
   ASSERT_EQ(r.code, 0) << r.output;
   expect_same_results(local_reference("thicket_cluster_engines_test"), out);
+  // As thicket experiment does, a folder that holds something else is refused, left as it was.
+  const fs::path other = cli::scratch_dir_in("thicket_cluster_engines_test", "other");
+  std::ofstream(other / "notes.txt") << "mine";
+  const cli::Outcome refused = shell(script + " --out " + other.string());
+  EXPECT_EQ(refused.code, 2) << refused.output;
+  EXPECT_NE(refused.output.find("is not an earlier experiment"), std::string::npos)
+      << refused.output;
+  EXPECT_FALSE(fs::exists(other / "runs"));
+  EXPECT_EQ(shell(script + " --out " + other.string() + "/x --shards 1000000").code, 2);
 }
 
 }  // namespace THICKET_UNITY_ID

@@ -84,6 +84,17 @@ TEST(ProcessTag, NamesThisProcessAndHost) {
   EXPECT_FALSE(core::tag_owner_gone(std::to_string(getppid()) + "@" + core::host_name()));
   EXPECT_FALSE(core::tag_owner_gone(""));
   EXPECT_FALSE(core::tag_owner_gone("abc@" + core::host_name()));
+  // A child that has ended but is not reaped yet (a zombie, as under a container's first
+  // process that never reaps) is gone; reaped, it is gone too.
+  const pid_t child = fork();
+  if (child == 0) _exit(0);
+  ASSERT_GT(child, 0);
+  const std::string tag = std::to_string(child) + "@" + core::host_name();
+  siginfo_t info{};
+  ASSERT_EQ(waitid(P_PID, static_cast<id_t>(child), &info, WEXITED | WNOWAIT), 0);  // not reaped
+  EXPECT_TRUE(core::tag_owner_gone(tag));
+  ASSERT_EQ(waitpid(child, nullptr, 0), child);
+  EXPECT_TRUE(core::tag_owner_gone(tag));
 }
 
 }  // namespace
