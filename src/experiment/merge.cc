@@ -55,6 +55,16 @@ MergeOutcome gather_runs(const fs::path& out, const std::vector<fs::path>& from,
       }
     }
   }
+  // A folder with finished runs of other seeds: the merge would leave them out without a word.
+  for (const auto& f : folders) {
+    const auto other = runs_of_other_seeds(f, conditions, seeds);
+    if (!other.empty()) {
+      throw core::InputError(f.string() + ": holds " + std::to_string(other.size()) +
+                             " finished runs of seeds this merge does not read, first " +
+                             other.front() + "; pass the --seeds they were flown with (now " +
+                             std::to_string(seeds.size()) + " seeds)");
+    }
+  }
   // Where each run is: `out`, else the first folder that has it.
   struct Source {
     const ResolvedCondition* condition;
@@ -89,6 +99,16 @@ MergeOutcome gather_runs(const fs::path& out, const std::vector<fs::path>& from,
                            std::to_string(conditions.size() * seeds.size()) +
                            " runs missing (fly their shards again, then merge):" + list);
   }
+  // Each summary to copy read and checked against its run first: a damaged one is named where
+  // it is, and nothing is copied.
+  const auto check_summary = [](const fs::path& p, std::uint64_t seed) {
+    const EpisodeSummary s = read_summary(p);
+    if (s.seed != seed) {
+      throw core::InputError(p.string() + ": the summary of seed " + std::to_string(s.seed) +
+                             " in the folder of seed " + std::to_string(seed));
+    }
+  };
+  for (const auto& c : copies) check_summary(c.dir / "summary.json", c.seed);
   for (const auto& r : conditions) {
     const fs::path dir = out / "runs" / r.condition.name;
     fs::create_directories(dir);
@@ -103,14 +123,8 @@ MergeOutcome gather_runs(const fs::path& out, const std::vector<fs::path>& from,
   }
   // Every summary read and checked against its run.
   for (const auto& r : conditions) {
-    for (auto seed : seeds) {
-      const fs::path p = out / run_dir_name(r.condition.name, seed) / "summary.json";
-      const EpisodeSummary s = read_summary(p);
-      if (s.seed != seed) {
-        throw core::InputError(p.string() + ": the summary of seed " + std::to_string(s.seed) +
-                               " in the folder of seed " + std::to_string(seed));
-      }
-    }
+    for (auto seed : seeds)
+      check_summary(out / run_dir_name(r.condition.name, seed) / "summary.json", seed);
   }
   return outcome;
 }

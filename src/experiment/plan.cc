@@ -183,6 +183,12 @@ Settings ResolvedCondition::settings_of(std::uint64_t seed) const {
 std::vector<ResolvedCondition> resolve_plan(const ExperimentPlan& plan, const Settings& base,
                                             const std::vector<std::string>& sets) {
   std::vector<ResolvedCondition> out;
+  for (const auto& s : sets) {
+    if (!plan.illuminations.empty() && s.rfind("render.illumination=", 0) == 0) {
+      throw InputError("--set " + s + ": " + plan.path +
+                       "'s illuminations set render.illumination per seed");
+    }
+  }
   for (const auto& cond : plan.conditions) {
     ResolvedCondition r;
     r.condition = cond;
@@ -220,10 +226,9 @@ ExperimentPlan load_plan(const std::string& path) {
   const YAML::Node root = core::load_yaml_file(path, "plan file");
   const PlanReader r(path);
   try {
-    r.check_keys(
-        root, "the plan",
-        {"name", "description", "seeds", "illuminations", "settings", "defaults", "conditions",
-         "comparisons"});
+    r.check_keys(root, "the plan",
+                 {"name", "description", "seeds", "illuminations", "settings", "defaults",
+                  "conditions", "comparisons"});
     for (const char* required : {"name", "seeds", "conditions"}) {
       if (!root[required]) throw InputError(path + ": " + required + ": missing (required)");
     }
@@ -278,8 +283,10 @@ ExperimentPlan load_plan(const std::string& path) {
       if (c.label.empty()) c.label = c.name;
       for (const auto& set : c.settings) {
         if (!plan.illuminations.empty() && set.assignment.rfind("render.illumination=", 0) == 0) {
-          throw InputError(set.source + ": render.illumination: the plan's illuminations set it "
-                           "per seed (condition " + c.name + ")");
+          throw InputError(set.source +
+                           ": render.illumination: the plan's illuminations set it "
+                           "per seed (condition " +
+                           c.name + ")");
         }
       }
       plan.conditions.push_back(std::move(c));

@@ -148,6 +148,33 @@ TEST(ExperimentShards, SeparateFoldersMergeFromThem) {
   expect_same_tables(reference(), out);
   EXPECT_TRUE(fs::exists(out / "runs" / "low" / "seed-2" / "overhead.png"));
 
+  // Merged with fewer --seeds than the shards flew: refused, naming a run left out.
+  const fs::path fewer = scratch("fewer");
+  const cli::Outcome dropped =
+      cli::run("experiment --no-plots --plan " + kSmoke + " --seeds 1 --out " + fewer.string() +
+               " --merge --from " + a.string() + " " + b.string());
+  EXPECT_EQ(dropped.code, 2) << dropped.output;
+  EXPECT_NE(dropped.output.find("seed-2"), std::string::npos) << dropped.output;
+  EXPECT_NE(dropped.output.find("--seeds"), std::string::npos) << dropped.output;
+  EXPECT_FALSE(fs::exists(fewer / "results.csv"));
+
+  // A damaged summary in a shard: refused, naming it where it is; nothing is copied.
+  const fs::path damaged = scratch("damaged"), into = scratch("into");
+  fs::copy(b, damaged, fs::copy_options::recursive);
+  for (const auto& e : fs::recursive_directory_iterator(damaged)) {
+    if (e.path().filename() == "summary.json") std::ofstream(e.path()) << "{";
+  }
+  const cli::Outcome bad_summary =
+      cli::run("experiment --no-plots --plan " + kSmoke + " --out " + into.string() +
+               " --merge --from " + a.string() + " " + damaged.string());
+  EXPECT_EQ(bad_summary.code, 2) << bad_summary.output;
+  EXPECT_NE(bad_summary.output.find(damaged.string()), std::string::npos) << bad_summary.output;
+  for (const std::string cond : {"high", "low"}) {
+    for (const std::string seed : {"seed-1", "seed-2"}) {
+      EXPECT_FALSE(fs::exists(into / "runs" / cond / seed)) << cond << " " << seed;
+    }
+  }
+
   // A shard flown with another configuration is refused, naming the key; nothing is copied.
   const fs::path c = scratch("shard-c"), refused = scratch("refused");
   ASSERT_EQ(cli::run("--quiet --set sim.encounters.encounter_distance_m=1.5 experiment "

@@ -174,6 +174,15 @@ TEST(ExperimentPlan, IlluminationsAreFlownInTurnOverTheSeeds) {
   EXPECT_EQ(resolved[0].settings_of(5).render.illumination, "winter");
   EXPECT_DOUBLE_EQ(resolved[0].settings_of(2).flight.distance_m,
                    resolved[0].settings.flight.distance_m);  // nothing else changes
+  // --set render.illumination would be recorded in settings.yml and flown by no seed.
+  try {
+    resolve_plan(p, Settings{}, {"render.illumination=low-sun"});
+    ADD_FAILURE() << "--set render.illumination was taken with the plan's illuminations";
+  } catch (const core::InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("illuminations set render.illumination per seed"),
+              std::string::npos)
+        << e.what();
+  }
   const auto refused = [&](const std::string& text, const std::string& message) {
     write(plan, head + text);
     try {
@@ -186,9 +195,10 @@ TEST(ExperimentPlan, IlluminationsAreFlownInTurnOverTheSeeds) {
   refused("illuminations: [summer, dusk]\nconditions:\n  - {name: a}\n",
           "lights.yml:3: illuminations: 'dusk' is not one of summer|");
   refused("illuminations: []\nconditions:\n  - {name: a}\n", "expected a list");
-  refused("illuminations: [summer]\nconditions:\n"
-          "  - {name: a, settings: {render.illumination: winter}}\n",
-          "lights.yml:5: render.illumination: the plan's illuminations set it per seed");
+  refused(
+      "illuminations: [summer]\nconditions:\n"
+      "  - {name: a, settings: {render.illumination: winter}}\n",
+      "lights.yml:5: render.illumination: the plan's illuminations set it per seed");
 }
 
 TEST(ExperimentPlan, ThePlansOfTheRepositoryLoad) {
