@@ -1,4 +1,5 @@
 // thicket fly: one closed-loop episode (thicket/experiment/episode.h) with its outputs in --out.
+#include <algorithm>
 #include <iomanip>
 #include <sstream>
 
@@ -26,6 +27,26 @@ void cmd_fly(const Settings& s, const Common& c, const FlyArgs& a) {
   spec.model_path = a.model_path;
   spec.seed = c.seed;
   const EpisodeSpec e = resolve_spec(spec);
+  // A mode given as its default value is not told from one left out in resolve_spec: one the
+  // scenario sets otherwise is refused here.
+  const auto given = [&](const char* flag) {
+    return std::find(a.given.begin(), a.given.end(), flag) != a.given.end();
+  };
+  struct Mode {
+    const char* flag;
+    std::string gave, sets;
+  };
+  const Mode modes[] = {{"--perception", a.perception, mode_name(e.perception)},
+                        {"--pose", a.pose, mode_name(e.pose)},
+                        {"--vehicle", a.vehicle, mode_name(e.vehicle)},
+                        {"--predictions", a.predictions, mode_name(e.predictions)}};
+  for (const auto& m : modes) {
+    if (given(m.flag) && m.gave != m.sets) {
+      throw core::InputError("--scenario " + a.scenario + " sets " + m.flag + " " + m.sets + "; " +
+                             m.flag + " " + m.gave + " contradicts it (leave " + m.flag +
+                             " out, or give no scenario)");
+    }
+  }
   // One thread: OpenCV runs its loops on this one (the realtime factor is one core's).
   const core::OpenCvThreads threads(a.threads <= 1 ? 0 : a.threads);
   const fs::path dir = c.out.empty() ? fs::path("flight") : fs::path(c.out);

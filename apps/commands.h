@@ -94,9 +94,10 @@ struct FlyArgs {
   std::string pose = "groundtruth";            // --pose
   std::string vehicle = "quadrotor";           // --vehicle
   std::string world_path, stem_map_path, virtual_obstacles_path, model_path;
-  bool ros = false;      // --ros: the stack is a thicket_flight_node reached over ROS
-  std::string bag_path;  // --bag FILE.bag: record the flight
-  int threads = 1;       // --threads N: OpenCV threads (rendering bands, feature groups)
+  bool ros = false;                // --ros: the stack is a thicket_flight_node reached over ROS
+  std::string bag_path;            // --bag FILE.bag: record the flight
+  int threads = 1;                 // --threads N: OpenCV threads (rendering bands, feature groups)
+  std::vector<std::string> given;  // the mode flags given on the command line ("--pose", ...)
 };
 // A closed-loop episode (thicket/experiment/episode.h) into the folder c.out, seeded by
 // c.seed, on a.threads threads (1: OpenCV single-threaded, the realtime factor one core's).

@@ -447,6 +447,9 @@ int main(int argc, char** argv) {
       }
       app::cmd_odometry_eval(settings, common, oargs);
     } else if (fly_cmd->parsed()) {
+      for (const char* flag : {"--perception", "--predictions", "--pose", "--vehicle"}) {
+        if (fly_cmd->get_option(flag)->count() > 0) fly_args.given.emplace_back(flag);
+      }
       app::cmd_fly(settings, common, fly_args);
     } else if (experiment_cmd->parsed()) {
       app::cmd_experiment(settings, common, exp_args);

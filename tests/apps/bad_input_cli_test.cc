@@ -91,6 +91,11 @@ TEST(BadInputCli, AScenarioAndAModeThatContradictsItAreRefused) {
                  out);
   expect_refused("fly --scenario uav-known-obstacles --vehicle rover", "--vehicle rover", out);
   expect_refused("fly --scenario whole-system --predictions single", "--predictions single", out);
+  // Given as the mode's default value, on the command line: still a contradiction.
+  expect_refused("fly --scenario rover-stereo --perception known-obstacles",
+                 "sets --perception stereo-depth; --perception known-obstacles contradicts it",
+                 out);
+  expect_refused("fly --scenario whole-system --pose groundtruth", "--pose groundtruth", out);
   // The scenario's own mode given again is fine.
   EXPECT_EQ(run("--quiet fly --scenario uav-known-obstacles --vehicle quadrotor --distance 1 "
                 "--out " +
