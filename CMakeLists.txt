@@ -113,6 +113,9 @@ option(THICKET_ROS "Build the ROS 1 adapter (ros/) when ROS is found" ON)
 if(DEFINED CACHE{BUILD_SHARED_LIBS})
   set(thicket_shared_libs_cached ON)
 endif()
+# catkin would install its workspace files (setup.*, env.sh, _setup_util.py, .catkin) into the
+# prefix of configure time, whatever `cmake --install --prefix` says: thicket is no workspace.
+set(CATKIN_INSTALL_INTO_PREFIX_ROOT FALSE)
 find_package(roscpp QUIET CONFIG)
 if(THICKET_ROS AND roscpp_FOUND)
   message(STATUS "ROS 1 found: building ros/ (thicket_flight_node, thicket fly --ros/--bag)")

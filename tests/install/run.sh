@@ -10,8 +10,15 @@ tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
 fail() { echo "install test: $*" >&2; exit 1; }
 
-cmake --install "$build" --prefix "$tmp/prefix" >/dev/null
+install_log=$(cmake --install "$build" --prefix "$tmp/prefix")
 p=$tmp/prefix
+# Everything lands under the prefix; no ROS workspace files (setup.sh, .catkin) anywhere.
+outside=$(printf '%s\n' "$install_log" | grep -E '^-- (Installing|Up-to-date):' |
+          grep -v -F -- "$p/" || true)
+[ -z "$outside" ] || fail "cmake --install wrote outside the prefix: $outside"
+for f in setup.sh env.sh .catkin _setup_util.py; do
+  [ ! -e "$p/$f" ] || fail "cmake --install put a ROS workspace file $f under the prefix"
+done
 for f in bin/thicket include/thicket/stack/flight_stack.h lib/libthicket_stack.a \
          lib/cmake/thicket/thicketConfig.cmake lib/cmake/thicket/thicketConfigVersion.cmake \
          lib/cmake/thicket/thicketTargets.cmake share/thicket/config/stack.yml \
