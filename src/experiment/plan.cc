@@ -4,8 +4,10 @@
 
 #include <algorithm>
 #include <cctype>
+#include <charconv>
 #include <cstdlib>
 #include <functional>
+#include <map>
 #include <set>
 
 #include "thicket/core/config.h"
@@ -69,12 +71,16 @@ class PlanReader {
       fail(n, key, "expected true or false");
     }
   }
+  // Digits only, read exactly (as --seed reads them): a seed beyond 2^53 is not rounded.
   std::uint64_t count(const YAML::Node& n, const std::string& key) const {
-    const double v = number(n, key);
-    if (!(v >= 0 && v < 9e18 && v == static_cast<double>(static_cast<std::uint64_t>(v)))) {
-      fail(n, key, "expected a whole number >= 0, got '" + n.Scalar() + "'");
+    const std::string s = n.IsScalar() ? n.Scalar() : std::string();
+    std::uint64_t v = 0;
+    const auto [end, ec] = std::from_chars(s.data(), s.data() + s.size(), v);
+    if (s.empty() || s.find_first_not_of("0123456789") != std::string::npos || ec != std::errc() ||
+        end != s.data() + s.size()) {
+      fail(n, key, "expected a whole number in [0, 18446744073709551615], got '" + s + "'");
     }
-    return static_cast<std::uint64_t>(v);
+    return v;
   }
 
   // ${NAME} from the environment (THICKET_DATA_DIR defaults to the build's data folder).
@@ -102,9 +108,21 @@ class PlanReader {
   void settings(const YAML::Node& n, const std::string& prefix,
                 std::vector<PlanSetting>& out) const {
     if (n.IsMap()) {
+      const std::size_t first = out.size();
       for (auto it = n.begin(); it != n.end(); ++it) {
         const std::string k = it->first.as<std::string>();
         settings(it->second, prefix.empty() ? k : prefix + "." + k, out);
+      }
+      // One key given twice in one mapping, nested and dotted: refused, as --config does.
+      if (prefix.empty()) {
+        std::map<std::string, std::string> given;
+        for (std::size_t i = first; i < out.size(); ++i) {
+          const std::string key = out[i].assignment.substr(0, out[i].assignment.find('='));
+          if (const auto [at, fresh] = given.emplace(key, out[i].source); !fresh) {
+            throw core::InputError(out[i].source + ": " + key + ": given twice (also at " +
+                                   at->second + ")");
+          }
+        }
       }
       return;
     }
@@ -145,7 +163,13 @@ class PlanReader {
       const std::string k = it->first.as<std::string>();
       const YAML::Node v = it->second;
       if (k == "name") c.name = text(v, k);
-      if (k == "label") c.label = text(v, k);
+      if (k == "label") {
+        c.label = text(v, k);
+        // One cell of table.md's rows and a plot's legend.
+        if (c.label.find_first_of("|\n\r") != std::string::npos) {
+          fail(v, k, "one line without '|' (it is a cell of table.md)");
+        }
+      }
       if (k == "scenario") s.scenario = mode<Scenario>(v, k);
       if (k == "perception") s.perception = mode<PerceptionMode>(v, k);
       if (k == "predictions") s.predictions = mode<Predictions>(v, k);
@@ -164,18 +188,23 @@ class PlanReader {
   std::string path_;
 };
 
+// A folder name (at most 100 characters: runs/<condition>/seed-<n> stays far below a file
+// system's 255).
 bool valid_name(const std::string& s) {
-  return !s.empty() && s[0] != '.' && std::all_of(s.begin(), s.end(), [](char ch) {
-    return std::isalnum(static_cast<unsigned char>(ch)) || ch == '.' || ch == '_' || ch == '-';
-  });
+  return !s.empty() && s.size() <= 100 && s[0] != '.' &&
+         std::all_of(s.begin(), s.end(), [](char ch) {
+           return std::isalnum(static_cast<unsigned char>(ch)) || ch == '.' || ch == '_' ||
+                  ch == '-';
+         });
 }
 
 }  // namespace
 
 Settings ResolvedCondition::settings_of(std::uint64_t seed) const {
   Settings s = settings;
-  if (!illuminations.empty() && seed >= 1) {
-    s.render.illumination = illuminations[(seed - 1) % illuminations.size()];
+  if (!illuminations.empty()) {  // seed s under the ((s - 1) mod n)-th; seed 0 the last
+    const std::size_t n = illuminations.size();
+    s.render.illumination = illuminations[seed == 0 ? n - 1 : (seed - 1) % n];
   }
   return s;
 }
@@ -235,7 +264,8 @@ ExperimentPlan load_plan(const std::string& path) {
     ExperimentPlan plan;
     plan.path = path;
     plan.name = r.text(root["name"], "name");
-    if (!valid_name(plan.name)) r.fail(root["name"], "name", "use letters, digits, . _ -");
+    if (!valid_name(plan.name))
+      r.fail(root["name"], "name", "use letters, digits, . _ - (at most 100)");
     if (root["description"]) plan.description = r.text(root["description"], "description");
 
     ExperimentCondition base;
@@ -278,7 +308,8 @@ ExperimentPlan load_plan(const std::string& path) {
       ExperimentCondition c = base;
       r.condition_fields(node, c, true);
       if (!node["name"]) r.fail(node, "name", "missing (every condition needs one)");
-      if (!valid_name(c.name)) r.fail(node["name"], "name", "use letters, digits, . _ -");
+      if (!valid_name(c.name))
+        r.fail(node["name"], "name", "use letters, digits, . _ - (at most 100)");
       if (!names.insert(c.name).second) r.fail(node["name"], "name", c.name + " is repeated");
       if (c.label.empty()) c.label = c.name;
       for (const auto& set : c.settings) {

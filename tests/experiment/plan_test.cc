@@ -161,6 +161,44 @@ TEST(ExperimentPlan, ResolvingChecksEveryConditionFirst) {
         "model_path /no/such/model.yml not found");
 }
 
+// Seeds read exactly; a key twice in one settings mapping, an over-long name and a label that
+// would break table.md are refused, naming the file and line.
+TEST(ExperimentPlan, SeedsNamesLabelsAndSettingsAreReadStrictly) {
+  const fs::path plan = scratch("strict.yml");
+  const auto error_of = [&](const std::string& text) {
+    write(plan, text);
+    try {
+      load_plan(plan.string());
+    } catch (const core::InputError& e) {
+      return std::string(e.what());
+    }
+    return std::string();
+  };
+  write(plan,
+        "name: p\nseeds: [9007199254740993, 18446744073709551615, 0]\n"
+        "conditions:\n  - {name: a}\n");
+  EXPECT_EQ(load_plan(plan.string()).seeds,
+            (std::vector<std::uint64_t>{9007199254740993ull, 18446744073709551615ull, 0}));
+  EXPECT_NE(error_of("name: p\nseeds: [1.0]\nconditions:\n  - {name: a}\n").find("seeds"),
+            std::string::npos);
+  EXPECT_NE(error_of("name: p\nseeds: 1e2\nconditions:\n  - {name: a}\n").find("whole number"),
+            std::string::npos);
+  EXPECT_NE(error_of("name: p\nseeds: 1\nsettings: {sim.flight.distance_m: 5, sim.flight: "
+                     "{distance_m: 6}}\nconditions:\n  - {name: a}\n")
+                .find("sim.flight.distance_m: given twice"),
+            std::string::npos);
+  EXPECT_NE(error_of("name: p\nseeds: 1\nconditions:\n  - {name: " + std::string(101, 'a') + "}\n")
+                .find("at most 100"),
+            std::string::npos);
+  EXPECT_NE(error_of("name: p\nseeds: 1\nconditions:\n  - {name: a, label: 'x | y'}\n")
+                .find("without '|'"),
+            std::string::npos);
+  // A condition's settings may override the defaults' (not twice in one mapping).
+  EXPECT_EQ(error_of("name: p\nseeds: 1\ndefaults: {settings: {sim.flight.distance_m: 5}}\n"
+                     "conditions:\n  - {name: a, settings: {sim.flight.distance_m: 6}}\n"),
+            "");
+}
+
 TEST(ExperimentPlan, IlluminationsAreFlownInTurnOverTheSeeds) {
   const fs::path plan = scratch("lights.yml");
   const std::string head = "name: p\nseeds: 5\n";
@@ -172,6 +210,7 @@ TEST(ExperimentPlan, IlluminationsAreFlownInTurnOverTheSeeds) {
   EXPECT_EQ(resolved[0].settings_of(1).render.illumination, "winter");
   EXPECT_EQ(resolved[0].settings_of(2).render.illumination, "low-sun");
   EXPECT_EQ(resolved[0].settings_of(5).render.illumination, "winter");
+  EXPECT_EQ(resolved[0].settings_of(0).render.illumination, "low-sun");  // (0 - 1) mod 2
   EXPECT_DOUBLE_EQ(resolved[0].settings_of(2).flight.distance_m,
                    resolved[0].settings.flight.distance_m);  // nothing else changes
   // --set render.illumination would be recorded in settings.yml and flown by no seed.
