@@ -137,6 +137,14 @@ void list_runs(const Common& c, const experiment::Shard& shard,
                const experiment::ExperimentPlan& plan,
                const std::vector<experiment::ResolvedCondition>& resolved) {
   const fs::path out = c.out;
+  // A folder flown otherwise is refused here too, as flying or merging into it would be: its
+  // runs are not the ones left out.
+  if (!out.empty()) {
+    for (const auto& r : resolved) {
+      const fs::path dir = out / "runs" / r.condition.name;
+      if (fs::is_directory(dir)) experiment::check_condition(dir, r);
+    }
+  }
   for (const auto& run : experiment::plan_runs(resolved, plan.seeds, shard.count)) {
     if (run.shard != shard.index) continue;
     const std::string& name = resolved[run.condition].condition.name;

@@ -98,6 +98,14 @@ TEST(ExperimentShards, ShardsInOneFolderMergeIntoTheTablesOfOneMachine) {
     EXPECT_NE(early.output.find(name), std::string::npos) << name << "\n" << early.output;
   }
   EXPECT_EQ(lines(left.output).size(), 2u) << left.output;
+  // Listed against the folder with another configuration: refused, as flying into it is.
+  const cli::Outcome other = cli::run(
+      "--set sim.encounters.encounter_distance_m=1.5 experiment "
+      "--plan " +
+      kSmoke + " --list --out " + out.string());
+  EXPECT_EQ(other.code, 2) << other.output;
+  EXPECT_NE(other.output.find("flown with another configuration"), std::string::npos)
+      << other.output;
   EXPECT_NE(early.output.find("2 of 4 runs missing"), std::string::npos) << early.output;
   EXPECT_FALSE(fs::exists(out / "results.csv"));
 
