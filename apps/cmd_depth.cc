@@ -50,6 +50,9 @@ void cmd_depth_predict(const Settings& s, const Common& c, const std::string& mo
                        const std::string& prev_path, const std::string& image_path_arg,
                        double budget_ms) {
   if (budget_ms < 0) budget_ms = s.depth.budget_ms;  // not given: perception.depth.budget_ms
+  refuse_output_over_inputs(
+      c.out.empty() ? "depth" : c.out,
+      {{"--model", model_arg}, {"--prev", prev_path}, {"--image", image_path_arg}});
   std::string model_path = model_arg;
   if (fs::is_directory(model_arg)) {
     // A selection folder (features select): the longest prefix within the budget.

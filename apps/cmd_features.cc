@@ -35,6 +35,7 @@ void cmd_features_time(const Settings& s, const Common& c, const std::string& da
 void cmd_features_select(const Settings& s, const Common& c, const std::string& data,
                          const std::string& method, const std::string& costs) {
   if (c.out.empty()) throw core::InputError("features select needs --out DIR");
+  refuse_output_over_inputs(c.out, {{"--data", data}, {"--costs", costs}});
   const auto r = experiment::select_feature_groups(s, data, method, costs, c.out,
                                                    [&](const std::string& l) { say(c, l); });
   std::ostringstream table;

@@ -50,6 +50,13 @@ void cmd_fly(const Settings& s, const Common& c, const FlyArgs& a) {
   // One thread: OpenCV runs its loops on this one (the realtime factor is one core's).
   const core::OpenCvThreads threads(a.threads <= 1 ? 0 : a.threads);
   const fs::path dir = c.out.empty() ? fs::path("flight") : fs::path(c.out);
+  const std::vector<NamedInput> inputs{
+      {"--world", a.world_path},
+      {"--stem-map", a.stem_map_path},
+      {"--virtual-obstacles", a.virtual_obstacles_path},
+      {"--model", a.model_path.empty() ? std::string(experiment::kDefaultModelPath) : a.model_path},
+      {"--config", c.config_path}};
+  refuse_output_over_inputs(dir.string(), inputs);
   std::ostringstream head;
   head << "flying " << (e.scenario == Scenario::kNone ? "" : mode_name(e.scenario) + ": ")
        << mode_name(e.vehicle) << ", " << mode_name(e.perception)
@@ -71,15 +78,15 @@ void cmd_fly(const Settings& s, const Common& c, const FlyArgs& a) {
   }
   if (!a.bag_path.empty()) {
     core::check_output_file(a.bag_path);
-    refuse_output_over_inputs(
-        a.bag_path,
-        {{"--world", a.world_path},
-         {"--stem-map", a.stem_map_path},
-         {"--virtual-obstacles", a.virtual_obstacles_path},
-         {"--model",
-          a.model_path.empty() ? std::string(experiment::kDefaultModelPath) : a.model_path},
-         {"--config", c.config_path}},
-        "--bag");
+    refuse_output_over_inputs(a.bag_path, inputs, "--bag");
+    // The flight's folder is replaced whole at its end: a bag inside it would go with it.
+    const fs::path rel = fs::absolute(a.bag_path)
+                             .lexically_normal()
+                             .lexically_relative(fs::absolute(dir).lexically_normal());
+    if (!rel.empty() && *rel.begin() != "..") {
+      throw core::InputError("--bag " + a.bag_path + ": inside --out " + dir.string() +
+                             ", which the flight replaces whole; choose another --bag");
+    }
     recorder = ros1::open_bag_recorder(a.bag_path);
     io.recorder = recorder.get();
   }

@@ -9,6 +9,7 @@ namespace thicket::app {
 
 void cmd_odometry_eval(const Settings& s, const Common& c, const OdometryEvalArgs& a) {
   const std::filesystem::path out_dir = c.out.empty() ? "odometry" : c.out;
+  refuse_output_over_inputs(out_dir.string(), {{"--ground", a.ground}});
   const auto r = experiment::evaluate_odometry(
       s, a, c.seed, out_dir, [&](const std::string& line) { say(c, line); }, !c.quiet);
   const auto& m = r.metrics;

@@ -65,7 +65,9 @@ void cmd_render(const Settings& s, const Common& c, const WorldArgs& w, const st
     throw core::InputError("--camera " + camera + ": expected front or down");
   }
   core::Pose T_world_body = parse_pose(pose);  // in the map's coordinates
-  const auto& ropts = s.render;                // --illumination is render.illumination
+  refuse_output_over_inputs(c.out.empty() ? "render" : c.out,
+                            {{"--world", w.world_path}, {"--stem-map", w.stem_map_path}});
+  const auto& ropts = s.render;  // --illumination is render.illumination
   auto spec = experiment::load_world(w.world_path, w.stem_map_path, s, c.seed);
   const world::Vec2 shift = experiment::shift_for_rendering(spec);
   T_world_body.translation() += core::Vec3(shift.x(), shift.y(), 0.0);

@@ -43,6 +43,8 @@ void cmd_stereo(const Settings& s, const Common& c, const StereoArgs& a) {
     throw core::InputError(
         "stereo: --left, --right and --calib are required (or use `thicket stereo eval`)");
   }
+  refuse_output_over_inputs(c.out.empty() ? "stereo" : c.out,
+                            {{"--left", a.left}, {"--right", a.right}, {"--calib", a.calib}});
   const perception::MiddleburyCalib calib = perception::read_middlebury_calib(a.calib);
   const cv::Mat left = core::read_color_image(a.left);
   const cv::Mat right = core::read_color_image(a.right);

@@ -239,7 +239,7 @@ int main(int argc, char** argv) {
       ->required();
   experiment_cmd->add_option("--jobs", exp_args.jobs, "Episodes flown at once, one thread each")
       ->capture_default_str()
-      ->check(CLI::Range(1, 64));
+      ->check(CLI::Range(1, 4096));
   experiment_cmd->add_flag("--no-plots", exp_args.no_plots, "Only the tables");
   experiment_cmd->add_option("--shard", exp_args.shard,
                              "K/N: fly only shard K (0 to N-1) of N, balanced by estimated cost; "

@@ -6,23 +6,42 @@
 namespace thicket::app {
 namespace fs = std::filesystem;
 
+namespace {
+
+// `p` made absolute and free of links where it exists (lexically normal where it does not).
+fs::path resolved(const fs::path& p) {
+  std::error_code ec;
+  fs::path r = fs::weakly_canonical(fs::absolute(p), ec);
+  return ec ? fs::absolute(p).lexically_normal() : r;
+}
+
+// Whether `inner` is `outer` or lies inside it.
+bool within(const fs::path& inner, const fs::path& outer) {
+  const fs::path rel = inner.lexically_relative(outer);
+  return !rel.empty() && *rel.begin() != "..";
+}
+
+}  // namespace
+
 void refuse_output_over_inputs(const std::string& out, const std::vector<NamedInput>& inputs,
                                const std::string& out_flag) {
   std::error_code ec;
-  const fs::path out_abs = fs::weakly_canonical(fs::absolute(out, ec), ec);
+  const fs::path out_abs = resolved(out);
   for (const auto& [flag, path] : inputs) {
     if (path.empty() || !fs::exists(path, ec)) continue;
     const std::string what = out_flag + " " + out + ": ";
-    if (fs::equivalent(out, path, ec)) {
+    const fs::path in_abs = resolved(path);
+    if (in_abs == out_abs) {
       throw core::InputError(what + "is the input " + flag + "; choose another " + out_flag);
     }
-    if (fs::is_directory(path, ec)) {
-      const fs::path in_abs = fs::weakly_canonical(fs::absolute(path, ec), ec);
-      const auto rel = out_abs.lexically_relative(in_abs);
-      if (!rel.empty() && *rel.begin() != "..") {
-        throw core::InputError(what + "is inside the input " + flag + " (" + path +
-                               "); choose another " + out_flag);
-      }
+    if (fs::is_directory(path, ec) && within(out_abs, in_abs)) {
+      throw core::InputError(what + "is inside the input " + flag + " (" + path +
+                             "); choose another " + out_flag);
+    }
+    // A folder output is replaced whole: an input inside it would go with it.
+    if (within(in_abs, out_abs)) {
+      throw core::InputError(what + "holds the input " + flag + " (" + path +
+                             "), which its replacement would remove; choose another " + out_flag);
     }
   }
 }

@@ -109,13 +109,16 @@ def main():
             continue
         m = results[run]
         off = results.get((tile, gsd, path, height, False))
-        without = f"{off['rpe_3s_pct']:.2f}" if off else ""
-        ratio = f"{off['rpe_3s_pct'] / m['rpe_3s_pct']:.1f}" if off and m["rpe_3s_pct"] > 0 else ""
+        def pct(v):  # null: a run shorter than the 3 s window
+            return "" if v is None else f"{v:.2f}"
+        rpe, rpe_off = m["rpe_3s_pct"], off["rpe_3s_pct"] if off else None
+        without = pct(rpe_off)
+        ratio = f"{rpe_off / rpe:.1f}" if rpe_off is not None and rpe else ""
         whole = f"{m['whole_image_pct']:.1f}"
         if m["whole_image_pct"] > 0:
             whole += f" ({m['whole_image_ms_p50']:.2f})"
         lines.append(
-            f"| {os.path.basename(tile)} | {gsd:g} | {path} | {height:g} | {m['rpe_3s_pct']:.2f} | "
+            f"| {os.path.basename(tile)} | {gsd:g} | {path} | {height:g} | {pct(rpe)} | "
             f"{without} | {ratio} | {m['drift_pct']:.2f} | {m['features_ok_pct']:.1f} | "
             f"{m['measured_pct']:.1f} | {whole} | {m['longest_unmeasured_s']:.2f} |")
     table = "\n".join(lines) + "\n"

@@ -45,9 +45,9 @@ if [ -z "$plan" ] || [ -z "$out" ] || [ -z "$shards" ]; then usage; fi
 case "$shards" in
   '' | *[!0-9]* | 0 | 0* | ???????*) echo "experiment.sh: --shards $shards: a count in [1, 999999]" >&2; exit 2 ;;
 esac
-case "$jobs" in
-  '' ) ;;
-  *[!0-9]* | 0 | 0* | ????*) echo "experiment.sh: --jobs $jobs: a count in [1, 999]" >&2; exit 2 ;;
+case "$jobs" in  # GNU parallel's forms: N, +N, -N, N%
+  '' | [0-9]* | +[0-9]* | -[0-9]* ) ;;
+  *) echo "experiment.sh: --jobs $jobs: a GNU parallel job count (N, +N, -N or N%)" >&2; exit 2 ;;
 esac
 plan="$(realpath -m "$plan")" out="$(realpath -m "$out")"
 if [[ "$thicket" == */* ]]; then thicket="$(realpath -m "$thicket")"; fi

@@ -225,10 +225,12 @@ void jpeg_error_jump(j_common_ptr c) {
 
 void jpeg_warning_ignore(j_common_ptr, int) {}
 
-// Warnings are ignored but one: a file that ends before its image does (libjpeg fills the
-// rest with grey) is an error.
+// Warnings are ignored but those of data that ends before the image does (libjpeg fills the
+// rest with grey): the file ran out, or a marker came in the middle of the scan.
 void jpeg_warning_truncated_fails(j_common_ptr c, int level) {
-  if (level < 0 && c->err->msg_code == JWRN_JPEG_EOF) jpeg_error_jump(c);
+  if (level < 0 && (c->err->msg_code == JWRN_JPEG_EOF || c->err->msg_code == JWRN_HIT_MARKER)) {
+    jpeg_error_jump(c);
+  }
 }
 
 // The libjpeg calls that may jump back (error_exit), in frames that own no C++ object.
@@ -259,7 +261,13 @@ bool jpeg_rows(jpeg_decompress_struct* d, JpegError* err, unsigned char* data, s
   return true;
 }
 
-cv::Mat decode_jpeg(const std::string& bytes, const std::string& path, ImageMode mode) {
+cv::Mat decode_jpeg(const std::string& file_bytes, const std::string& path, ImageMode mode) {
+  // A file that lacks only its end marker (EOI), as some writers leave it, has all its data:
+  // given the marker, it decodes without a warning; one cut short still runs out mid-scan.
+  const bool has_eoi =
+      file_bytes.size() >= 2 && file_bytes.compare(file_bytes.size() - 2, 2, "\xff\xd9") == 0;
+  const std::string with_eoi = has_eoi ? std::string() : file_bytes + "\xff\xd9";
+  const std::string& bytes = has_eoi ? file_bytes : with_eoi;
   jpeg_decompress_struct d{};
   JpegError err{};
   d.err = jpeg_std_error(&err.mgr);

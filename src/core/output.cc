@@ -238,7 +238,21 @@ bool replaceable(const std::filesystem::path& dir, const std::string& marker) {
 StagedFolder::StagedFolder(std::filesystem::path target, std::string marker)
     : target_(std::move(target)), marker_(std::move(marker)) {
   if (target_.empty()) throw InputError("output folder: no path given");
-  if (!target_.has_filename()) target_ = target_.parent_path();
+  const std::string given = target_.string();
+  target_ = target_.lexically_normal();
+  if (!target_.has_filename()) target_ = target_.parent_path();  // "out/"
+  // The folder is built beside its target and renamed into place: "." or ".." cannot be.
+  if (target_.empty() || target_.filename() == "." || target_.filename() == "..") {
+    throw InputError(given +
+                     ": name the output folder itself (it is built beside its place and "
+                     "renamed into it), e.g. --out out");
+  }
+  // A link to a folder: the folder it points to is replaced, and the link kept.
+  std::error_code link_ec;
+  if (std::filesystem::is_symlink(target_, link_ec)) {
+    target_ = std::filesystem::canonical(target_, link_ec);
+    if (link_ec) throw InputError(given + ": a link to nowhere (" + link_ec.message() + ")");
+  }
   if (!replaceable(target_, marker_)) {
     throw InputError(target_.string() + ": exists and is not an earlier output (no " + marker_ +
                      "); choose another --out");

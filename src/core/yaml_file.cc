@@ -18,15 +18,15 @@ std::string where_of(const std::string& source, const YAML::Mark& mark) {
 }
 
 // Nodes of a file as its readers walk it, aliases expanded: ten lines of nested aliases make
-// 10^9 ("billion laughs"), which every walk below would then visit.
-constexpr std::size_t kMaxYamlNodes = 10'000'000;
+// 10^9 ("billion laughs"), which every walk below would then visit. Without aliases a file
+// holds fewer nodes than bytes, so the bound is this many beyond its size.
+constexpr std::size_t kMaxAliasNodes = 10'000'000;
 
-void refuse_duplicate_keys(const YAML::Node& node, const std::string& source,
-                           std::size_t& visited) {
-  if (++visited > kMaxYamlNodes) {
-    throw InputError(where_of(source, node.Mark()) + ": more than " +
-                     std::to_string(kMaxYamlNodes) +
-                     " YAML nodes once aliases are expanded; a thicket file is far smaller");
+void refuse_duplicate_keys(const YAML::Node& node, const std::string& source, std::size_t& visited,
+                           std::size_t limit) {
+  if (++visited > limit) {
+    throw InputError(where_of(source, node.Mark()) + ": more than " + std::to_string(limit) +
+                     " YAML nodes once its aliases are expanded (nested aliases?)");
   }
   if (node.IsMap()) {
     std::set<std::string> seen;
@@ -35,10 +35,10 @@ void refuse_duplicate_keys(const YAML::Node& node, const std::string& source,
         throw InputError(where_of(source, it->first.Mark()) + ": duplicate key '" +
                          it->first.Scalar() + "'");
       }
-      refuse_duplicate_keys(it->second, source, visited);
+      refuse_duplicate_keys(it->second, source, visited, limit);
     }
   } else if (node.IsSequence()) {
-    for (const auto& item : node) refuse_duplicate_keys(item, source, visited);
+    for (const auto& item : node) refuse_duplicate_keys(item, source, visited, limit);
   }
 }
 
@@ -79,7 +79,7 @@ YAML::Node parse(const std::string& text, const std::string& source) {
     throw InputError(where_of(source, e.mark) + ": not valid YAML: " + e.msg);
   }
   std::size_t visited = 0;
-  refuse_duplicate_keys(root, source, visited);
+  refuse_duplicate_keys(root, source, visited, kMaxAliasNodes + text.size());
   return root;
 }
 

@@ -38,11 +38,15 @@ bool holds_staged(const fs::path& dir) {
 
 // Every leaf of a settings.yml as "a.b.c" -> its value, so that two dumps of one
 // configuration compare equal whatever order they list the keys in (a folder flown before the
-// dump grouped its sections lists some twice). Nothing for text that is not such YAML.
+// dump grouped its sections lists some twice). Nothing for text that is not such YAML, or
+// that holds more nodes than bytes (nested aliases: not a dump).
 std::optional<std::map<std::string, std::string>> settings_leaves(const std::string& yaml) {
   std::map<std::string, std::string> leaves;
+  std::size_t nodes = 0;
+  struct TooMany {};
   std::function<void(const YAML::Node&, const std::string&)> walk = [&](const YAML::Node& n,
                                                                         const std::string& key) {
+    if (++nodes > yaml.size()) throw TooMany{};
     if (n.IsMap()) {
       for (const auto& kv : n) walk(kv.second, (key.empty() ? "" : key + ".") + kv.first.Scalar());
     } else {
@@ -52,6 +56,8 @@ std::optional<std::map<std::string, std::string>> settings_leaves(const std::str
   try {
     walk(YAML::Load(yaml), "");
   } catch (const YAML::Exception&) {
+    return std::nullopt;
+  } catch (const TooMany&) {
     return std::nullopt;
   }
   return leaves;

@@ -169,6 +169,15 @@ TEST(BadInputCli, NoCommandOverwritesItsInput) {
   EXPECT_EQ(r.code, 2) << r.output;
   EXPECT_NE(r.output.find("is inside the input --data"), std::string::npos) << r.output;
   EXPECT_EQ(read(dir / "set" / "manifest.json"), "{}");
+  // A folder output is replaced whole: one that holds an input is refused, the input kept.
+  fs::create_directories(dir / "pair");
+  core::write_image((dir / "pair" / "l.png").string(), cv::Mat(48, 64, CV_8UC3, cv::Scalar(9)));
+  r = run("--quiet stereo --left " + (dir / "pair" / "l.png").string() + " --right " +
+          (dir / "pair" / "l.png").string() + " --calib " + gt + " --out " +
+          (dir / "pair").string());
+  EXPECT_EQ(r.code, 2) << r.output;
+  EXPECT_NE(r.output.find("holds the input --left"), std::string::npos) << r.output;
+  EXPECT_TRUE(fs::exists(dir / "pair" / "l.png"));
 }
 
 // A flight's bag is an output too: never over an input, a device or a pipe.

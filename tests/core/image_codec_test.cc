@@ -134,10 +134,14 @@ TEST(ImageCodec, BadFilesAndImagesAreRefusedNamingTheFile) {
   const auto scan = jbytes.find("\xff\xda");
   ASSERT_NE(scan, std::string::npos);
   std::ofstream(cut_jpg, std::ios::binary) << jbytes.substr(0, scan + 20);
-  EXPECT_NE(error_of([&] { read_color_image(cut_jpg); }).find("Premature end of JPEG file"),
+  EXPECT_NE(error_of([&] { read_color_image(cut_jpg); }).find("premature end of data segment"),
             std::string::npos)
       << error_of([&] { read_color_image(cut_jpg); });
   EXPECT_EQ(read_color_image(whole_jpg).size(), cv::Size(3, 2));
+  // Without only its end marker (EOI): every row is there, and it reads as the whole file.
+  const std::string no_eoi = (dir / "no_eoi.jpg").string();
+  std::ofstream(no_eoi, std::ios::binary) << jbytes.substr(0, jbytes.size() - 2);
+  EXPECT_TRUE(same(read_color_image(no_eoi), read_color_image(whole_jpg)));
   EXPECT_NE(error_of([&] { read_color_image((dir / "absent.png").string()); }).find("no such file"),
             std::string::npos);
   EXPECT_NE(error_of([&] { read_color_image(dir.string()); }).find("is a folder"),
@@ -217,7 +221,10 @@ TEST(TiffCodec, EveryLayoutReadsPixelForPixel) {
                             {COMPRESSION_LZW, true, true}};
   int i = 0;
   for (const Layout& l : layouts) {
-    const std::string tif = (dir / ("t" + std::to_string(i++) + ".tif")).string();
+    std::string name = "t";  // appended: GCC 12 warns falsely on "t" + string here
+    name += std::to_string(i++);
+    name += ".tif";
+    const std::string tif = (dir / name).string();
     write_tiff(tif, bgr, l);
     EXPECT_TRUE(same(read_image(tif, ImageMode::kColor), bgr)) << tif;
     // Grey as OpenCV converts colour (the PNG reader's libpng weights round differently).

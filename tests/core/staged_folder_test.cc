@@ -58,6 +58,24 @@ TEST(StagedFolder, UncommittedRemovesTheFoldersItMadeAboveTheTarget) {
   fs::remove_all(base);
 }
 
+// "." names no folder that could be built beside its place; a link to a folder has the folder
+// replaced and stays a link.
+TEST(StagedFolder, DotIsRefusedAndALinkKeepsPointingAtTheNewFolder) {
+  EXPECT_THROW(StagedFolder(".", "manifest.json"), InputError);
+  EXPECT_THROW(StagedFolder("a/..", "manifest.json"), InputError);
+  const fs::path base = fresh("link");
+  fs::create_directories(base / "real");
+  fs::create_directory_symlink(base / "real", base / "link");
+  {
+    StagedFolder f(base / "link", "manifest.json");
+    touch(f.path() / "manifest.json");
+    f.commit();
+  }
+  EXPECT_TRUE(fs::is_symlink(base / "link"));
+  EXPECT_TRUE(fs::exists(base / "real" / "manifest.json"));
+  fs::remove_all(base);
+}
+
 TEST(StagedFolder, ReplacesAnEarlierOutputButNotAStrangeFolder) {
   const fs::path target = fresh("replace");
   fs::create_directories(target);

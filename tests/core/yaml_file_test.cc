@@ -64,7 +64,7 @@ TEST(YamlFile, AliasesThatExpandBeyondBoundAreRefused) {
     }
     bomb += "]\n";
   }
-  EXPECT_NE(error_of(bomb).find("YAML nodes once aliases are expanded"), std::string::npos)
+  EXPECT_NE(error_of(bomb).find("YAML nodes once its aliases are expanded"), std::string::npos)
       << error_of(bomb);
   const YAML::Node ok = load_yaml_string("base: &b {x: 1}\ncopy: *b\n", "t.yml");
   EXPECT_EQ(ok["copy"]["x"].as<int>(), 1);
