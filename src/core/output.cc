@@ -175,11 +175,28 @@ void check_output_file(const std::filesystem::path& final_path) {
 StagedOutput::StagedOutput(std::filesystem::path dir) : dir_(std::move(dir)) {
   if (dir_.empty()) dir_ = ".";
   std::error_code ec;
-  created_dir_ = !std::filesystem::exists(dir_, ec);
+  // The outermost folder made for dir_: removed again, when empty, if nothing is committed
+  // (on SIGINT and SIGTERM too).
+  for (auto p = dir_; !p.empty() && p != p.root_path() && !std::filesystem::exists(p, ec);
+       p = p.parent_path()) {
+    created_dir_ = p;
+  }
+  if (!created_dir_.empty()) {
+    const std::lock_guard lock(staged_mutex);
+    made_folders()[dir_] = created_dir_;
+  }
   std::filesystem::create_directories(dir_, ec);
   if (ec || !std::filesystem::is_directory(dir_)) {
+    forget_made_folders();
     throw InputError(dir_.string() + ": cannot create the output folder (" + ec.message() + ")");
   }
+}
+
+void StagedOutput::forget_made_folders() {
+  if (created_dir_.empty()) return;
+  if (!committed_) remove_empty_folders(dir_, created_dir_);
+  const std::lock_guard lock(staged_mutex);
+  made_folders().erase(dir_);
 }
 
 StagedOutput::~StagedOutput() {
@@ -188,10 +205,7 @@ StagedOutput::~StagedOutput() {
     std::filesystem::remove(tmp, ec);
     untrack(tmp);
   }
-  std::error_code ec;
-  if (!committed_ && created_dir_ && std::filesystem::is_empty(dir_, ec)) {
-    std::filesystem::remove(dir_, ec);
-  }
+  forget_made_folders();
 }
 
 void StagedOutput::write(const std::string& name, std::string_view bytes) {
@@ -225,6 +239,7 @@ void StagedOutput::commit() {
   }
   staged_.clear();
   committed_ = true;
+  forget_made_folders();
 }
 
 namespace {

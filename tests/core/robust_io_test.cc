@@ -106,6 +106,19 @@ TEST(RobustIo, UncommittedStagedOutputLeavesNoFolder) {
   }
   EXPECT_TRUE(fs::exists(dir / "a.txt"));
   fs::remove_all(dir);
+  // The folders made above it go too; a committed output keeps them.
+  {
+    StagedOutput out(dir / "b" / "c");
+    out.write("a.txt", "a");
+  }
+  EXPECT_FALSE(fs::exists(dir));
+  {
+    StagedOutput out(dir / "b" / "c");
+    out.write("a.txt", "a");
+    out.commit();
+  }
+  EXPECT_TRUE(fs::exists(dir / "b" / "c" / "a.txt"));
+  fs::remove_all(dir);
 }
 
 TEST(RobustIo, YamlTypeErrorsNameKeyAndType) {

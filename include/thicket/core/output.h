@@ -76,7 +76,9 @@ class StagedOutput {
 
  private:
   std::filesystem::path dir_;
-  bool created_dir_ = false;  // removed again, when empty, if nothing was committed
+  void forget_made_folders();
+
+  std::filesystem::path created_dir_;  // the outermost folder made for dir_, if any
   bool committed_ = false;
   std::vector<std::pair<std::filesystem::path, std::filesystem::path>> staged_;
 };
