@@ -136,24 +136,9 @@ void write_tables(const Common& c, const ExperimentArgs& a, const fs::path& out,
 void list_runs(const Common& c, const experiment::Shard& shard,
                const experiment::ExperimentPlan& plan,
                const std::vector<experiment::ResolvedCondition>& resolved) {
-  const fs::path out = c.out;
-  // A folder flown otherwise is refused here too, as flying or merging into it would be: its
-  // runs are not the ones left out.
-  if (!out.empty()) {
-    for (const auto& r : resolved) {
-      const fs::path dir = out / "runs" / r.condition.name;
-      if (fs::is_directory(dir)) experiment::check_condition(dir, r);
-    }
-  }
-  for (const auto& run : experiment::plan_runs(resolved, plan.seeds, shard.count)) {
-    if (run.shard != shard.index) continue;
-    const std::string& name = resolved[run.condition].condition.name;
-    if (!out.empty() &&
-        fs::exists(out / experiment::run_dir_name(name, run.seed) / "summary.json")) {
-      continue;
-    }
-    std::printf("%s\t%llu\t%.1f\n", name.c_str(), static_cast<unsigned long long>(run.seed),
-                run.cost_s);
+  for (const auto& run : experiment::runs_left(c.out, resolved, plan.seeds, shard)) {
+    std::printf("%s\t%llu\t%.1f\n", resolved[run.condition].condition.name.c_str(),
+                static_cast<unsigned long long>(run.seed), run.cost_s);
   }
   std::fflush(stdout);
 }

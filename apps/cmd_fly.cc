@@ -1,5 +1,4 @@
 // thicket fly: one closed-loop episode (thicket/experiment/episode.h) with its outputs in --out.
-#include <algorithm>
 #include <iomanip>
 #include <sstream>
 
@@ -26,27 +25,7 @@ void cmd_fly(const Settings& s, const Common& c, const FlyArgs& a) {
   spec.virtual_obstacles_path = a.virtual_obstacles_path;
   spec.model_path = a.model_path;
   spec.seed = c.seed;
-  const EpisodeSpec e = resolve_spec(spec);
-  // A mode given as its default value is not told from one left out in resolve_spec: one the
-  // scenario sets otherwise is refused here.
-  const auto given = [&](const char* flag) {
-    return std::find(a.given.begin(), a.given.end(), flag) != a.given.end();
-  };
-  struct Mode {
-    const char* flag;
-    std::string gave, sets;
-  };
-  const Mode modes[] = {{"--perception", a.perception, mode_name(e.perception)},
-                        {"--pose", a.pose, mode_name(e.pose)},
-                        {"--vehicle", a.vehicle, mode_name(e.vehicle)},
-                        {"--predictions", a.predictions, mode_name(e.predictions)}};
-  for (const auto& m : modes) {
-    if (given(m.flag) && m.gave != m.sets) {
-      throw core::InputError("--scenario " + a.scenario + " sets " + m.flag + " " + m.sets + "; " +
-                             m.flag + " " + m.gave + " contradicts it (leave " + m.flag +
-                             " out, or give no scenario)");
-    }
-  }
+  const EpisodeSpec e = resolve_spec(spec, a.given);
   // One thread: OpenCV runs its loops on this one (the realtime factor is one core's).
   const core::OpenCvThreads threads(a.threads <= 1 ? 0 : a.threads);
   const fs::path dir = c.out.empty() ? fs::path("flight") : fs::path(c.out);
@@ -80,10 +59,7 @@ void cmd_fly(const Settings& s, const Common& c, const FlyArgs& a) {
     core::check_output_file(a.bag_path);
     refuse_output_over_inputs(a.bag_path, inputs, "--bag");
     // The flight's folder is replaced whole at its end: a bag inside it would go with it.
-    const fs::path rel = fs::absolute(a.bag_path)
-                             .lexically_normal()
-                             .lexically_relative(fs::absolute(dir).lexically_normal());
-    if (!rel.empty() && *rel.begin() != "..") {
+    if (core::path_within(a.bag_path, dir)) {
       throw core::InputError("--bag " + a.bag_path + ": inside --out " + dir.string() +
                              ", which the flight replaces whole; choose another --bag");
     }

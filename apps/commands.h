@@ -9,6 +9,7 @@
 #include <utility>
 #include <vector>
 
+#include "thicket/core/output.h"
 #include "thicket/experiment/episode.h"
 #include "thicket/experiment/odometry_eval.h"
 #include "thicket/experiment/settings.h"
@@ -41,13 +42,8 @@ struct WorldArgs {
 
 void say(const Common& c, const std::string& line);
 
-// An input by the flag that names it: {"--gt", "gt.pfm"}.
-using NamedInput = std::pair<std::string, std::string>;
-// core::InputError when --out `out` is one of the input files, or lies inside an input folder
-// (a data set): the output would replace what the command reads.
-// `out_flag` names the output in the message.
-void refuse_output_over_inputs(const std::string& out, const std::vector<NamedInput>& inputs,
-                               const std::string& out_flag = "--out");
+using core::NamedInput;
+using core::refuse_output_over_inputs;
 
 void cmd_world_generate(const Settings& s, const Common& c, const std::string& extent);
 void cmd_world_import(const Settings& s, const Common& c, const std::string& stem_map);

@@ -42,6 +42,26 @@ std::map<std::filesystem::path, std::filesystem::path>& made_folders() {
   static std::map<std::filesystem::path, std::filesystem::path> folders;
   return folders;
 }
+// The outermost missing folder of `deepest` and its parents ("" when it exists), noted for the
+// signal thread before they are made.
+std::filesystem::path note_folders_to_make(const std::filesystem::path& deepest) {
+  std::error_code ec;
+  std::filesystem::path outermost;
+  for (auto p = deepest; !p.empty() && p != p.root_path() && !std::filesystem::exists(p, ec);
+       p = p.parent_path()) {
+    outermost = p;
+  }
+  if (!outermost.empty()) {
+    const std::lock_guard lock(staged_mutex);
+    made_folders()[deepest] = outermost;
+  }
+  return outermost;
+}
+
+// Forgets the note; removes the folders again (when empty) unless kept.
+void forget_made_folders(const std::filesystem::path& deepest,
+                         const std::filesystem::path& outermost, bool keep);
+
 void remove_empty_folders(const std::filesystem::path& deepest,
                           const std::filesystem::path& outermost) {
   std::error_code ec;
@@ -49,6 +69,14 @@ void remove_empty_folders(const std::filesystem::path& deepest,
     if (!std::filesystem::is_empty(p, ec) || ec || !std::filesystem::remove(p, ec)) return;
     if (p == outermost) return;
   }
+}
+
+void forget_made_folders(const std::filesystem::path& deepest,
+                         const std::filesystem::path& outermost, bool keep) {
+  if (outermost.empty()) return;
+  if (!keep) remove_empty_folders(deepest, outermost);
+  const std::lock_guard lock(staged_mutex);
+  made_folders().erase(deepest);
 }
 
 // Removes parent/<prefix><TAG> (and its ".old") of every owner (PID@HOST) of this host that is
@@ -174,29 +202,14 @@ void check_output_file(const std::filesystem::path& final_path) {
 
 StagedOutput::StagedOutput(std::filesystem::path dir) : dir_(std::move(dir)) {
   if (dir_.empty()) dir_ = ".";
+  // Removed again, when empty, if nothing is committed (on SIGINT and SIGTERM too).
+  created_dir_ = note_folders_to_make(dir_);
   std::error_code ec;
-  // The outermost folder made for dir_: removed again, when empty, if nothing is committed
-  // (on SIGINT and SIGTERM too).
-  for (auto p = dir_; !p.empty() && p != p.root_path() && !std::filesystem::exists(p, ec);
-       p = p.parent_path()) {
-    created_dir_ = p;
-  }
-  if (!created_dir_.empty()) {
-    const std::lock_guard lock(staged_mutex);
-    made_folders()[dir_] = created_dir_;
-  }
   std::filesystem::create_directories(dir_, ec);
   if (ec || !std::filesystem::is_directory(dir_)) {
-    forget_made_folders();
+    forget_made_folders(dir_, created_dir_, false);
     throw InputError(dir_.string() + ": cannot create the output folder (" + ec.message() + ")");
   }
-}
-
-void StagedOutput::forget_made_folders() {
-  if (created_dir_.empty()) return;
-  if (!committed_) remove_empty_folders(dir_, created_dir_);
-  const std::lock_guard lock(staged_mutex);
-  made_folders().erase(dir_);
 }
 
 StagedOutput::~StagedOutput() {
@@ -205,7 +218,7 @@ StagedOutput::~StagedOutput() {
     std::filesystem::remove(tmp, ec);
     untrack(tmp);
   }
-  forget_made_folders();
+  forget_made_folders(dir_, created_dir_, committed_);
 }
 
 void StagedOutput::write(const std::string& name, std::string_view bytes) {
@@ -239,7 +252,7 @@ void StagedOutput::commit() {
   }
   staged_.clear();
   committed_ = true;
-  forget_made_folders();
+  forget_made_folders(dir_, created_dir_, true);
 }
 
 namespace {
@@ -280,23 +293,15 @@ StagedFolder::StagedFolder(std::filesystem::path target, std::string marker)
   const std::string prefix = name;
   name += process_tag();
   tmp_ = parent / name;
+  // Removed again, when empty, if nothing is committed.
+  created_parent_ = note_folders_to_make(parent);
   std::error_code ec;
-  // The outermost missing folder above the target: removed again, when empty, if nothing is
-  // committed.
-  for (auto p = parent; !p.empty() && p != p.root_path() && !std::filesystem::exists(p, ec);
-       p = p.parent_path()) {
-    created_parent_ = p;
-  }
-  if (!created_parent_.empty()) {
-    const std::lock_guard lock(staged_mutex);
-    made_folders()[parent] = created_parent_;
-  }
   remove_stale(parent, prefix);
   track(tmp_);
   std::filesystem::remove_all(tmp_, ec);
   std::filesystem::create_directories(tmp_, ec);
   if (ec) {
-    remove_created_parents();
+    forget_made_folders(parent, created_parent_, false);
     throw InputError(target_.string() + ": cannot create the output folder (" + ec.message() + ")");
   }
 }
@@ -306,14 +311,7 @@ StagedFolder::~StagedFolder() {
   std::error_code ec;
   std::filesystem::remove_all(tmp_, ec);
   untrack(tmp_);
-  remove_created_parents();
-}
-
-void StagedFolder::remove_created_parents() const {
-  if (created_parent_.empty()) return;
-  remove_empty_folders(tmp_.parent_path(), created_parent_);
-  const std::lock_guard lock(staged_mutex);
-  made_folders().erase(tmp_.parent_path());
+  forget_made_folders(tmp_.parent_path(), created_parent_, false);
 }
 
 void StagedFolder::write(const std::string& name, std::string_view bytes) const {
@@ -334,10 +332,7 @@ void StagedFolder::commit() {
   if (ec) throw InputError(target_.string() + ": cannot write (" + ec.message() + ")");
   committed_ = true;
   untrack(tmp_);
-  {
-    const std::lock_guard lock(staged_mutex);
-    made_folders().erase(tmp_.parent_path());
-  }
+  forget_made_folders(tmp_.parent_path(), created_parent_, true);
   std::filesystem::remove_all(old, ec);
 }
 

@@ -1,4 +1,5 @@
 // The episode's spec: scenarios, the checks of a combination and its record.
+#include <algorithm>
 #include <filesystem>
 
 #include "thicket/core/errors.h"
@@ -23,12 +24,13 @@ json spec_to_json(const EpisodeSpec& s) {
 
 namespace {
 
-// A mode the scenario sets, given otherwise (not left at its default) in `spec`: refused, not
-// overwritten without a word.
+// A mode the scenario sets, given otherwise (not left at its default, or its flag given) in
+// `spec`: refused, not overwritten without a word.
 template <typename Mode>
-void check_scenario_mode(const EpisodeSpec& spec, Mode given, Mode fallback, Mode scenario_sets,
-                         const char* flag) {
-  if (given != fallback && given != scenario_sets) {
+void check_scenario_mode(const EpisodeSpec& spec, const std::vector<std::string>& given_flags,
+                         Mode given, Mode fallback, Mode scenario_sets, const char* flag) {
+  const bool named = std::find(given_flags.begin(), given_flags.end(), flag) != given_flags.end();
+  if ((named || given != fallback) && given != scenario_sets) {
     throw core::InputError("--scenario " + mode_name(spec.scenario) + " sets " + flag + " " +
                            mode_name(scenario_sets) + "; " + flag + " " + mode_name(given) +
                            " contradicts it (leave " + flag + " out, or give no scenario)");
@@ -37,7 +39,7 @@ void check_scenario_mode(const EpisodeSpec& spec, Mode given, Mode fallback, Mod
 
 }  // namespace
 
-EpisodeSpec resolve_spec(const EpisodeSpec& spec) {
+EpisodeSpec resolve_spec(const EpisodeSpec& spec, const std::vector<std::string>& given_flags) {
   EpisodeSpec e = spec;
   switch (e.scenario) {
     case Scenario::kNone:
@@ -64,10 +66,12 @@ EpisodeSpec resolve_spec(const EpisodeSpec& spec) {
   }
   if (spec.scenario != Scenario::kNone) {
     const EpisodeSpec fallback;
-    check_scenario_mode(spec, spec.perception, fallback.perception, e.perception, "--perception");
-    check_scenario_mode(spec, spec.vehicle, fallback.vehicle, e.vehicle, "--vehicle");
-    check_scenario_mode(spec, spec.pose, fallback.pose, e.pose, "--pose");
-    check_scenario_mode(spec, spec.predictions, fallback.predictions, e.predictions,
+    const auto& g = given_flags;
+    check_scenario_mode(spec, g, spec.perception, fallback.perception, e.perception,
+                        "--perception");
+    check_scenario_mode(spec, g, spec.vehicle, fallback.vehicle, e.vehicle, "--vehicle");
+    check_scenario_mode(spec, g, spec.pose, fallback.pose, e.pose, "--pose");
+    check_scenario_mode(spec, g, spec.predictions, fallback.predictions, e.predictions,
                         "--predictions");
   }
   if (e.predictions == Predictions::kDefault) {

@@ -185,4 +185,23 @@ std::vector<RunRecord> read_runs(const fs::path& out,
   return runs;
 }
 
+std::vector<PlannedRun> runs_left(const fs::path& out,
+                                  const std::vector<ResolvedCondition>& conditions,
+                                  const std::vector<std::uint64_t>& seeds, const Shard& shard) {
+  if (!out.empty()) {
+    for (const auto& r : conditions) {
+      const fs::path dir = out / "runs" / r.condition.name;
+      if (fs::is_directory(dir)) check_condition(dir, r);
+    }
+  }
+  std::vector<PlannedRun> left;
+  for (const auto& run : plan_runs(conditions, seeds, shard.count)) {
+    if (run.shard != shard.index) continue;
+    const std::string& name = conditions[run.condition].condition.name;
+    if (!out.empty() && fs::exists(out / run_dir_name(name, run.seed) / "summary.json")) continue;
+    left.push_back(run);
+  }
+  return left;
+}
+
 }  // namespace thicket::experiment

@@ -5,6 +5,7 @@
 #include <filesystem>
 #include <string>
 #include <string_view>
+#include <utility>
 #include <vector>
 
 namespace thicket::core {
@@ -53,6 +54,16 @@ class DurableFile {
 // replace it with a regular file.
 void check_output_file(const std::filesystem::path& path);
 
+// Whether `inner` is `outer` or lies inside it (absolute, lexically: links not followed).
+bool path_within(const std::filesystem::path& inner, const std::filesystem::path& outer);
+
+// An input by the flag that names it: {"--gt", "gt.pfm"}.
+using NamedInput = std::pair<std::string, std::string>;
+// InputError when the output `out` is one of the inputs, lies inside an input folder (a data
+// set), or, as a folder replaced whole, holds one of them. `out_flag` names it in the message.
+void refuse_output_over_inputs(const std::string& out, const std::vector<NamedInput>& inputs,
+                               const std::string& out_flag = "--out");
+
 // `bytes` written to `path` by a DurableFile.
 void write_file(const std::filesystem::path& path, std::string_view bytes);
 
@@ -76,8 +87,6 @@ class StagedOutput {
 
  private:
   std::filesystem::path dir_;
-  void forget_made_folders();
-
   std::filesystem::path created_dir_;  // the outermost folder made for dir_, if any
   bool committed_ = false;
   std::vector<std::pair<std::filesystem::path, std::filesystem::path>> staged_;
@@ -105,8 +114,6 @@ class StagedFolder {
   void commit();
 
  private:
-  void remove_created_parents() const;
-
   std::filesystem::path target_, tmp_;
   std::filesystem::path created_parent_;  // the outermost folder above target_ made for it
   std::string marker_;

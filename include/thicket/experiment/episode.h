@@ -41,10 +41,11 @@ struct EpisodeSpec {
   bool depth_examples = true;          // write depth_examples.png (depth modes)
 };
 
-// The spec with its scenario's modes applied (modes the scenario fixes are overwritten) and
-// the default predictions made concrete; throws core::InputError for a combination that
-// cannot be flown, naming the flag.
-EpisodeSpec resolve_spec(const EpisodeSpec& spec);
+// The spec with its scenario's modes applied and the default predictions made concrete;
+// throws core::InputError for a combination that cannot be flown, naming the flag. A mode the
+// scenario sets otherwise is refused when it is not its default, or when its flag is among
+// `given_flags` ("--pose": given as its default value, which the spec cannot tell).
+EpisodeSpec resolve_spec(const EpisodeSpec& spec, const std::vector<std::string>& given_flags = {});
 
 // Every field by name (for records of what was flown).
 nlohmann::json spec_to_json(const EpisodeSpec& spec);

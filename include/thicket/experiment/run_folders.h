@@ -12,6 +12,7 @@
 
 #include "thicket/experiment/plan.h"
 #include "thicket/experiment/results.h"
+#include "thicket/experiment/shards.h"
 
 namespace thicket::experiment {
 
@@ -31,6 +32,12 @@ bool check_condition(const std::filesystem::path& dir, const ResolvedCondition& 
 // whose process has died.
 void clear_unfinished(const std::filesystem::path& condition_dir,
                       const std::filesystem::path& run_dir);
+
+// The runs of `shard` (plan order) not finished in `out` ("" : all of them); core::InputError
+// when `out` holds a condition flown otherwise, as flying or merging into it would.
+std::vector<PlannedRun> runs_left(const std::filesystem::path& out,
+                                  const std::vector<ResolvedCondition>& conditions,
+                                  const std::vector<std::uint64_t>& seeds, const Shard& shard);
 
 // runs/<condition>/seed-<n>, relative to the experiment folder.
 std::string run_dir_name(const std::string& condition, std::uint64_t seed);

@@ -1,9 +1,10 @@
+// Outputs that would replace what a command reads (thicket/core/output.h).
 #include <filesystem>
 
-#include "commands.h"
 #include "thicket/core/errors.h"
+#include "thicket/core/output.h"
 
-namespace thicket::app {
+namespace thicket::core {
 namespace fs = std::filesystem;
 
 namespace {
@@ -15,13 +16,13 @@ fs::path resolved(const fs::path& p) {
   return ec ? fs::absolute(p).lexically_normal() : r;
 }
 
-// Whether `inner` is `outer` or lies inside it.
-bool within(const fs::path& inner, const fs::path& outer) {
-  const fs::path rel = inner.lexically_relative(outer);
+}  // namespace
+
+bool path_within(const fs::path& inner, const fs::path& outer) {
+  const fs::path rel = fs::absolute(inner).lexically_normal().lexically_relative(
+      fs::absolute(outer).lexically_normal());
   return !rel.empty() && *rel.begin() != "..";
 }
-
-}  // namespace
 
 void refuse_output_over_inputs(const std::string& out, const std::vector<NamedInput>& inputs,
                                const std::string& out_flag) {
@@ -32,18 +33,18 @@ void refuse_output_over_inputs(const std::string& out, const std::vector<NamedIn
     const std::string what = out_flag + " " + out + ": ";
     const fs::path in_abs = resolved(path);
     if (in_abs == out_abs) {
-      throw core::InputError(what + "is the input " + flag + "; choose another " + out_flag);
+      throw InputError(what + "is the input " + flag + "; choose another " + out_flag);
     }
-    if (fs::is_directory(path, ec) && within(out_abs, in_abs)) {
-      throw core::InputError(what + "is inside the input " + flag + " (" + path +
-                             "); choose another " + out_flag);
+    if (fs::is_directory(path, ec) && path_within(out_abs, in_abs)) {
+      throw InputError(what + "is inside the input " + flag + " (" + path + "); choose another " +
+                       out_flag);
     }
     // A folder output is replaced whole: an input inside it would go with it.
-    if (within(in_abs, out_abs)) {
-      throw core::InputError(what + "holds the input " + flag + " (" + path +
-                             "), which its replacement would remove; choose another " + out_flag);
+    if (path_within(in_abs, out_abs)) {
+      throw InputError(what + "holds the input " + flag + " (" + path +
+                       "), which its replacement would remove; choose another " + out_flag);
     }
   }
 }
 
-}  // namespace thicket::app
+}  // namespace thicket::core
