@@ -27,7 +27,7 @@ list(REMOVE_DUPLICATES ros_includes)
 # link and the bag recorder: what `thicket` links) and thicket_ros_node (the flight node).
 add_library(thicket_ros STATIC src/conversions.cc src/ros_link.cc src/bag_recorder.cc)
 add_library(thicket_ros_node STATIC
-  src/image_in.cc src/camera_fit.cc src/flight_node.cc src/node_config.cc)
+  src/image_in.cc src/camera_fit.cc src/flight_node.cc)
 foreach(lib thicket_ros thicket_ros_node)
   set_target_properties(${lib} PROPERTIES CXX_STANDARD 17 CXX_STANDARD_REQUIRED ON
                         POSITION_INDEPENDENT_CODE ON)

@@ -8,13 +8,11 @@
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
-#include <filesystem>
 
 #include "conversions.h"
 #include "thicket/core/errors.h"
 #include "thicket/core/statistics.h"
 #include "thicket/core/timestamp.h"
-#include "thicket/perception/depth_model.h"
 
 namespace thicket::ros1 {
 
@@ -74,26 +72,20 @@ FlightNodeOptions read_node_options(const ros::NodeHandle& pnh) {
 
 FlightNode::FlightNode(ros::NodeHandle& nh, const FlightNodeOptions& o)
     : opts_(o),
-      config_(load_node_config(o.config_path)),
-      library_(planning::TrajectoryLibrary::build(config_.library)),
+      config_(stack::load_vehicle_config(o.config_path)),
       front_{topic::kFrontImage, topic::kFrontInfo, core::PinholeCamera(config_.front_camera)},
       down_{topic::kDownImage, topic::kDownInfo, core::PinholeCamera(config_.down_camera)},
       depth_{topic::kDepth, topic::kDepthInfo, core::PinholeCamera(config_.front_camera)} {
-  stack::FlightStackOptions so = config_.stack;
-  so.perception = o.perception;
-  so.pose = o.pose;
-  so.multiple_predictions = o.multiple_predictions;
-  std::shared_ptr<const perception::DepthPredictor> predictor;
-  if (o.perception == stack::PerceptionMode::kMonocular) {
-    if (o.model_path.empty() || !std::filesystem::is_regular_file(o.model_path)) {
-      throw core::InputError("~model: " + (o.model_path.empty() ? "not set" : o.model_path) +
-                             ": monocular perception needs a depth model file (thicket depth "
-                             "train)");
-    }
-    predictor = std::make_shared<const perception::DepthPredictor>(
-        perception::DepthModel::load(o.model_path), config_.features);
+  stack::VehicleConfig vehicle = config_;
+  vehicle.stack.perception = o.perception;
+  vehicle.stack.pose = o.pose;
+  vehicle.stack.multiple_predictions = o.multiple_predictions;
+  if (o.perception == stack::PerceptionMode::kMonocular && o.model_path.empty()) {
+    throw core::InputError(
+        "~model: not set: monocular perception needs a depth model file "
+        "(thicket depth train)");
   }
-  stack_ = std::make_unique<stack::FlightStack>(so, library_, down_.model, predictor);
+  stack_ = stack::make_flight_stack(vehicle, o.model_path);
 
   const int q = 1000;  // lockstep never drops; a vehicle's images are small and few
   auto sub_image = [&](Camera& c) {
@@ -343,13 +335,14 @@ void FlightNode::publish(const stack::StackOutput& out, const ros::Time& stamp) 
     path.poses.push_back(ps);
   }
   plan_pub_.publish(path);
-  if (library_pub_.getNumSubscribers() == 0 || plan.scores.size() != library_.size()) return;
+  if (library_pub_.getNumSubscribers() == 0 || plan.scores.size() != stack_->library().size())
+    return;
   visualization_msgs::MarkerArray fan;
   double lo = 1e300, hi = -1e300;
   for (const auto& s : plan.scores) {
     if (!s.in_collision) lo = std::min(lo, s.total), hi = std::max(hi, s.total);
   }
-  for (std::size_t i = 0; i < library_.size(); ++i) {
+  for (std::size_t i = 0; i < stack_->library().size(); ++i) {
     visualization_msgs::Marker m;
     m.header = path.header;
     m.ns = "library";
@@ -362,7 +355,7 @@ void FlightNode::publish(const stack::StackOutput& out, const ros::Time& stamp) 
     m.color.a = 1.0f;
     m.color.r = s.in_collision ? 1.0f : static_cast<float>(1.0 - good);
     m.color.g = s.in_collision ? 0.0f : static_cast<float>(good);
-    for (const auto& q : library_[i].resample(0.5)) {
+    for (const auto& q : stack_->library()[i].resample(0.5)) {
       const core::Vec3 w = plan.T_local_start * q;
       geometry_msgs::Point p;
       p.x = w.x(), p.y = w.y(), p.z = w.z();

@@ -28,8 +28,8 @@
 #include <vector>
 
 #include "camera_fit.h"
-#include "node_config.h"
 #include "thicket/stack/message_inbox.h"
+#include "thicket/stack/vehicle_config.h"
 #include "topics.h"
 
 namespace thicket::ros1 {
@@ -88,8 +88,7 @@ class FlightNode {
   void publish(const stack::StackOutput& out, const ros::Time& stamp);
 
   FlightNodeOptions opts_;
-  NodeConfig config_;
-  planning::TrajectoryLibrary library_;
+  stack::VehicleConfig config_;  // ~config
   std::unique_ptr<stack::FlightStack> stack_;
   stack::MessageInbox inbox_;
   Camera front_, down_, depth_;

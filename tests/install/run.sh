@@ -35,6 +35,8 @@ cmake -S "$src/tests/install/consumer" -B "$tmp/consumer" -DCMAKE_BUILD_TYPE=Rel
   -DCMAKE_PREFIX_PATH="$p" >/dev/null || fail "the consumer project does not configure"
 cmake --build "$tmp/consumer" -j2 >/dev/null || fail "the consumer project does not build"
 "$tmp/consumer/consumer" || fail "the consumer's flight did not arrive"
+"$tmp/consumer/own_vehicle" "$src/tests/install/consumer/vehicle.yml" \
+  || fail "own_vehicle (the stack alone, docs/library.md) did not fly past its poles"
 
 # cpack: thicket (the command) and thicket-dev (headers, libraries, CMake package).
 (cd "$tmp" && cpack -G DEB --config "$build/CPackConfig.cmake" -B "$tmp/deb" >"$tmp/cpack.log" 2>&1) \

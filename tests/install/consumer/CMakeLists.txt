@@ -6,3 +6,6 @@ find_package(thicket 0.1 REQUIRED)
 add_executable(consumer fly.cc)
 target_link_libraries(consumer PRIVATE thicket::sim)
 target_compile_definitions(consumer PRIVATE THICKET_CONFIG_DIR="${thicket_CONFIG_DIR}")
+# A vehicle's own program: the flight stack alone (docs/library.md).
+add_executable(own_vehicle own_vehicle.cc)
+target_link_libraries(own_vehicle PRIVATE thicket::stack)
