@@ -179,7 +179,11 @@ StemMap parse_stem_map(const std::string& text, const std::string& source,
              " fields, header has " + std::to_string(header.size()) + ")");
       }
       const std::string& f = fields[static_cast<std::size_t>(col)];
-      if (f.empty()) fail(std::string("no value in column '") + name + "'");
+      if (missing(f)) {
+        fail(std::string("no value in column '") + name + "'" +
+             (f.empty() ? "" : " ('" + f + "')") +
+             ": every stem needs x_m, y_m and dbh_m; give it one or remove the line");
+      }
       double v = 0;
       if (!decimal(f, sep == ';', v))
         fail(std::string("column '") + name + "' is not a number: '" + f + "'");

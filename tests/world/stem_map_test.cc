@@ -112,7 +112,13 @@ TEST(StemMap, WhatCannotBeReadSafelyIsRefused) {
             "plot.csv:1: column 'dbh_m' twice in the header (fields 3 and 4)");
   EXPECT_EQ(error_of("x_m,y_m,dbh_m\n0x10,2,0.3\n"),
             "plot.csv:2: column 'x_m' is not a number: '0x10'");
-  EXPECT_EQ(error_of("x_m,y_m,dbh_m\n1,2,\n"), "plot.csv:2: no value in column 'dbh_m'");
+  EXPECT_EQ(error_of("x_m,y_m,dbh_m\n1,2,\n"),
+            "plot.csv:2: no value in column 'dbh_m': every stem needs x_m, y_m and dbh_m; give it "
+            "one or remove the line");
+  // R's missing value, in a required column: a stem there has no diameter (a dead tree's).
+  EXPECT_EQ(error_of("x_m,y_m,dbh_m\n1,2,0.3\n4,5,NA\n"),
+            "plot.csv:3: no value in column 'dbh_m' ('NA'): every stem needs x_m, y_m and dbh_m; "
+            "give it one or remove the line");
   EXPECT_EQ(error_of("x_m,y_m,dbh_m\n# none\n"), "plot.csv: no trees: a header and no stem line");
   // Stems that merge into a trunk beyond the range of diameters.
   EXPECT_EQ(error_of("x_m,y_m,dbh_m\n10,0,9.5\n10,0,9.5\n10,0.05,9.5\n"),
