@@ -8,6 +8,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
+#include <filesystem>
 
 #include "conversions.h"
 #include "thicket/core/errors.h"
@@ -77,15 +78,14 @@ FlightNode::FlightNode(ros::NodeHandle& nh, const FlightNodeOptions& o)
       down_{topic::kDownImage, topic::kDownInfo, core::PinholeCamera(config_.down_camera)},
       depth_{topic::kDepth, topic::kDepthInfo, core::PinholeCamera(config_.front_camera)} {
   stack::VehicleConfig vehicle = config_;
-  vehicle.stack.perception = o.perception;
-  vehicle.stack.pose = o.pose;
   vehicle.stack.multiple_predictions = o.multiple_predictions;
-  if (o.perception == stack::PerceptionMode::kMonocular && o.model_path.empty()) {
-    throw core::InputError(
-        "~model: not set: monocular perception needs a depth model file "
-        "(thicket depth train)");
+  if (o.perception == stack::PerceptionMode::kMonocular &&
+      (o.model_path.empty() || !std::filesystem::is_regular_file(o.model_path))) {
+    throw core::InputError("~model: " + (o.model_path.empty() ? "not set" : o.model_path) +
+                           ": monocular perception needs a depth model file (thicket depth "
+                           "train)");
   }
-  stack_ = stack::make_flight_stack(vehicle, o.model_path);
+  stack_ = stack::make_flight_stack(vehicle, o.perception, o.pose, o.model_path);
 
   const int q = 1000;  // lockstep never drops; a vehicle's images are small and few
   auto sub_image = [&](Camera& c) {

@@ -1,7 +1,5 @@
 #include "thicket/stack/vehicle_config.h"
 
-#include <filesystem>
-
 #include "thicket/core/config.h"
 #include "thicket/core/errors.h"
 
@@ -21,20 +19,34 @@ VehicleConfig load_vehicle_config(const std::string& path) {
 }
 
 std::unique_ptr<FlightStack> make_flight_stack(const VehicleConfig& config,
+                                               PerceptionMode perception, PoseSource pose,
                                                const std::string& model_path) {
+  FlightStackOptions opts = config.stack;
+  opts.perception = perception;
+  opts.pose = pose;
   std::shared_ptr<const perception::DepthPredictor> predictor;
-  if (config.stack.perception == PerceptionMode::kMonocular) {
-    if (model_path.empty() || !std::filesystem::is_regular_file(model_path)) {
+  if (perception == PerceptionMode::kMonocular) {
+    if (model_path.empty()) {
       throw core::InputError(
-          (model_path.empty() ? std::string("no depth model given")
-                              : model_path + ": no such file") +
-          ": monocular perception needs a depth model file (thicket depth train)");
+          "no depth model given: monocular perception needs one (thicket depth train)");
     }
-    predictor = std::make_shared<const perception::DepthPredictor>(
-        perception::DepthModel::load(model_path), config.features);
+    perception::DepthModel model = perception::DepthModel::load(model_path);  // names the file
+    const perception::FeatureLayout& layout = model.layout();
+    const core::CameraOptions& cam = config.front_camera;
+    if (layout.width_px != cam.width_px || layout.height_px != cam.height_px) {
+      throw core::InputError(model_path + ": trained on " + std::to_string(layout.width_px) + "x" +
+                             std::to_string(layout.height_px) +
+                             " images, the front camera (render.front_camera) gives " +
+                             std::to_string(cam.width_px) + "x" + std::to_string(cam.height_px));
+    }
+    try {
+      predictor =
+          std::make_shared<const perception::DepthPredictor>(std::move(model), config.features);
+    } catch (const core::InputError& e) {
+      throw core::InputError(model_path + ": " + e.what());
+    }
   }
-  return std::make_unique<FlightStack>(config.stack,
-                                       planning::TrajectoryLibrary::build(config.library),
+  return std::make_unique<FlightStack>(opts, planning::TrajectoryLibrary::build(config.library),
                                        core::PinholeCamera(config.down_camera), predictor);
 }
 

@@ -44,12 +44,14 @@ std::string thrown(F&& f) {
   return "";
 }
 
-TEST(VehicleConfig, NoFileGivesTheDefaults) {
-  const VehicleConfig c = load_vehicle_config("");
-  const FlightStackOptions defaults;
-  EXPECT_EQ(c.stack.perception_rate_hz, defaults.perception_rate_hz);
-  EXPECT_EQ(c.down_camera.width_px, core::default_down_camera().width_px);
-  EXPECT_EQ(c.library.select, planning::TrajectoryLibraryOptions{}.select);
+TEST(VehicleConfig, NoFileGivesTheDefaultsAndAnEmptyFileToo) {
+  const std::string empty = write("empty.yml", "# nothing\n");
+  for (const std::string& path : {std::string(), empty}) {
+    const VehicleConfig c = load_vehicle_config(path);
+    EXPECT_EQ(c.stack.perception_rate_hz, 5.0) << path;
+    EXPECT_EQ(c.library.select, 78) << path;
+    EXPECT_EQ(c.down_camera.width_px, core::default_down_camera().width_px) << path;
+  }
 }
 
 TEST(VehicleConfig, ReadsTheStacksAndTheCamerasKeys) {
@@ -67,58 +69,104 @@ TEST(VehicleConfig, ReadsTheStacksAndTheCamerasKeys) {
 }
 
 TEST(VehicleConfig, RefusesTheSimulatorsKeysAndBrokenRulesNamingKeyAndFile) {
-  const std::string sim = write("sim.yml", "sim:\n  latency:\n    transport_s: 0.1\n");
-  const std::string e1 = thrown<core::ConfigError>([&] { load_vehicle_config(sim); });
-  EXPECT_NE(e1.find("sim.latency.transport_s"), std::string::npos) << e1;
-  EXPECT_NE(e1.find(sim), std::string::npos) << e1;
+  for (const std::string key :
+       {"sim.latency.transport_s", "world.generator.density_per_m2", "render.max_range_m"}) {
+    std::string yaml, indent;
+    std::size_t from = 0;
+    for (std::size_t dot; (dot = key.find('.', from)) != std::string::npos; from = dot + 1) {
+      yaml += indent + key.substr(from, dot - from) + ":\n";
+      indent += "  ";
+    }
+    yaml += indent + key.substr(from) + ": 1\n";
+    const std::string path = write("sim.yml", yaml);
+    const std::string e = thrown<core::ConfigError>([&] { load_vehicle_config(path); });
+    EXPECT_NE(e.find(key), std::string::npos) << e;
+    EXPECT_NE(e.find(path), std::string::npos) << e;
+  }
   const std::string bad = write("bad.yml", "stack:\n  perception_rate_hz: 0\n");
   const std::string e2 = thrown<core::ConfigError>([&] { load_vehicle_config(bad); });
   EXPECT_NE(e2.find("stack.perception_rate_hz"), std::string::npos) << e2;
+  EXPECT_NE(e2.find(bad), std::string::npos) << e2;
   const std::string missing = (thicket::test::scratch_dir() / "none.yml").string();
-  EXPECT_NE(thrown<core::InputError>([&] { load_vehicle_config(missing); }), "");
+  const std::string e3 = thrown<core::InputError>([&] { load_vehicle_config(missing); });
+  EXPECT_NE(e3.find(missing), std::string::npos) << e3;
 }
 
-TEST(VehicleConfig, BuildsAStackWithTheConfiguredLibrary) {
+TEST(VehicleConfig, BuildsAStackWithTheConfiguredLibraryAndDownwardCamera) {
   VehicleConfig c;
   c.library.select = 30;
-  c.stack.perception = PerceptionMode::kPoints;
-  c.stack.pose = PoseSource::kExternal;
-  const auto stack = make_flight_stack(c);
+  c.down_camera.width_px = 160;
+  c.down_camera.height_px = 120;
+  c.stack.odometry.grid_spacing_px = 11;  // the grid fits the smaller frames
+  c.stack.odometry.window_px = 9;
+  c.stack.odometry.search_margin_px = 12;
+  const auto stack = make_flight_stack(c, PerceptionMode::kPoints, PoseSource::kFlowOdometry);
   ASSERT_NE(stack, nullptr);
   EXPECT_EQ(stack->library().size(), 30u);
-  // It flies: a pose and an empty point set, then a command at the next step.
-  stack->set_goal({core::Vec3::Zero(), core::Vec3::UnitX()});
-  stack->add_pose({0.0, core::Pose::Identity()});
-  stack->add_points({0.0, {}});
-  const StackOutput out = stack->step(0.0);
-  EXPECT_TRUE(out.status.replanned);
+  EXPECT_EQ(stack->options().perception, PerceptionMode::kPoints);
+  EXPECT_EQ(stack->options().pose, PoseSource::kFlowOdometry);
+  // Downward frames are of the configured camera's size: the default one's is refused.
+  const core::PinholeCamera down(c.down_camera);
+  stack->add_down_frame(core::camera_frame(down, 0.0, cv::Mat(120, 160, CV_8UC1, cv::Scalar(90))));
+  const core::PinholeCamera other(core::default_down_camera());
+  const cv::Mat big(other.intrinsics().height_px, other.intrinsics().width_px, CV_8UC1,
+                    cv::Scalar(90));
+  EXPECT_NE(thrown<core::InputError>(
+                [&] { stack->add_down_frame(core::camera_frame(other, 0.05, big)); }),
+            "");
 }
 
-TEST(VehicleConfig, MonocularNeedsAModelThatFitsTheFeatures) {
-  VehicleConfig c;
-  c.stack.perception = PerceptionMode::kMonocular;
-  const std::string e1 = thrown<core::InputError>([&] { make_flight_stack(c); });
-  EXPECT_NE(e1.find("depth model"), std::string::npos) << e1;
+TEST(VehicleConfig, AStackOfPointsAndAnOutsidePoseFliesTowardTheGoal) {
+  const auto stack = make_flight_stack({}, PerceptionMode::kPoints, PoseSource::kExternal);
+  stack->set_goal({core::Vec3::Zero(), core::Vec3::UnitX()});
+  StackOutput out;
+  for (int k = 0; k <= 10; ++k) {
+    const double t = 0.02 * k;
+    stack->add_pose({t, core::Pose::Identity()});
+    if (k % 10 == 0) stack->add_points({t, {}});
+    out = stack->step(t);
+  }
+  EXPECT_EQ(out.status.plan, planning::PlanStatus::kNoPoints);
+  EXPECT_EQ(out.status.action, SafeAction::kNone);
+  EXPECT_GT(out.command.setpoint.x(), 0.1);
+}
+
+TEST(VehicleConfig, MonocularNeedsAModelThatFitsTheFeaturesAndTheCamera) {
+  const VehicleConfig c;
+  auto make = [&](const std::string& model) {
+    return thrown<core::InputError>(
+        [&] { make_flight_stack(c, PerceptionMode::kMonocular, PoseSource::kExternal, model); });
+  };
+  const std::string e1 = make("");
+  EXPECT_NE(e1.find("no depth model given"), std::string::npos) << e1;
   const std::string missing = (thicket::test::scratch_dir() / "none.yml").string();
-  const std::string e2 = thrown<core::InputError>([&] { make_flight_stack(c, missing); });
+  const std::string e2 = make(missing);
   EXPECT_NE(e2.find(missing), std::string::npos) << e2;
 
   // A model of 7 features on 16 px patches: no group of the features has that size.
   const std::string model = (thicket::test::scratch_dir() / "model.yml").string();
   save_model({320, 240, 16, {{"hog", 0, 7}}}, model);
-  const std::string e3 = thrown<core::InputError>([&] { make_flight_stack(c, model); });
+  const std::string e3 = make(model);
+  EXPECT_NE(e3.find(model + ": "), std::string::npos) << e3;
   EXPECT_NE(e3.find("hog"), std::string::npos) << e3;
+
+  // A model of the right groups, trained on images of another size than the front camera's.
+  const perception::FeatureExtractor features({"hog"}, c.features);
+  const std::string other = (thicket::test::scratch_dir() / "other.yml").string();
+  save_model({c.front_camera.width_px * 2, c.front_camera.height_px * 2, 16, features.layout()},
+             other);
+  const std::string e4 = make(other);
+  EXPECT_NE(e4.find(other + ": trained on "), std::string::npos) << e4;
+  EXPECT_NE(e4.find("render.front_camera"), std::string::npos) << e4;
 }
 
 TEST(VehicleConfig, MonocularStackPerceivesAFrontFrameWithItsModel) {
-  VehicleConfig c;
-  c.stack.perception = PerceptionMode::kMonocular;
-  c.stack.pose = PoseSource::kExternal;
+  const VehicleConfig c;
   const core::CameraOptions& cam = c.front_camera;
   const perception::FeatureExtractor features({"hog", "laws"}, c.features);
   const std::string model = (thicket::test::scratch_dir() / "model.yml").string();
   save_model({cam.width_px, cam.height_px, 16, features.layout()}, model);
-  const auto stack = make_flight_stack(c, model);
+  const auto stack = make_flight_stack(c, PerceptionMode::kMonocular, PoseSource::kExternal, model);
   stack->set_goal({core::Vec3::Zero(), core::Vec3::UnitX()});
   stack->add_pose({0.0, core::Pose::Identity()});
   cv::Mat image(cam.height_px, cam.width_px, CV_8UC3);

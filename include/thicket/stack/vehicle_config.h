@@ -20,8 +20,8 @@
 namespace thicket::stack {
 
 struct VehicleConfig {
-  // stack.perception, .pose and .multiple_predictions have no keys: the vehicle's program
-  // sets them for the sensors it has.
+  // stack.perception and stack.pose have no keys: make_flight_stack takes them, for the
+  // sensors the vehicle has.
   FlightStackOptions stack;
   planning::TrajectoryLibraryOptions library;  // planning.library
   perception::FeatureOptions features;         // perception.* (monocular depth)
@@ -32,11 +32,13 @@ struct VehicleConfig {
 // `path` "" gives the defaults.
 VehicleConfig load_vehicle_config(const std::string& path);
 
-// The flight stack `config` describes: its trajectory library built, and for monocular
-// perception the depth model read from `model_path` (thicket depth train). Throws
-// core::InputError naming the file when monocular perception has no readable model, or the
-// model does not fit config.features.
+// The flight stack `config` describes, perceiving with `perception` and placing itself with
+// `pose`: its trajectory library built, and for monocular perception the depth model read
+// from `model_path` (thicket depth train). Throws core::InputError naming the model file when
+// monocular perception has no model, or the model does not fit config.features or the front
+// camera's image size.
 std::unique_ptr<FlightStack> make_flight_stack(const VehicleConfig& config,
+                                               PerceptionMode perception, PoseSource pose,
                                                const std::string& model_path = "");
 
 }  // namespace thicket::stack

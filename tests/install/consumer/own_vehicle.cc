@@ -1,8 +1,9 @@
 // A vehicle's own program flying the installed flight stack (thicket::stack alone, no
 // simulator): docs/library.md walks through it. The "vehicle" here is a stand-in: it follows
-// the command exactly, knows its pose (as from motion capture) and has a range sensor that
-// returns points on the poles around it. Usage: own_vehicle VEHICLE.yml
-// Exit 0 when it has flown 25 m toward the goal without touching a pole.
+// the command exactly, knows its pose (as from motion capture) and has a forward range sensor
+// (8 m, 120 degrees across) that returns points on the poles it sees. Usage:
+// own_vehicle VEHICLE.yml. Exit 0 when it has flown 25 m toward the goal without its airframe
+// touching a pole.
 #include <cmath>
 #include <cstdio>
 #include <exception>
@@ -18,19 +19,29 @@ struct Pole {
   double x_m, y_m, radius_m;
 };
 
-// What the range sensor sees at T_world_body: points on every pole within 8 m, body frame.
+constexpr double kRangeM = 8.0;
+constexpr double kHalfFovRad = thicket::core::deg_to_rad(60.0);
+constexpr double kAirframeRadiusM = 0.3;  // the simulator's (sim.flight.airframe_radius_m)
+
+// What the range sensor sees at T_world_body: points on the near side of every pole within
+// its range and field of view, in the body frame.
 thicket::core::PointSet sense(const std::vector<Pole>& poles,
                               const thicket::core::Pose& T_world_body, double t_s) {
   thicket::core::PointSet seen{t_s, {}};
   const thicket::core::Pose T_body_world = T_world_body.inverse();
   for (const Pole& p : poles) {
     const Vec3 centre(p.x_m, p.y_m, T_world_body.translation().z());
-    if ((centre - T_world_body.translation()).head<2>().norm() > 8.0) continue;
+    const Vec3 c_body = T_body_world * centre;
+    if (c_body.head<2>().norm() > kRangeM || c_body.x() <= 0 ||
+        std::abs(std::atan2(c_body.y(), c_body.x())) > kHalfFovRad) {
+      continue;
+    }
     for (int k = 0; k < 16; ++k) {
-      const double a = 2 * M_PI * k / 16;
+      const double a = 2 * thicket::core::kPi * k / 16;
+      const Vec3 normal(std::cos(a), std::sin(a), 0);
+      if (normal.dot(T_world_body.translation() - centre) <= 0) continue;  // the far side
       for (double dz = -1.0; dz <= 1.0; dz += 0.5) {
-        const Vec3 p_world = centre + Vec3(p.radius_m * std::cos(a), p.radius_m * std::sin(a), dz);
-        seen.p_body.push_back(T_body_world * p_world);
+        seen.p_body.push_back(T_body_world * (centre + p.radius_m * normal + Vec3(0, 0, dz)));
       }
     }
   }
@@ -45,11 +56,10 @@ int main(int argc, char** argv) try {
     std::fprintf(stderr, "usage: own_vehicle VEHICLE.yml\n");
     return 2;
   }
-  // The stack as the file configures it; the sensors this vehicle has are set in code.
-  stack::VehicleConfig config = stack::load_vehicle_config(argv[1]);
-  config.stack.perception = stack::PerceptionMode::kPoints;
-  config.stack.pose = stack::PoseSource::kExternal;
-  const auto flight = stack::make_flight_stack(config);
+  // The stack as the file configures it, for the sensors this vehicle has.
+  const stack::VehicleConfig config = stack::load_vehicle_config(argv[1]);
+  const auto flight = stack::make_flight_stack(config, stack::PerceptionMode::kPoints,
+                                               stack::PoseSource::kExternal);
 
   const std::vector<Pole> poles{{6, 0.2, 0.3}, {11, -1.0, 0.3}, {15, 1.2, 0.3}, {20, 0.0, 0.4}};
   core::Pose T_world_body = core::pose_from_xyz_ypr({0, 0, 1.5}, 0, 0, 0);
@@ -64,12 +74,12 @@ int main(int argc, char** argv) try {
     if (k % 10 == 0) flight->add_points(sense(poles, T_world_body, t_s));
     const stack::StackOutput out = flight->step(t_s);
     // The stand-in follows the velocity set-point (yaw-aligned body frame) and the yaw rate.
-    yaw_rad += out.command.yaw_rate_rad_s * dt_s;
     const Vec3 v_world = core::rotation_from_ypr(yaw_rad, 0, 0) * out.command.setpoint;
     const Vec3 p = T_world_body.translation() + v_world * dt_s;
+    yaw_rad += out.command.yaw_rate_rad_s * dt_s;
     T_world_body = core::pose_from_xyz_ypr(p, yaw_rad, 0, 0);
     for (const Pole& pole : poles) {
-      if (std::hypot(p.x() - pole.x_m, p.y() - pole.y_m) < pole.radius_m + 0.25) {
+      if (std::hypot(p.x() - pole.x_m, p.y() - pole.y_m) < pole.radius_m + kAirframeRadiusM) {
         std::printf("touched the pole at (%.1f, %.1f) at t = %.2f s\n", pole.x_m, pole.y_m, t_s);
         return 1;
       }
