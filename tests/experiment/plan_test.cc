@@ -241,8 +241,13 @@ TEST(ExperimentPlan, IlluminationsAreFlownInTurnOverTheSeeds) {
 }
 
 TEST(ExperimentPlan, ThePlansOfTheRepositoryLoad) {
-  for (const std::string name :
-       {"smoke", "paper", "paper-realistic", "longleaf", "speed", "clutter", "faults", "camera"}) {
+  std::vector<std::string> names;
+  for (const auto& e : std::filesystem::directory_iterator(std::string(THICKET_SOURCE_DIR) +
+                                                           "/config/experiments")) {
+    if (e.path().extension() == ".yml") names.push_back(e.path().stem().string());
+  }
+  EXPECT_GE(names.size(), 13u);  // every plan of the folder, the new ones too
+  for (const std::string& name : names) {
     const std::string path =
         std::string(THICKET_SOURCE_DIR) + "/config/experiments/" + name + ".yml";
     ExperimentPlan p;
