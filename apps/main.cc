@@ -7,6 +7,7 @@
 #include "commands.h"
 #include "thicket/core/errors.h"
 #include "thicket/core/output.h"
+#include "thicket/stack/vehicle_config.h"
 
 using namespace thicket;
 
@@ -39,6 +40,13 @@ int main(int argc, char** argv) {
   dump->add_option("--section", section,
                    "Only keys under this section (world, render, sim, perception, odometry, "
                    "planning, control, stack, experiment)");
+  std::string vehicle_path;
+  auto* vehicle = config->add_subcommand(
+      "vehicle",
+      "Check a vehicle's configuration (the ROS node's ~config, docs/library.md): the flight "
+      "stack's and the cameras' keys, read by the rules of --config, simulator keys refused; "
+      "prints every key of it as YAML with the file's values");
+  vehicle->add_option("file", vehicle_path, "The vehicle's YAML file")->required();
 
   auto* world_cmd = app.add_subcommand("world", "Forests: generate, import a stem map, show");
   world_cmd->require_subcommand(1);
@@ -389,6 +397,15 @@ int main(int argc, char** argv) {
     return code == 0 ? 0 : 2;
   }
   try {
+    if (vehicle->parsed()) {
+      if (!common.config_path.empty() || !common.sets.empty()) {
+        throw core::InputError(
+            "config vehicle reads its file alone: --config and --set do not "
+            "apply to it");
+      }
+      std::cout << stack::vehicle_config_yaml(vehicle_path);
+      return 0;
+    }
     if (!seed_text.empty()) common.seed = app::parse_seed(seed_text);
     experiment::Settings settings;
     core::ConfigSchema schema;

@@ -5,9 +5,10 @@
 
 namespace thicket::stack {
 
-VehicleConfig load_vehicle_config(const std::string& path) {
-  VehicleConfig c;
-  core::ConfigSchema schema;
+namespace {
+
+// The schema of a vehicle's configuration, bound to `c`, loaded from `path` and validated.
+void load_into(VehicleConfig& c, core::ConfigSchema& schema, const std::string& path) {
   describe(schema, "stack", c.stack);
   planning::describe(schema, "planning.library", c.library);
   perception::describe(schema, "perception", c.features);
@@ -15,7 +16,22 @@ VehicleConfig load_vehicle_config(const std::string& path) {
   core::describe(schema, "render.down_camera", c.down_camera);
   if (!path.empty()) schema.load_file(path);
   schema.validate();
+}
+
+}  // namespace
+
+VehicleConfig load_vehicle_config(const std::string& path) {
+  VehicleConfig c;
+  core::ConfigSchema schema;
+  load_into(c, schema, path);
   return c;
+}
+
+std::string vehicle_config_yaml(const std::string& path) {
+  VehicleConfig c;
+  core::ConfigSchema schema;
+  load_into(c, schema, path);
+  return schema.dump_yaml();
 }
 
 std::unique_ptr<FlightStack> make_flight_stack(const VehicleConfig& config,

@@ -116,6 +116,32 @@ TEST(Cli, ConfigFilesHoldTheDefaultsOfTheirSection) {
   EXPECT_EQ(sourced, run("config dump").output);
 }
 
+// A vehicle's configuration (the ROS node's ~config): checked by its own rules, printed whole.
+TEST(Cli, ConfigVehicleChecksAVehiclesFileAndPrintsItWhole) {
+  const fs::path dir = scratch("vehicle");
+  fs::create_directories(dir);
+  const std::string file = write(dir / "vehicle.yml",
+                                 "stack:\n  perception_rate_hz: 8\nrender:\n  down_camera:\n"
+                                 "    width_px: 160\n    height_px: 120\n");
+  const Outcome r = run("config vehicle " + file);
+  ASSERT_EQ(r.code, 0) << r.output;
+  EXPECT_NE(r.output.find("perception_rate_hz: 8  #"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("down_camera:\n    width_px: 160  #"), std::string::npos) << r.output;
+  EXPECT_EQ(r.output.find("sim:"), std::string::npos);  // no simulator keys
+  // What it prints is a vehicle file with the same values.
+  const std::string again = write(dir / "again.yml", r.output);
+  const Outcome back = run("config vehicle " + again);
+  EXPECT_EQ(back.code, 0) << back.output;
+  EXPECT_EQ(back.output, r.output);
+  // A simulator key is refused, naming the key and the file; so are --config and --set.
+  const std::string sim = write(dir / "sim.yml", "sim:\n  latency:\n    transport_s: 0.1\n");
+  const Outcome refused = run("config vehicle " + sim);
+  EXPECT_EQ(refused.code, 2);
+  EXPECT_NE(refused.output.find("sim.latency.transport_s (" + sim), std::string::npos)
+      << refused.output;
+  EXPECT_EQ(run("--set stack.perception_rate_hz=3 config vehicle " + file).code, 2);
+}
+
 // The defaults are the realistic world; config/worlds/clean.yml turns each of its parts off.
 TEST(Cli, TheCleanWorldFileTurnsTheRealisticDefaultsOff) {
   const Outcome realistic = run("config dump");

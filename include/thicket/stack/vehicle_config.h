@@ -31,6 +31,10 @@ struct VehicleConfig {
 
 // `path` "" gives the defaults.
 VehicleConfig load_vehicle_config(const std::string& path);
+// Every key of a vehicle's configuration as YAML that load_vehicle_config reads back, with the
+// values `path` gives (the defaults for "") and each key's description (thicket config
+// vehicle). Throws as load_vehicle_config does.
+std::string vehicle_config_yaml(const std::string& path);
 
 // The flight stack `config` describes, perceiving with `perception` and placing itself with
 // `pose`: its trajectory library built, and for monocular perception the depth model read
